@@ -1,0 +1,13 @@
+// neuromech._core: the C++ core. Bindings are split by area (bind_<area>.cpp).
+#include <pybind11/pybind11.h>
+
+namespace py = pybind11;
+
+void bindIo(py::module_& m);
+void bindMultibody(py::module_& m);
+
+PYBIND11_MODULE(_core, m) {
+    m.doc() = "neuromech C++ core: OpenSim model import, multibody kinematics and dynamics.";
+    bindMultibody(m);
+    bindIo(m);
+}

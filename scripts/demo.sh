@@ -1,0 +1,7 @@
+#!/usr/bin/env bash
+# The main job: sets everything up on a fresh machine, then runs the neuromech demo.
+# Usage: scripts/demo.sh [MODEL.osim] [--poses N]
+set -euo pipefail
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+source "$ROOT/scripts/setup-env.sh"
+exec neuromech demo "$@"
