@@ -627,6 +627,8 @@ ModelSpec OsimParser::parse() {
     if (pugi::xml_node cs = model.child("ConstraintSet")) readConstraints(cs);
     if (pugi::xml_node ms = model.child("MarkerSet")) readMarkers(ms);
     if (pugi::xml_node fs = model.child("ForceSet")) keepRaw(fs, spec_.forces);
+    // 4.x models may also list forces (muscles, contact) directly under <components>.
+    if (pugi::xml_node cs = model.child("components")) keepRaw(cs, spec_.forces);
     if (pugi::xml_node cg = model.child("ContactGeometrySet")) keepRaw(cg, spec_.contactGeometry);
 
     // References that the builder would also catch, reported here with lines.
