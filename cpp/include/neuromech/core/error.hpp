@@ -13,7 +13,7 @@ namespace neuromech {
 template <typename... Args>
 std::string message(Args&&... args) {
     std::ostringstream os;
-    os.precision(17);
+    os.precision(15);  // enough to identify a value; prints 0.1 as 0.1
     (os << ... << std::forward<Args>(args));
     return os.str();
 }
