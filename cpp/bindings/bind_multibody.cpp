@@ -12,32 +12,16 @@
 #include "neuromech/multibody/kinematics.hpp"
 #include "neuromech/multibody/model.hpp"
 #include "neuromech/multibody/scaling.hpp"
+#include "py_model.hpp"
 
 namespace py = pybind11;
 using namespace neuromech;
+using neuromech::py_bindings::PyModel;
 using Vec = Eigen::VectorXd;
 using Mat = Eigen::MatrixXd;
 using RowMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 namespace {
-
-// A built model plus a workspace for convenience calls from Python.
-struct PyModel {
-    ModelPtr model;
-    std::unique_ptr<Data> data;
-    explicit PyModel(ModelPtr m) : model(std::move(m)), data(std::make_unique<Data>(*model)) {}
-    const Model& M() const { return *model; }
-    Data& D() { return *data; }
-    int body(const py::object& b) const {
-        if (py::isinstance<py::str>(b)) return model->bodyIndex(b.cast<std::string>());
-        const int i = b.cast<int>();
-        if (i < 0 || i >= model->numBodies())
-            failIndex("body index ", i, " out of range [0, ", model->numBodies(), ")");
-        return i;
-    }
-    void pose(const Vec& q) { setPosition(M(), D(), q); }
-    void state(const Vec& q, const Vec& u) { setState(M(), D(), q, u); }
-};
 
 BodyForces toBodyForces(const PyModel& pm, const std::optional<RowMat>& f) {
     BodyForces out = BodyForces::Zero(pm.model->numBodies(), 6);

@@ -2,6 +2,7 @@
 // Line-oriented text helpers shared by the storage and trc readers (private to io/).
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <vector>
