@@ -14,6 +14,7 @@
 #include <map>
 #include <memory>
 #include <random>
+#include <stdexcept>
 #include <string>
 
 #include "neuromech/io/osim_reader.hpp"
@@ -115,6 +116,28 @@ inline Eigen::VectorXd randomVector(int n, std::mt19937& rng, double scale = 1.0
     std::uniform_real_distribution<double> d(-scale, scale);
     for (int i = 0; i < n; ++i) v[i] = d(rng);
     return v;
+}
+
+/// Whether `text` contains `part` (gmock is not available: this stands in for HasSubstr).
+inline ::testing::AssertionResult contains(const std::string& text, const std::string& part) {
+    if (text.find(part) != std::string::npos) return ::testing::AssertionSuccess();
+    return ::testing::AssertionFailure() << "message \"" << text << "\" does not contain \"" << part
+                                         << "\"";
+}
+#define EXPECT_CONTAINS(text, part) EXPECT_TRUE(::neuromech::test::contains((text), (part)))
+
+/// The what() of the exception of type E that f() throws; a marker string when it throws
+/// nothing or another type (so that message checks fail with a readable reason).
+template <class E, class F>
+std::string thrownMessage(F&& f) {
+    try {
+        f();
+    } catch (const E& e) {
+        return e.what();
+    } catch (const std::exception& e) {
+        return std::string("<threw a different exception type: ") + e.what() + ">";
+    }
+    return "<no exception thrown>";
 }
 
 /// Max-norm relative difference, guarded by `floor` for quantities near zero.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -15,6 +16,22 @@
 namespace neuromech {
 
 namespace {
+
+// OpenSim upgrades a format < 30505 joint (location_in_parent / orientation_in_parent and the
+// child pair) into two PhysicalOffsetFrames by printing the parsed Vec3 into the XML with a default
+// std::ostream, i.e. 6 significant digits (%g), and reading it back (Joint::updateFromXMLNode,
+// XMLDocument::addPhysicalOffsetFrame30505_30517). Every OpenSim 4.x result on a 3.x file uses
+// these rounded offsets (e.g. -0.072437806 becomes -0.0724378, 6e-9 m), so the reader applies the
+// same rounding to give the same numbers.
+double roundAsOpenSimUpgrade(double x) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%g", x);
+    return std::strtod(buf, nullptr);
+}
+Eigen::Vector3d roundAsOpenSimUpgrade(const Eigen::Vector3d& v) {
+    return Eigen::Vector3d(roundAsOpenSimUpgrade(v.x()), roundAsOpenSimUpgrade(v.y()),
+                           roundAsOpenSimUpgrade(v.z()));
+}
 
 // Reader state: the source text's line index for messages and the element tables.
 class OsimParser {
@@ -272,15 +289,24 @@ void OsimParser::readBody(const pugi::xml_node& b) {
     if (bs.name.empty()) fail(at(b), ": <Body> has no name attribute");
     bs.mass = number(b, "mass", 0.0);
     bs.massCenter = vec3(b, "mass_center");
-    if (b.child("inertia")) {
+    const char* names[6] = {"inertia_xx", "inertia_yy", "inertia_zz",
+                            "inertia_xy", "inertia_xz", "inertia_yz"};
+    bool components = false;
+    for (const char* n : names) components = components || b.child(n);
+    if (version_ < 30500 && (components || !b.child("inertia"))) {
+        // OpenSim's 3.x upgrade (Body::updateFromXMLNode): the six components become one
+        // <inertia> printed at 6 significant digits; a missing moment defaults to 1 (products to
+        // 0), which OpenSim then zeroes on a massless body.
+        for (int i = 0; i < 6; ++i)
+            bs.inertia[i] =
+                roundAsOpenSimUpgrade(number(b, names[i], i < 3 && bs.mass != 0 ? 1.0 : 0.0));
+    } else if (b.child("inertia")) {
         auto v = numbers(b.child("inertia"));
         if (v.size() != 6)
             fail(at(b.child("inertia")), ": body '", bs.name,
                  "' <inertia> should hold 6 numbers (Ixx Iyy Izz Ixy Ixz Iyz), found ", v.size());
         for (int i = 0; i < 6; ++i) bs.inertia[i] = v[i];
     } else {
-        const char* names[6] = {"inertia_xx", "inertia_yy", "inertia_zz",
-                                "inertia_xy", "inertia_xz", "inertia_yz"};
         for (int i = 0; i < 6; ++i) bs.inertia[i] = number(b, names[i], 0.0);
     }
     spec_.bodies.push_back(bs);
@@ -368,6 +394,10 @@ void OsimParser::readJoint(const pugi::xml_node& j, const std::string& childBody
         js.childFrame.translation = vec3(j, j.child("location_in_child") ? "location_in_child" : "location");
         js.childFrame.orientation =
             vec3(j, j.child("orientation_in_child") ? "orientation_in_child" : "orientation");
+        for (FrameSpec* f : {&js.parentFrame, &js.childFrame}) {
+            f->translation = roundAsOpenSimUpgrade(f->translation);
+            f->orientation = roundAsOpenSimUpgrade(f->orientation);
+        }
         if (boolean(j, "reverse", false)) std::swap(js.parentFrame, js.childFrame);
     } else {
         std::string pPath = j.child("socket_parent_frame").text().get();
@@ -467,9 +497,13 @@ void OsimParser::readJoint(const pugi::xml_node& j, const std::string& childBody
             for (const auto& cs : js.coordinates)
                 if (cs.name == c) sorted.push_back(cs);
         for (const auto& cs : js.coordinates)
-            if (std::find(order.begin(), order.end(), cs.name) == order.end())
+            if (std::find(order.begin(), order.end(), cs.name) == order.end()) {
+                std::string used;  // name what the axes do use: typically a misspelling
+                for (const auto& c : order) used += (used.empty() ? "'" : ", '") + c + "'";
                 fail(at(j), ": ", what, " defines coordinate '", cs.name,
-                     "' but no transform axis uses it");
+                     "' but no transform axis uses it (the axes use ",
+                     used.empty() ? std::string("no coordinate") : used, ")");
+            }
         js.coordinates = sorted;
         // 3.x files may leave rotation/translation triads incomplete: OpenSim's upgrade fills
         // them with independent axes.

@@ -6,7 +6,7 @@ namespace neuromech {
 
 Data::Data(const Model& model) {
     const int nu = model.nu(), nb = model.numBodies();
-    state = model.system().getDefaultState();
+    state = model.defaultState();
     q = model.defaultQ();
     u = model.defaultU();
     M.setZero(nu, nu);
@@ -35,7 +35,7 @@ Data::Data(const Model& model) {
     sbJSDotu.resize(static_cast<int>(sbComBodies.size()));
     // Start at the default pose and speeds.
     for (int i = 0; i < nu; ++i) {
-        state.updQ()[i] = q[i];
+        state.updQ()[model.stateQIndex(i)] = q[i];
         state.updU()[i] = u[i];
     }
     model.system().realize(state, SimTK::Stage::Velocity);

@@ -25,7 +25,7 @@ void setPosition(const Model& model, Data& data, VectorRef q) {
     checkFinite("q", q, model);
     data.q = q;
     SimTK::Vector& sq = data.state.updQ();
-    for (int i = 0; i < model.nq(); ++i) sq[i] = q[i];
+    for (int i = 0; i < model.nq(); ++i) sq[model.stateQIndex(i)] = q[i];
     model.system().realize(data.state, SimTK::Stage::Position);
 }
 
@@ -110,18 +110,32 @@ void computeCenterOfMass(const Model& model, Data& data, bool withVelocity) {
     data.comJacobian.setZero(3, nu);
     data.comVelocity.setZero();
     data.comJdotU.setZero();
-    Eigen::MatrixXd Jb(3, nu);
     for (int b = 1; b < nb; ++b) {
         const double w = model.bodyMass(b) / mtot;
         if (w == 0) continue;
         const Eigen::Vector3d c = model.bodyMassCenter(b);
         data.com += w * calcStationPosition(model, data, b, c);
-        calcStationJacobian(model, data, b, c, Jb);
-        data.comJacobian += w * Jb;
-        if (withVelocity) {
-            data.comVelocity += w * calcStationVelocity(model, data, b, c);
-            data.comJdotU += w * calcStationJdotU(model, data, b, c);
+        if (withVelocity) data.comVelocity += w * calcStationVelocity(model, data, b, c);
+    }
+    // Row k of the CoM Jacobian is J_com^T e_k = sum_b w_b J_b^T e_k: the generalized force of
+    // forces w_b e_k at every body's mass center, one O(n) multi-station pass per direction
+    // (instead of three passes per body). sbComBodies/sbComStations hold bodies 1..nb-1 in order;
+    // sbJSDotu is the force scratch here, then the per-body Jdot*u below.
+    SimTK::Vector_<SimTK::Vec3>& f = data.sbJSDotu;
+    for (int k = 0; k < 3; ++k) {
+        for (int b = 1; b < nb; ++b) {
+            f[b - 1] = SimTK::Vec3(0);
+            f[b - 1][k] = model.bodyMass(b) / mtot;
         }
+        model.matter().multiplyByStationJacobianTranspose(data.state, data.sbComBodies,
+                                                          data.sbComStations, f, data.sbTmp);
+        for (int i = 0; i < nu; ++i) data.comJacobian(k, i) = data.sbTmp[i];
+    }
+    if (withVelocity) {
+        model.matter().calcBiasForStationJacobian(data.state, data.sbComBodies, data.sbComStations,
+                                                  data.sbJSDotu);
+        for (int b = 1; b < nb; ++b)
+            data.comJdotU += (model.bodyMass(b) / mtot) * fromSimTK(data.sbJSDotu[b - 1]);
     }
 }
 

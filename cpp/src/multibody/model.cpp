@@ -17,6 +17,7 @@ struct Model::Impl {
     SimTK::MultibodySystem system;
     SimTK::SimbodyMatterSubsystem matter{system};
     std::vector<SimTK::MobilizedBodyIndex> mobods;  // by our body index (0 = ground)
+    SimTK::State defaultState;  // realized to Model stage with Euler angles (as OpenSim)
 };
 
 Model::~Model() = default;
@@ -215,6 +216,7 @@ std::shared_ptr<const Model> Model::build(const ModelSpec& spec) {
                  "' is not connected to ground");
 
     // Build mobilized bodies in tree order.
+    std::vector<std::pair<SimTK::MobilizedBodyIndex, int>> coordMobod;  // per coordinate: mobility
     impl.mobods.assign(nb + 1, SimTK::MobilizedBodyIndex());
     impl.mobods[0] = SimTK::GroundIndex;
     auto rigidBody = [&](int b) {
@@ -269,6 +271,8 @@ std::shared_ptr<const Model> Model::build(const ModelSpec& spec) {
             }
         }
         impl.mobods[outBody] = idx;
+        for (size_t ci = 0; ci < j.coordinates.size(); ++ci)
+            coordMobod.emplace_back(idx, static_cast<int>(ci));
         for (const CoordinateSpec& c : j.coordinates) {
             m->coordIndex_[c.name] = static_cast<int>(m->coordNames_.size());
             m->coordNames_.push_back(c.name);
@@ -320,14 +324,33 @@ std::shared_ptr<const Model> Model::build(const ModelSpec& spec) {
         m->markerLocation_.push_back(mk.location);
     }
 
+    // Ball and Free mobilizers use Euler angles (body-fixed X-Y-Z) instead of quaternions, as in
+    // OpenSim (Model::initializeState): one q per coordinate. The flag is a Model-stage variable of
+    // a state, so it is set on a kept copy of the System's default state (which stays in
+    // quaternions). In Euler-angle mode Simbody still allocates a mobilizer's maximum number of q
+    // (4 for Ball, 7 for Free) and leaves the last one unused, so the state's q vector is longer
+    // than the coordinate list and coordinate i's value sits at stateQIndex_[i] (OpenSim's state
+    // has the same gaps). Speeds have no gaps: u follows the coordinate order exactly.
     impl.system.realizeTopology();
-    SimTK::State& s = impl.system.updDefaultState();
+    impl.defaultState = impl.system.getDefaultState();
+    SimTK::State& s = impl.defaultState;
     impl.matter.setUseEulerAngles(s, true);
     impl.system.realizeModel(s);
-    m->nq_ = s.getNQ();
+    m->nq_ = static_cast<int>(m->coordNames_.size());
     m->nu_ = s.getNU();
-    if (m->nq_ != static_cast<int>(m->coordNames_.size()) || m->nu_ != m->nq_)
-        fail(where(spec, 0), ": internal: ", m->nq_, " q for ", m->coordNames_.size(), " coordinates");
+    if (m->nu_ != m->nq_ || s.getNQ() < m->nq_)
+        fail(where(spec, 0), ": internal: ", s.getNQ(), " q and ", m->nu_, " u for ", m->nq_,
+             " coordinates");
+    const int q0 = s.getQStart(impl.matter.getMySubsystemIndex());
+    const int u0 = s.getUStart(impl.matter.getMySubsystemIndex());
+    m->stateQIndex_.resize(m->nq_);
+    for (int i = 0; i < m->nq_; ++i) {
+        const SimTK::MobilizedBody& mb = impl.matter.getMobilizedBody(coordMobod[i].first);
+        m->stateQIndex_[i] = q0 + mb.getFirstQIndex(s) + coordMobod[i].second;
+        if (u0 + mb.getFirstUIndex(s) + coordMobod[i].second != i)
+            fail(where(spec, 0), ": internal: coordinate '", m->coordNames_[i],
+                 "' is not at its place in the state's u");
+    }
 
     m->defaultQ_.resize(m->nq_);
     m->defaultU_.resize(m->nu_);
@@ -383,6 +406,7 @@ Eigen::Vector3d Model::bodyMassCenter(int body) const {
 }
 
 const SimTK::MultibodySystem& Model::system() const { return impl_->system; }
+const SimTK::State& Model::defaultState() const { return impl_->defaultState; }
 const SimTK::SimbodyMatterSubsystem& Model::matter() const { return impl_->matter; }
 const SimTK::MobilizedBody& Model::mobilizedBody(int body) const {
     if (body < 0 || body >= numBodies()) failIndex("body index ", body, " out of range [0, ", numBodies(), ")");

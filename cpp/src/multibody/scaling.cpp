@@ -61,8 +61,16 @@ ModelSpec scaleModel(const ModelSpec& spec, const ScaleFactors& factors) {
         j.parentFrame.translation *= sp;
         j.childFrame.translation *= sc;
         // CustomJoint translations are expressed in the parent frame: scale with the parent.
+        // An axis whose function is the identity of its coordinate (LinearFunction 1, 0) is a
+        // translational degree of freedom: the coordinate stays in meters and is not scaled
+        // (as OpenSim's SpatialTransform::scale); its default value is scaled below.
         if (j.type == JointType::Custom)
-            for (int a = 3; a < 6; ++a) scaleFunction(j.spatialTransform[a].function, sp);
+            for (int a = 3; a < 6; ++a) {
+                FunctionSpec& f = j.spatialTransform[a].function;
+                const bool dof = f.type == FunctionSpec::Type::Linear && f.slope == 1.0 &&
+                                 f.intercept == 0.0 && j.spatialTransform[a].coordinates.size() == 1;
+                if (!dof) scaleFunction(f, sp);
+            }
         for (CoordinateSpec& c : j.coordinates)
             if (!c.rotational) {
                 c.defaultValue *= sc;

@@ -1,7 +1,10 @@
 #pragma once
 /// @file osim_reader.hpp
 /// Reads OpenSim .osim files (formats 30000 and 40000-40600) into a ModelSpec. The 3.x layout
-/// (joints inside bodies, location_in_parent / orientation_in_parent) is upgraded on read.
+/// (joints inside bodies, location_in_parent / orientation_in_parent) is upgraded on read the way
+/// OpenSim 4.x upgrades it, including its rounding of those joint offsets and of the body inertias
+/// (inertia_xx ... inertia_yz) to 6 significant digits, so that both give the same numbers on the
+/// same file.
 #include <string>
 
 #include "neuromech/multibody/model_spec.hpp"

@@ -14,6 +14,7 @@ namespace SimTK {
 class MultibodySystem;
 class SimbodyMatterSubsystem;
 class MobilizedBody;
+class State;
 }  // namespace SimTK
 
 namespace neuromech {
@@ -33,6 +34,10 @@ public:
     const std::string& name() const { return spec_.name; }
     /// Number of generalized coordinates q (== number of speeds u: Euler angles are used).
     int nq() const { return nq_; }
+    /// Where coordinate i's value sits in the Simbody state's q vector: i, plus one for each
+    /// Ball or Free joint before it (Simbody keeps their unused fourth quaternion slot in
+    /// Euler-angle mode). Speeds need no map: u[i] is coordinate i.
+    int stateQIndex(int coordinate) const { return stateQIndex_[coordinate]; }
     /// Number of generalized speeds u.
     int nu() const { return nu_; }
     /// Number of bodies including ground.
@@ -79,6 +84,10 @@ public:
     const SimTK::MultibodySystem& system() const;
     const SimTK::SimbodyMatterSubsystem& matter() const;
     const SimTK::MobilizedBody& mobilizedBody(int body) const;
+    /// The state every Data starts from: realized to Model stage with Euler angles for Ball and
+    /// Free joints (one u per coordinate; q indexed through stateQIndex). Use it, not
+    /// system().getDefaultState(), whose Ball and Free joints use quaternions.
+    const SimTK::State& defaultState() const;
 
     /// Human-readable summary: counts, names, mass.
     std::string summary() const;
@@ -94,7 +103,7 @@ private:
     std::vector<bool> coordRotational_;
     std::unordered_map<std::string, int> coordIndex_, bodyIndex_, markerIndex_;
     Eigen::VectorXd defaultQ_, defaultU_, rangeMin_, rangeMax_;
-    std::vector<int> markerBody_;
+    std::vector<int> markerBody_, stateQIndex_;
     std::vector<Eigen::Vector3d> markerLocation_;
 };
 

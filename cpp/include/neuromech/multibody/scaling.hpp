@@ -2,7 +2,8 @@
 /// @file scaling.hpp
 /// Scaling of a ModelSpec's lengths and masses, uniformly or per segment (subject scaling and
 /// robustness sweeps). Lengths scale frame offsets, mass centers, markers and translational
-/// transform functions; inertias scale as m * L^2.
+/// transform functions (except an identity LinearFunction, which is a translational degree of
+/// freedom in meters, as in OpenSim); inertias scale as m * L^2.
 #include <map>
 #include <string>
 

@@ -1,0 +1,230 @@
+"""OpenSim as an oracle, run in a subprocess.
+
+The PyPI ``opensim`` package bundles its own Simbody (3.9) while ``neuromech._core`` links
+Debian's Simbody 3.7; loading both into one process risks symbol interposition and silently
+wrong numbers. :func:`run_oracle` therefore runs this file as a script with ``sys.executable``:
+the request goes in as JSON, the answer comes back as an ``.npz``.
+
+A request names the model and a batch of poses, each given by coordinate name (the columns of
+``q``, ``u``, ``udot`` follow ``coordinates``; OpenSim's Simbody state is ordered breadth-first
+over the tree and differs from neuromech's q order, the file's CoordinateSet order). Coordinates
+of the model that the request does not name stay at their default value with zero speed and
+acceleration (used for the locked-coordinate models). For every pose the oracle returns, in
+OpenSim's own conventions:
+
+=================  ==============================  ==========================================
+key                shape                           what
+=================  ==============================  ==========================================
+coordinate_names   (nc,)                           CoordinateSet order
+body_names         (nb,)                           BodySet order (without ground)
+marker_names       (nm,)                           MarkerSet order
+markers            (npose, nm, 3)                  marker locations in ground [m]
+body_origins       (npose, nb, 3)                  body frame origins in ground [m]
+com                (npose, 3)                      system mass center [m]
+M                  (npose, n, n)                   mass matrix, rows/cols in request order
+bias               (npose, n)                      b(q,u): residual at udot=0, no forces
+bias_gravity       (npose, n)                      b + g: residual at udot=0, gravity only
+tau                (npose, n)                      M udot + b + g: residual with udot
+=================  ==============================  ==========================================
+
+Generalized forces follow ``M udot + b + g = tau`` (OpenSim's InverseDynamicsSolver sign). All
+forces of the ForceSet (muscles, contact, actuators) are disabled so that gravity is the only
+applied force; coordinates are unlocked, unclamped and not prescribed, and values are set
+without assembling the constraints.
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+#: Per-call wall-clock limit of the subprocess [s].
+TIMEOUT = 300.0
+
+
+def run_oracle(request: dict[str, Any], timeout: float = TIMEOUT) -> dict[str, np.ndarray]:
+    """Evaluates a request (see the module doc) with OpenSim in a subprocess.
+
+    Args:
+        request: ``model`` (path), ``coordinates`` (names, length n), ``q``, ``u``, ``udot``
+            (arrays of shape (npose, n); ``u`` and ``udot`` default to zeros).
+
+    Returns:
+        The arrays listed in the module doc, as plain numpy arrays.
+
+    Raises:
+        RuntimeError: the subprocess failed; the message holds its stderr.
+    """
+    coords = [str(c) for c in request["coordinates"]]
+    q = np.atleast_2d(np.asarray(request["q"], dtype=float))
+    u = np.atleast_2d(np.asarray(request.get("u", np.zeros_like(q)), dtype=float))
+    udot = np.atleast_2d(np.asarray(request.get("udot", np.zeros_like(q)), dtype=float))
+    for name, a in (("q", q), ("u", u), ("udot", udot)):
+        if a.shape != (q.shape[0], len(coords)):
+            raise ValueError(f"{name} has shape {a.shape}; expected ({q.shape[0]}, {len(coords)})")
+    payload = {
+        "model": str(Path(request["model"]).resolve()),
+        "coordinates": coords,
+        "q": q.tolist(),  # float repr round-trips exactly through JSON
+        "u": u.tolist(),
+        "udot": udot.tolist(),
+    }
+    with tempfile.TemporaryDirectory(prefix="nm_oracle_") as tmp:
+        req_path = Path(tmp) / "request.json"
+        out_path = Path(tmp) / "answer.npz"
+        req_path.write_text(json.dumps(payload))
+        proc = subprocess.run(
+            [sys.executable, str(Path(__file__).resolve()), str(req_path), str(out_path)],
+            capture_output=True,
+            text=True,
+            timeout=timeout,
+            cwd=tmp,
+        )
+        if proc.returncode != 0 or not out_path.is_file():
+            raise RuntimeError(
+                f"OpenSim oracle failed (exit {proc.returncode}) on {payload['model']}:\n"
+                f"{proc.stderr[-4000:]}"
+            )
+        with np.load(out_path, allow_pickle=False) as z:
+            return {k: z[k] for k in z.files}
+
+
+# --------------------------------------------------------------------------------------------
+# The subprocess side: imports opensim, never neuromech.
+
+
+def _evaluate(payload: dict[str, Any]) -> dict[str, np.ndarray]:
+    import opensim as osim
+
+    osim.Logger.setLevelString("error")
+    model = osim.Model(payload["model"])
+    # Gravity is the only applied force: drop the ForceSet (muscles, contact, actuators; this also
+    # spares their property checks, e.g. 3.x Thelen2003Muscle minimum_activation < 0.01 that 4.6
+    # rejects) and the controllers that drive it; switch off any force kept elsewhere.
+    model.updForceSet().clearAndDestroy()
+    model.updControllerSet().clearAndDestroy()
+    cset = model.getCoordinateSet()
+    for i in range(cset.getSize()):
+        c = cset.get(i)
+        c.setDefaultLocked(False)
+        c.setDefaultClamped(False)
+        c.setDefaultIsPrescribed(False)
+    state = model.initSystem()
+    for comp in model.getComponentsList():
+        force = osim.Force.safeDownCast(comp)
+        if force is not None:
+            force.setAppliesForce(state, False)
+    matter = model.getMatterSubsystem()
+
+    os_coords = [cset.get(i).getName() for i in range(cset.getSize())]
+    bodies = model.getBodySet()
+    body_names = [bodies.get(i).getName() for i in range(bodies.getSize())]
+    mset = model.getMarkerSet()
+    marker_names = [mset.get(i).getName() for i in range(mset.getSize())]
+    nq, nu = state.getNQ(), state.getNU()
+    # Ball and Free joints use Euler angles, but Simbody keeps their unused 4th quaternion slot:
+    # nq may exceed the number of coordinates; nu may not.
+    if nu != len(os_coords) or nq < nu:
+        raise RuntimeError(f"{len(os_coords)} coordinates but nq = {nq}, nu = {nu}")
+
+    # Name -> Q index and U index, found by probing: distinct values per coordinate.
+    probe = osim.State(state)
+    for i, name in enumerate(os_coords):
+        cset.get(name).setValue(probe, 0.001 * (i + 1), False)
+        cset.get(name).setSpeedValue(probe, 0.001 * (i + 1))
+    qv, uv = probe.getQ().to_numpy(), probe.getU().to_numpy()
+    q_index, u_index = {}, {}
+    for i, name in enumerate(os_coords):
+        q_index[name] = int(np.flatnonzero(np.isclose(qv, 0.001 * (i + 1), rtol=0, atol=1e-12))[0])
+        u_index[name] = int(np.flatnonzero(np.isclose(uv, 0.001 * (i + 1), rtol=0, atol=1e-12))[0])
+    if len(set(q_index.values())) != nu or sorted(u_index.values()) != list(range(nu)):
+        raise RuntimeError("the coordinates do not map one-to-one onto the state's q and u")
+
+    req = list(payload["coordinates"])
+    unknown = [c for c in req if c not in q_index]
+    if unknown:
+        raise RuntimeError(f"coordinates not in the OpenSim model: {unknown}")
+    cols = np.array([u_index[c] for c in req], dtype=int)
+    q_all = np.asarray(payload["q"], dtype=float)
+    u_all = np.asarray(payload["u"], dtype=float)
+    ud_all = np.asarray(payload["udot"], dtype=float)
+    npose, n = q_all.shape
+
+    markers = np.zeros((npose, len(marker_names), 3))
+    origins = np.zeros((npose, len(body_names), 3))
+    com = np.zeros((npose, 3))
+    mass = np.zeros((npose, n, n))
+    bias = np.zeros((npose, n))
+    bias_gravity = np.zeros((npose, n))
+    tau = np.zeros((npose, n))
+
+    solver = osim.InverseDynamicsSolver(model)
+    nb = bodies.getSize() + 1  # mobilized bodies: ground and one per body
+    zero_bf = osim.VectorOfSpatialVec(nb, osim.SpatialVec(osim.Vec3(0), osim.Vec3(0)))
+    zero_mf = osim.Vector(nu, 0.0)
+    Msb = osim.Matrix()
+    for k in range(npose):
+        s = osim.State(state)
+        for name in os_coords:  # unnamed coordinates: default value, at rest
+            c = cset.get(name)
+            c.setValue(s, c.getDefaultValue(), False)
+            c.setSpeedValue(s, 0.0)
+        for j, name in enumerate(req):
+            c = cset.get(name)
+            c.setValue(s, float(q_all[k, j]), False)
+            c.setSpeedValue(s, float(u_all[k, j]))
+        qs, us = s.getQ().to_numpy(), s.getU().to_numpy()
+        for j, name in enumerate(req):
+            if qs[q_index[name]] != q_all[k, j] or us[u_index[name]] != u_all[k, j]:
+                raise RuntimeError(f"pose {k}: OpenSim did not take the value of {name}")
+        model.realizeVelocity(s)
+        for i in range(len(marker_names)):
+            markers[k, i] = mset.get(i).getLocationInGround(s).to_numpy()
+        for i in range(len(body_names)):
+            origins[k, i] = bodies.get(i).getPositionInGround(s).to_numpy()
+        com[k] = model.calcMassCenterPosition(s).to_numpy()
+        matter.calcM(s, Msb)
+        mass[k] = Msb.to_numpy()[np.ix_(cols, cols)]
+        res = osim.Vector(nu, 0.0)
+        matter.calcResidualForceIgnoringConstraints(s, zero_mf, zero_bf, osim.Vector(nu, 0.0), res)
+        bias[k] = res.to_numpy()[cols]
+        # OpenSim's own inverse dynamics: residual with the system's applied forces (gravity).
+        model.realizeDynamics(s)
+        udot = osim.Vector(nu, 0.0)
+        bias_gravity[k] = solver.solve(s, udot).to_numpy()[cols]
+        for j in range(n):
+            udot.set(int(cols[j]), float(ud_all[k, j]))
+        tau[k] = solver.solve(s, udot).to_numpy()[cols]
+
+    return {
+        "coordinate_names": np.array(os_coords, dtype=str),
+        "body_names": np.array(body_names, dtype=str),
+        "marker_names": np.array(marker_names, dtype=str),
+        "markers": markers,
+        "body_origins": origins,
+        "com": com,
+        "M": mass,
+        "bias": bias,
+        "bias_gravity": bias_gravity,
+        "tau": tau,
+    }
+
+
+def _main(argv: list[str]) -> int:
+    if len(argv) != 3:
+        print(f"usage: {argv[0]} REQUEST.json ANSWER.npz", file=sys.stderr)
+        return 2
+    payload = json.loads(Path(argv[1]).read_text())
+    out = _evaluate(payload)
+    np.savez(argv[2], **out)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(_main(sys.argv))
