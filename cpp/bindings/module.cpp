@@ -5,9 +5,17 @@ namespace py = pybind11;
 
 void bindIo(py::module_& m);
 void bindMultibody(py::module_& m);
+void bindBench(py::module_& m);
+void bindContact(py::module_& m);
+void bindCore(py::module_& m);
+void bindMuscle(py::module_& m);
 
 PYBIND11_MODULE(_core, m) {
     m.doc() = "neuromech C++ core: OpenSim model import, multibody kinematics and dynamics.";
+    bindCore(m);
     bindMultibody(m);
     bindIo(m);
+    bindContact(m);
+    bindMuscle(m);
+    bindBench(m);
 }
