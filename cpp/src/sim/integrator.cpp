@@ -1,0 +1,138 @@
+#include "neuromech/sim/integrator.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "neuromech/core/error.hpp"
+
+namespace neuromech {
+
+DormandPrince45::DormandPrince45(int n, IntegratorSettings s) : settings_(s) {
+    if (n <= 0) fail("integrator: state size must be positive, got ", n);
+    if (!(s.accuracy > 0)) fail("integrator: accuracy must be > 0, got ", s.accuracy);
+    if (!(s.absoluteTolerance > 0)) fail("integrator: absoluteTolerance must be > 0, got ", s.absoluteTolerance);
+    if (!(s.minStep > 0) || !(s.maxStep >= s.minStep))
+        fail("integrator: need 0 < minStep <= maxStep, got ", s.minStep, " and ", s.maxStep);
+    if (!(s.initialStep > 0)) fail("integrator: initialStep must be > 0, got ", s.initialStep);
+    for (auto* v : {&k1_, &k2_, &k3_, &k4_, &k5_, &k6_, &k7_, &ytmp_, &ynew_, &err_}) v->setZero(n);
+}
+
+namespace {
+std::string nameOf(const std::vector<std::string>& names, int i) {
+    return i >= 0 && i < static_cast<int>(names.size()) ? names[i] : message("y[", i, "]");
+}
+// First non-finite or too large component, or -1.
+int badComponent(const Eigen::VectorXd& v, double threshold) {
+    for (int i = 0; i < v.size(); ++i)
+        if (!std::isfinite(v[i]) || std::abs(v[i]) > threshold) return i;
+    return -1;
+}
+}  // namespace
+
+void DormandPrince45::integrate(const OdeFunction& f, double t0, Eigen::VectorXd& y,
+                                const std::vector<double>& reportTimes, const ReportFunction& report,
+                                const std::vector<std::string>& names) {
+    const int n = static_cast<int>(k1_.size());
+    checkSize("y", y.size(), n);
+    if (!names.empty()) checkSize("names", static_cast<long>(names.size()), n);
+    for (size_t i = 0; i < reportTimes.size(); ++i) {
+        if (!std::isfinite(reportTimes[i]) || reportTimes[i] < t0 ||
+            (i > 0 && !(reportTimes[i] > reportTimes[i - 1])))
+            fail("integrator: report times must be finite, >= t0 = ", t0,
+                 " and strictly increasing; entry ", i, " is ", reportTimes[i]);
+    }
+    stats_ = {};
+    const IntegratorSettings& s = settings_;
+    // Dormand & Prince (1980) coefficients.
+    constexpr double c2 = 1.0 / 5, c3 = 3.0 / 10, c4 = 4.0 / 5, c5 = 8.0 / 9;
+    constexpr double a21 = 1.0 / 5;
+    constexpr double a31 = 3.0 / 40, a32 = 9.0 / 40;
+    constexpr double a41 = 44.0 / 45, a42 = -56.0 / 15, a43 = 32.0 / 9;
+    constexpr double a51 = 19372.0 / 6561, a52 = -25360.0 / 2187, a53 = 64448.0 / 6561,
+                     a54 = -212.0 / 729;
+    constexpr double a61 = 9017.0 / 3168, a62 = -355.0 / 33, a63 = 46732.0 / 5247, a64 = 49.0 / 176,
+                     a65 = -5103.0 / 18656;
+    constexpr double b1 = 35.0 / 384, b3 = 500.0 / 1113, b4 = 125.0 / 192, b5 = -2187.0 / 6784,
+                     b6 = 11.0 / 84;
+    constexpr double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920, e5 = -17253.0 / 339200,
+                     e6 = 22.0 / 525, e7 = -1.0 / 40;
+
+    auto eval = [&](double t, const Eigen::VectorXd& yy, Eigen::VectorXd& k) {
+        f(t, yy, k);
+        ++stats_.evaluations;
+        const int bad = badComponent(k, std::numeric_limits<double>::infinity());
+        if (bad >= 0)
+            throw SimulationError(message("simulation failed at t = ", t, " s: the derivative of '",
+                                          nameOf(names, bad), "' is ", k[bad]),
+                                  t, bad, nameOf(names, bad));
+    };
+    int bad = badComponent(y, s.blowupThreshold);
+    if (bad >= 0)
+        throw SimulationError(message("simulation cannot start at t = ", t0, " s: '", nameOf(names, bad),
+                                      "' is ", y[bad]),
+                              t0, bad, nameOf(names, bad));
+    double t = t0, h = std::min(s.initialStep, s.maxStep);
+    size_t next = 0;
+    while (next < reportTimes.size() && reportTimes[next] <= t0) report(reportTimes[next++], y);
+    if (next >= reportTimes.size()) return;
+    eval(t, y, k1_);
+    while (next < reportTimes.size()) {
+        if (stats_.accepted + stats_.rejected >= s.maxSteps)
+            throw SimulationError(message("simulation stopped at t = ", t, " s after ", s.maxSteps,
+                                          " steps (maxSteps)"),
+                                  t, -1, "");
+        const double target = reportTimes[next];
+        bool landing = false;
+        double step = std::min(h, s.maxStep);
+        if (t + step >= target - 1e-14 * std::max(1.0, std::abs(target))) {
+            step = target - t;
+            landing = true;
+        }
+        ytmp_ = y + step * a21 * k1_;
+        eval(t + c2 * step, ytmp_, k2_);
+        ytmp_ = y + step * (a31 * k1_ + a32 * k2_);
+        eval(t + c3 * step, ytmp_, k3_);
+        ytmp_ = y + step * (a41 * k1_ + a42 * k2_ + a43 * k3_);
+        eval(t + c4 * step, ytmp_, k4_);
+        ytmp_ = y + step * (a51 * k1_ + a52 * k2_ + a53 * k3_ + a54 * k4_);
+        eval(t + c5 * step, ytmp_, k5_);
+        ytmp_ = y + step * (a61 * k1_ + a62 * k2_ + a63 * k3_ + a64 * k4_ + a65 * k5_);
+        eval(t + step, ytmp_, k6_);
+        ynew_ = y + step * (b1 * k1_ + b3 * k3_ + b4 * k4_ + b5 * k5_ + b6 * k6_);
+        eval(t + step, ynew_, k7_);
+        err_ = step * (e1 * k1_ + e3 * k3_ + e4 * k4_ + e5 * k5_ + e6 * k6_ + e7 * k7_);
+        // Hairer's RMS error norm against the mixed tolerance.
+        double norm = 0.0;
+        for (int i = 0; i < n; ++i) {
+            const double sc = s.absoluteTolerance + s.accuracy * std::max(std::abs(y[i]), std::abs(ynew_[i]));
+            norm += (err_[i] / sc) * (err_[i] / sc);
+        }
+        norm = std::sqrt(norm / n);
+        const double factor = norm == 0.0 ? 5.0 : std::clamp(0.9 * std::pow(norm, -0.2), 0.2, 5.0);
+        if (norm <= 1.0) {
+            ++stats_.accepted;
+            stats_.lastStep = step;
+            t = landing ? target : t + step;
+            y = ynew_;
+            k1_ = k7_;  // first same as last
+            bad = badComponent(y, s.blowupThreshold);
+            if (bad >= 0)
+                throw SimulationError(message("simulation blew up at t = ", t, " s: '", nameOf(names, bad),
+                                              "' is ", y[bad], " (threshold ", s.blowupThreshold, ")"),
+                                      t, bad, nameOf(names, bad));
+            while (next < reportTimes.size() && reportTimes[next] <= t + 1e-14 * std::max(1.0, std::abs(t)))
+                report(reportTimes[next++], y);
+            // Keep the proposed size after a landing step that was cut short.
+            h = landing ? std::max(h, step * factor) : step * factor;
+        } else {
+            ++stats_.rejected;
+            h = step * std::max(0.2, factor);
+            if (h < s.minStep)
+                throw SimulationError(message("simulation failed at t = ", t, " s: the step fell below minStep = ",
+                                              s.minStep, " s (error norm ", norm, ")"),
+                                      t, -1, "");
+        }
+    }
+}
+
+}  // namespace neuromech
