@@ -9,6 +9,7 @@ void bindBench(py::module_& m);
 void bindContact(py::module_& m);
 void bindCore(py::module_& m);
 void bindMuscle(py::module_& m);
+void bindOptim(py::module_& m);
 
 PYBIND11_MODULE(_core, m) {
     m.doc() = "neuromech C++ core: OpenSim model import, multibody kinematics and dynamics.";
@@ -17,5 +18,6 @@ PYBIND11_MODULE(_core, m) {
     bindIo(m);
     bindContact(m);
     bindMuscle(m);
+    bindOptim(m);
     bindBench(m);
 }

@@ -1,5 +1,13 @@
-"""OpenSim-style tools on whole trials: inverse dynamics (more to come: IK, static optimization)."""
+"""OpenSim-style tools on whole trials: inverse kinematics, inverse dynamics (static optimization to come)."""
 
 from .inverse_dynamics import InverseDynamicsSetup, lowpass_iir, pad_signal, run_inverse_dynamics
+from .inverse_kinematics import IKTasks, run_inverse_kinematics
 
-__all__ = ["InverseDynamicsSetup", "lowpass_iir", "pad_signal", "run_inverse_dynamics"]
+__all__ = [
+    "IKTasks",
+    "InverseDynamicsSetup",
+    "lowpass_iir",
+    "pad_signal",
+    "run_inverse_dynamics",
+    "run_inverse_kinematics",
+]
