@@ -17,6 +17,7 @@ from __future__ import annotations
 from ._core import BodySpec, CoordinateSpec, JointSpec, MarkerSpec, Model, ModelSpec, RawElementSpec
 from ._core import read_osim, read_osim_string
 from .models import load_model, pose_from_dict, shared_data_dir
+from . import io, tools  # noqa: E402  (submodules: data files, OpenSim-style tools)
 
 __version__ = "0.1.0"
 
@@ -28,9 +29,11 @@ __all__ = [
     "Model",
     "ModelSpec",
     "RawElementSpec",
+    "io",
     "load_model",
     "pose_from_dict",
     "read_osim",
     "read_osim_string",
     "shared_data_dir",
+    "tools",
 ]
