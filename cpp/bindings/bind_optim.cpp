@@ -3,6 +3,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include "neuromech/optim/bounded_qp.hpp"
 #include "neuromech/optim/inverse_kinematics.hpp"
 #include "py_model.hpp"
 
@@ -54,4 +55,31 @@ void bindOptim(py::module_& m) {
             py::arg("q0"), py::arg("targets"), py::arg("coordinate_targets"),
             "Returns (q, report, per-marker errors [m]). targets: (markers, 3) in ground [m], NaN rows "
             "for missing markers.");
+    py::enum_<BoundedQPResult::Status>(m, "QPStatus")
+        .value("optimal", BoundedQPResult::Status::Optimal)
+        .value("infeasible", BoundedQPResult::Status::Infeasible)
+        .value("iteration_limit", BoundedQPResult::Status::IterationLimit);
+    py::class_<BoundedQPResult>(m, "BoundedQPResult", "Outcome of a BoundedQP solve.")
+        .def_readonly("status", &BoundedQPResult::status)
+        .def_readonly("iterations", &BoundedQPResult::iterations)
+        .def_readonly("cost", &BoundedQPResult::cost)
+        .def_readonly("equality_residual", &BoundedQPResult::equalityResidual)
+        .def_readonly("unmet_rows", &BoundedQPResult::unmetRows);
+    py::class_<BoundedQP>(m, "BoundedQP",
+                          "min 1/2 sum w x^2 s.t. A x = b, lo <= x <= hi (static optimization); "
+                          "warm started from the previous solve's multipliers.")
+        .def(py::init<int, int>(), py::arg("m"), py::arg("n"))
+        .def(
+            "solve",
+            [](BoundedQP& qp, const Eigen::MatrixXd& A, const Eigen::VectorXd& b, const Eigen::VectorXd& w,
+               const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, int maxIterations) {
+                Eigen::VectorXd x = Eigen::VectorXd::Zero(A.cols());
+                BoundedQPResult r = qp.solve(A, b, w, lo, hi, x, maxIterations);
+                return std::make_tuple(x, r);
+            },
+            py::arg("A"), py::arg("b"), py::arg("w"), py::arg("lo"), py::arg("hi"), py::arg("max_iterations") = 500,
+            "Returns (x, result).")
+        .def_property_readonly("multipliers", [](const BoundedQP& qp) { return Eigen::VectorXd(qp.lambda()); })
+        .def_property_readonly("bound_multipliers",
+                               [](const BoundedQP& qp) { return Eigen::VectorXd(qp.boundMultipliers()); });
 }

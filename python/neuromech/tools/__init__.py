@@ -1,13 +1,18 @@
-"""OpenSim-style tools on whole trials: inverse kinematics, inverse dynamics (static optimization to come)."""
+"""OpenSim-style tools on whole trials: inverse kinematics, inverse dynamics, static optimization."""
 
 from .inverse_dynamics import InverseDynamicsSetup, lowpass_iir, pad_signal, run_inverse_dynamics
 from .inverse_kinematics import IKTasks, run_inverse_kinematics
+from .static_optimization import Actuator, max_isometric_forces, read_actuators, run_static_optimization
 
 __all__ = [
+    "Actuator",
     "IKTasks",
     "InverseDynamicsSetup",
     "lowpass_iir",
+    "max_isometric_forces",
     "pad_signal",
+    "read_actuators",
     "run_inverse_dynamics",
     "run_inverse_kinematics",
+    "run_static_optimization",
 ]

@@ -28,7 +28,13 @@ from .. import _core
 from ..io import read_storage
 from ..models import load_model
 
-__all__ = ["InverseDynamicsSetup", "lowpass_iir", "pad_signal", "run_inverse_dynamics"]
+__all__ = [
+    "InverseDynamicsSetup",
+    "coordinate_splines",
+    "lowpass_iir",
+    "pad_signal",
+    "run_inverse_dynamics",
+]
 
 MUSCLE_TYPES = {
     "Thelen2003Muscle", "Millard2012EquilibriumMuscle", "Millard2012AccelerationMuscle",
@@ -155,34 +161,19 @@ def _check_forces(model: _core.Model, exclude: Sequence[str]) -> None:
         )
 
 
-def run_inverse_dynamics(
-    model: _core.Model | str | os.PathLike,
+def coordinate_splines(
+    model: _core.Model,
     coordinates: pd.DataFrame | str | os.PathLike,
     *,
-    external_loads: str | os.PathLike | None = None,
     lowpass_hz: float | None = None,
     time_range: tuple[float, float] | None = None,
-    forces_to_exclude: Sequence[str] = ("Muscles",),
     in_degrees: bool | None = None,
-    progress: bool = False,
-) -> pd.DataFrame:
-    """Generalized forces of a trial [N m or N], one row per coordinate frame in ``time_range``.
-
-    Args:
-        model: a Model or an .osim path.
-        coordinates: a DataFrame from :func:`neuromech.io.read_storage` or a .mot/.sto path;
-            columns are coordinate names (missing coordinates stay at their default value).
-        external_loads: an OpenSim ExternalLoads .xml whose <datafile> holds the loads.
-        lowpass_hz: cutoff of OpenSim's coordinate filter; None or negative: no filtering.
-        in_degrees: overrides the file's inDegrees header.
-
-    Raises:
-        ValueError: a column names no coordinate, angles' units unknown, non-finite values, a
-            force element that would be ignored silently, too few frames.
-    """
-    if not isinstance(model, _core.Model):
-        model = load_model(model)
-    _check_forces(model, list(forces_to_exclude))
+    return_knots: bool = False,
+) -> tuple[_core.SmoothingSpline, np.ndarray, np.ndarray, str]:
+    """Coordinates of a trial as OpenSim's tools prepare them: (quintic splines of the columns in
+    radians/meters, their q indices, the frame times in ``time_range``, the source name), plus
+    the spline knots when ``return_knots``.
+    Filtering: OpenSim's pad + 3rd-order Butterworth (see the module docstring)."""
     df = read_storage(coordinates) if not isinstance(coordinates, pd.DataFrame) else coordinates
     src = df.attrs.get("source", "coordinates")
     deg = df.attrs.get("in_degrees") if in_degrees is None else in_degrees
@@ -236,6 +227,41 @@ def run_inverse_dynamics(
     i0 = max(int(np.searchsorted(ts, start_t, side="right")) - 1, 0)
     i1 = max(int(np.searchsorted(ts, final_t, side="right")) - 1, 0)
     frames = ts[i0 : i1 + 1]
+    if return_knots:
+        return spline, idx, frames, src, ts
+    return spline, idx, frames, src
+
+
+def run_inverse_dynamics(
+    model: _core.Model | str | os.PathLike,
+    coordinates: pd.DataFrame | str | os.PathLike,
+    *,
+    external_loads: str | os.PathLike | None = None,
+    lowpass_hz: float | None = None,
+    time_range: tuple[float, float] | None = None,
+    forces_to_exclude: Sequence[str] = ("Muscles",),
+    in_degrees: bool | None = None,
+    progress: bool = False,
+) -> pd.DataFrame:
+    """Generalized forces of a trial [N m or N], one row per coordinate frame in ``time_range``.
+
+    Args:
+        model: a Model or an .osim path.
+        coordinates: a DataFrame from :func:`neuromech.io.read_storage` or a .mot/.sto path;
+            columns are coordinate names (missing coordinates stay at their default value).
+        external_loads: an OpenSim ExternalLoads .xml whose <datafile> holds the loads.
+        lowpass_hz: cutoff of OpenSim's coordinate filter; None or negative: no filtering.
+        in_degrees: overrides the file's inDegrees header.
+
+    Raises:
+        ValueError: a column names no coordinate, angles' units unknown, non-finite values, a
+            force element that would be ignored silently, too few frames.
+    """
+    if not isinstance(model, _core.Model):
+        model = load_model(model)
+    _check_forces(model, list(forces_to_exclude))
+    spline, idx, frames, src = coordinate_splines(model, coordinates, lowpass_hz=lowpass_hz,
+                                                  time_range=time_range, in_degrees=in_degrees)
     loads = None
     if external_loads is not None:
         spec = _core.read_external_loads(os.fspath(external_loads))
@@ -255,6 +281,7 @@ def run_inverse_dynamics(
             print(f"\rinverse dynamics: frame {k + 1}/{frames.size}", end="", file=sys.stderr, flush=True)
     if progress:
         print(f" ({_time.perf_counter() - t0:.2f} s)", file=sys.stderr)
+    names = list(model.coordinate_names)
     labels = [f"{n}_{'moment' if r else 'force'}" for n, r in zip(names, model.coordinate_is_rotational)]
     res = pd.DataFrame(out, columns=labels, index=pd.Index(frames, name="time"))
     res.attrs.update(name="Inverse Dynamics Generalized Forces", in_degrees=False, source=src)
