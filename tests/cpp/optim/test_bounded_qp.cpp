@@ -104,3 +104,4 @@ TEST(BoundedQP, BadInput) {
     Eigen::MatrixXd A3 = Eigen::MatrixXd::Ones(1, 3);
     EXPECT_THROW(qp.solve(A3, b, w, lo, hi, x), std::invalid_argument);
 }
+
