@@ -89,7 +89,9 @@ def read_actuators(path: str | os.PathLike) -> list[Actuator]:
     except ET.ParseError as e:
         raise ValueError(f"{path}: XML parse error: {e}") from e
     out = []
-    for el in root.iter():
+    # Only the set's members (<objects>), not the templates under <defaults>.
+    members = [el for objs in root.iter("objects") for el in objs]
+    for el in members:
         if el.tag not in ("CoordinateActuator", "PointActuator", "TorqueActuator"):
             continue
         name = el.get("name", "")
