@@ -10,6 +10,7 @@ void bindContact(py::module_& m);
 void bindCore(py::module_& m);
 void bindMuscle(py::module_& m);
 void bindOptim(py::module_& m);
+void bindMuscleModels(py::module_& m);
 
 PYBIND11_MODULE(_core, m) {
     m.doc() = "neuromech C++ core: OpenSim model import, multibody kinematics and dynamics.";
@@ -19,5 +20,6 @@ PYBIND11_MODULE(_core, m) {
     bindContact(m);
     bindMuscle(m);
     bindOptim(m);
+    bindMuscleModels(m);
     bindBench(m);
 }

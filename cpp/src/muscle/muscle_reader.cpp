@@ -1,0 +1,303 @@
+#include "neuromech/muscle/muscle_reader.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
+#include <pugixml.hpp>
+
+#include "neuromech/core/error.hpp"
+#include "neuromech/muscle/degroote2016.hpp"
+#include "neuromech/muscle/millard2012.hpp"
+#include "neuromech/muscle/path_reader.hpp"
+#include "neuromech/muscle/thelen2003.hpp"
+
+namespace neuromech {
+
+const char* muscleModelName(MuscleModel m) {
+    switch (m) {
+        case MuscleModel::Thelen2003:
+            return "Thelen2003Muscle";
+        case MuscleModel::Millard2012Equilibrium:
+            return "Millard2012EquilibriumMuscle";
+        case MuscleModel::DeGrooteFregly2016:
+            return "DeGrooteFregly2016Muscle";
+    }
+    return "?";
+}
+
+MuscleSpec defaultMuscleSpec(MuscleModel model) {
+    MuscleSpec s;  // the field initializers are Thelen2003Muscle's defaults
+    s.model = model;
+    s.type = muscleModelName(model);
+    s.maximumPennationAngle = std::acos(0.1);
+    switch (model) {
+        case MuscleModel::Thelen2003:
+            break;
+        case MuscleModel::Millard2012Equilibrium:
+            s.activationTimeConstant = 0.010;
+            s.deactivationTimeConstant = 0.040;
+            s.minimumActivation = 0.01;
+            s.fiberDamping = 0.1;
+            break;
+        case MuscleModel::DeGrooteFregly2016:
+            s.activationTimeConstant = 0.015;
+            s.deactivationTimeConstant = 0.060;
+            s.defaultActivation = 0.5;
+            s.minimumActivation = 0.0;
+            s.fiberDamping = 0.0;
+            break;
+    }
+    return s;
+}
+
+bool isSupportedMuscleType(const std::string& t) {
+    return t == "Thelen2003Muscle" || t == "Millard2012EquilibriumMuscle" ||
+           t == "DeGrooteFregly2016Muscle";
+}
+
+namespace {
+
+std::string trim(const std::string& s) {
+    const auto b = s.find_first_not_of(" \t\r\n");
+    if (b == std::string::npos) return "";
+    return s.substr(b, s.find_last_not_of(" \t\r\n") - b + 1);
+}
+
+// A property element's text, or "" when the element is absent or empty (OpenSim writes unset
+// optional properties as empty elements).
+std::string text(const pugi::xml_node& parent, const char* name) {
+    pugi::xml_node n = parent.child(name);
+    return n ? trim(n.text().get()) : std::string();
+}
+
+struct Props {
+    pugi::xml_node node;
+    std::string where;  // "file:line: Type 'name'" (+ " <Curve>")
+
+    bool has(const char* name) const { return !text(node, name).empty(); }
+    double number(const char* name, double def) const {
+        const std::string t = text(node, name);
+        if (t.empty()) return def;
+        char* end = nullptr;
+        const double v = std::strtod(t.c_str(), &end);
+        if (end == t.c_str() || *end) fail(where, ": <", name, "> holds '", t, "', not a number");
+        if (!std::isfinite(v)) fail(where, ": <", name, "> must be finite, found ", t);
+        return v;
+    }
+    bool boolean(const char* name, bool def) const {
+        std::string t = text(node, name);
+        if (t.empty()) return def;
+        std::transform(t.begin(), t.end(), t.begin(),
+                       [](unsigned char c) { return std::tolower(c); });
+        if (t == "true" || t == "1") return true;
+        if (t == "false" || t == "0") return false;
+        fail(where, ": <", name, "> holds '", t, "', not true or false");
+    }
+    std::string string(const char* name, const std::string& def) const {
+        const std::string t = text(node, name);
+        return t.empty() ? def : t;
+    }
+    Props child(const char* name) const {
+        return Props{node.child(name), where + " <" + name + ">"};
+    }
+};
+
+// Millard's FiberForceLengthCurve and TendonForceLengthCurve: three optional properties, all
+// given or all absent (OpenSim then uses fitted values).
+void optionalTriple(const Props& p, const char* n1, const char* n2, const char* n3, double& v1,
+                    double& v2, double& v3, double d1, double d2, double d3) {
+    const int given = int(p.has(n1)) + int(p.has(n2)) + int(p.has(n3));
+    if (given == 0) {
+        v1 = d1;
+        v2 = d2;
+        v3 = d3;
+    } else if (given == 3) {
+        v1 = p.number(n1, d1);
+        v2 = p.number(n2, d2);
+        v3 = p.number(n3, d3);
+    } else {
+        fail(p.where, ": ", n1, ", ", n2, " and ", n3, " must all be given or all be absent");
+    }
+}
+
+void checkCommon(const MuscleSpec& s, const std::string& where) {
+    auto require = [&](bool ok, const char* prop, const char* what, double v) {
+        if (!ok) fail(where, ": ", prop, " ", what, ", found ", v);
+    };
+    require(s.maxIsometricForce >= 0, "max_isometric_force", "must be >= 0", s.maxIsometricForce);
+    require(s.optimalFiberLength > 0, "optimal_fiber_length", "must be > 0", s.optimalFiberLength);
+    require(s.tendonSlackLength > 0, "tendon_slack_length", "must be > 0", s.tendonSlackLength);
+    require(s.maxContractionVelocity > 0, "max_contraction_velocity", "must be > 0",
+            s.maxContractionVelocity);
+    require(s.pennationAngleAtOptimal >= 0 && s.pennationAngleAtOptimal < M_PI / 2,
+            "pennation_angle_at_optimal", "must be in [0, pi/2) rad", s.pennationAngleAtOptimal);
+}
+
+}  // namespace
+
+MuscleSpec readMuscleXml(const std::string& xml, const std::string& where, int formatVersion) {
+    pugi::xml_document doc;
+    if (!doc.load_buffer(xml.data(), xml.size()))
+        fail(where, ": the element's XML could not be parsed");
+    pugi::xml_node el = doc.document_element();
+    const std::string type = el.name();
+    MuscleModel model = MuscleModel::Thelen2003;
+    if (type == "Thelen2003Muscle")
+        model = MuscleModel::Thelen2003;
+    else if (type == "Millard2012EquilibriumMuscle")
+        model = MuscleModel::Millard2012Equilibrium;
+    else if (type == "DeGrooteFregly2016Muscle")
+        model = MuscleModel::DeGrooteFregly2016;
+    else
+        fail(where, ": unsupported muscle type <", type,
+             ">; supported: Thelen2003Muscle, Millard2012EquilibriumMuscle, "
+             "DeGrooteFregly2016Muscle");
+
+    MuscleSpec s = defaultMuscleSpec(model);
+    s.name = el.attribute("name").value();
+    Props p{el, where};
+    // OpenSim Muscle and PathActuator.
+    if (p.has("appliesForce"))
+        s.appliesForce = p.boolean("appliesForce", true);
+    else if (p.has("isDisabled"))
+        s.appliesForce = !p.boolean("isDisabled", false);
+    s.maxIsometricForce = p.number("max_isometric_force", s.maxIsometricForce);
+    s.optimalFiberLength = p.number("optimal_fiber_length", s.optimalFiberLength);
+    s.tendonSlackLength = p.number("tendon_slack_length", s.tendonSlackLength);
+    const char* pennationTag = (formatVersion <= 20301 && !p.has("pennation_angle_at_optimal"))
+                                   ? "pennation_angle"
+                                   : "pennation_angle_at_optimal";
+    s.pennationAngleAtOptimal = p.number(pennationTag, s.pennationAngleAtOptimal);
+    s.maxContractionVelocity = p.number("max_contraction_velocity", s.maxContractionVelocity);
+    s.ignoreTendonCompliance = p.boolean("ignore_tendon_compliance", s.ignoreTendonCompliance);
+    s.ignoreActivationDynamics =
+        p.boolean("ignore_activation_dynamics", s.ignoreActivationDynamics);
+    s.activationTimeConstant = p.number("activation_time_constant", s.activationTimeConstant);
+    s.deactivationTimeConstant = p.number("deactivation_time_constant", s.deactivationTimeConstant);
+    s.defaultActivation = p.number("default_activation", s.defaultActivation);
+    checkCommon(s, where);
+
+    switch (model) {
+        case MuscleModel::Thelen2003:
+            s.fMaxTendonStrain = p.number("FmaxTendonStrain", s.fMaxTendonStrain);
+            s.fMaxMuscleStrain = p.number("FmaxMuscleStrain", s.fMaxMuscleStrain);
+            s.kShapeActive = p.number("KshapeActive", s.kShapeActive);
+            s.kShapePassive = p.number("KshapePassive", s.kShapePassive);
+            s.af = p.number("Af", s.af);
+            s.flen = p.number("Flen", s.flen);
+            s.fvLinearExtrapThreshold =
+                p.number("fv_linear_extrap_threshold", s.fvLinearExtrapThreshold);
+            s.maximumPennationAngle = p.number("maximum_pennation_angle", s.maximumPennationAngle);
+            s.minimumActivation = p.number("minimum_activation", s.minimumActivation);
+            s.defaultFiberLength = p.number("default_fiber_length", s.defaultFiberLength);
+            break;
+        case MuscleModel::Millard2012Equilibrium: {
+            s.fiberDamping = p.number("fiber_damping", s.fiberDamping);
+            s.maximumPennationAngle = p.number("maximum_pennation_angle", s.maximumPennationAngle);
+            s.minimumActivation = p.number("minimum_activation", s.minimumActivation);
+            s.defaultFiberLength = p.number("default_fiber_length", s.defaultFiberLength);
+            const Props fal = p.child("ActiveForceLengthCurve");
+            s.activeForceLengthMinNormActiveFiberLength = fal.number(
+                "min_norm_active_fiber_length", s.activeForceLengthMinNormActiveFiberLength);
+            s.activeForceLengthTransitionNormFiberLength = fal.number(
+                "transition_norm_fiber_length", s.activeForceLengthTransitionNormFiberLength);
+            s.activeForceLengthMaxNormActiveFiberLength = fal.number(
+                "max_norm_active_fiber_length", s.activeForceLengthMaxNormActiveFiberLength);
+            s.activeForceLengthShallowAscendingSlope =
+                fal.number("shallow_ascending_slope", s.activeForceLengthShallowAscendingSlope);
+            s.activeForceLengthMinimumValue =
+                fal.number("minimum_value", s.activeForceLengthMinimumValue);
+            const Props fv = p.child("ForceVelocityCurve");
+            s.forceVelocityConcentricSlopeAtVmax =
+                fv.number("concentric_slope_at_vmax", s.forceVelocityConcentricSlopeAtVmax);
+            s.forceVelocityConcentricSlopeNearVmax =
+                fv.number("concentric_slope_near_vmax", s.forceVelocityConcentricSlopeNearVmax);
+            s.forceVelocityIsometricSlope =
+                fv.number("isometric_slope", s.forceVelocityIsometricSlope);
+            s.forceVelocityEccentricSlopeAtVmax =
+                fv.number("eccentric_slope_at_vmax", s.forceVelocityEccentricSlopeAtVmax);
+            s.forceVelocityEccentricSlopeNearVmax =
+                fv.number("eccentric_slope_near_vmax", s.forceVelocityEccentricSlopeNearVmax);
+            s.forceVelocityMaxEccentricMultiplier = fv.number(
+                "max_eccentric_velocity_force_multiplier", s.forceVelocityMaxEccentricMultiplier);
+            s.forceVelocityConcentricCurviness =
+                fv.number("concentric_curviness", s.forceVelocityConcentricCurviness);
+            s.forceVelocityEccentricCurviness =
+                fv.number("eccentric_curviness", s.forceVelocityEccentricCurviness);
+            const Props fpe = p.child("FiberForceLengthCurve");
+            s.fiberForceLengthStrainAtZeroForce =
+                fpe.number("strain_at_zero_force", s.fiberForceLengthStrainAtZeroForce);
+            s.fiberForceLengthStrainAtOneNormForce =
+                fpe.number("strain_at_one_norm_force", s.fiberForceLengthStrainAtOneNormForce);
+            optionalTriple(
+                fpe, "stiffness_at_low_force", "stiffness_at_one_norm_force", "curviness",
+                s.fiberForceLengthStiffnessAtLowForce, s.fiberForceLengthStiffnessAtOneNormForce,
+                s.fiberForceLengthCurviness, 0.2,
+                2.0 /
+                    (s.fiberForceLengthStrainAtOneNormForce - s.fiberForceLengthStrainAtZeroForce),
+                0.75);
+            const Props fse = p.child("TendonForceLengthCurve");
+            s.tendonStrainAtOneNormForce =
+                fse.number("strain_at_one_norm_force", s.tendonStrainAtOneNormForce);
+            optionalTriple(fse, "stiffness_at_one_norm_force", "norm_force_at_toe_end", "curviness",
+                           s.tendonForceLengthStiffnessAtOneNormForce,
+                           s.tendonForceLengthNormForceAtToeEnd, s.tendonForceLengthCurviness,
+                           1.375 / s.tendonStrainAtOneNormForce, 2.0 / 3.0, 0.5);
+            break;
+        }
+        case MuscleModel::DeGrooteFregly2016:
+            s.defaultNormalizedTendonForce =
+                p.number("default_normalized_tendon_force", s.defaultNormalizedTendonForce);
+            s.activeForceWidthScale = p.number("active_force_width_scale", s.activeForceWidthScale);
+            s.fiberDamping = p.number("fiber_damping", s.fiberDamping);
+            s.passiveFiberStrainAtOneNormForce = p.number("passive_fiber_strain_at_one_norm_force",
+                                                          s.passiveFiberStrainAtOneNormForce);
+            s.tendonStrainAtOneNormForce =
+                p.number("tendon_strain_at_one_norm_force", s.tendonStrainAtOneNormForce);
+            s.ignorePassiveFiberForce =
+                p.boolean("ignore_passive_fiber_force", s.ignorePassiveFiberForce);
+            s.tendonComplianceDynamicsMode =
+                p.string("tendon_compliance_dynamics_mode", s.tendonComplianceDynamicsMode);
+            s.activationDynamicsSmoothing =
+                p.number("activation_dynamics_smoothing", s.activationDynamicsSmoothing);
+            break;
+    }
+    s.path = readPathXml(xml, where);
+    return s;
+}
+
+std::vector<MuscleSpec> readMuscles(const ModelSpec& spec) {
+    std::vector<MuscleSpec> out;
+    const std::string file = spec.sourceFile.empty() ? std::string("<model>") : spec.sourceFile;
+    for (const RawElementSpec& f : spec.forces) {
+        if (f.type.find("Muscle") == std::string::npos) continue;  // actuators, contact, ligaments
+        const std::string prefix = message(file, ":", f.line, ": ");
+        const std::string where = message(prefix, f.type, " '", f.name, "'");
+        if (!isSupportedMuscleType(f.type))
+            fail(where,
+                 ": unsupported muscle type; supported: Thelen2003Muscle, "
+                 "Millard2012EquilibriumMuscle, DeGrooteFregly2016Muscle");
+        MuscleSpec s = readMuscleXml(f.xml, where, spec.formatVersion);
+        s.line = f.line;
+        try {  // the model-specific checks (curve parameters, OpenSim's property bounds)
+            switch (s.model) {
+                case MuscleModel::Thelen2003:
+                    (void)Thelen2003Muscle(s);
+                    break;
+                case MuscleModel::Millard2012Equilibrium:
+                    (void)Millard2012Muscle(s);
+                    break;
+                case MuscleModel::DeGrooteFregly2016:
+                    (void)DeGroote2016Muscle(s);
+                    break;
+            }
+        } catch (const std::invalid_argument& e) {
+            fail(prefix, e.what());
+        }
+        out.push_back(std::move(s));
+    }
+    return out;
+}
+
+}  // namespace neuromech
