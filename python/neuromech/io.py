@@ -17,7 +17,15 @@ import pandas as pd
 
 from . import _core
 
-__all__ = ["read_storage", "write_storage", "read_trc", "write_trc", "coordinates_to_model_units"]
+__all__ = [
+    "coordinate_columns",
+    "coordinates_to_model_units",
+    "read_storage",
+    "read_trc",
+    "table_in_degrees",
+    "write_storage",
+    "write_trc",
+]
 
 
 def _frame(table: _core.TimeSeriesTable) -> pd.DataFrame:
@@ -77,6 +85,34 @@ def write_trc(df: pd.DataFrame, path: str | os.PathLike, *, units: str = "mm",
     _core.write_trc(mt, os.fspath(path), units)
 
 
+def table_in_degrees(df: pd.DataFrame, in_degrees: bool | None = None) -> bool:
+    """Whether a coordinate table is in degrees: ``in_degrees`` if given, else its header's.
+
+    Raises ValueError naming the file when neither says.
+    """
+    deg = df.attrs.get("in_degrees") if in_degrees is None else in_degrees
+    if deg is None:
+        raise ValueError(f"{df.attrs.get('source', 'table')}: the header does not say whether angles "
+                         "are in degrees (no inDegrees line); pass in_degrees=True or False")
+    return bool(deg)
+
+
+def coordinate_columns(df: pd.DataFrame, model: _core.Model) -> dict:
+    """Maps each column to a coordinate name; plain names and OpenSim 4 paths
+    (``/jointset/hip_r/hip_flexion_r/value``) are accepted. Raises ValueError for other columns."""
+    names = set(model.coordinate_names)
+    out = {}
+    for c in df.columns:
+        key = str(c)
+        if key.startswith("/") and key.endswith("/value"):
+            key = key.split("/")[-2]
+        if key not in names:
+            raise ValueError(f"{df.attrs.get('source', 'table')}: column '{c}' matches no coordinate of "
+                             f"model '{model.name}'")
+        out[c] = key
+    return out
+
+
 def coordinates_to_model_units(df: pd.DataFrame, model: _core.Model, *,
                                in_degrees: bool | None = None) -> pd.DataFrame:
     """Returns coordinates in model units (radians, meters) with columns in the model's q order.
@@ -85,20 +121,8 @@ def coordinates_to_model_units(df: pd.DataFrame, model: _core.Model, *,
     Raises ValueError when the file does not say whether it is in degrees and ``in_degrees`` is not
     given, when a column matches no coordinate, and when a model coordinate is missing.
     """
-    deg = df.attrs.get("in_degrees") if in_degrees is None else in_degrees
-    if deg is None:
-        raise ValueError(f"{df.attrs.get('source', 'table')}: the header does not say whether angles "
-                         "are in degrees (no inDegrees line); pass in_degrees=True or False")
-    names = set(model.coordinate_names)
-    rename = {}
-    for c in df.columns:
-        key = str(c)
-        if key.startswith("/") and key.endswith("/value"):
-            key = key.split("/")[-2]
-        if key not in names:
-            raise ValueError(f"{df.attrs.get('source', 'table')}: column '{c}' matches no coordinate of "
-                             f"model '{model.name}'")
-        rename[c] = key
+    deg = table_in_degrees(df, in_degrees)
+    rename = coordinate_columns(df, model)
     out = df.rename(columns=rename)
     missing = [n for n in model.coordinate_names if n not in out.columns]
     if missing:

@@ -25,7 +25,7 @@ import numpy as np
 import pandas as pd
 
 from .. import _core
-from ..io import read_storage
+from ..io import coordinate_columns, read_storage, table_in_degrees
 from ..models import load_model
 
 __all__ = [
@@ -176,18 +176,9 @@ def coordinate_splines(
     Filtering: OpenSim's pad + 3rd-order Butterworth (see the module docstring)."""
     df = read_storage(coordinates) if not isinstance(coordinates, pd.DataFrame) else coordinates
     src = df.attrs.get("source", "coordinates")
-    deg = df.attrs.get("in_degrees") if in_degrees is None else in_degrees
-    if deg is None:
-        raise ValueError(f"{src}: the header does not say whether angles are in degrees; pass in_degrees=")
+    deg = table_in_degrees(df, in_degrees)
     names = list(model.coordinate_names)
-    cols = {}
-    for c in df.columns:
-        key = str(c)
-        if key.startswith("/") and key.endswith("/value"):
-            key = key.split("/")[-2]
-        if key not in names:
-            raise ValueError(f"{src}: column '{c}' matches no coordinate of model '{model.name}'")
-        cols[key] = df[c].to_numpy(dtype=float)
+    cols = {key: df[c].to_numpy(dtype=float) for c, key in coordinate_columns(df, model).items()}
     t = np.asarray(df.index, dtype=float)
     if t.size < 6:
         raise ValueError(f"{src}: {t.size} frames; inverse dynamics needs at least 6 (quintic splines)")
