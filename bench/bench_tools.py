@@ -25,10 +25,22 @@ ROOT = Path(__file__).resolve().parents[1]
 DATA = Path(os.environ.get("NEUROMECH_SHARED_DATA", ROOT.parent / "shared" / "data")) / "opensim"
 
 TRIALS = {
-    "gait10dof18musc": dict(model="subject01.osim", coords="subject01_walk_IK.mot", loads="subject01_walk_grf.xml",
-                            actuators="gait10dof_Reserve_Actuators.xml", t0=0.5, t1=1.0),
-    "gait2392": dict(model="subject01_simbody.osim", coords="subject01_walk1_ik.mot", loads="subject01_walk1_grf.xml",
-                     actuators="gait2392_SO_Residual_Actuators.xml", t0=0.6, t1=1.0),
+    "gait10dof18musc": dict(
+        model="subject01.osim",
+        coords="subject01_walk_IK.mot",
+        loads="subject01_walk_grf.xml",
+        actuators="gait10dof_Reserve_Actuators.xml",
+        t0=0.5,
+        t1=1.0,
+    ),
+    "gait2392": dict(
+        model="subject01_simbody.osim",
+        coords="subject01_walk1_ik.mot",
+        loads="subject01_walk1_grf.xml",
+        actuators="gait2392_SO_Residual_Actuators.xml",
+        t0=0.6,
+        t1=1.0,
+    ),
 }
 
 OPENSIM = r"""
@@ -67,7 +79,9 @@ print(json.dumps(out))
 
 
 def main() -> int:
-    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     p.add_argument("--trial", choices=sorted(TRIALS), default="gait2392")
     p.add_argument("--repeats", type=int, default=5)
     args = p.parse_args()
@@ -77,26 +91,49 @@ def main() -> int:
     tr = TRIALS[args.trial]
     folder = DATA / args.trial
     files = {k: str(folder / v) for k, v in tr.items() if isinstance(v, str)}
-    print(f"neuromech tools benchmark: {args.trial} ({tr['model']}), frames {tr['t0']}..{tr['t1']} s, "
-          f"6 Hz coordinate filter, external loads")
-    print(f"machine: {platform.processor() or platform.machine()}, {os.cpu_count()} CPUs, "
-          f"load average {os.getloadavg()[0]:.2f}")
+    print(
+        f"neuromech tools benchmark: {args.trial} ({tr['model']}), frames {tr['t0']}..{tr['t1']} s, "
+        f"6 Hz coordinate filter, external loads"
+    )
+    print(
+        f"machine: {platform.processor() or platform.machine()}, {os.cpu_count()} CPUs, "
+        f"load average {os.getloadavg()[0]:.2f}"
+    )
     tmp = Path(tempfile.mkdtemp())
     ours_id, ours_so = [], []
     for _ in range(args.repeats):
         t = time.perf_counter()
-        tau = run_inverse_dynamics(files["model"], files["coords"], external_loads=files["loads"], lowpass_hz=6.0,
-                                   time_range=(tr["t0"], tr["t1"]))
+        tau = run_inverse_dynamics(
+            files["model"],
+            files["coords"],
+            external_loads=files["loads"],
+            lowpass_hz=6.0,
+            time_range=(tr["t0"], tr["t1"]),
+        )
         ours_id.append(time.perf_counter() - t)
         t = time.perf_counter()
-        act, _, rep = run_static_optimization(files["model"], files["coords"], external_loads=files["loads"],
-                                              actuators=read_actuators(files["actuators"]), lowpass_hz=6.0,
-                                              time_range=(tr["t0"], tr["t1"]))
+        act, _, rep = run_static_optimization(
+            files["model"],
+            files["coords"],
+            external_loads=files["loads"],
+            actuators=read_actuators(files["actuators"]),
+            lowpass_hz=6.0,
+            time_range=(tr["t0"], tr["t1"]),
+        )
         ours_so.append(time.perf_counter() - t)
     n_id, n_so = len(tau), len(act)
-    r = subprocess.run([sys.executable, "-c", OPENSIM, json.dumps({**files, "t0": tr["t0"], "t1": tr["t1"],
-                                                                    "out": str(tmp)})],
-                       capture_output=True, text=True, cwd=tmp, timeout=1800)
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-c",
+            OPENSIM,
+            json.dumps({**files, "t0": tr["t0"], "t1": tr["t1"], "out": str(tmp)}),
+        ],
+        capture_output=True,
+        text=True,
+        cwd=tmp,
+        timeout=1800,
+    )
     if r.returncode != 0:
         print(r.stdout[-2000:], r.stderr[-2000:])
         return 1
@@ -105,17 +142,25 @@ def main() -> int:
     common = [c for c in act.columns if c in ref.columns]
     n = min(len(ref), len(act))
     diff = np.abs(act[common].to_numpy()[:n] - ref[common].to_numpy()[:n]).max()
-    print(f"\n{'tool':28s}{'frames':>8s}{'neuromech ms/frame':>22s}{'OpenSim ms/frame':>20s}{'ratio':>8s}")
-    for name, frames, ours, theirs in (("inverse dynamics", n_id, ours_id, os_times["id_s"]),
-                                       ("static optimization", n_so, ours_so, os_times["so_s"])):
+    print(
+        f"\n{'tool':28s}{'frames':>8s}{'neuromech ms/frame':>22s}{'OpenSim ms/frame':>20s}{'ratio':>8s}"
+    )
+    for name, frames, ours, theirs in (
+        ("inverse dynamics", n_id, ours_id, os_times["id_s"]),
+        ("static optimization", n_so, ours_so, os_times["so_s"]),
+    ):
         o = 1e3 * float(np.median(ours)) / frames
         t = 1e3 * theirs / frames
         print(f"{name:28s}{frames:8d}{o:22.3f}{t:20.3f}{t / o:8.1f}")
-    print(f"\nneuromech: median of {args.repeats} runs of the whole tool call (file reading, filtering, splines, "
-          "per-frame solves) divided by frames; OpenSim: one run of its tool (InverseDynamicsTool; AnalyzeTool "
-          "with StaticOptimization), wall time divided by frames, model loading excluded for ID, included in SO.")
-    print(f"max |activation difference| vs OpenSim on {n} frames: {diff:.2e}; all frames optimal: "
-          f"{bool((rep['status'] == 'optimal').all())}")
+    print(
+        f"\nneuromech: median of {args.repeats} runs of the whole tool call (file reading, filtering, splines, "
+        "per-frame solves) divided by frames; OpenSim: one run of its tool (InverseDynamicsTool; AnalyzeTool "
+        "with StaticOptimization), wall time divided by frames, model loading excluded for ID, included in SO."
+    )
+    print(
+        f"max |activation difference| vs OpenSim on {n} frames: {diff:.2e}; all frames optimal: "
+        f"{bool((rep['status'] == 'optimal').all())}"
+    )
     return 0
 
 

@@ -14,10 +14,19 @@ Quick start::
 
 from __future__ import annotations
 
-from ._core import BodySpec, CoordinateSpec, JointSpec, MarkerSpec, Model, ModelSpec, RawElementSpec
-from ._core import read_osim, read_osim_string
-from .models import load_model, pose_from_dict, shared_data_dir
 from . import io, tools  # noqa: E402  (submodules: data files, OpenSim-style tools)
+from ._core import (
+    BodySpec,
+    CoordinateSpec,
+    JointSpec,
+    MarkerSpec,
+    Model,
+    ModelSpec,
+    RawElementSpec,
+    read_osim,
+    read_osim_string,
+)
+from .models import load_model, pose_from_dict, shared_data_dir
 
 __version__ = "0.1.0"
 

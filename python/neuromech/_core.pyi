@@ -1,6 +1,7 @@
 """Type stubs for neuromech._core (the C++ core). Arrays are float64; angles radians; SI units."""
 
-from typing import Optional, Sequence
+from collections.abc import Sequence
+from typing import Optional
 
 import numpy as np
 from numpy.typing import NDArray
@@ -68,7 +69,9 @@ class ModelSpec:
     @property
     def warnings(self) -> list[str]: ...
     def __init__(self) -> None: ...
-    def lock_coordinates(self, names: Sequence[str], values: Sequence[float] = ...) -> ModelSpec: ...
+    def lock_coordinates(
+        self, names: Sequence[str], values: Sequence[float] = ...
+    ) -> ModelSpec: ...
     def scaled(
         self,
         length: float = 1.0,

@@ -29,11 +29,19 @@ __all__ = [
 
 
 def _frame(table: _core.TimeSeriesTable) -> pd.DataFrame:
-    df = pd.DataFrame(np.asarray(table.data), columns=list(table.labels),
-                      index=pd.Index(np.asarray(table.time), name="time"))
+    df = pd.DataFrame(
+        np.asarray(table.data),
+        columns=list(table.labels),
+        index=pd.Index(np.asarray(table.time), name="time"),
+    )
     deg = {1: True, 0: False}.get(table.in_degrees)
-    df.attrs.update(name=table.name, in_degrees=deg, metadata=dict(table.metadata),
-                    source=table.source_file, warnings=list(table.warnings))
+    df.attrs.update(
+        name=table.name,
+        in_degrees=deg,
+        metadata=dict(table.metadata),
+        source=table.source_file,
+        warnings=list(table.warnings),
+    )
     return df
 
 
@@ -42,8 +50,13 @@ def read_storage(path: str | os.PathLike) -> pd.DataFrame:
     return _frame(_core.read_storage(os.fspath(path)))
 
 
-def write_storage(df: pd.DataFrame, path: str | os.PathLike, *, in_degrees: bool | None = None,
-                  name: str | None = None) -> None:
+def write_storage(
+    df: pd.DataFrame,
+    path: str | os.PathLike,
+    *,
+    in_degrees: bool | None = None,
+    name: str | None = None,
+) -> None:
     """Writes a DataFrame indexed by time as a version-1 ``.mot``/``.sto``."""
     t = _core.TimeSeriesTable()
     t.name = name or df.attrs.get("name") or "neuromech"
@@ -59,16 +72,25 @@ def read_trc(path: str | os.PathLike) -> pd.DataFrame:
     """Reads a ``.trc`` marker file; positions in meters, MultiIndex columns (marker, axis)."""
     mt = _core.read_trc(os.fspath(path))
     cols = pd.MultiIndex.from_product([list(mt.markers), ["x", "y", "z"]], names=["marker", "axis"])
-    df = pd.DataFrame(np.asarray(mt.table.data), columns=cols,
-                      index=pd.Index(np.asarray(mt.table.time), name="time"))
-    df.attrs.update(units="m", file_units=mt.file_units, data_rate=mt.data_rate,
-                    frame_numbers=np.asarray(mt.frame_numbers), source=mt.table.source_file,
-                    warnings=list(mt.table.warnings))
+    df = pd.DataFrame(
+        np.asarray(mt.table.data),
+        columns=cols,
+        index=pd.Index(np.asarray(mt.table.time), name="time"),
+    )
+    df.attrs.update(
+        units="m",
+        file_units=mt.file_units,
+        data_rate=mt.data_rate,
+        frame_numbers=np.asarray(mt.frame_numbers),
+        source=mt.table.source_file,
+        warnings=list(mt.table.warnings),
+    )
     return df
 
 
-def write_trc(df: pd.DataFrame, path: str | os.PathLike, *, units: str = "mm",
-              data_rate: float | None = None) -> None:
+def write_trc(
+    df: pd.DataFrame, path: str | os.PathLike, *, units: str = "mm", data_rate: float | None = None
+) -> None:
     """Writes marker trajectories (meters, MultiIndex columns (marker, axis)) as a ``.trc``."""
     if not isinstance(df.columns, pd.MultiIndex) or df.columns.nlevels != 2:
         raise ValueError("write_trc expects MultiIndex columns (marker, axis) as read_trc returns")
@@ -92,8 +114,10 @@ def table_in_degrees(df: pd.DataFrame, in_degrees: bool | None = None) -> bool:
     """
     deg = df.attrs.get("in_degrees") if in_degrees is None else in_degrees
     if deg is None:
-        raise ValueError(f"{df.attrs.get('source', 'table')}: the header does not say whether angles "
-                         "are in degrees (no inDegrees line); pass in_degrees=True or False")
+        raise ValueError(
+            f"{df.attrs.get('source', 'table')}: the header does not say whether angles "
+            "are in degrees (no inDegrees line); pass in_degrees=True or False"
+        )
     return bool(deg)
 
 
@@ -107,14 +131,17 @@ def coordinate_columns(df: pd.DataFrame, model: _core.Model) -> dict:
         if key.startswith("/") and key.endswith("/value"):
             key = key.split("/")[-2]
         if key not in names:
-            raise ValueError(f"{df.attrs.get('source', 'table')}: column '{c}' matches no coordinate of "
-                             f"model '{model.name}'")
+            raise ValueError(
+                f"{df.attrs.get('source', 'table')}: column '{c}' matches no coordinate of "
+                f"model '{model.name}'"
+            )
         out[c] = key
     return out
 
 
-def coordinates_to_model_units(df: pd.DataFrame, model: _core.Model, *,
-                               in_degrees: bool | None = None) -> pd.DataFrame:
+def coordinates_to_model_units(
+    df: pd.DataFrame, model: _core.Model, *, in_degrees: bool | None = None
+) -> pd.DataFrame:
     """Returns coordinates in model units (radians, meters) with columns in the model's q order.
 
     Column names may be plain coordinate names or OpenSim 4 paths (``/jointset/hip_r/hip_flexion_r/value``).
@@ -131,8 +158,10 @@ def coordinates_to_model_units(df: pd.DataFrame, model: _core.Model, *,
     bad = ~np.isfinite(out.to_numpy())
     if bad.any():
         r, c = np.argwhere(bad)[0]
-        raise ValueError(f"{df.attrs.get('source', 'table')}: coordinate '{out.columns[c]}' is not "
-                         f"finite at time {out.index[r]} s ({int(bad.sum())} non-finite values)")
+        raise ValueError(
+            f"{df.attrs.get('source', 'table')}: coordinate '{out.columns[c]}' is not "
+            f"finite at time {out.index[r]} s ({int(bad.sum())} non-finite values)"
+        )
     if deg:
         rot = [n for n, r in zip(model.coordinate_names, model.coordinate_is_rotational) if r]
         out[rot] = np.deg2rad(out[rot])

@@ -39,7 +39,9 @@ def load_model(
     return Model(spec)
 
 
-def pose_from_dict(model: Model, values: Mapping[str, float], *, degrees: bool = False) -> np.ndarray:
+def pose_from_dict(
+    model: Model, values: Mapping[str, float], *, degrees: bool = False
+) -> np.ndarray:
     """Returns q: the model's default pose with the named coordinates set.
 
     Args:

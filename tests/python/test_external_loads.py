@@ -59,9 +59,13 @@ def test_external_loads_errors(opensim_data: Path, tmp_path: Path) -> None:
     xml = (d / "subject01_walk1_grf.xml").read_text().replace("calcn_l", "heel_l", 1)
     (tmp_path / "grf.xml").write_text(xml)
     spec = _core.read_external_loads(str(tmp_path / "grf.xml"))
-    with pytest.raises(ValueError, match=r"grf.xml:\d+: ExternalForce 'ExternalForce_2' applied_to_body 'heel_l'"):
+    with pytest.raises(
+        ValueError, match=r"grf.xml:\d+: ExternalForce 'ExternalForce_2' applied_to_body 'heel_l'"
+    ):
         _core.ExternalLoads(model, spec, table)
-    xml = (d / "subject01_walk1_grf.xml").read_text().replace("1_ground_force_v", "2_ground_force_v")
+    xml = (
+        (d / "subject01_walk1_grf.xml").read_text().replace("1_ground_force_v", "2_ground_force_v")
+    )
     (tmp_path / "grf2.xml").write_text(xml)
     spec = _core.read_external_loads(str(tmp_path / "grf2.xml"))
     with pytest.raises(ValueError, match=r"has no column '2_ground_force_vx'"):

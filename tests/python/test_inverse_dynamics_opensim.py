@@ -36,17 +36,41 @@ print("OK" if ok else "FAILED")
 """
 
 TRIALS = {
-    "gait10dof18musc": ("subject01.osim", "subject01_walk_IK.mot", "subject01_walk_grf.xml", 0.0, 2.5),
-    "gait2392": ("subject01_simbody.osim", "subject01_walk1_ik.mot", "subject01_walk1_grf.xml", 0.4, 1.6),
+    "gait10dof18musc": (
+        "subject01.osim",
+        "subject01_walk_IK.mot",
+        "subject01_walk_grf.xml",
+        0.0,
+        2.5,
+    ),
+    "gait2392": (
+        "subject01_simbody.osim",
+        "subject01_walk1_ik.mot",
+        "subject01_walk1_grf.xml",
+        0.4,
+        1.6,
+    ),
 }
 
 
 def _opensim_id(folder: Path, trial: str, lowpass: float, tmp: Path) -> pd.DataFrame:
     model, coords, loads, t0, t1 = TRIALS[trial]
-    args = dict(model=str(folder / model), coordinates=str(folder / coords), loads=str(folder / loads),
-                lowpass=lowpass, t0=t0, t1=t1, out_dir=str(tmp))
-    r = subprocess.run([sys.executable, "-c", OPENSIM_ID, json.dumps(args)], capture_output=True,
-                       text=True, cwd=tmp, timeout=300)
+    args = dict(
+        model=str(folder / model),
+        coordinates=str(folder / coords),
+        loads=str(folder / loads),
+        lowpass=lowpass,
+        t0=t0,
+        t1=t1,
+        out_dir=str(tmp),
+    )
+    r = subprocess.run(
+        [sys.executable, "-c", OPENSIM_ID, json.dumps(args)],
+        capture_output=True,
+        text=True,
+        cwd=tmp,
+        timeout=300,
+    )
     assert r.returncode == 0 and "OK" in r.stdout, r.stdout + r.stderr
     return io.read_storage(tmp / "id.sto")
 
@@ -60,20 +84,28 @@ def _rms(a: pd.DataFrame, b: pd.DataFrame) -> pd.Series:
 @pytest.mark.opensim
 @pytest.mark.parametrize("trial", sorted(TRIALS))
 @pytest.mark.parametrize("lowpass", [6.0, -1.0])
-def test_inverse_dynamics_matches_opensim_tool(trial: str, lowpass: float, opensim_data: Path,
-                                               tmp_path: Path) -> None:
+def test_inverse_dynamics_matches_opensim_tool(
+    trial: str, lowpass: float, opensim_data: Path, tmp_path: Path
+) -> None:
     folder = opensim_data / trial
     model_file, coords, loads, t0, t1 = TRIALS[trial]
     ref = _opensim_id(folder, trial, lowpass, tmp_path)
-    ours = run_inverse_dynamics(folder / model_file, folder / coords, external_loads=folder / loads,
-                                lowpass_hz=lowpass, time_range=(t0, t1))
+    ours = run_inverse_dynamics(
+        folder / model_file,
+        folder / coords,
+        external_loads=folder / loads,
+        lowpass_hz=lowpass,
+        time_range=(t0, t1),
+    )
     assert ours.shape == ref.shape
     np.testing.assert_allclose(ours.index.to_numpy(), ref.index.to_numpy(), atol=1e-7)
     rms = _rms(ours, ref)
     scale = np.abs(ref.to_numpy()).max(axis=0)
     # The issue asks for <= 0.5 N m per coordinate (OpenSim's own test allows 2.0); the same
     # pipeline on the same files agrees to rounding (measured ~3e-9 N m), so hold it to 1e-6.
-    assert rms.max() <= 1e-6, f"per-coordinate RMS vs OpenSim: {rms.sort_values().tail(5).to_dict()}"
+    assert rms.max() <= 1e-6, (
+        f"per-coordinate RMS vs OpenSim: {rms.sort_values().tail(5).to_dict()}"
+    )
     rel = (rms / np.maximum(scale, 1.0)).max()
     print(f"{trial} lowpass={lowpass}: max RMS {rms.max():.3g} N m, max relative {rel:.2g}")
 
@@ -82,13 +114,19 @@ def test_inverse_dynamics_matches_opensim_tool(trial: str, lowpass: float, opens
 def test_inverse_dynamics_matches_opensim_reference_output(opensim_data: Path) -> None:
     folder = opensim_data / "gait10dof18musc"
     ref = io.read_storage(folder / "reference_subject01_walk_ID.sto")
-    ours = run_inverse_dynamics(folder / "subject01.osim", folder / "subject01_walk_IK.mot",
-                                external_loads=folder / "subject01_walk_grf.xml", lowpass_hz=6.0,
-                                time_range=(0.0, 2.5))
+    ours = run_inverse_dynamics(
+        folder / "subject01.osim",
+        folder / "subject01_walk_IK.mot",
+        external_loads=folder / "subject01_walk_grf.xml",
+        lowpass_hz=6.0,
+        time_range=(0.0, 2.5),
+    )
     n = min(len(ref), len(ours))
     rms = _rms(ours.iloc[:n], ref.iloc[:n])
     # The stored output comes from another OpenSim build and setup: the issue's 0.5 N m bound.
-    assert rms.max() <= 0.5, f"per-coordinate RMS vs reference_subject01_walk_ID.sto: {rms.to_dict()}"
+    assert rms.max() <= 0.5, (
+        f"per-coordinate RMS vs reference_subject01_walk_ID.sto: {rms.to_dict()}"
+    )
     print(f"max RMS vs reference_subject01_walk_ID.sto: {rms.max():.3g} N m")
 
 
@@ -116,12 +154,16 @@ def test_filter_and_pad_match_their_definitions() -> None:
 def test_inverse_dynamics_bad_input(opensim_data: Path, tmp_path: Path) -> None:
     folder = opensim_data / "gait10dof18musc"
     model = nm.load_model(folder / "subject01.osim")
-    (tmp_path / "c.mot").write_text("version=1\ninDegrees=yes\nendheader\ntime\tknee\n"
-                                    + "".join(f"{0.01 * i}\t{i}\n" for i in range(10)))
+    (tmp_path / "c.mot").write_text(
+        "version=1\ninDegrees=yes\nendheader\ntime\tknee\n"
+        + "".join(f"{0.01 * i}\t{i}\n" for i in range(10))
+    )
     with pytest.raises(ValueError, match="column 'knee' matches no coordinate"):
         run_inverse_dynamics(model, tmp_path / "c.mot")
-    (tmp_path / "d.mot").write_text("version=1\nendheader\ntime\tknee_angle_r\n"
-                                    + "".join(f"{0.01 * i}\t{i}\n" for i in range(10)))
+    (tmp_path / "d.mot").write_text(
+        "version=1\nendheader\ntime\tknee_angle_r\n"
+        + "".join(f"{0.01 * i}\t{i}\n" for i in range(10))
+    )
     with pytest.raises(ValueError, match="does not say whether angles are in degrees"):
         run_inverse_dynamics(model, tmp_path / "d.mot")
     with pytest.raises(ValueError, match="Millard2012EquilibriumMuscle.*not excluded"):

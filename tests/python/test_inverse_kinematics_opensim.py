@@ -33,23 +33,46 @@ print("OK" if ok else "FAILED")
 
 TRIALS = {
     "gait10dof18musc": ("subject01.osim", "subject01_walk.trc", "walk_Setup_IK.xml", 0.0, 2.5),
-    "gait2392": ("subject01_simbody.osim", "subject01_walk1.trc", "subject01_Setup_IK.xml", 0.5, 1.0),
+    "gait2392": (
+        "subject01_simbody.osim",
+        "subject01_walk1.trc",
+        "subject01_Setup_IK.xml",
+        0.5,
+        1.0,
+    ),
 }
 
 
 @pytest.mark.opensim
 @pytest.mark.parametrize("trial", sorted(TRIALS))
-def test_inverse_kinematics_matches_opensim_tool(trial: str, opensim_data: Path, tmp_path: Path) -> None:
+def test_inverse_kinematics_matches_opensim_tool(
+    trial: str, opensim_data: Path, tmp_path: Path
+) -> None:
     folder = opensim_data / trial
     model_file, trc, setup, t0, t1 = TRIALS[trial]
-    args = dict(model=str(folder / model_file), setup=str(folder / setup), trc=str(folder / trc),
-                t0=t0, t1=t1, out_dir=str(tmp_path), out=str(tmp_path / "ik.mot"))
-    r = subprocess.run([sys.executable, "-c", OPENSIM_IK, json.dumps(args)], capture_output=True,
-                       text=True, cwd=tmp_path, timeout=600)
+    args = dict(
+        model=str(folder / model_file),
+        setup=str(folder / setup),
+        trc=str(folder / trc),
+        t0=t0,
+        t1=t1,
+        out_dir=str(tmp_path),
+        out=str(tmp_path / "ik.mot"),
+    )
+    r = subprocess.run(
+        [sys.executable, "-c", OPENSIM_IK, json.dumps(args)],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+        timeout=600,
+    )
     assert r.returncode == 0 and "OK" in r.stdout, r.stdout + r.stderr
-    ref = io.coordinates_to_model_units(io.read_storage(tmp_path / "ik.mot"), nm.load_model(folder / model_file))
-    ours, err = run_inverse_kinematics(folder / model_file, folder / trc, IKTasks.from_setup(folder / setup),
-                                       time_range=(t0, t1))
+    ref = io.coordinates_to_model_units(
+        io.read_storage(tmp_path / "ik.mot"), nm.load_model(folder / model_file)
+    )
+    ours, err = run_inverse_kinematics(
+        folder / model_file, folder / trc, IKTasks.from_setup(folder / setup), time_range=(t0, t1)
+    )
     assert len(ours) == len(ref)
     np.testing.assert_allclose(ours.index.to_numpy(), ref.index.to_numpy(), atol=1e-6)
     assert err["converged"].all()
@@ -59,8 +82,10 @@ def test_inverse_kinematics_matches_opensim_tool(trial: str, opensim_data: Path,
         d = ours[name].to_numpy() - ref[name].to_numpy()
         rms[name] = float(np.sqrt(np.mean(d**2)) * (180 / np.pi if rot else 1000.0))  # deg or mm
     worst = max(rms, key=rms.get)
-    print(f"{trial}: worst coordinate {worst} RMS {rms[worst]:.2e} (deg or mm); "
-          f"marker RMS error mean {err['rms_error'].mean() * 1000:.2f} mm")
+    print(
+        f"{trial}: worst coordinate {worst} RMS {rms[worst]:.2e} (deg or mm); "
+        f"marker RMS error mean {err['rms_error'].mean() * 1000:.2f} mm"
+    )
     # The issue asks for <= 0.1 deg per coordinate (OpenSim's own test: 0.2 deg).
     assert all(v <= 0.1 for v in rms.values()), sorted(rms.items(), key=lambda kv: -kv[1])[:5]
 
@@ -84,8 +109,10 @@ def test_ik_recovers_a_known_pose_from_synthetic_markers(opensim_data: Path) -> 
 def test_ik_bad_tasks(opensim_data: Path) -> None:
     folder = opensim_data / "gait10dof18musc"
     with pytest.raises(ValueError, match="'Nose' is not a marker of model"):
-        run_inverse_kinematics(folder / "subject01.osim", folder / "subject01_walk.trc",
-                               IKTasks({"Nose": 1.0}))
+        run_inverse_kinematics(
+            folder / "subject01.osim", folder / "subject01_walk.trc", IKTasks({"Nose": 1.0})
+        )
     with pytest.raises(ValueError, match="weight -1"):
-        run_inverse_kinematics(folder / "subject01.osim", folder / "subject01_walk.trc",
-                               IKTasks({"Sternum": -1.0}))
+        run_inverse_kinematics(
+            folder / "subject01.osim", folder / "subject01_walk.trc", IKTasks({"Sternum": -1.0})
+        )

@@ -28,7 +28,9 @@ def test_reads_shared_trc_in_meters(opensim_data: Path) -> None:
     assert df.shape == (151, 123) and df.attrs["file_units"] == "mm"
     assert df.attrs["data_rate"] == pytest.approx(60.0)
     # First sample of R.ASIS in the file: 617.247620 1055.275020 170.781980 mm.
-    np.testing.assert_allclose(df["R.ASIS"].iloc[0], [0.61724762, 1.05527502, 0.17078198], rtol=1e-12)
+    np.testing.assert_allclose(
+        df["R.ASIS"].iloc[0], [0.61724762, 1.05527502, 0.17078198], rtol=1e-12
+    )
 
 
 def test_coordinates_to_model_units(opensim_data: Path) -> None:
@@ -47,8 +49,11 @@ def test_coordinates_to_model_units(opensim_data: Path) -> None:
 
 def test_storage_round_trip(tmp_path: Path) -> None:
     rng = np.random.default_rng(1)
-    df = pd.DataFrame(rng.standard_normal((7, 3)), columns=["a", "b", "c"],
-                      index=pd.Index(np.linspace(0, 0.6, 7), name="time"))
+    df = pd.DataFrame(
+        rng.standard_normal((7, 3)),
+        columns=["a", "b", "c"],
+        index=pd.Index(np.linspace(0, 0.6, 7), name="time"),
+    )
     io.write_storage(df, tmp_path / "x.sto", in_degrees=False)
     back = io.read_storage(tmp_path / "x.sto")
     assert back.attrs["in_degrees"] is False
@@ -59,8 +64,9 @@ def test_storage_round_trip(tmp_path: Path) -> None:
 def test_trc_round_trip_with_gaps(tmp_path: Path) -> None:
     rng = np.random.default_rng(2)
     cols = pd.MultiIndex.from_product([["A", "B"], ["x", "y", "z"]])
-    df = pd.DataFrame(rng.standard_normal((5, 6)), columns=cols,
-                      index=pd.Index(np.arange(5) / 100.0, name="time"))
+    df = pd.DataFrame(
+        rng.standard_normal((5, 6)), columns=cols, index=pd.Index(np.arange(5) / 100.0, name="time")
+    )
     df.iloc[2, 3:6] = np.nan  # marker B missing in frame 3
     io.write_trc(df, tmp_path / "m.trc", units="mm", data_rate=100.0)
     back = io.read_trc(tmp_path / "m.trc")
@@ -71,12 +77,18 @@ def test_trc_round_trip_with_gaps(tmp_path: Path) -> None:
 
 BAD_STORAGE = {
     "no_endheader": ("version=1\nnRows=1\ntime\ta\n0\t1\n", r"no 'endheader'"),
-    "ragged": ("version=1\ninDegrees=no\nendheader\ntime\ta\tb\n0\t1\t2\n0.1\t3\n",
-               r"x.sto:6: row has 2 values; expected 3"),
-    "time_not_increasing": ("version=1\ninDegrees=no\nendheader\ntime\ta\n0\t1\n0.2\t2\n0.1\t3\n",
-                            r"x.sto:7: time 0.1 does not increase"),
-    "not_a_number": ("version=1\ninDegrees=no\nendheader\ntime\ta\n0\tabc\n",
-                     r"x.sto:5: column 'a' holds 'abc'"),
+    "ragged": (
+        "version=1\ninDegrees=no\nendheader\ntime\ta\tb\n0\t1\t2\n0.1\t3\n",
+        r"x.sto:6: row has 2 values; expected 3",
+    ),
+    "time_not_increasing": (
+        "version=1\ninDegrees=no\nendheader\ntime\ta\n0\t1\n0.2\t2\n0.1\t3\n",
+        r"x.sto:7: time 0.1 does not increase",
+    ),
+    "not_a_number": (
+        "version=1\ninDegrees=no\nendheader\ntime\ta\n0\tabc\n",
+        r"x.sto:5: column 'a' holds 'abc'",
+    ),
     "bad_degrees": ("version=1\ninDegrees=maybe\nendheader\ntime\ta\n0\t1\n", r"inDegrees=maybe"),
     "no_time": ("version=1\nendheader\nframe\ta\n0\t1\n", r"expected 'time'"),
 }
@@ -92,7 +104,9 @@ def test_bad_storage_files(case: str, tmp_path: Path) -> None:
 
 def test_bad_trc_units_and_header(tmp_path: Path) -> None:
     head = "PathFileType\t4\t(X/Y/Z)\tm.trc\nDataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\n"
-    (tmp_path / "m.trc").write_text(head + "100\t100\t1\t1\tinches\nFrame#\tTime\tA\n\tX1\tY1\tZ1\n\n1\t0\t1\t2\t3\n")
+    (tmp_path / "m.trc").write_text(
+        head + "100\t100\t1\t1\tinches\nFrame#\tTime\tA\n\tX1\tY1\tZ1\n\n1\t0\t1\t2\t3\n"
+    )
     with pytest.raises(ValueError, match=r"m.trc:3: Units is 'inches'"):
         io.read_trc(tmp_path / "m.trc")
     (tmp_path / "n.trc").write_text("hello\n" * 6)
@@ -103,14 +117,17 @@ def test_bad_trc_units_and_header(tmp_path: Path) -> None:
 def test_coordinate_table_errors(opensim_data: Path, tmp_path: Path) -> None:
     model = nm.load_model(opensim_data / "arm26" / "arm26_v40000.osim")
     (tmp_path / "a.sto").write_text(
-        "version=1\nendheader\ntime\tr_shoulder_elev\tr_elbow_flex\n0\t0.1\t0.2\n")
+        "version=1\nendheader\ntime\tr_shoulder_elev\tr_elbow_flex\n0\t0.1\t0.2\n"
+    )
     with pytest.raises(ValueError, match=r"does not say whether angles are in degrees"):
         io.coordinates_to_model_units(io.read_storage(tmp_path / "a.sto"), model)
     (tmp_path / "b.sto").write_text(
-        "version=1\ninDegrees=no\nendheader\ntime\tr_shoulder_elev\tshoulder\n0\t0.1\t0.2\n")
+        "version=1\ninDegrees=no\nendheader\ntime\tr_shoulder_elev\tshoulder\n0\t0.1\t0.2\n"
+    )
     with pytest.raises(ValueError, match=r"column 'shoulder' matches no coordinate"):
         io.coordinates_to_model_units(io.read_storage(tmp_path / "b.sto"), model)
     (tmp_path / "c.sto").write_text(
-        "version=1\ninDegrees=no\nendheader\ntime\tr_shoulder_elev\tr_elbow_flex\n0\t0.1\tnan\n")
+        "version=1\ninDegrees=no\nendheader\ntime\tr_shoulder_elev\tr_elbow_flex\n0\t0.1\tnan\n"
+    )
     with pytest.raises(ValueError, match=r"coordinate 'r_elbow_flex' is not finite at time 0"):
         io.coordinates_to_model_units(io.read_storage(tmp_path / "c.sto"), model)

@@ -51,21 +51,40 @@ print("OK" if ok else "FAILED")
 
 
 @pytest.mark.opensim
-def test_static_optimization_without_physiology_matches_opensim(opensim_data: Path, tmp_path: Path) -> None:
+def test_static_optimization_without_physiology_matches_opensim(
+    opensim_data: Path, tmp_path: Path
+) -> None:
     folder = opensim_data / "gait10dof18musc"
     t0, t1 = 0.5, 1.0
-    args = dict(model=str(folder / "subject01.osim"), actuators=str(folder / "gait10dof_Reserve_Actuators.xml"),
-                coordinates=str(folder / "subject01_walk_IK.mot"), loads=str(folder / "subject01_walk_grf.xml"),
-                lowpass=6.0, t0=t0, t1=t1, physiology=False, out_dir=str(tmp_path),
-                tolerance=1e-4)
-    r = subprocess.run([sys.executable, "-c", OPENSIM_SO, json.dumps(args)], capture_output=True, text=True,
-                       cwd=tmp_path, timeout=600)
+    args = dict(
+        model=str(folder / "subject01.osim"),
+        actuators=str(folder / "gait10dof_Reserve_Actuators.xml"),
+        coordinates=str(folder / "subject01_walk_IK.mot"),
+        loads=str(folder / "subject01_walk_grf.xml"),
+        lowpass=6.0,
+        t0=t0,
+        t1=t1,
+        physiology=False,
+        out_dir=str(tmp_path),
+        tolerance=1e-4,
+    )
+    r = subprocess.run(
+        [sys.executable, "-c", OPENSIM_SO, json.dumps(args)],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+        timeout=600,
+    )
     assert r.returncode == 0 and "OK" in r.stdout, r.stdout[-2000:] + r.stderr[-2000:]
     ref = io.read_storage(tmp_path / "so_StaticOptimization_activation.sto")
     act, frc, rep = run_static_optimization(
-        folder / "subject01.osim", folder / "subject01_walk_IK.mot",
+        folder / "subject01.osim",
+        folder / "subject01_walk_IK.mot",
         external_loads=folder / "subject01_walk_grf.xml",
-        actuators=read_actuators(folder / "gait10dof_Reserve_Actuators.xml"), lowpass_hz=6.0, time_range=(t0, t1))
+        actuators=read_actuators(folder / "gait10dof_Reserve_Actuators.xml"),
+        lowpass_hz=6.0,
+        time_range=(t0, t1),
+    )
     assert (rep["status"] == "optimal").all(), rep[rep["status"] != "optimal"]
     assert rep["torque_residual"].max() <= 1e-6
     # Same frames (OpenSim reports at the coordinate frames in the range).
@@ -77,4 +96,6 @@ def test_static_optimization_without_physiology_matches_opensim(opensim_data: Pa
     assert len(rms) == act.shape[1]
     worst = max(rms, key=rms.get)
     print(f"SO vs OpenSim: {len(common)} frames, worst {worst} RMS {rms[worst]:.2e}")
-    assert all(v <= 0.01 for k, v in rms.items() if k in act.columns[:18]), sorted(rms.items(), key=lambda kv: -kv[1])[:5]
+    assert all(v <= 0.01 for k, v in rms.items() if k in act.columns[:18]), sorted(
+        rms.items(), key=lambda kv: -kv[1]
+    )[:5]

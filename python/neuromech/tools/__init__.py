@@ -2,7 +2,12 @@
 
 from .inverse_dynamics import InverseDynamicsSetup, lowpass_iir, pad_signal, run_inverse_dynamics
 from .inverse_kinematics import IKTasks, run_inverse_kinematics
-from .static_optimization import Actuator, max_isometric_forces, read_actuators, run_static_optimization
+from .static_optimization import (
+    Actuator,
+    max_isometric_forces,
+    read_actuators,
+    run_static_optimization,
+)
 
 __all__ = [
     "Actuator",

@@ -37,9 +37,14 @@ __all__ = [
 ]
 
 MUSCLE_TYPES = {
-    "Thelen2003Muscle", "Millard2012EquilibriumMuscle", "Millard2012AccelerationMuscle",
-    "DeGrooteFregly2016Muscle", "RigidTendonMuscle", "Schutte1993Muscle_Deprecated",
-    "Delp1990Muscle_Deprecated", "McKibbenActuator",
+    "Thelen2003Muscle",
+    "Millard2012EquilibriumMuscle",
+    "Millard2012AccelerationMuscle",
+    "DeGrooteFregly2016Muscle",
+    "RigidTendonMuscle",
+    "Schutte1993Muscle_Deprecated",
+    "Delp1990Muscle_Deprecated",
+    "McKibbenActuator",
 }
 
 
@@ -79,8 +84,15 @@ def lowpass_iir(x: np.ndarray, dt: float, cutoff_hz: float) -> np.ndarray:
         f = np.empty_like(s)
         f[:4] = s[:4]
         for i in range(3, n):
-            f[i] = (a[0] * s[i] + a[1] * s[i - 1] + a[2] * s[i - 2] + a[3] * s[i - 3]
-                    - b1 * f[i - 1] - b2 * f[i - 2] - b3 * f[i - 3])
+            f[i] = (
+                a[0] * s[i]
+                + a[1] * s[i - 1]
+                + a[2] * s[i - 2]
+                + a[3] * s[i - 3]
+                - b1 * f[i - 1]
+                - b2 * f[i - 2]
+                - b3 * f[i - 3]
+            )
         return f
 
     return one_pass(one_pass(x)[::-1])[::-1]
@@ -150,7 +162,9 @@ def _check_forces(model: _core.Model, exclude: Sequence[str]) -> None:
             continue
         if excluded_all_muscles and f.type in MUSCLE_TYPES:
             continue
-        if f.type in ("SmoothSphereHalfSpaceForce", "HuntCrossleyForce") or f.type.endswith("Actuator"):
+        if f.type in ("SmoothSphereHalfSpaceForce", "HuntCrossleyForce") or f.type.endswith(
+            "Actuator"
+        ):
             if "Actuators" in exclude or "All" in exclude:
                 continue
         if "All" in exclude:
@@ -181,7 +195,9 @@ def coordinate_splines(
     cols = {key: df[c].to_numpy(dtype=float) for c, key in coordinate_columns(df, model).items()}
     t = np.asarray(df.index, dtype=float)
     if t.size < 6:
-        raise ValueError(f"{src}: {t.size} frames; inverse dynamics needs at least 6 (quintic splines)")
+        raise ValueError(
+            f"{src}: {t.size} frames; inverse dynamics needs at least 6 (quintic splines)"
+        )
     data = np.column_stack([cols[n] for n in cols]) if cols else np.zeros((t.size, 0))
     if not np.all(np.isfinite(data)):
         r, c = np.argwhere(~np.isfinite(data))[0]
@@ -203,7 +219,9 @@ def coordinate_splines(
                 x += dtmin
             ts = np.array(grid)
             data = np.array([sp(x, 0) for x in ts])
-        data = np.column_stack([lowpass_iir(data[:, j], dtmin, lowpass_hz) for j in range(data.shape[1])])
+        data = np.column_stack(
+            [lowpass_iir(data[:, j], dtmin, lowpass_hz) for j in range(data.shape[1])]
+        )
     rot = dict(zip(names, model.coordinate_is_rotational))
     if deg:
         for j, n in enumerate(cols):
@@ -251,8 +269,9 @@ def run_inverse_dynamics(
     if not isinstance(model, _core.Model):
         model = load_model(model)
     _check_forces(model, list(forces_to_exclude))
-    spline, idx, frames, src = coordinate_splines(model, coordinates, lowpass_hz=lowpass_hz,
-                                                  time_range=time_range, in_degrees=in_degrees)
+    spline, idx, frames, src = coordinate_splines(
+        model, coordinates, lowpass_hz=lowpass_hz, time_range=time_range, in_degrees=in_degrees
+    )
     loads = None
     if external_loads is not None:
         spec = _core.read_external_loads(os.fspath(external_loads))
@@ -269,11 +288,18 @@ def run_inverse_dynamics(
         bf = loads.body_forces(model, q, tk) if loads is not None else None
         out[k] = model.inverse_dynamics(q, u, qdd, bf)
         if progress and (k % 50 == 0 or k == frames.size - 1):
-            print(f"\rinverse dynamics: frame {k + 1}/{frames.size}", end="", file=sys.stderr, flush=True)
+            print(
+                f"\rinverse dynamics: frame {k + 1}/{frames.size}",
+                end="",
+                file=sys.stderr,
+                flush=True,
+            )
     if progress:
         print(f" ({_time.perf_counter() - t0:.2f} s)", file=sys.stderr)
     names = list(model.coordinate_names)
-    labels = [f"{n}_{'moment' if r else 'force'}" for n, r in zip(names, model.coordinate_is_rotational)]
+    labels = [
+        f"{n}_{'moment' if r else 'force'}" for n, r in zip(names, model.coordinate_is_rotational)
+    ]
     res = pd.DataFrame(out, columns=labels, index=pd.Index(frames, name="time"))
     res.attrs.update(name="Inverse Dynamics Generalized Forces", in_degrees=False, source=src)
     return res

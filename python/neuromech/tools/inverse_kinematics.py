@@ -55,9 +55,13 @@ class IKTasks:
             else:
                 vt = (el.findtext("value_type") or "default_value").strip()
                 if vt == "from_file":
-                    raise ValueError(f"{path}: coordinate task '{name}' uses value_type from_file, "
-                                     "which is not supported yet")
-                value = float((el.findtext("value") or "0").strip()) if vt == "manual_value" else None
+                    raise ValueError(
+                        f"{path}: coordinate task '{name}' uses value_type from_file, "
+                        "which is not supported yet"
+                    )
+                value = (
+                    float((el.findtext("value") or "0").strip()) if vt == "manual_value" else None
+                )
                 tasks.coordinate_tasks[name] = (weight, value)
         return tasks
 
@@ -112,7 +116,8 @@ def run_inverse_kinematics(
         else:
             ctargets.append(np.deg2rad(value) if rot[i] else value)
     solver = _core.InverseKinematicsSolver(
-        model, [model.marker_index(n) for n in names], weights, coords, cweights)
+        model, [model.marker_index(n) for n in names], weights, coords, cweights
+    )
     t = np.asarray(df.index, dtype=float)
     sel = np.ones(t.size, bool)
     if time_range is not None:
@@ -126,16 +131,38 @@ def run_inverse_kinematics(
     for k, f in enumerate(frames):
         q, rep, _ = solver.solve(q, X[f], ct)
         rows.append(q.copy())
-        reports.append((rep.rms_marker_error, rep.max_marker_error,
-                        names[rep.max_error_marker] if rep.max_error_marker >= 0 else "",
-                        rep.markers_used, rep.iterations, rep.converged))
+        reports.append(
+            (
+                rep.rms_marker_error,
+                rep.max_marker_error,
+                names[rep.max_error_marker] if rep.max_error_marker >= 0 else "",
+                rep.markers_used,
+                rep.iterations,
+                rep.converged,
+            )
+        )
         if progress and (k % 25 == 0 or k == frames.size - 1):
-            print(f"\rinverse kinematics: frame {k + 1}/{frames.size}", end="", file=sys.stderr, flush=True)
+            print(
+                f"\rinverse kinematics: frame {k + 1}/{frames.size}",
+                end="",
+                file=sys.stderr,
+                flush=True,
+            )
     if progress:
         print(f" ({_time.perf_counter() - t0:.2f} s)", file=sys.stderr)
     idx = pd.Index(t[frames], name="time")
     out = pd.DataFrame(np.array(rows), columns=list(model.coordinate_names), index=idx)
     out.attrs.update(name="Coordinates", in_degrees=False, source=src)
-    err = pd.DataFrame(reports, index=idx, columns=["rms_error", "max_error", "worst_marker",
-                                                    "markers_used", "iterations", "converged"])
+    err = pd.DataFrame(
+        reports,
+        index=idx,
+        columns=[
+            "rms_error",
+            "max_error",
+            "worst_marker",
+            "markers_used",
+            "iterations",
+            "converged",
+        ],
+    )
     return out, err

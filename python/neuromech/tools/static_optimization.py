@@ -99,12 +99,17 @@ def read_actuators(path: str | os.PathLike) -> list[Actuator]:
         if (el.findtext("isDisabled") or "false").strip() == "true":
             continue
 
-        def num(tag: str, default: float) -> float:
+        def num(tag: str, default: float, el: ET.Element = el) -> float:
             t = (el.findtext(tag) or "").strip()
             return float(t.replace("Inf", "inf")) if t else default
 
-        a = Actuator(name=name, kind=el.tag, optimal_force=num("optimal_force", 1.0),
-                     min_control=num("min_control", -np.inf), max_control=num("max_control", np.inf))
+        a = Actuator(
+            name=name,
+            kind=el.tag,
+            optimal_force=num("optimal_force", 1.0),
+            min_control=num("min_control", -np.inf),
+            max_control=num("max_control", np.inf),
+        )
         if el.tag == "CoordinateActuator":
             a.coordinate = (el.findtext("coordinate") or "").strip()
             if not a.coordinate:
@@ -154,10 +159,14 @@ def max_isometric_forces(model: _core.Model) -> dict[str, float]:
             continue
         m = re.search(r"<max_isometric_force>\s*([^<\s]+)\s*</max_isometric_force>", f.xml)
         if m is None:
-            raise ValueError(f"{model.spec.source_file}:{f.line}: muscle '{f.name}' has no max_isometric_force")
+            raise ValueError(
+                f"{model.spec.source_file}:{f.line}: muscle '{f.name}' has no max_isometric_force"
+            )
         v = float(m.group(1))
         if not v > 0:
-            raise ValueError(f"{model.spec.source_file}:{f.line}: muscle '{f.name}' has max_isometric_force {v}")
+            raise ValueError(
+                f"{model.spec.source_file}:{f.line}: muscle '{f.name}' has max_isometric_force {v}"
+            )
         out[f.name] = v
     return out
 
@@ -200,8 +209,13 @@ def run_static_optimization(
     rows = [paths.names.index(n) for n in muscles]
     F0 = np.array([fmax[n] for n in muscles])
     spline, idx, frames, src, knots = coordinate_splines(
-        model, coordinates, lowpass_hz=lowpass_hz, time_range=time_range, in_degrees=in_degrees,
-        return_knots=True)
+        model,
+        coordinates,
+        lowpass_hz=lowpass_hz,
+        time_range=time_range,
+        in_degrees=in_degrees,
+        return_knots=True,
+    )
     # As OpenSim's AnalyzeTool + StaticOptimization: speeds are the q-spline's derivative at the
     # samples; accelerations the derivative of a second quintic spline through those speeds.
     speed_spline = _core.SmoothingSpline(5, knots, np.array([spline(t, 1) for t in knots]), 0.0)
@@ -225,8 +239,14 @@ def run_static_optimization(
         bf = loads.body_forces(model, q, tk) if loads is not None else None
         tau = model.inverse_dynamics(q, u, qdd, bf)
         R = paths.moment_arms(model, q)[rows]  # (muscles, nu)
-        fopt = F0 if optimal_force is None else np.asarray(
-            optimal_force(q, u, paths.lengths(model, q)[rows], paths.speeds(model, q, u)[rows]), float)
+        fopt = (
+            F0
+            if optimal_force is None
+            else np.asarray(
+                optimal_force(q, u, paths.lengths(model, q)[rows], paths.speeds(model, q, u)[rows]),
+                float,
+            )
+        )
         A = np.empty((nu, nm + na))
         A[:, :nm] = R.T * fopt
         for k, a in enumerate(actuators):
@@ -235,14 +255,26 @@ def run_static_optimization(
         resid = A @ x - tau
         unmet = [names[i] for i in res.unmet_rows]
         acts.append(x)
-        forces.append(np.concatenate([x[:nm] * fopt, x[nm:] * [a.optimal_force for a in actuators]]))
-        report.append((str(res.status).split(".")[-1], res.iterations, float(np.abs(resid).max()), ", ".join(unmet)))
+        forces.append(
+            np.concatenate([x[:nm] * fopt, x[nm:] * [a.optimal_force for a in actuators]])
+        )
+        report.append(
+            (
+                str(res.status).split(".")[-1],
+                res.iterations,
+                float(np.abs(resid).max()),
+                ", ".join(unmet),
+            )
+        )
     cols = muscles + [a.name for a in actuators]
     index = pd.Index(frames, name="time")
     act = pd.DataFrame(np.array(acts), columns=cols, index=index)
     frc = pd.DataFrame(np.array(forces), columns=cols, index=index)
-    rep = pd.DataFrame(report, columns=["status", "iterations", "torque_residual", "unmet_coordinates"],
-                       index=index)
+    rep = pd.DataFrame(
+        report,
+        columns=["status", "iterations", "torque_residual", "unmet_coordinates"],
+        index=index,
+    )
     for df in (act, frc):
         df.attrs.update(source=src, in_degrees=False)
     return act, frc, rep
