@@ -1,148 +1,730 @@
-"""Type stubs for neuromech._core (the C++ core). Arrays are float64; angles radians; SI units."""
-
-from collections.abc import Sequence
-from typing import Optional
-
-import numpy as np
-from numpy.typing import NDArray
-
-Array = NDArray[np.float64]
-
+"""
+neuromech C++ core: OpenSim model import, multibody kinematics and dynamics.
+"""
+from __future__ import annotations
+import collections.abc
+import numpy
+import numpy.typing
+import typing
+muscle_curves: typing.Any  # submodule of curve functions (see neuromech._core.muscle_curves.__doc__)
+__all__: list[str] = ['BodySpec', 'BoundedQP', 'BoundedQPResult', 'CoordinateSpec', 'EQUILIBRIUM_STATUS', 'ExternalForceSpec', 'ExternalLoads', 'ExternalLoadsSpec', 'InverseKinematicsReport', 'InverseKinematicsSolver', 'JointSpec', 'MarkerSpec', 'MarkerTable', 'Model', 'ModelSpec', 'MuscleSet', 'NaturalCubicSpline', 'PathSet', 'QPStatus', 'RawElementSpec', 'SmoothingSpline', 'TimeSeriesTable', 'muscle_curves', 'read_external_loads', 'read_osim', 'read_osim_string', 'read_storage', 'read_storage_string', 'read_trc', 'read_trc_string', 'write_storage', 'write_trc']
+class NaturalCubicSpline:
+    """
+    Interpolating natural cubic spline of several columns.
+    """
+    def __call__(self, x: typing.SupportsFloat | typing.SupportsIndex, order: typing.SupportsInt | typing.SupportsIndex = 0) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        Values (order 0) or derivatives (1, 2) at x.
+        """
+    def __init__(self, x: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], y: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"]) -> None:
+        ...
+class SmoothingSpline:
+    """
+    Woltring's GCV spline (Simbody SplineFitter) of several columns; error_variance 0 interpolates, < 0 chooses smoothing by GCV.
+    """
+    def __call__(self, x: typing.SupportsFloat | typing.SupportsIndex, order: typing.SupportsInt | typing.SupportsIndex = 0) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        Values or derivatives of every column at x.
+        """
+    def __init__(self, degree: typing.SupportsInt | typing.SupportsIndex, x: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], y: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], error_variance: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
+        ...
 class BodySpec:
+    """
+    A rigid body: mass [kg], mass center [m], central inertia [kg m^2].
+    """
     name: str
-    mass: float
-    mass_center: Array
-    inertia: Array
-    def __init__(self) -> None: ...
-
+    def __init__(self) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    @property
+    def inertia(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 1]"]:
+        """
+        Ixx Iyy Izz Ixy Ixz Iyz about the mass center
+        """
+    @inertia.setter
+    def inertia(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[6, 1]"]) -> None:
+        ...
+    @property
+    def mass(self) -> float:
+        ...
+    @mass.setter
+    def mass(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def mass_center(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @mass_center.setter
+    def mass_center(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+        ...
 class MarkerSpec:
-    name: str
+    """
+    A marker fixed on a body [m, body frame].
+    """
     body: str
-    location: Array
-    def __init__(self) -> None: ...
-
-class CoordinateSpec:
     name: str
-    default_value: float
-    default_speed: float
-    range_min: float
-    range_max: float
+    def __init__(self) -> None:
+        ...
+    @property
+    def location(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @location.setter
+    def location(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+        ...
+class CoordinateSpec:
+    """
+    A generalized coordinate (radians or meters).
+    """
     clamped: bool
     locked: bool
-    rotational: bool
-
-class JointSpec:
-    @property
-    def name(self) -> str: ...
-    @property
-    def type(self) -> str: ...
-    @property
-    def parent_body(self) -> str: ...
-    @property
-    def child_body(self) -> str: ...
-    coordinates: list[CoordinateSpec]
-
-class RawElementSpec:
-    @property
-    def type(self) -> str: ...
-    @property
-    def name(self) -> str: ...
-    @property
-    def xml(self) -> str: ...
-    @property
-    def line(self) -> int: ...
-
-class ModelSpec:
     name: str
-    gravity: Array
-    bodies: list[BodySpec]
-    joints: list[JointSpec]
-    markers: list[MarkerSpec]
+    rotational: bool
     @property
-    def source_file(self) -> str: ...
+    def default_speed(self) -> float:
+        ...
+    @default_speed.setter
+    def default_speed(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
     @property
-    def format_version(self) -> int: ...
+    def default_value(self) -> float:
+        ...
+    @default_value.setter
+    def default_value(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
     @property
-    def forces(self) -> list[RawElementSpec]: ...
+    def range_max(self) -> float:
+        ...
+    @range_max.setter
+    def range_max(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
     @property
-    def contact_geometry(self) -> list[RawElementSpec]: ...
+    def range_min(self) -> float:
+        ...
+    @range_min.setter
+    def range_min(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class JointSpec:
+    """
+    A joint between a parent and a child frame.
+    """
     @property
-    def warnings(self) -> list[str]: ...
-    def __init__(self) -> None: ...
-    def lock_coordinates(
-        self, names: Sequence[str], values: Sequence[float] = ...
-    ) -> ModelSpec: ...
-    def scaled(
-        self,
-        length: float = 1.0,
-        mass: float = 1.0,
-        body_length: dict[str, float] = ...,
-        body_mass: dict[str, float] = ...,
-    ) -> ModelSpec: ...
-
-BodyRef = int | str
-
+    def child_body(self) -> str:
+        ...
+    @property
+    def coordinates(self) -> list[CoordinateSpec]:
+        ...
+    @coordinates.setter
+    def coordinates(self, arg0: collections.abc.Sequence[CoordinateSpec]) -> None:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def parent_body(self) -> str:
+        ...
+    @property
+    def type(self) -> str:
+        ...
+class RawElementSpec:
+    """
+    An element kept as XML for a later module.
+    """
+    @property
+    def line(self) -> int:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def type(self) -> str:
+        ...
+    @property
+    def xml(self) -> str:
+        ...
+class ModelSpec:
+    """
+    An editable model description (what an .osim file says).
+    """
+    name: str
+    def __init__(self) -> None:
+        ...
+    def lock_coordinates(self, names: collections.abc.Sequence[str], values: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex] = []) -> ModelSpec:
+        """
+        Copy with the named coordinates frozen (at `values`, or their defaults).
+        """
+    def scaled(self, length: typing.SupportsFloat | typing.SupportsIndex = 1.0, mass: typing.SupportsFloat | typing.SupportsIndex = 1.0, body_length: collections.abc.Mapping[str, typing.SupportsFloat | typing.SupportsIndex] = {}, body_mass: collections.abc.Mapping[str, typing.SupportsFloat | typing.SupportsIndex] = {}) -> ModelSpec:
+        """
+        Copy scaled uniformly and/or per body in length and mass (inertia ~ m L^2).
+        """
+    @property
+    def bodies(self) -> list[BodySpec]:
+        ...
+    @bodies.setter
+    def bodies(self, arg0: collections.abc.Sequence[BodySpec]) -> None:
+        ...
+    @property
+    def contact_geometry(self) -> list[RawElementSpec]:
+        ...
+    @property
+    def forces(self) -> list[RawElementSpec]:
+        ...
+    @property
+    def format_version(self) -> int:
+        ...
+    @property
+    def gravity(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @gravity.setter
+    def gravity(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+        ...
+    @property
+    def joints(self) -> list[JointSpec]:
+        ...
+    @joints.setter
+    def joints(self, arg0: collections.abc.Sequence[JointSpec]) -> None:
+        ...
+    @property
+    def markers(self) -> list[MarkerSpec]:
+        ...
+    @markers.setter
+    def markers(self, arg0: collections.abc.Sequence[MarkerSpec]) -> None:
+        ...
+    @property
+    def source_file(self) -> str:
+        ...
+    @property
+    def warnings(self) -> list[str]:
+        ...
 class Model:
-    def __init__(self, spec: ModelSpec) -> None: ...
+    """
+    An immutable multibody model built from a ModelSpec. State-taking methods are pure: each sets q (and u) and returns fresh arrays. Angles in radians.
+    """
+    def __init__(self, spec: ModelSpec) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def bias(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], u: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        Coriolis/centrifugal/gyroscopic b(q,u) [nu].
+        """
+    def body_index(self, arg0: str) -> int:
+        ...
+    def body_mass(self, arg0: typing.Any) -> float:
+        ...
+    def body_mass_center(self, arg0: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    def body_transform(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], body: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
+        """
+        4x4 homogeneous transform of the body frame in ground.
+        """
+    def center_of_mass(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        System mass center in ground [m].
+        """
+    def center_of_mass_jacobian(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        [3 x nu].
+        """
+    def center_of_mass_jdot_u(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], u: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    def center_of_mass_velocity(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], u: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    def coordinate_index(self, arg0: str) -> int:
+        ...
+    def forward_dynamics(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], u: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], tau: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], body_forces: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"] | None = None) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        qdd = M^-1 (tau - b - g + J^T F_ext), O(n).
+        """
+    def frame_jacobian(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], body: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        [6 x nu]: angular rows then linear (body origin).
+        """
+    def gravity_force(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        g(q) with M qdd + b + g = tau [nu].
+        """
+    def inverse_dynamics(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], u: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], qdd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], body_forces: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"] | None = None) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        tau = M qdd + b + g - J^T F_ext. body_forces: (num_bodies, 6) rows of torque and force in ground at each body origin.
+        """
+    def marker_index(self, arg0: str) -> int:
+        ...
+    def marker_positions(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        All marker positions in ground [num_markers x 3] m.
+        """
+    def mass_matrix(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        M(q) [nu x nu].
+        """
+    def minv_times(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], v: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        M(q)^-1 v in O(n).
+        """
+    def station_jacobian(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], body: typing.Any, station: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        [3 x nu] with v = J u.
+        """
+    def station_jdot_u(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], u: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], body: typing.Any, station: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        Jdot u [m/s^2].
+        """
+    def station_position(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], body: typing.Any, station: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    def station_velocity(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], u: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], body: typing.Any, station: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    def summary(self) -> str:
+        ...
     @property
-    def spec(self) -> ModelSpec: ...
+    def body_names(self) -> list[str]:
+        ...
     @property
-    def name(self) -> str: ...
+    def coordinate_is_rotational(self) -> list[bool]:
+        ...
     @property
-    def nq(self) -> int: ...
+    def coordinate_names(self) -> list[str]:
+        ...
     @property
-    def nu(self) -> int: ...
+    def default_q(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
     @property
-    def num_bodies(self) -> int: ...
+    def default_u(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
     @property
-    def total_mass(self) -> float: ...
+    def gravity(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
     @property
-    def gravity(self) -> Array: ...
+    def joint_names(self) -> list[str]:
+        ...
     @property
-    def coordinate_names(self) -> list[str]: ...
+    def marker_names(self) -> list[str]:
+        ...
     @property
-    def coordinate_is_rotational(self) -> list[bool]: ...
+    def name(self) -> str:
+        ...
     @property
-    def body_names(self) -> list[str]: ...
+    def nq(self) -> int:
+        ...
     @property
-    def joint_names(self) -> list[str]: ...
+    def nu(self) -> int:
+        ...
     @property
-    def marker_names(self) -> list[str]: ...
+    def num_bodies(self) -> int:
+        ...
     @property
-    def default_q(self) -> Array: ...
+    def range_max(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
     @property
-    def default_u(self) -> Array: ...
+    def range_min(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
     @property
-    def range_min(self) -> Array: ...
+    def spec(self) -> ModelSpec:
+        ...
     @property
-    def range_max(self) -> Array: ...
-    def coordinate_index(self, name: str) -> int: ...
-    def body_index(self, name: str) -> int: ...
-    def marker_index(self, name: str) -> int: ...
-    def body_mass(self, body: BodyRef) -> float: ...
-    def body_mass_center(self, body: BodyRef) -> Array: ...
-    def summary(self) -> str: ...
-    def mass_matrix(self, q: Array) -> Array: ...
-    def bias(self, q: Array, u: Array) -> Array: ...
-    def gravity_force(self, q: Array) -> Array: ...
-    def inverse_dynamics(
-        self, q: Array, u: Array, qdd: Array, body_forces: Optional[Array] = None
-    ) -> Array: ...
-    def forward_dynamics(
-        self, q: Array, u: Array, tau: Array, body_forces: Optional[Array] = None
-    ) -> Array: ...
-    def minv_times(self, q: Array, v: Array) -> Array: ...
-    def marker_positions(self, q: Array) -> Array: ...
-    def body_transform(self, q: Array, body: BodyRef) -> Array: ...
-    def station_position(self, q: Array, body: BodyRef, station: Array) -> Array: ...
-    def station_velocity(self, q: Array, u: Array, body: BodyRef, station: Array) -> Array: ...
-    def station_jacobian(self, q: Array, body: BodyRef, station: Array) -> Array: ...
-    def station_jdot_u(self, q: Array, u: Array, body: BodyRef, station: Array) -> Array: ...
-    def frame_jacobian(self, q: Array, body: BodyRef) -> Array: ...
-    def center_of_mass(self, q: Array) -> Array: ...
-    def center_of_mass_jacobian(self, q: Array) -> Array: ...
-    def center_of_mass_velocity(self, q: Array, u: Array) -> Array: ...
-    def center_of_mass_jdot_u(self, q: Array, u: Array) -> Array: ...
-
-def read_osim(path: str, strict: bool = True) -> ModelSpec: ...
-def read_osim_string(xml: str, source: str = "<string>", strict: bool = True) -> ModelSpec: ...
+    def total_mass(self) -> float:
+        ...
+class TimeSeriesTable:
+    """
+    Samples of named columns over time, as stored in .mot/.sto/.trc.
+    """
+    name: str
+    def __init__(self) -> None:
+        ...
+    @property
+    def data(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        [n x len(labels)]
+        """
+    @data.setter
+    def data(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"]) -> None:
+        ...
+    @property
+    def in_degrees(self) -> int:
+        """
+        1 yes, 0 no, -1 unknown
+        """
+    @in_degrees.setter
+    def in_degrees(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def labels(self) -> list[str]:
+        ...
+    @labels.setter
+    def labels(self, arg0: collections.abc.Sequence[str]) -> None:
+        ...
+    @property
+    def metadata(self) -> dict[str, str]:
+        ...
+    @metadata.setter
+    def metadata(self, arg0: collections.abc.Mapping[str, str]) -> None:
+        ...
+    @property
+    def source_file(self) -> str:
+        ...
+    @property
+    def time(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        [n] seconds
+        """
+    @time.setter
+    def time(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> None:
+        ...
+    @property
+    def warnings(self) -> list[str]:
+        ...
+class MarkerTable:
+    """
+    Marker trajectories in meters (NaN where missing).
+    """
+    table: TimeSeriesTable
+    def __init__(self) -> None:
+        ...
+    @property
+    def data_rate(self) -> float:
+        ...
+    @data_rate.setter
+    def data_rate(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def file_units(self) -> str:
+        ...
+    @property
+    def frame_numbers(self) -> typing.Annotated[numpy.typing.NDArray[numpy.int32], "[m, 1]"]:
+        ...
+    @frame_numbers.setter
+    def frame_numbers(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.int32, "[m, 1]"]) -> None:
+        ...
+    @property
+    def markers(self) -> list[str]:
+        ...
+    @markers.setter
+    def markers(self, arg0: collections.abc.Sequence[str]) -> None:
+        ...
+class ExternalForceSpec:
+    """
+    One ExternalForce of an ExternalLoads file.
+    """
+    @property
+    def applied_to_body(self) -> str:
+        ...
+    @property
+    def disabled(self) -> bool:
+        ...
+    @property
+    def force_expressed_in(self) -> str:
+        ...
+    @property
+    def force_identifier(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def point_expressed_in(self) -> str:
+        ...
+    @property
+    def point_identifier(self) -> str:
+        ...
+    @property
+    def torque_identifier(self) -> str:
+        ...
+class ExternalLoadsSpec:
+    """
+    An OpenSim ExternalLoads .xml.
+    """
+    @property
+    def data_file(self) -> str:
+        ...
+    @property
+    def forces(self) -> list[ExternalForceSpec]:
+        ...
+    @property
+    def lowpass_cutoff_for_load_kinematics(self) -> float:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def resolved_data_file(self) -> str:
+        ...
+    @property
+    def source_file(self) -> str:
+        ...
+class ExternalLoads:
+    """
+    Measured loads resolved against a model: body forces at any time, from natural cubic splines through the data (as OpenSim's GCVSpline).
+    """
+    def __init__(self, model: Model, spec: ExternalLoadsSpec, data: TimeSeriesTable) -> None:
+        ...
+    def body_forces(self, model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], t: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 6]"]:
+        """
+        (num_bodies, 6) rows (torque, force) in ground at each body origin, at time t [s] and pose q; pass to Model.inverse_dynamics(..., body_forces=...).
+        """
+    @property
+    def num_forces(self) -> int:
+        ...
+class PathSet:
+    """
+    The muscle-tendon paths of a model (every force element with a GeometryPath), resolved for fast lengths, speeds and moment arms.
+    """
+    def __init__(self, model: Model) -> None:
+        ...
+    def __len__(self) -> int:
+        ...
+    def active_points(self, model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], index: typing.SupportsInt | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        Ground positions of the active points.
+        """
+    def lengths(self, model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        Path lengths [m].
+        """
+    def moment_arms(self, model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        Moment arms R = -dl/du [paths x nu].
+        """
+    def speeds(self, model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], u: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        Lengthening speeds [m/s].
+        """
+    @property
+    def names(self) -> list[str]:
+        ...
+class InverseKinematicsReport:
+    """
+    What one IK frame solve did.
+    """
+    @property
+    def converged(self) -> bool:
+        ...
+    @property
+    def cost(self) -> float:
+        ...
+    @property
+    def iterations(self) -> int:
+        ...
+    @property
+    def markers_used(self) -> int:
+        ...
+    @property
+    def max_error_marker(self) -> int:
+        ...
+    @property
+    def max_marker_error(self) -> float:
+        ...
+    @property
+    def rms_marker_error(self) -> float:
+        ...
+class InverseKinematicsSolver:
+    """
+    Weighted least-squares marker and coordinate-task fit, one frame at a time (Levenberg-Marquardt, analytic Jacobians).
+    """
+    def __init__(self, model: Model, markers: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], marker_weights: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], coordinates: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], coordinate_weights: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], max_iterations: typing.SupportsInt | typing.SupportsIndex = 200) -> None:
+        ...
+    def solve(self, q0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], targets: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], coordinate_targets: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], InverseKinematicsReport, typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]]:
+        """
+        Returns (q, report, per-marker errors [m]). targets: (markers, 3) in ground [m], NaN rows for missing markers.
+        """
+class QPStatus:
+    """
+    Members:
+    
+      optimal
+    
+      infeasible
+    
+      iteration_limit
+    """
+    __members__: typing.ClassVar[dict[str, QPStatus]]
+    infeasible: typing.ClassVar[QPStatus]
+    iteration_limit: typing.ClassVar[QPStatus]
+    optimal: typing.ClassVar[QPStatus]
+    @typing.overload
+    def __eq__(self, other: QPStatus) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: QPStatus) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class BoundedQPResult:
+    """
+    Outcome of a BoundedQP solve.
+    """
+    @property
+    def cost(self) -> float:
+        ...
+    @property
+    def equality_residual(self) -> float:
+        ...
+    @property
+    def iterations(self) -> int:
+        ...
+    @property
+    def status(self) -> QPStatus:
+        ...
+    @property
+    def unmet_rows(self) -> list[int]:
+        ...
+class BoundedQP:
+    """
+    min 1/2 sum w x^2 s.t. A x = b, lo <= x <= hi (static optimization); warm started from the previous solve's multipliers.
+    """
+    def __init__(self, m: typing.SupportsInt | typing.SupportsIndex, n: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def solve(self, A: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], b: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], w: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], lo: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], hi: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], max_iterations: typing.SupportsInt | typing.SupportsIndex = 500) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], BoundedQPResult]:
+        """
+        Returns (x, result).
+        """
+    @property
+    def bound_multipliers(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def multipliers(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+class MuscleSet:
+    """
+    The Hill-type muscles of a model (Thelen2003Muscle, Millard2012EquilibriumMuscle,
+    DeGrooteFregly2016Muscle), read from the .osim with OpenSim 4.6's defaults and compiled once.
+    
+    Inputs of the batched methods are per muscle, in ``names`` order: 1-D arrays (one value per
+    muscle) or 2-D arrays (poses x muscles); outputs have the same shape. SI units: lengths [m],
+    speeds [m/s] (positive lengthening), forces [N], angles [rad]; activations and excitations are
+    dimensionless. MTU lengths and speeds are the path's (e.g. ``PathSet(model).lengths(model, q)``,
+    matched by name).
+    
+    Raises ValueError naming the file, line and muscle for unusable parameters (e.g. a negative
+    optimal fiber length) or an unsupported muscle class.
+    """
+    @typing.overload
+    def __init__(self, model: Model) -> None:
+        """
+        Reads the muscles of a built Model.
+        """
+    @typing.overload
+    def __init__(self, spec: ModelSpec) -> None:
+        """
+        Reads the muscles of a ModelSpec.
+        """
+    def __len__(self) -> int:
+        ...
+    def activation_derivative(self, excitations: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], activations: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Any:
+        """
+        da/dt [1/s] at excitations u and activations a (same shape as the inputs).
+        
+        Thelen2003Muscle and Millard2012EquilibriumMuscle: first-order dynamics with activation-
+        dependent time constants (Thelen 2003), activation clamped to [minimum_activation, 1];
+        DeGrooteFregly2016Muscle: tanh-smoothed switch (De Groote et al. 2016). 0 for a muscle that
+        ignores activation dynamics.
+        """
+    def equilibrium(self, lengths: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], speeds: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], activations: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], millard_solve_for_velocity: bool = False) -> dict:
+        """
+        Fiber-tendon equilibrium at given activations, MTU lengths and lengthening speeds.
+        
+        OpenSim semantics (Model.equilibrateMuscles, then realizing the state to Dynamics):
+        Thelen2003Muscle solves with the MTU speed shared between fiber and tendon by stiffness;
+        Millard2012EquilibriumMuscle solves statically (zero fiber velocity; OpenSim 4.6 does so even
+        for computeFiberEquilibrium(s, True)), then its fiber velocity follows from the damped force
+        balance (``millard_solve_for_velocity=True``: the stiffness-shared velocity branch OpenSim never
+        reaches; not OpenSim's numbers);
+        DeGrooteFregly2016Muscle bisects the normalized tendon force with zero tendon velocity. Rigid
+        tendons need no solve. Activations are clamped as each model does (Thelen and Millard to
+        [minimum_activation, 1]).
+        
+        Returns a dict of arrays shaped like the inputs: ``fiber_length``, ``pennation_angle``,
+        ``fiber_velocity``, ``active_fiber_force``, ``passive_fiber_force`` (elastic + damping),
+        ``fiber_damping_force``, ``fiber_force``, ``tendon_force``, ``tendon_length``,
+        ``tendon_velocity``, the normalized quantities and curve multipliers, ``activation`` (as used),
+        ``fiber_clamped``, ``fiber_state`` (the state variable: fiber length [m], or normalized tendon
+        force for De Groote; NaN for a rigid tendon), ``status`` (0 converged, 1 fiber at its lower
+        bound, 2 rigid tendon, 3 failed: NaN values), ``iterations``, ``residual`` [N] and ``failures``
+        (a list of (pose, muscle, message)).
+        """
+    def index(self, name: str) -> int:
+        """
+        Index of a muscle; IndexError if absent.
+        """
+    def minimum_fiber_length(self, muscle: typing.Any) -> float:
+        """
+        Smallest fiber length the model allows [m].
+        """
+    def parameters(self, muscle: typing.Any) -> dict:
+        """
+        The parameters in use (OpenSim property names) of a muscle given by name or index.
+        """
+    def state(self, lengths: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], speeds: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], activations: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], fiber_states: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> dict:
+        """
+        The muscles at given fiber states (fiber length [m] for Thelen and Millard,
+        normalized tendon force for De Groote; ignored for rigid tendons), as OpenSim reports a state
+        realized to Dynamics. The fiber velocity is the model's state derivative. Same keys as
+        ``equilibrium`` without the solver fields. ValueError when a model cannot evaluate a state.
+        """
+    @property
+    def names(self) -> list[str]:
+        """
+        Muscle names, in file order.
+        """
+    @property
+    def types(self) -> list[str]:
+        """
+        OpenSim class of each muscle.
+        """
+def _bench_multibody(model: typing.Any, q_matrix: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], u_matrix: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], repeats: typing.SupportsInt | typing.SupportsIndex, qdd_matrix: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"] | None = None, station_body: str = 'calcn_r', keep_samples: bool = False) -> dict:
+    """
+    Times the multibody kernels in C++ (for bench/bench_multibody.py). Each sample is one call at one pose: set q (or q, u) and realize, then compute. Poses are the rows of q_matrix [P x nq], u_matrix [P x nu] and qdd_matrix [P x nu] (zeros if None); every pose is visited `repeats` times after one warm-up sweep. Returns {'kernels': {name: {'median_ns', 'q25_ns', 'q75_ns', 'min_ns', 'count'}}, ...} for timer_overhead, set_position, set_state, mass_matrix, marker_positions, com_jacobian, station_jacobian (mass center of `station_body`) and inverse_dynamics.
+    """
+def read_external_loads(path: str) -> ExternalLoadsSpec:
+    """
+    Reads an ExternalLoads .xml; ValueError names file, line and element.
+    """
+def read_osim(path: str, strict: bool = True) -> ModelSpec:
+    """
+    Reads an OpenSim .osim file (format 30000 or 40000-40600) into a ModelSpec. Raises ValueError naming the file, line and element when the file is malformed.
+    """
+def read_osim_string(xml: str, source: str = '<string>', strict: bool = True) -> ModelSpec:
+    """
+    Reads a model from .osim XML text into a ModelSpec.
+    """
+def read_storage(path: str) -> TimeSeriesTable:
+    """
+    Reads a .mot/.sto file; ValueError names file and line when malformed.
+    """
+def read_storage_string(text: str, source: str = '<string>') -> TimeSeriesTable:
+    ...
+def read_trc(path: str) -> MarkerTable:
+    """
+    Reads a .trc marker file into meters.
+    """
+def read_trc_string(text: str, source: str = '<string>') -> MarkerTable:
+    ...
+def write_storage(table: TimeSeriesTable, path: str) -> None:
+    ...
+def write_trc(markers: MarkerTable, path: str, units: str = 'mm') -> None:
+    ...
+EQUILIBRIUM_STATUS: tuple = ('converged', 'fiber_at_lower_bound', 'rigid_tendon', 'failed')
