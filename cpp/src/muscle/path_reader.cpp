@@ -178,35 +178,47 @@ PathSpec readPathXml(const std::string& elementXml, const std::string& where) {
 }
 
 std::vector<WrapObjectSpec> readWrapObjects(const ModelSpec& spec) {
+    // Objects of other types (e.g. the obstacle sets WrapSphereObst, WrapDoubleCylinderObst) are
+    // left out; PathSet names them when a path uses them.
     std::vector<WrapObjectSpec> out;
     for (const RawElementSpec& r : spec.wrapObjects) {
-        const std::string where = message(spec.sourceFile, ":", r.line, ": wrap object <", r.type, ">");
-        pugi::xml_document doc;
-        if (!doc.load_buffer(r.xml.data(), r.xml.size())) fail(where, " could not be parsed");
-        pugi::xml_node w = doc.document_element();
         WrapObjectSpec ws;
-        ws.name = w.attribute("name").value();
-        ws.body = r.name;
-        ws.line = r.line;
-        const std::string at = where + " '" + ws.name + "' on body '" + ws.body + "'";
         if (r.type == "WrapCylinder") ws.shape = WrapObjectSpec::Shape::Cylinder;
         else if (r.type == "WrapSphere") ws.shape = WrapObjectSpec::Shape::Sphere;
         else if (r.type == "WrapEllipsoid") ws.shape = WrapObjectSpec::Shape::Ellipsoid;
         else if (r.type == "WrapTorus") ws.shape = WrapObjectSpec::Shape::Torus;
-        else fail(at, ": unsupported wrap object type");
+        else continue;
+        const std::string where = message(spec.sourceFile, ":", r.line, ": wrap object <", r.type, ">");
+        pugi::xml_document doc;
+        if (!doc.load_buffer(r.xml.data(), r.xml.size())) fail(where, " could not be parsed");
+        pugi::xml_node w = doc.document_element();
+        ws.name = w.attribute("name").value();
+        ws.body = r.name;
+        ws.line = r.line;
+        const std::string at = where + " '" + ws.name + "' on body '" + ws.body + "'";
         ws.translation = vec3(w, "translation", at);
         ws.xyzBodyRotation = vec3(w, "xyz_body_rotation", at);
         auto scalar = [&](const char* tag, double def) {
             pugi::xml_node n = w.child(tag);
-            return n ? numbers(n, at).at(0) : def;
+            if (!n) return def;
+            auto v = numbers(n, at);
+            if (v.size() != 1) fail(at, ": <", tag, "> should hold 1 number, found ", v.size());
+            return v[0];
         };
-        ws.radius = scalar("radius", 0.0);
-        ws.length = scalar("length", 0.0);
-        ws.innerRadius = scalar("inner_radius", 0.0);
-        ws.outerRadius = scalar("outer_radius", 0.0);
-        ws.dimensions = vec3(w, "dimensions", at);
+        // OpenSim's defaults: cylinder radius and length 1, sphere radius 0.05, ellipsoid 0.05^3.
+        ws.radius = scalar("radius", ws.shape == WrapObjectSpec::Shape::Sphere ? 0.05 : 1.0);
+        ws.length = scalar("length", 1.0);
+        ws.innerRadius = scalar("inner_radius", 0.01);
+        ws.outerRadius = scalar("outer_radius", 0.05);
+        ws.dimensions = vec3(w, "dimensions", at, Eigen::Vector3d::Constant(0.05));
         if (pugi::xml_node q = w.child("quadrant")) ws.quadrant = trim(q.text().get());
-        if (pugi::xml_node a = w.child("active")) ws.active = trim(a.text().get()) != "false";
+        if (ws.quadrant.empty()) ws.quadrant = "all";
+        if (pugi::xml_node a = w.child("active")) {
+            const std::string v = trim(a.text().get());
+            if (v == "false" || v == "0") ws.active = false;
+            else if (v == "true" || v == "1") ws.active = true;
+            else fail(at, ": <active> holds '", v, "', not true or false");
+        }
         out.push_back(ws);
     }
     return out;
