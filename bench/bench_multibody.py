@@ -6,17 +6,17 @@ Usage::
     .venv/bin/python bench/bench_multibody.py [--model PATH] [--repeats N] [--poses P] [--seed S]
                                               [--rounds R] [--station-body NAME] [--no-opensim]
 
-For five quantities (mass matrix, all marker positions, CoM Jacobian, one station Jacobian,
-inverse dynamics) at P seeded random poses/speeds/accelerations, it prints the median time per
-call and its interquartile range in three columns:
+For six quantities (mass matrix, all marker positions, CoM Jacobian, one station Jacobian,
+inverse dynamics, forward dynamics) at P seeded random poses/speeds/accelerations, it prints the
+median time per call and its interquartile range in three columns:
 
   (a) the neuromech C++ kernel, timed in a tight C++ loop (``_core._bench_multibody``),
   (b) the neuromech Python call (the ``Model`` methods),
   (c) OpenSim's Python calls for the same quantity,
 
 and the ratios OpenSim/neuromech for (a) and (b). Every timed call, in every column, sets the
-state (q, or q and u) and realizes Simbody's stages before computing, so nothing is reused from a
-previous call. OpenSim (which bundles Simbody 3.9) and neuromech._core (Debian's Simbody 3.7) are
+state (q, or q and u) before computing -- neuromech runs its own forward kinematics on its
+rigid-body tree, OpenSim realizes Simbody's stages -- so nothing is reused from a previous call. OpenSim (which bundles Simbody 3.9) and neuromech._core (Debian's Simbody 3.7) are
 never imported in one process: the OpenSim side runs in a subprocess of the same interpreter
 (this file with ``--opensim-worker``, kept alive for the run), which returns its timings and
 results as JSON lines. The N sweeps over the poses are split into R rounds, each running (c), (a),
@@ -52,6 +52,7 @@ QUANTITIES = [
     ("com_jacobian", "CoM Jacobian"),
     ("station_jacobian", "station Jacobian"),
     ("inverse_dynamics", "inverse dynamics"),
+    ("forward_dynamics", "forward dynamics (tau=0)"),
 ]
 
 
@@ -223,6 +224,15 @@ def opensim_worker(in_path: str) -> int:
         set_u(Vector.createFromMat(u))
         return ids.solve(s, Vector.createFromMat(a))  # realizes Dynamics itself
 
+    realize_acceleration = model.realizeAcceleration
+
+    def forward_dynamics(q, u):
+        # No forces but gravity (the ForceSet is empty): udot = M^-1 (-b - g).
+        set_q(Vector.createFromMat(q))
+        set_u(Vector.createFromMat(u))
+        realize_acceleration(s)
+        return s.getUDot()
+
     def set_position(q):
         set_q(Vector.createFromMat(q))
         realize_position(s)
@@ -243,6 +253,7 @@ def opensim_worker(in_path: str) -> int:
         res["inverse_dynamics"].append(
             inverse_dynamics(Qo[k], Uo[k], Ao[k]).to_numpy()[upos].tolist()
         )
+        res["forward_dynamics"].append(forward_dynamics(Qo[k], Uo[k]).to_numpy()[upos].tolist())
 
     qa = [(q,) for q in Qo]
     calls = {
@@ -254,6 +265,7 @@ def opensim_worker(in_path: str) -> int:
         "com_jacobian": (com_jacobian, qa),
         "station_jacobian": (station_jacobian, qa),
         "inverse_dynamics": (inverse_dynamics, list(zip(Qo, Uo, Ao))),
+        "forward_dynamics": (forward_dynamics, list(zip(Qo, Uo))),
     }
     simbody = sorted(p.name for p in Path(osim.__file__).parent.glob("libSimTKsimbody.so.*"))
     _reply(
@@ -325,14 +337,15 @@ class OpenSimWorker:
 
 INCLUDES = {
     "mass_matrix": (
-        "setPosition(q) [q into the State, realize Position] + computeMassMatrix "
-        "(Simbody calcM, copied to Eigen)",
+        "setPosition(q) [forward kinematics of neuromech's rigid-body tree: body transforms, "
+        "motion subspaces, inertias in ground] + computeMassMatrix (composite-rigid-body "
+        "algorithm)",
         "Model.mass_matrix(q): numpy->Eigen, the same kernel, a new (nu,nu) numpy array",
         "State.setQ(Vector.createFromMat(q)); Model.realizePosition(s); matter.calcM(s, M) "
         "into a reused Matrix",
     ),
     "marker_positions": (
-        "setPosition(q) + computeMarkerPositions (one findStationLocationInGround per marker)",
+        "setPosition(q) + computeMarkerPositions (p_B + R_B r per marker)",
         "Model.marker_positions(q) -> (num_markers, 3) numpy array",
         "setQ; realizePosition; marker.getLocationInGround(s) for every marker (a list of Vec3)",
     ),
@@ -349,11 +362,18 @@ INCLUDES = {
         "into a reused Matrix",
     ),
     "inverse_dynamics": (
-        "setState(q, u) [q, u into the State, realize Velocity] + computeInverseDynamics(qdd) "
-        "(gravity body forces + calcResidualForceIgnoringConstraints)",
+        "setState(q, u) [forward kinematics, body velocities and bias accelerations] + "
+        "computeInverseDynamics(qdd) (recursive Newton-Euler with gravity)",
         "Model.inverse_dynamics(q, u, qdd) -> (nu,) numpy array",
         "setQ; setU; InverseDynamicsSolver.solve(s, Vector(qdd)) (realizes Dynamics, gravity only, "
         "calcResidualForceIgnoringConstraints)",
+    ),
+    "forward_dynamics": (
+        "setState(q, u) + computeForwardDynamics(tau = 0) (one RNEA for b + g, mass matrix by "
+        "the CRBA, its sparse L^T D L factorization and solve)",
+        "Model.forward_dynamics(q, u, zeros) -> (nu,) numpy array",
+        "setQ; setU; Model.realizeAcceleration(s) (Simbody's O(n) articulated-body forward "
+        "dynamics, gravity only); s.getUDot()",
     ),
 }
 
@@ -507,6 +527,10 @@ def main(argv=None) -> int:
             model.inverse_dynamics,
             [(Q[k].copy(), U[k].copy(), A[k].copy()) for k in range(P)],
         ),
+        "forward_dynamics": (
+            model.forward_dynamics,
+            [(Q[k].copy(), U[k].copy(), np.zeros(model.nu)) for k in range(P)],
+        ),
     }
 
     # The three columns are timed in alternating rounds, (c) (a) (b), so that a busy spell of the
@@ -571,7 +595,22 @@ def main(argv=None) -> int:
                 "com_jacobian": model.center_of_mass_jacobian(q),
                 "station_jacobian": model.station_jacobian(q, body, station),
                 "inverse_dynamics": model.inverse_dynamics(q, u, qdd),
+                "forward_dynamics": model.forward_dynamics(q, u, np.zeros(model.nu)),
             }
+            # Forward dynamics is ill-conditioned at extreme poses (cond(M) up to ~1e9 here): the
+            # two tools' qdd differ by about eps cond(M) |qdd|; both solve M qdd + b + g = 0 to
+            # rounding, which the residuals of the equations of motion (neuromech's ID) show.
+            ev = np.linalg.eigvalsh(model.mass_matrix(q))
+            fd_os = np.asarray(res["forward_dynamics"][k])
+            fdr = diffs.setdefault("_fd_residual", {"neuromech": 0.0, "opensim": 0.0, "cond": 0.0})
+            fdr["neuromech"] = max(
+                fdr["neuromech"],
+                float(np.max(np.abs(model.inverse_dynamics(q, u, ours["forward_dynamics"])))),
+            )
+            fdr["opensim"] = max(
+                fdr["opensim"], float(np.max(np.abs(model.inverse_dynamics(q, u, fd_os))))
+            )
+            fdr["cond"] = max(fdr["cond"], float(ev.max() / ev.min()))
             for key, val in ours.items():
                 ref = np.asarray(res[key][k])
                 if key == "marker_positions":
@@ -591,12 +630,14 @@ def main(argv=None) -> int:
         "com_jacobian": "m",
         "station_jacobian": "m",
         "inverse_dynamics": "N m",
+        "forward_dynamics": "1/s^2",
     }
     w = 26
     print()
     print("median time per call in microseconds [interquartile range]; every call sets the state")
-    print("and realizes. c/a, c/b: OpenSim / neuromech, median over rounds of the ratio of the")
-    print("round medians (the columns alternate within each round)")
+    print("(neuromech: its own forward kinematics; OpenSim: realize). c/a, c/b: OpenSim/neuromech,")
+    print("median over rounds of the ratio of the round medians (the columns alternate within each")
+    print("round)")
     hdr = (
         f"{'quantity':<{w}} {'(a) C++ kernel':>20} {'(b) neuromech Python':>20} "
         f"{'(c) OpenSim Python':>20} {'c/a':>5} {'c/b':>5}  max|nm-OpenSim|"
@@ -633,9 +674,22 @@ def main(argv=None) -> int:
             "includes": dict(zip(("a", "b", "c"), INCLUDES[key])),
         }
     print(rule)
-    print(line("only set q, realize Pos", a["set_position"], None, c.get("set_position")))
-    print(line("only set q,u, realize Vel", a["set_state"], None, c.get("set_state")))
+    print(line("only set q (position kin.)", a["set_position"], None, c.get("set_position")))
+    print(line("only set q,u (velocity kin.)", a["set_state"], None, c.get("set_state")))
+    for key, label in (
+        ("bias_and_gravity", "b + g (C++ only)"),
+        ("frame_jacobian", f"frame Jacobian ({body}, C++)"),
+    ):
+        if key in a:
+            print(line(label, a[key], None, None))
     print(line("timer overhead", a["timer_overhead"], b["timer_overhead"], c.get("timer_overhead")))
+    if "_fd_residual" in diffs:
+        fdr = diffs["_fd_residual"]
+        print(
+            f"forward dynamics: max cond(M) {fdr['cond']:.1e} at these poses; residual "
+            f"max|M qdd + b + g| {fdr['neuromech']:.1e} N m for neuromech's qdd, "
+            f"{fdr['opensim']:.1e} N m for OpenSim's"
+        )
 
     def para(text, indent):
         print(textwrap.fill(text, 100, initial_indent=indent, subsequent_indent=indent + "    "))
@@ -651,7 +705,8 @@ def main(argv=None) -> int:
         "per call with time.perf_counter_ns, gc disabled. The columns alternate in rounds "
         "((c) (a) (b)), each round starting with an uncounted warm-up sweep; samples are pooled. "
         "'timer overhead' is an empty call timed the same way (it is inside every sample). "
-        "'only set ...' rows time the state setting and realization alone.",
+        "'only set ...' rows time the state setting alone (neuromech: forward kinematics of its "
+        "rigid-body tree; OpenSim: setQ/setU and realize Position/Velocity).",
         "  ",
     )
     if os_out:
@@ -707,6 +762,7 @@ def main(argv=None) -> int:
         "python_calls": b,
         "opensim_calls": c,
         "opensim_notes": os_out["notes"] if os_out else None,
+        "forward_dynamics_residuals": diffs.get("_fd_residual"),
         "wall_s": wall,
     }
     out_path.write_text(json.dumps(result, indent=1))

@@ -1,12 +1,12 @@
 // Benchmark entry point: the multibody kernels timed in a tight C++ loop (no Python in the loop),
 // for bench/bench_multibody.py. Each timed call sets the state (q, or q and u) in a Data workspace,
-// which realizes Simbody's Position (or Velocity) stage, and then computes one quantity, exactly as
-// the Python Model methods do but without argument conversion and result copies.
+// which runs neuromech's forward kinematics on the Model's RigidBodyTree (positions, or positions
+// and velocities), and then computes one quantity, exactly as the Python Model methods do but
+// without argument conversion and result copies. Nothing in the loop calls Simbody.
+#include <Simbody.h>
 #include <pybind11/eigen.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
-
-#include <Simbody.h>
 
 #include <algorithm>
 #include <chrono>
@@ -50,9 +50,9 @@ py::dict summarize(std::vector<double> ns, bool keepSamples) {
     return d;
 }
 
-py::dict benchMultibody(const py::object& modelOrSpec, const RowMat& Q, const RowMat& U, int repeats,
-                        const std::optional<RowMat>& QDD, const std::string& stationBody,
-                        bool keepSamples) {
+py::dict benchMultibody(const py::object& modelOrSpec, const RowMat& Q, const RowMat& U,
+                        int repeats, const std::optional<RowMat>& QDD,
+                        const std::string& stationBody, bool keepSamples) {
     // The Python Model keeps its C++ model private to bind_multibody.cpp; an identical one is
     // built here from its spec (building is deterministic), with a Data workspace of its own.
     const ModelSpec spec = py::isinstance<ModelSpec>(modelOrSpec)
@@ -77,11 +77,12 @@ py::dict benchMultibody(const py::object& modelOrSpec, const RowMat& Q, const Ro
     RowMat A = RowMat::Zero(P, nu);
     if (QDD) {
         if (QDD->rows() != P || QDD->cols() != nu)
-            fail("qdd_matrix has shape (", QDD->rows(), ", ", QDD->cols(), "); expected (", P,
-                 ", ", nu, ")");
+            fail("qdd_matrix has shape (", QDD->rows(), ", ", QDD->cols(), "); expected (", P, ", ",
+                 nu, ")");
         A = *QDD;
     }
     const int body = m.bodyIndex(stationBody);
+    const Eigen::VectorXd zeroTau = Eigen::VectorXd::Zero(nu);
     const Eigen::Vector3d station = m.bodyMassCenter(body);
 
     // Poses as contiguous column vectors so the loop only calls the kernels.
@@ -91,7 +92,7 @@ py::dict benchMultibody(const py::object& modelOrSpec, const RowMat& Q, const Ro
         us[k] = U.row(k).transpose();
         as[k] = A.row(k).transpose();
     }
-    Eigen::MatrixXd J(3, nu);
+    Eigen::MatrixXd J(3, nu), J6(6, nu);
     double sink = 0.0;  // results are read so that nothing is optimized away
 
     struct Kernel {
@@ -102,30 +103,54 @@ py::dict benchMultibody(const py::object& modelOrSpec, const RowMat& Q, const Ro
         {"timer_overhead", [&](long) {}},
         {"set_position", [&](long k) { setPosition(m, d, qs[k]); }},
         {"set_state", [&](long k) { setState(m, d, qs[k], us[k]); }},
-        {"mass_matrix", [&](long k) {
+        {"mass_matrix",
+         [&](long k) {
              setPosition(m, d, qs[k]);
              computeMassMatrix(m, d);
              sink += d.M(0, 0);
          }},
-        {"marker_positions", [&](long k) {
+        {"marker_positions",
+         [&](long k) {
              setPosition(m, d, qs[k]);
              computeMarkerPositions(m, d);
              sink += d.markers(0, 0);
          }},
-        {"com_jacobian", [&](long k) {
+        {"com_jacobian",
+         [&](long k) {
              setPosition(m, d, qs[k]);
              computeCenterOfMass(m, d);
              sink += d.comJacobian(0, 0);
          }},
-        {"station_jacobian", [&](long k) {
+        {"station_jacobian",
+         [&](long k) {
              setPosition(m, d, qs[k]);
              calcStationJacobian(m, d, body, station, J);
              sink += J(0, 0);
          }},
-        {"inverse_dynamics", [&](long k) {
+        {"inverse_dynamics",
+         [&](long k) {
              setState(m, d, qs[k], us[k]);
              computeInverseDynamics(m, d, as[k]);
              sink += d.tau[0];
+         }},
+        {"forward_dynamics",
+         [&](long k) {
+             setState(m, d, qs[k], us[k]);
+             computeForwardDynamics(m, d, zeroTau);
+             sink += d.qdd[0];
+         }},
+        {"bias_and_gravity",
+         [&](long k) {
+             setState(m, d, qs[k], us[k]);
+             computeBias(m, d);
+             computeGravity(m, d);
+             sink += d.bias[0] + d.gravity[0];
+         }},
+        {"frame_jacobian",
+         [&](long k) {
+             setPosition(m, d, qs[k]);
+             calcFrameJacobian(m, d, body, J6);
+             sink += J6(0, 0);
          }},
     };
 
@@ -142,8 +167,8 @@ py::dict benchMultibody(const py::object& modelOrSpec, const RowMat& Q, const Ro
                     const auto t0 = Clock::now();
                     kernels[i].call(k);
                     const auto t1 = Clock::now();
-                    ns[i].push_back(
-                        static_cast<double>(std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count()));
+                    ns[i].push_back(static_cast<double>(
+                        std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count()));
                 }
     }
 
@@ -181,5 +206,7 @@ void bindBench(py::module_& m) {
           "pose is visited `repeats` times after one warm-up sweep. Returns {'kernels': {name: "
           "{'median_ns', 'q25_ns', 'q75_ns', 'min_ns', 'count'}}, ...} for timer_overhead, "
           "set_position, set_state, mass_matrix, marker_positions, com_jacobian, "
-          "station_jacobian (mass center of `station_body`) and inverse_dynamics.");
+          "station_jacobian (mass center of `station_body`), inverse_dynamics, "
+          "forward_dynamics (tau = 0: gravity and velocity terms only), bias_and_gravity and "
+          "frame_jacobian (of `station_body`).");
 }

@@ -71,7 +71,9 @@ def _compare(path: Path, label: str) -> dict[str, float]:
     length = np.array([paths.lengths(model, qq) for qq in q])
     speed = np.array([paths.speeds(model, qq, uu) for qq, uu in zip(q, u)])
     moment = np.array([paths.moment_arms(model, qq) for qq in q])
-    points = np.array([[len(paths.active_points(model, qq, i)) for i in range(len(paths))] for qq in q])
+    points = np.array(
+        [[len(paths.active_points(model, qq, i)) for i in range(len(paths))] for qq in q]
+    )
 
     ref = run_path_oracle(
         {"model": str(path), "coordinates": list(model.coordinate_names), "q": q, "u": u}
@@ -90,15 +92,21 @@ def _compare(path: Path, label: str) -> dict[str, float]:
     bad_points = [
         (names[i], int(k)) for k, i in zip(*np.nonzero(points != ref["num_points"][:, idx]))
     ]
-    assert not bad_points, f"{label}: current-path sizes differ from OpenSim's at (muscle, pose) {bad_points[:5]}"
+    assert not bad_points, (
+        f"{label}: current-path sizes differ from OpenSim's at (muscle, pose) {bad_points[:5]}"
+    )
 
     def worst(a: np.ndarray, b: np.ndarray) -> str:
         e = np.abs(a - b).reshape(a.shape[0], a.shape[1], -1).max(axis=2)
         k, i = np.unravel_index(int(np.argmax(e)), e.shape)
         return f"{names[i]} at pose {k} (q = {q[k].round(4).tolist()})"
 
-    assert errors["length"] < LENGTH_TOL, f"{label}: length error {errors['length']:.3g} m, worst {worst(length, ref['length'][:, idx])}"
-    assert errors["speed"] < SPEED_TOL, f"{label}: speed error {errors['speed']:.3g} m/s, worst {worst(speed, ref['speed'][:, idx])}"
+    assert errors["length"] < LENGTH_TOL, (
+        f"{label}: length error {errors['length']:.3g} m, worst {worst(length, ref['length'][:, idx])}"
+    )
+    assert errors["speed"] < SPEED_TOL, (
+        f"{label}: speed error {errors['speed']:.3g} m/s, worst {worst(speed, ref['speed'][:, idx])}"
+    )
     assert errors["moment arm"] < MOMENT_ARM_TOL, (
         f"{label}: moment-arm error {errors['moment arm']:.3g}, worst "
         f"{worst(moment, ref['moment_arm'][:, idx])}"
@@ -175,7 +183,15 @@ def _variant(src: str, which: str) -> str:
     raise ValueError(which)
 
 
-VARIANTS = ["spheres", "spheres_unconstrained", "midpoint", "axial", "quadrants", "quadrants2", "inactive"]
+VARIANTS = [
+    "spheres",
+    "spheres_unconstrained",
+    "midpoint",
+    "axial",
+    "quadrants",
+    "quadrants2",
+    "inactive",
+]
 
 
 @pytest.mark.parametrize("which", VARIANTS)
@@ -230,7 +246,9 @@ def test_unsupported_wrap_object_types(opensim_data: Path) -> None:
         src,
         flags=re.S,
     )
-    with pytest.raises(ValueError, match=r"muscle 'TRIlong'.*WrapDoubleCylinderObst.*'TRI'.*unsupported"):
+    with pytest.raises(
+        ValueError, match=r"muscle 'TRIlong'.*WrapDoubleCylinderObst.*'TRI'.*unsupported"
+    ):
         _paths_of(obst)
 
 
@@ -241,7 +259,13 @@ def test_bad_wrap_properties(opensim_data: Path) -> None:
     with pytest.raises(ValueError, match=r"'BIClonghh'.*dimensions"):
         _paths_of(_set(src, "WrapEllipsoid", "BIClonghh", "dimensions", "0.025 0 0.02"))
     with pytest.raises(ValueError, match=r"muscle 'BIClong'.*method 'shortest'"):
-        _paths_of(re.sub(r"<method>hybrid</method>(\s*<!--[^>]*-->\s*<range>2 3</range>)", r"<method>shortest</method>\1", src))
+        _paths_of(
+            re.sub(
+                r"<method>hybrid</method>(\s*<!--[^>]*-->\s*<range>2 3</range>)",
+                r"<method>shortest</method>\1",
+                src,
+            )
+        )
     with pytest.raises(ValueError, match=r"muscle 'BIClong'.*range \(2, 30\)"):
         _paths_of(src.replace("<range>2 3</range>", "<range>2 30</range>"))
 
@@ -253,7 +277,9 @@ def teardown_module() -> None:
     models = sorted({m for m, _ in ERRORS})
     lines = ["| model | length [m] | speed [m/s] | moment arm [m] |", "|---|---|---|---|"]
     for m in models:
-        cells = [f"{ERRORS.get((m, k), float('nan')):.1e}" for k in ("length", "speed", "moment arm")]
+        cells = [
+            f"{ERRORS.get((m, k), float('nan')):.1e}" for k in ("length", "speed", "moment arm")
+        ]
         lines.append(f"| {m} | " + " | ".join(cells) + " |")
     with open(table, "a") as f:
         f.write("\n".join(lines) + "\n")

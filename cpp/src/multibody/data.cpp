@@ -4,11 +4,30 @@
 
 namespace neuromech {
 
-Data::Data(const Model& model) {
+SimbodyState::SimbodyState(const Model& model, const Eigen::VectorXd& q, const Eigen::VectorXd& u)
+    : model_(&model), state_(model.defaultState()), q_(q), u_(u), dirty_(true), velocity_(true) {}
+
+void SimbodyState::set(const Eigen::VectorXd& q, const Eigen::VectorXd* u) {
+    q_ = q;  // sizes fixed at construction: no allocation
+    velocity_ = u != nullptr;
+    if (u) u_ = *u;
+    dirty_ = true;
+}
+
+void SimbodyState::sync() const {
+    SimTK::Vector& sq = state_.updQ();
+    for (int i = 0; i < model_->nq(); ++i) sq[model_->stateQIndex(i)] = q_[i];
+    SimTK::Vector& su = state_.updU();
+    for (int i = 0; i < model_->nu(); ++i) su[i] = u_[i];
+    model_->system().realize(state_, velocity_ ? SimTK::Stage::Velocity : SimTK::Stage::Position);
+    dirty_ = false;
+}
+
+Data::Data(const Model& model) : tree(model.tree()) {
     const int nu = model.nu(), nb = model.numBodies();
-    state = model.defaultState();
     q = model.defaultQ();
     u = model.defaultU();
+    state = SimbodyState(model, q, u);
     M.setZero(nu, nu);
     bias.setZero(nu);
     gravity.setZero(nu);
@@ -19,26 +38,16 @@ Data::Data(const Model& model) {
     comVelocity.setZero();
     comJdotU.setZero();
     comJacobian.setZero(3, nu);
-    sbMobForces.resize(nu);
-    sbMobForces = 0;
-    sbUdot.resize(nu);
-    sbResidual.resize(nu);
+    bodyForces.setZero(nb, 6);
+    generalizedForces.setZero(nu);
+    scratch.setZero(nu);
     sbTmp.resize(nu);
+    sbTmp = 0;
     sbBodyForces.resize(model.matter().getNumBodies());
-    sbGravityForces.resize(model.matter().getNumBodies());
-    sbM.resize(nu, nu);
-    for (int b = 1; b < nb; ++b) {
-        sbComBodies.push_back(model.mobilizedBody(b).getMobilizedBodyIndex());
-        sbComStations.push_back(SimTK::Vec3(model.bodyMassCenter(b).x(), model.bodyMassCenter(b).y(),
-                                            model.bodyMassCenter(b).z()));
-    }
-    sbJSDotu.resize(static_cast<int>(sbComBodies.size()));
+    sbBodyForces.setToZero();
     // Start at the default pose and speeds.
-    for (int i = 0; i < nu; ++i) {
-        state.updQ()[model.stateQIndex(i)] = q[i];
-        state.updU()[i] = u[i];
-    }
-    model.system().realize(state, SimTK::Stage::Velocity);
+    forwardKinematics(model.tree(), tree, q.data());
+    forwardVelocities(model.tree(), tree, q.data(), u.data());
 }
 
 }  // namespace neuromech

@@ -50,22 +50,31 @@ FunctionSpec FunctionSpec::multiplier(FunctionSpec inner, double scale) {
 
 const char* FunctionSpec::typeName() const {
     switch (type) {
-        case Type::Constant: return "Constant";
-        case Type::Linear: return "LinearFunction";
-        case Type::SimmSpline: return "SimmSpline";
-        case Type::NaturalCubicSpline: return "NaturalCubicSpline";
-        case Type::Polynomial: return "PolynomialFunction";
-        case Type::Multiplier: return "MultiplierFunction";
+        case Type::Constant:
+            return "Constant";
+        case Type::Linear:
+            return "LinearFunction";
+        case Type::SimmSpline:
+            return "SimmSpline";
+        case Type::NaturalCubicSpline:
+            return "NaturalCubicSpline";
+        case Type::Polynomial:
+            return "PolynomialFunction";
+        case Type::Multiplier:
+            return "MultiplierFunction";
     }
     return "?";
 }
 
 void FunctionSpec::validate(const std::string& context) const {
     auto finite = [&](double v, const char* what) {
-        if (!std::isfinite(v)) fail(context, ": ", typeName(), " ", what, " is not finite (", v, ")");
+        if (!std::isfinite(v))
+            fail(context, ": ", typeName(), " ", what, " is not finite (", v, ")");
     };
     switch (type) {
-        case Type::Constant: finite(value, "value"); break;
+        case Type::Constant:
+            finite(value, "value");
+            break;
         case Type::Linear:
             finite(slope, "slope");
             finite(intercept, "intercept");
@@ -156,7 +165,9 @@ void fitFmmSpline(const std::vector<double>& x, const std::vector<double>& y,
 Function1D::Function1D(const FunctionSpec& spec) : type_(spec.type) {
     spec.validate("function");
     switch (spec.type) {
-        case FunctionSpec::Type::Constant: a_ = spec.value; break;
+        case FunctionSpec::Type::Constant:
+            a_ = spec.value;
+            break;
         case FunctionSpec::Type::Linear:
             a_ = spec.slope;
             b_ = spec.intercept;
@@ -167,7 +178,9 @@ Function1D::Function1D(const FunctionSpec& spec) : type_(spec.type) {
             y_ = spec.y;
             fitFmmSpline(x_, y_, b1_, c_, d_);
             break;
-        case FunctionSpec::Type::Polynomial: coeffs_ = spec.coeffs; break;
+        case FunctionSpec::Type::Polynomial:
+            coeffs_ = spec.coeffs;
+            break;
         case FunctionSpec::Type::Multiplier:
             a_ = spec.scale;
             inner_ = std::make_shared<Function1D>(*spec.inner);
@@ -208,25 +221,106 @@ double Function1D::splineValue(double x, int order) const {
     }
     const double dx = x - x_[k];
     switch (order) {
-        case 0: return y_[k] + dx * (b1_[k] + dx * (c_[k] + dx * d_[k]));
-        case 1: return b1_[k] + dx * (2.0 * c_[k] + 3.0 * dx * d_[k]);
-        case 2: return 2.0 * c_[k] + 6.0 * dx * d_[k];
-        default: return 6.0 * d_[k];
+        case 0:
+            return y_[k] + dx * (b1_[k] + dx * (c_[k] + dx * d_[k]));
+        case 1:
+            return b1_[k] + dx * (2.0 * c_[k] + 3.0 * dx * d_[k]);
+        case 2:
+            return 2.0 * c_[k] + 6.0 * dx * d_[k];
+        default:
+            return 6.0 * d_[k];
     }
+}
+
+void Function1D::splineEvaluate(double x, double out[3]) const {
+    // The branches of splineValue(), evaluated once for orders 0, 1 and 2.
+    const int n = static_cast<int>(x_.size());
+    const double roundoff = 2e-13;
+    if (x < x_[0]) {
+        out[0] = y_[0] + (x - x_[0]) * b1_[0];
+        out[1] = b1_[0];
+        out[2] = 0.0;
+        return;
+    }
+    if (x > x_[n - 1]) {
+        out[0] = y_[n - 1] + (x - x_[n - 1]) * b1_[n - 1];
+        out[1] = b1_[n - 1];
+        out[2] = 0.0;
+        return;
+    }
+    int k = 0;
+    if (std::abs(x - x_[0]) <= roundoff) {
+        out[0] = y_[0];
+        out[1] = b1_[0];
+        out[2] = 2.0 * c_[0];
+        return;
+    } else if (std::abs(x - x_[n - 1]) <= roundoff) {
+        out[0] = y_[n - 1];
+        out[1] = b1_[n - 1];
+        out[2] = 2.0 * c_[n - 1];
+        return;
+    } else if (n >= 3) {
+        int lo = 0, hi = n;
+        while (true) {
+            k = (lo + hi) / 2;
+            if (x < x_[k])
+                hi = k;
+            else if (x > x_[k + 1])
+                lo = k;
+            else
+                break;
+        }
+    }
+    const double dx = x - x_[k];
+    out[0] = y_[k] + dx * (b1_[k] + dx * (c_[k] + dx * d_[k]));
+    out[1] = b1_[k] + dx * (2.0 * c_[k] + 3.0 * dx * d_[k]);
+    out[2] = 2.0 * c_[k] + 6.0 * dx * d_[k];
+}
+
+void Function1D::evaluate(double x, double out[3]) const {
+    switch (type_) {
+        case FunctionSpec::Type::Constant:
+            out[0] = a_;
+            out[1] = out[2] = 0.0;
+            return;
+        case FunctionSpec::Type::Linear:
+            out[0] = a_ * x + b_;
+            out[1] = a_;
+            out[2] = 0.0;
+            return;
+        case FunctionSpec::Type::SimmSpline:
+        case FunctionSpec::Type::NaturalCubicSpline:
+            splineEvaluate(x, out);
+            return;
+        case FunctionSpec::Type::Polynomial:
+            out[0] = value(x);
+            out[1] = derivative(x, 1);
+            out[2] = derivative(x, 2);
+            return;
+        case FunctionSpec::Type::Multiplier:
+            inner_->evaluate(x, out);
+            for (int i = 0; i < 3; ++i) out[i] *= a_;
+            return;
+    }
+    out[0] = out[1] = out[2] = 0.0;
 }
 
 double Function1D::value(double x) const {
     switch (type_) {
-        case FunctionSpec::Type::Constant: return a_;
-        case FunctionSpec::Type::Linear: return a_ * x + b_;
+        case FunctionSpec::Type::Constant:
+            return a_;
+        case FunctionSpec::Type::Linear:
+            return a_ * x + b_;
         case FunctionSpec::Type::SimmSpline:
-        case FunctionSpec::Type::NaturalCubicSpline: return splineValue(x, 0);
+        case FunctionSpec::Type::NaturalCubicSpline:
+            return splineValue(x, 0);
         case FunctionSpec::Type::Polynomial: {
             double v = 0.0;
             for (double c : coeffs_) v = v * x + c;
             return v;
         }
-        case FunctionSpec::Type::Multiplier: return a_ * inner_->value(x);
+        case FunctionSpec::Type::Multiplier:
+            return a_ * inner_->value(x);
     }
     return 0.0;
 }
@@ -234,10 +328,13 @@ double Function1D::value(double x) const {
 double Function1D::derivative(double x, int order) const {
     if (order < 1 || order > 3) fail("derivative order must be 1, 2 or 3, got ", order);
     switch (type_) {
-        case FunctionSpec::Type::Constant: return 0.0;
-        case FunctionSpec::Type::Linear: return order == 1 ? a_ : 0.0;
+        case FunctionSpec::Type::Constant:
+            return 0.0;
+        case FunctionSpec::Type::Linear:
+            return order == 1 ? a_ : 0.0;
         case FunctionSpec::Type::SimmSpline:
-        case FunctionSpec::Type::NaturalCubicSpline: return splineValue(x, order);
+        case FunctionSpec::Type::NaturalCubicSpline:
+            return splineValue(x, order);
         case FunctionSpec::Type::Polynomial: {
             // Differentiate the coefficient list `order` times, then Horner.
             const int deg = static_cast<int>(coeffs_.size()) - 1;
@@ -250,7 +347,8 @@ double Function1D::derivative(double x, int order) const {
             }
             return v;
         }
-        case FunctionSpec::Type::Multiplier: return a_ * inner_->derivative(x, order);
+        case FunctionSpec::Type::Multiplier:
+            return a_ * inner_->derivative(x, order);
     }
     return 0.0;
 }
@@ -258,9 +356,11 @@ double Function1D::derivative(double x, int order) const {
 namespace {
 // Adapts a Function1D to Simbody's Function interface (argument 0 is the coordinate).
 class SimTKAdapter : public SimTK::Function {
-public:
+  public:
     SimTKAdapter(const FunctionSpec& spec, int nargs) : f_(spec), nargs_(nargs) {}
-    double calcValue(const SimTK::Vector& x) const override { return f_.value(nargs_ ? x[0] : 0.0); }
+    double calcValue(const SimTK::Vector& x) const override {
+        return f_.value(nargs_ ? x[0] : 0.0);
+    }
     double calcDerivative(const SimTK::Array_<int>& comps, const SimTK::Vector& x) const override {
         for (int c : comps)
             if (c != 0) return 0.0;
@@ -269,7 +369,7 @@ public:
     int getArgumentSize() const override { return nargs_; }
     int getMaxDerivativeOrder() const override { return 3; }
 
-private:
+  private:
     Function1D f_;
     int nargs_;
 };

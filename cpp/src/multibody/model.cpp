@@ -10,6 +10,7 @@
 
 #include "neuromech/core/error.hpp"
 #include "neuromech/multibody/frame_math.hpp"
+#include "neuromech/multibody/rigid_body_tree.hpp"
 
 namespace neuromech {
 
@@ -18,6 +19,7 @@ struct Model::Impl {
     SimTK::SimbodyMatterSubsystem matter{system};
     std::vector<SimTK::MobilizedBodyIndex> mobods;  // by our body index (0 = ground)
     SimTK::State defaultState;  // realized to Model stage with Euler angles (as OpenSim)
+    RigidBodyTree tree;         // the same bodies and mobilizers for neuromech's own kernels
 };
 
 Model::~Model() = default;
@@ -25,8 +27,8 @@ Model::~Model() = default;
 namespace {
 
 std::string where(const ModelSpec& spec, int line) {
-    std::string s = spec.sourceFile.empty() ? std::string("model '") + spec.name + "'"
-                                            : spec.sourceFile;
+    std::string s =
+        spec.sourceFile.empty() ? std::string("model '") + spec.name + "'" : spec.sourceFile;
     if (line > 0) s += message(":", line);
     return s;
 }
@@ -50,28 +52,58 @@ void validateBody(const ModelSpec& spec, const BodySpec& b) {
     if (ev(0) + ev(1) < ev(2) - tol || ev(0) + ev(2) < ev(1) - tol || ev(1) + ev(2) < ev(0) - tol)
         fail(at, " has principal moments ", ev(0), ", ", ev(1), ", ", ev(2),
              " kg m^2 that violate the triangle inequality of a rigid body");
-    if (b.mass == 0 && ev.maxCoeff() > 0)
-        fail(at, " is massless but has a non-zero inertia");
+    if (b.mass == 0 && ev.maxCoeff() > 0) fail(at, " is massless but has a non-zero inertia");
 }
 
 int expectedCoordinates(const JointSpec& j) {
     switch (j.type) {
-        case JointType::Weld: return 0;
+        case JointType::Weld:
+            return 0;
         case JointType::Pin:
-        case JointType::Slider: return 1;
-        case JointType::Universal: return 2;
+        case JointType::Slider:
+            return 1;
+        case JointType::Universal:
+            return 2;
         case JointType::Ball:
         case JointType::Gimbal:
-        case JointType::Planar: return 3;
-        case JointType::Free: return 6;
-        case JointType::Custom: return -1;
+        case JointType::Planar:
+            return 3;
+        case JointType::Free:
+            return 6;
+        case JointType::Custom:
+            return -1;
     }
     return -1;
 }
 
+// The tree's joint model of a spec joint type (the same Simbody mobilizer).
+JointModel jointModelOf(JointType t) {
+    switch (t) {
+        case JointType::Weld:
+            return JointModel::Weld;
+        case JointType::Pin:
+            return JointModel::Pin;
+        case JointType::Slider:
+            return JointModel::Slider;
+        case JointType::Ball:
+            return JointModel::Ball;
+        case JointType::Free:
+            return JointModel::Free;
+        case JointType::Universal:
+            return JointModel::Universal;
+        case JointType::Planar:
+            return JointModel::Planar;
+        case JointType::Gimbal:
+            return JointModel::Gimbal;
+        case JointType::Custom:
+            return JointModel::Custom;
+    }
+    return JointModel::Weld;
+}
+
 // Constraint function x0 - f(x1): OpenSim's CoordinateCouplerConstraint residual.
 class CouplerResidual : public SimTK::Function {
-public:
+  public:
     explicit CouplerResidual(const FunctionSpec& f) : f_(f) {}
     double calcValue(const SimTK::Vector& x) const override { return x[0] - f_.value(x[1]); }
     double calcDerivative(const SimTK::Array_<int>& c, const SimTK::Vector& x) const override {
@@ -83,7 +115,7 @@ public:
     int getArgumentSize() const override { return 2; }
     int getMaxDerivativeOrder() const override { return 3; }
 
-private:
+  private:
     Function1D f_;
 };
 
@@ -143,8 +175,8 @@ std::shared_ptr<const Model> Model::build(const ModelSpec& spec) {
             for (int a = 0; a < 6; ++a) {
                 const TransformAxisSpec& ax = j.spatialTransform[a];
                 if (ax.coordinates.size() > 1)
-                    fail(where(spec, j.line), ": ", at, " transform axis ", a,
-                         " depends on ", ax.coordinates.size(),
+                    fail(where(spec, j.line), ": ", at, " transform axis ", a, " depends on ",
+                         ax.coordinates.size(),
                          " coordinates; only single-coordinate functions are supported");
                 for (const auto& c : ax.coordinates) {
                     bool found = false;
@@ -154,7 +186,8 @@ std::shared_ptr<const Model> Model::build(const ModelSpec& spec) {
                              " uses coordinate '", c, "', which the joint does not define");
                 }
                 if (!ax.axis.allFinite() || ax.axis.norm() < 1e-12)
-                    fail(where(spec, j.line), ": ", at, " transform axis ", a, " is not a valid axis");
+                    fail(where(spec, j.line), ": ", at, " transform axis ", a,
+                         " is not a valid axis");
                 ax.function.validate(where(spec, j.line) + ": " + at + " transform axis " +
                                      std::to_string(a));
             }
@@ -169,7 +202,8 @@ std::shared_ptr<const Model> Model::build(const ModelSpec& spec) {
             }
         }
         for (const CoordinateSpec& c : j.coordinates) {
-            if (c.name.empty()) fail(where(spec, c.line), ": ", at, " has a coordinate with no name");
+            if (c.name.empty())
+                fail(where(spec, c.line), ": ", at, " has a coordinate with no name");
             if (!coordSeen.insert(c.name).second)
                 fail(where(spec, c.line), ": duplicate coordinate name '", c.name, "'");
             if (!std::isfinite(c.defaultValue) || !std::isfinite(c.defaultSpeed))
@@ -183,7 +217,7 @@ std::shared_ptr<const Model> Model::build(const ModelSpec& spec) {
     // Tree topology: every body reached from ground exactly once.
     std::vector<int> attached(nb + 1, -1);  // joint that attaches each body
     attached[0] = -2;
-    std::vector<int> order;                 // joints in build order
+    std::vector<int> order;  // joints in build order
     std::vector<bool> reversedTopo(spec.joints.size(), false), used(spec.joints.size(), false);
     bool progress = true;
     while (progress) {
@@ -215,7 +249,10 @@ std::shared_ptr<const Model> Model::build(const ModelSpec& spec) {
             fail(where(spec, spec.joints[k].line), ": joint '", spec.joints[k].name,
                  "' is not connected to ground");
 
-    // Build mobilized bodies in tree order.
+    // Build mobilized bodies in tree order, and the same tree for neuromech's kernels.
+    int numCoordinates = 0;
+    for (const JointSpec& j : spec.joints) numCoordinates += static_cast<int>(j.coordinates.size());
+    impl.tree = RigidBodyTree(nb + 1, numCoordinates, spec.gravity);
     std::vector<std::pair<SimTK::MobilizedBodyIndex, int>> coordMobod;  // per coordinate: mobility
     impl.mobods.assign(nb + 1, SimTK::MobilizedBodyIndex());
     impl.mobods[0] = SimTK::GroundIndex;
@@ -224,30 +261,57 @@ std::shared_ptr<const Model> Model::build(const ModelSpec& spec) {
         const SimTK::Vec3 com(bs.massCenter.x(), bs.massCenter.y(), bs.massCenter.z());
         SimTK::Inertia Icom(SimTK::Vec3(bs.inertia[0], bs.inertia[1], bs.inertia[2]),
                             SimTK::Vec3(bs.inertia[3], bs.inertia[4], bs.inertia[5]));
-        return SimTK::Body::Rigid(SimTK::MassProperties(bs.mass, com, Icom.shiftFromMassCenter(-com, bs.mass)));
+        return SimTK::Body::Rigid(
+            SimTK::MassProperties(bs.mass, com, Icom.shiftFromMassCenter(-com, bs.mass)));
     };
     for (int k : order) {
         const JointSpec& j = spec.joints[k];
         const bool rev = reversedTopo[k];
         const int pb = m->bodyIndex_[j.parentFrame.body], cb = m->bodyIndex_[j.childFrame.body];
         const int inbBody = reversedTopo[k] ? cb : pb, outBody = reversedTopo[k] ? pb : cb;
-        SimTK::Transform X_inb = toSimTK(frameTransform(reversedTopo[k] ? j.childFrame : j.parentFrame));
-        SimTK::Transform X_out = toSimTK(frameTransform(reversedTopo[k] ? j.parentFrame : j.childFrame));
+        SimTK::Transform X_inb =
+            toSimTK(frameTransform(reversedTopo[k] ? j.childFrame : j.parentFrame));
+        SimTK::Transform X_out =
+            toSimTK(frameTransform(reversedTopo[k] ? j.parentFrame : j.childFrame));
         SimTK::MobilizedBody& inb = impl.matter.updMobilizedBody(impl.mobods[inbBody]);
         const SimTK::Body::Rigid body = rigidBody(outBody);
         const auto dir = rev ? SimTK::MobilizedBody::Reverse : SimTK::MobilizedBody::Forward;
         SimTK::MobilizedBodyIndex idx;
         switch (j.type) {
-            case JointType::Weld: idx = SimTK::MobilizedBody::Weld(inb, X_inb, body, X_out).getMobilizedBodyIndex(); break;
-            case JointType::Pin: idx = SimTK::MobilizedBody::Pin(inb, X_inb, body, X_out, dir).getMobilizedBodyIndex(); break;
-            case JointType::Slider: idx = SimTK::MobilizedBody::Slider(inb, X_inb, body, X_out, dir).getMobilizedBodyIndex(); break;
-            case JointType::Ball: idx = SimTK::MobilizedBody::Ball(inb, X_inb, body, X_out, dir).getMobilizedBodyIndex(); break;
-            case JointType::Free: idx = SimTK::MobilizedBody::Free(inb, X_inb, body, X_out, dir).getMobilizedBodyIndex(); break;
-            case JointType::Universal: idx = SimTK::MobilizedBody::Universal(inb, X_inb, body, X_out, dir).getMobilizedBodyIndex(); break;
-            case JointType::Planar: idx = SimTK::MobilizedBody::Planar(inb, X_inb, body, X_out, dir).getMobilizedBodyIndex(); break;
-            case JointType::Gimbal: idx = SimTK::MobilizedBody::Gimbal(inb, X_inb, body, X_out, dir).getMobilizedBodyIndex(); break;
+            case JointType::Weld:
+                idx = SimTK::MobilizedBody::Weld(inb, X_inb, body, X_out).getMobilizedBodyIndex();
+                break;
+            case JointType::Pin:
+                idx =
+                    SimTK::MobilizedBody::Pin(inb, X_inb, body, X_out, dir).getMobilizedBodyIndex();
+                break;
+            case JointType::Slider:
+                idx = SimTK::MobilizedBody::Slider(inb, X_inb, body, X_out, dir)
+                          .getMobilizedBodyIndex();
+                break;
+            case JointType::Ball:
+                idx = SimTK::MobilizedBody::Ball(inb, X_inb, body, X_out, dir)
+                          .getMobilizedBodyIndex();
+                break;
+            case JointType::Free:
+                idx = SimTK::MobilizedBody::Free(inb, X_inb, body, X_out, dir)
+                          .getMobilizedBodyIndex();
+                break;
+            case JointType::Universal:
+                idx = SimTK::MobilizedBody::Universal(inb, X_inb, body, X_out, dir)
+                          .getMobilizedBodyIndex();
+                break;
+            case JointType::Planar:
+                idx = SimTK::MobilizedBody::Planar(inb, X_inb, body, X_out, dir)
+                          .getMobilizedBodyIndex();
+                break;
+            case JointType::Gimbal:
+                idx = SimTK::MobilizedBody::Gimbal(inb, X_inb, body, X_out, dir)
+                          .getMobilizedBodyIndex();
+                break;
             case JointType::Custom: {
-                // OpenSim CustomJoint: Simbody FunctionBased mobilizer, 3 rotations then 3 translations.
+                // OpenSim CustomJoint: Simbody FunctionBased mobilizer, 3 rotations then 3
+                // translations.
                 std::vector<const SimTK::Function*> fns(6);
                 std::vector<std::vector<int>> idxs(6);
                 std::vector<SimTK::Vec3> axes(6);
@@ -255,7 +319,8 @@ std::shared_ptr<const Model> Model::build(const ModelSpec& spec) {
                     const TransformAxisSpec& ax = j.spatialTransform[a];
                     for (const auto& cn : ax.coordinates)
                         for (size_t ci = 0; ci < j.coordinates.size(); ++ci)
-                            if (j.coordinates[ci].name == cn) idxs[a].push_back(static_cast<int>(ci));
+                            if (j.coordinates[ci].name == cn)
+                                idxs[a].push_back(static_cast<int>(ci));
                     fns[a] = makeSimTKFunction(ax.function, static_cast<int>(idxs[a].size()));
                     axes[a] = SimTK::Vec3(ax.axis.x(), ax.axis.y(), ax.axis.z());
                 }
@@ -263,14 +328,46 @@ std::shared_ptr<const Model> Model::build(const ModelSpec& spec) {
                 SimTK::Array_<SimTK::Array_<int>> sidx;
                 for (auto& v : idxs) sidx.push_back(SimTK::Array_<int>(v));
                 SimTK::Array_<SimTK::Vec3> saxes(axes);
-                idx = SimTK::MobilizedBody::FunctionBased(
-                          inb, X_inb, body, X_out, static_cast<int>(j.coordinates.size()), sfns,
-                          sidx, saxes, dir)
+                idx = SimTK::MobilizedBody::FunctionBased(inb, X_inb, body, X_out,
+                                                          static_cast<int>(j.coordinates.size()),
+                                                          sfns, sidx, saxes, dir)
                           .getMobilizedBodyIndex();
                 break;
             }
         }
         impl.mobods[outBody] = idx;
+        {
+            TreeJoint tj;
+            tj.body = outBody;
+            tj.parent = inbBody;
+            tj.reversed = rev;
+            tj.uStart = static_cast<int>(m->coordNames_.size());
+            tj.nu = static_cast<int>(j.coordinates.size());
+            const Eigen::Isometry3d X_PF = frameTransform(rev ? j.childFrame : j.parentFrame);
+            const Eigen::Isometry3d X_BM = frameTransform(rev ? j.parentFrame : j.childFrame);
+            tj.R_PF = X_PF.linear();
+            tj.p_PF = X_PF.translation();
+            tj.R_MB = X_BM.linear().transpose();
+            tj.p_MB = -(tj.R_MB * X_BM.translation());
+            const BodySpec& bs = spec.bodies[outBody - 1];
+            tj.mass = bs.mass;
+            tj.com = bs.massCenter;
+            tj.inertiaCom = inertiaMatrix(bs.inertia);
+            tj.type = jointModelOf(j.type);
+            if (j.type == JointType::Custom) {
+                for (int a = 0; a < 6; ++a) {
+                    const TransformAxisSpec& ax = j.spatialTransform[a];
+                    tj.functions[a] = Function1D(ax.function);
+                    for (const auto& cn : ax.coordinates)
+                        for (size_t ci = 0; ci < j.coordinates.size(); ++ci)
+                            if (j.coordinates[ci].name == cn)
+                                tj.coordinate[a] = static_cast<int>(ci);
+                    // Simbody normalizes the axes (FunctionBasedImpl: Arot, Atrans).
+                    (a < 3 ? tj.axesRot : tj.axesTrans).col(a % 3) = ax.axis.normalized();
+                }
+            }
+            impl.tree.addJoint(std::move(tj));
+        }
         for (size_t ci = 0; ci < j.coordinates.size(); ++ci)
             coordMobod.emplace_back(idx, static_cast<int>(ci));
         for (const CoordinateSpec& c : j.coordinates) {
@@ -280,6 +377,8 @@ std::shared_ptr<const Model> Model::build(const ModelSpec& spec) {
         }
     }
 
+    impl.tree.finalize();
+
     // Coordinate couplers: q_dep - f(q_indep) = 0.
     auto coordLocation = [&](const std::string& name, const CouplerSpec& cs) {
         for (int k : order) {
@@ -288,7 +387,8 @@ std::shared_ptr<const Model> Model::build(const ModelSpec& spec) {
                 if (j.coordinates[ci].name == name) {
                     const int b = reversedTopo[k] ? m->bodyIndex_[j.parentFrame.body]
                                                   : m->bodyIndex_[j.childFrame.body];
-                    return std::make_pair(impl.mobods[b], SimTK::MobilizerQIndex(static_cast<int>(ci)));
+                    return std::make_pair(impl.mobods[b],
+                                          SimTK::MobilizerQIndex(static_cast<int>(ci)));
                 }
         }
         fail(where(spec, cs.line), ": CoordinateCouplerConstraint '", cs.name,
@@ -300,7 +400,8 @@ std::shared_ptr<const Model> Model::build(const ModelSpec& spec) {
             fail(where(spec, cs.line), ": CoordinateCouplerConstraint '", cs.name, "' has ",
                  cs.independentCoordinates.size(),
                  " independent coordinates; only one is supported");
-        cs.function.validate(where(spec, cs.line) + ": CoordinateCouplerConstraint '" + cs.name + "'");
+        cs.function.validate(where(spec, cs.line) + ": CoordinateCouplerConstraint '" + cs.name +
+                             "'");
         SimTK::Array_<SimTK::MobilizedBodyIndex> bodies;
         SimTK::Array_<SimTK::MobilizerQIndex> qs;
         for (const std::string& n : {cs.dependentCoordinate, cs.independentCoordinates[0]}) {
@@ -308,7 +409,8 @@ std::shared_ptr<const Model> Model::build(const ModelSpec& spec) {
             bodies.push_back(loc.first);
             qs.push_back(loc.second);
         }
-        SimTK::Constraint::CoordinateCoupler(impl.matter, new CouplerResidual(cs.function), bodies, qs);
+        SimTK::Constraint::CoordinateCoupler(impl.matter, new CouplerResidual(cs.function), bodies,
+                                             qs);
     }
 
     // Markers.
@@ -397,19 +499,23 @@ int Model::markerIndex(const std::string& name) const {
 }
 
 double Model::bodyMass(int body) const {
-    if (body < 0 || body >= numBodies()) failIndex("body index ", body, " out of range [0, ", numBodies(), ")");
+    if (body < 0 || body >= numBodies())
+        failIndex("body index ", body, " out of range [0, ", numBodies(), ")");
     return body == 0 ? 0.0 : spec_.bodies[body - 1].mass;
 }
 Eigen::Vector3d Model::bodyMassCenter(int body) const {
-    if (body < 0 || body >= numBodies()) failIndex("body index ", body, " out of range [0, ", numBodies(), ")");
+    if (body < 0 || body >= numBodies())
+        failIndex("body index ", body, " out of range [0, ", numBodies(), ")");
     return body == 0 ? Eigen::Vector3d::Zero() : spec_.bodies[body - 1].massCenter;
 }
 
 const SimTK::MultibodySystem& Model::system() const { return impl_->system; }
+const RigidBodyTree& Model::tree() const { return impl_->tree; }
 const SimTK::State& Model::defaultState() const { return impl_->defaultState; }
 const SimTK::SimbodyMatterSubsystem& Model::matter() const { return impl_->matter; }
 const SimTK::MobilizedBody& Model::mobilizedBody(int body) const {
-    if (body < 0 || body >= numBodies()) failIndex("body index ", body, " out of range [0, ", numBodies(), ")");
+    if (body < 0 || body >= numBodies())
+        failIndex("body index ", body, " out of range [0, ", numBodies(), ")");
     return impl_->matter.getMobilizedBody(impl_->mobods[body]);
 }
 
@@ -419,11 +525,12 @@ std::string Model::summary() const {
     if (!spec_.sourceFile.empty()) os << " from " << spec_.sourceFile;
     os << "\n  bodies: " << numBodies() - 1 << " (+ ground), total mass " << totalMass_ << " kg";
     os << "\n  joints: " << spec_.joints.size() << ", coordinates (q): " << nq_;
-    os << "\n  markers: " << spec_.markers.size() << ", forces kept for later modules: "
-       << spec_.forces.size();
+    os << "\n  markers: " << spec_.markers.size()
+       << ", forces kept for later modules: " << spec_.forces.size();
     os << "\n  gravity: [" << spec_.gravity.transpose() << "] m/s^2";
     os << "\n  coordinates:";
-    for (size_t i = 0; i < coordNames_.size(); ++i) os << (i % 6 ? " " : "\n    ") << coordNames_[i];
+    for (size_t i = 0; i < coordNames_.size(); ++i)
+        os << (i % 6 ? " " : "\n    ") << coordNames_[i];
     return os.str();
 }
 

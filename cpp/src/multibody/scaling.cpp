@@ -10,7 +10,9 @@ namespace {
 // Multiplies the output of a function by s (translation functions scale with segment length).
 void scaleFunction(FunctionSpec& f, double s) {
     switch (f.type) {
-        case FunctionSpec::Type::Constant: f.value *= s; break;
+        case FunctionSpec::Type::Constant:
+            f.value *= s;
+            break;
         case FunctionSpec::Type::Linear:
             f.slope *= s;
             f.intercept *= s;
@@ -22,14 +24,17 @@ void scaleFunction(FunctionSpec& f, double s) {
         case FunctionSpec::Type::Polynomial:
             for (double& c : f.coeffs) c *= s;
             break;
-        case FunctionSpec::Type::Multiplier: f.scale *= s; break;
+        case FunctionSpec::Type::Multiplier:
+            f.scale *= s;
+            break;
     }
 }
 }  // namespace
 
 ModelSpec scaleModel(const ModelSpec& spec, const ScaleFactors& factors) {
     auto positive = [](double v, const std::string& what) {
-        if (!std::isfinite(v) || v <= 0) fail(what, " scale factor is ", v, "; expected a finite value > 0");
+        if (!std::isfinite(v) || v <= 0)
+            fail(what, " scale factor is ", v, "; expected a finite value > 0");
     };
     positive(factors.length, "uniform length");
     positive(factors.mass, "uniform mass");
@@ -68,7 +73,8 @@ ModelSpec scaleModel(const ModelSpec& spec, const ScaleFactors& factors) {
             for (int a = 3; a < 6; ++a) {
                 FunctionSpec& f = j.spatialTransform[a].function;
                 const bool dof = f.type == FunctionSpec::Type::Linear && f.slope == 1.0 &&
-                                 f.intercept == 0.0 && j.spatialTransform[a].coordinates.size() == 1;
+                                 f.intercept == 0.0 &&
+                                 j.spatialTransform[a].coordinates.size() == 1;
                 if (!dof) scaleFunction(f, sp);
             }
         for (CoordinateSpec& c : j.coordinates)

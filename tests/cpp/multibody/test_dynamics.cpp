@@ -40,7 +40,8 @@ TEST_P(Dynamics, MassMatrixIsSymmetricPositiveDefinite) {
         EXPECT_EQ(Eigen::LLT<Eigen::MatrixXd>(M).info(), Eigen::Success);
         // The translational block of the floating base is the total mass times the identity
         // (pelvis_tx/ty(/tz) are ground-frame translations).
-        const int tx = model->coordinateIndex("pelvis_tx"), ty = model->coordinateIndex("pelvis_ty");
+        const int tx = model->coordinateIndex("pelvis_tx"),
+                  ty = model->coordinateIndex("pelvis_ty");
         EXPECT_NEAR(M(tx, tx), model->totalMass(), 1e-10);
         EXPECT_NEAR(M(ty, ty), model->totalMass(), 1e-10);
         EXPECT_NEAR(M(tx, ty), 0.0, 1e-10);
@@ -121,7 +122,8 @@ TEST_P(Dynamics, InverseDynamicsIsMqddPlusBiasPlusGravity) {
         computeGravity(*model, data);
         computeInverseDynamics(*model, data, qdd);
         const Eigen::VectorXd expected = data.M * qdd + data.bias + data.gravity;
-        EXPECT_LT((data.tau - expected).cwiseAbs().maxCoeff(), 1e-10 * expected.cwiseAbs().maxCoeff());
+        EXPECT_LT((data.tau - expected).cwiseAbs().maxCoeff(),
+                  1e-10 * expected.cwiseAbs().maxCoeff());
     }
 }
 
@@ -134,8 +136,8 @@ TEST_P(Dynamics, GravityIsTheGradientOfPotentialEnergy) {
         setPosition(*model, probe, q);
         double v = 0;
         for (int b = 1; b < model->numBodies(); ++b)
-            v -= model->bodyMass(b) *
-                 model->gravity().dot(calcStationPosition(*model, probe, b, model->bodyMassCenter(b)));
+            v -= model->bodyMass(b) * model->gravity().dot(calcStationPosition(
+                                          *model, probe, b, model->bodyMassCenter(b)));
         return v;
     };
     const double h = 1e-5;
@@ -178,7 +180,8 @@ TEST_P(Dynamics, BiasIsZeroAtRestAndQuadraticInSpeed) {
         // And it is inverse dynamics at qdd = 0 minus gravity.
         computeGravity(*model, data);
         computeInverseDynamics(*model, data, Eigen::VectorXd::Zero(model->nu()));
-        EXPECT_LT((data.tau - data.gravity - b2).cwiseAbs().maxCoeff(), 1e-10 * data.tau.cwiseAbs().maxCoeff());
+        EXPECT_LT((data.tau - data.gravity - b2).cwiseAbs().maxCoeff(),
+                  1e-10 * data.tau.cwiseAbs().maxCoeff());
     }
 }
 
@@ -237,7 +240,8 @@ TEST_P(Dynamics, ExternalPointForceEntersAsJacobianTransposeTimesForce) {
         expected -= J.transpose() * F2;
         calcFrameJacobian(*model, data, b2, Jf);
         expected -= Jf.topRows<3>().transpose() * T2;
-        EXPECT_LT((data.tau - expected).cwiseAbs().maxCoeff(), 1e-10 * expected.cwiseAbs().maxCoeff())
+        EXPECT_LT((data.tau - expected).cwiseAbs().maxCoeff(),
+                  1e-10 * expected.cwiseAbs().maxCoeff())
             << "tau = " << data.tau.transpose() << "\nexpected = " << expected.transpose();
         // Forward dynamics with the same loads returns qdd.
         const Eigen::VectorXd tau = data.tau;
@@ -251,7 +255,8 @@ TEST_P(Dynamics, BadExternalForceShapesAreRejected) {
     Data data(*model);
     BodyForces ext = BodyForces::Zero(model->numBodies() - 1, 6);
     EXPECT_CONTAINS(thrownMessage<std::invalid_argument>([&] {
-                        computeInverseDynamics(*model, data, Eigen::VectorXd::Zero(model->nu()), &ext);
+                        computeInverseDynamics(*model, data, Eigen::VectorXd::Zero(model->nu()),
+                                               &ext);
                     }),
                     "rows");
     EXPECT_CONTAINS(thrownMessage<std::invalid_argument>(
@@ -283,19 +288,26 @@ std::string pendulumXml() {
     return message(R"(<?xml version="1.0" encoding="UTF-8" ?>
 <OpenSimDocument Version="40000">
   <Model name="double_pendulum">
-    <gravity>0 )", -grav, R"( 0</gravity>
+    <gravity>0 )",
+                   -grav, R"( 0</gravity>
     <Ground name="ground"/>
     <BodySet>
       <objects>
         <Body name="link1">
-          <mass>)", m1, R"(</mass>
-          <mass_center>0 )", -c1, R"( 0</mass_center>
-          <inertia>0.07 0.01 )", I1, R"( 0 0 0</inertia>
+          <mass>)",
+                   m1, R"(</mass>
+          <mass_center>0 )",
+                   -c1, R"( 0</mass_center>
+          <inertia>0.07 0.01 )",
+                   I1, R"( 0 0 0</inertia>
         </Body>
         <Body name="link2">
-          <mass>)", m2, R"(</mass>
-          <mass_center>0 )", -c2, R"( 0</mass_center>
-          <inertia>0.04 0.005 )", I2, R"( 0 0 0</inertia>
+          <mass>)",
+                   m2, R"(</mass>
+          <mass_center>0 )",
+                   -c2, R"( 0</mass_center>
+          <inertia>0.04 0.005 )",
+                   I2, R"( 0 0 0</inertia>
         </Body>
       </objects>
     </BodySet>
@@ -313,7 +325,8 @@ std::string pendulumXml() {
           <frames>
             <PhysicalOffsetFrame name="link1_elbow">
               <socket_parent>/bodyset/link1</socket_parent>
-              <translation>0 )", -L1, R"( 0</translation>
+              <translation>0 )",
+                   -L1, R"( 0</translation>
               <orientation>0 0 0</orientation>
             </PhysicalOffsetFrame>
           </frames>
@@ -332,10 +345,9 @@ TEST(DoublePendulum, MassMatrixGravityAndBiasMatchTheClosedForm) {
     ASSERT_EQ(model->coordinateNames()[1], "theta2");
     EXPECT_DOUBLE_EQ(model->totalMass(), m1 + m2);
     Data data(*model);
-    for (const auto& [th1, th2, w1, w2] : {std::array<double, 4>{0.0, 0.0, 0.0, 0.0},
-                                            std::array<double, 4>{0.3, -0.7, 1.2, -0.4},
-                                            std::array<double, 4>{-1.1, 2.0, -2.5, 3.0},
-                                            std::array<double, 4>{2.9, 1.3, 0.6, 1.7}}) {
+    for (const auto& [th1, th2, w1, w2] :
+         {std::array<double, 4>{0.0, 0.0, 0.0, 0.0}, std::array<double, 4>{0.3, -0.7, 1.2, -0.4},
+          std::array<double, 4>{-1.1, 2.0, -2.5, 3.0}, std::array<double, 4>{2.9, 1.3, 0.6, 1.7}}) {
         setState(*model, data, Eigen::Vector2d(th1, th2), Eigen::Vector2d(w1, w2));
         computeMassMatrix(*model, data);
         computeGravity(*model, data);
@@ -345,22 +357,32 @@ TEST(DoublePendulum, MassMatrixGravityAndBiasMatchTheClosedForm) {
         M(0, 0) = I1 + m1 * c1 * c1 + I2 + m2 * (L1 * L1 + c2 * c2 + 2 * L1 * c2 * C);
         M(0, 1) = M(1, 0) = I2 + m2 * (c2 * c2 + L1 * c2 * C);
         M(1, 1) = I2 + m2 * c2 * c2;
-        const Eigen::Vector2d g(grav * (m1 * c1 * std::sin(th1) + m2 * (L1 * std::sin(th1) + c2 * std::sin(th1 + th2))),
-                                grav * m2 * c2 * std::sin(th1 + th2));
-        const Eigen::Vector2d b(-m2 * L1 * c2 * S * (2 * w1 * w2 + w2 * w2), m2 * L1 * c2 * S * w1 * w1);
-        EXPECT_LT((data.M - M).cwiseAbs().maxCoeff(), 1e-14) << "M =\n" << data.M << "\nexpected\n" << M;
+        const Eigen::Vector2d g(
+            grav * (m1 * c1 * std::sin(th1) + m2 * (L1 * std::sin(th1) + c2 * std::sin(th1 + th2))),
+            grav * m2 * c2 * std::sin(th1 + th2));
+        const Eigen::Vector2d b(-m2 * L1 * c2 * S * (2 * w1 * w2 + w2 * w2),
+                                m2 * L1 * c2 * S * w1 * w1);
+        EXPECT_LT((data.M - M).cwiseAbs().maxCoeff(), 1e-14) << "M =\n"
+                                                             << data.M << "\nexpected\n"
+                                                             << M;
         EXPECT_LT((data.gravity - g).cwiseAbs().maxCoeff(), 1e-13) << data.gravity.transpose();
         EXPECT_LT((data.bias - b).cwiseAbs().maxCoeff(), 1e-13) << data.bias.transpose();
 
         // The elbow and the tip of link 2 in the plane.
-        const Eigen::Vector3d elbow = calcStationPosition(*model, data, 1, Eigen::Vector3d(0, -L1, 0));
-        EXPECT_LT((elbow - Eigen::Vector3d(L1 * std::sin(th1), -L1 * std::cos(th1), 0)).norm(), 1e-15);
-        const Eigen::Vector3d com2 = calcStationPosition(*model, data, 2, Eigen::Vector3d(0, -c2, 0));
-        EXPECT_LT((com2 - elbow - Eigen::Vector3d(c2 * std::sin(th1 + th2), -c2 * std::cos(th1 + th2), 0)).norm(),
+        const Eigen::Vector3d elbow =
+            calcStationPosition(*model, data, 1, Eigen::Vector3d(0, -L1, 0));
+        EXPECT_LT((elbow - Eigen::Vector3d(L1 * std::sin(th1), -L1 * std::cos(th1), 0)).norm(),
                   1e-15);
+        const Eigen::Vector3d com2 =
+            calcStationPosition(*model, data, 2, Eigen::Vector3d(0, -c2, 0));
+        EXPECT_LT(
+            (com2 - elbow - Eigen::Vector3d(c2 * std::sin(th1 + th2), -c2 * std::cos(th1 + th2), 0))
+                .norm(),
+            1e-15);
 
         // A horizontal force F at the tip of link 2 (2 * c2 below the elbow) needs, statically,
-        // joint torques -J^T F: tau_1 = -F (L1 cos th1 + l2 cos(th1+th2)), tau_2 = -F l2 cos(th1+th2).
+        // joint torques -J^T F: tau_1 = -F (L1 cos th1 + l2 cos(th1+th2)), tau_2 = -F l2
+        // cos(th1+th2).
         const double F = 7.5, l2 = 2 * c2;
         BodyForces ext;
         addPointForce(*model, data, ext, 2, Eigen::Vector3d(0, -l2, 0), Eigen::Vector3d(F, 0, 0));
@@ -380,12 +402,14 @@ TEST(DoublePendulum, FreeFallFromRestAcceleratesAsMInverseTimesMinusGravity) {
     computeForwardDynamics(*model, data, Eigen::Vector2d::Zero());
     const double C = std::cos(th2);
     Eigen::Matrix2d M;
-    M << I1 + m1 * c1 * c1 + I2 + m2 * (L1 * L1 + c2 * c2 + 2 * L1 * c2 * C), I2 + m2 * (c2 * c2 + L1 * c2 * C),
-        I2 + m2 * (c2 * c2 + L1 * c2 * C), I2 + m2 * c2 * c2;
-    const Eigen::Vector2d g(grav * (m1 * c1 * std::sin(th1) + m2 * (L1 * std::sin(th1) + c2 * std::sin(th1 + th2))),
-                            grav * m2 * c2 * std::sin(th1 + th2));
+    M << I1 + m1 * c1 * c1 + I2 + m2 * (L1 * L1 + c2 * c2 + 2 * L1 * c2 * C),
+        I2 + m2 * (c2 * c2 + L1 * c2 * C), I2 + m2 * (c2 * c2 + L1 * c2 * C), I2 + m2 * c2 * c2;
+    const Eigen::Vector2d g(
+        grav * (m1 * c1 * std::sin(th1) + m2 * (L1 * std::sin(th1) + c2 * std::sin(th1 + th2))),
+        grav * m2 * c2 * std::sin(th1 + th2));
     const Eigen::Vector2d qdd = M.inverse() * (-g);
-    EXPECT_LT((data.qdd - qdd).cwiseAbs().maxCoeff(), 1e-12) << data.qdd.transpose() << " vs " << qdd.transpose();
+    EXPECT_LT((data.qdd - qdd).cwiseAbs().maxCoeff(), 1e-12)
+        << data.qdd.transpose() << " vs " << qdd.transpose();
 }
 
 }  // namespace

@@ -1,8 +1,7 @@
 // Tests of FunctionSpec / Function1D (function.hpp): splines against their defining properties
 // and finite differences, the other function types against closed forms, and validate() errors.
-#include <gtest/gtest.h>
-
 #include <SimTKcommon.h>
+#include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
@@ -11,20 +10,18 @@
 #include <string>
 #include <vector>
 
-#include "neuromech/multibody/function.hpp"
 #include "../test_support.hpp"
+#include "neuromech/multibody/function.hpp"
 
 using namespace neuromech;
 
 namespace {
 
 // Knots of a gait2392-like knee translation spline (uneven spacing), in radians and meters.
-const std::vector<double> kKneeX = {-2.0944, -1.74533, -1.39626, -1.0472, -0.698132,
-                                    -0.349066, -0.174533, 0.197344, 0.337395, 0.490178,
-                                    1.52146, 2.0944};
-const std::vector<double> kKneeY = {-0.0032, 0.00179, 0.00411, 0.0041, 0.00212, -0.001,
-                                    -0.0031, -0.005227, -0.005435, -0.005574, -0.005435,
-                                    -0.00525};
+const std::vector<double> kKneeX = {-2.0944,   -1.74533, -1.39626, -1.0472,  -0.698132, -0.349066,
+                                    -0.174533, 0.197344, 0.337395, 0.490178, 1.52146,   2.0944};
+const std::vector<double> kKneeY = {-0.0032, 0.00179,   0.00411,   0.0041,    0.00212,   -0.001,
+                                    -0.0031, -0.005227, -0.005435, -0.005574, -0.005435, -0.00525};
 
 double cubic(double x) { return 0.3 * x * x * x - 1.2 * x * x + 0.7 * x - 0.25; }
 double cubic1(double x) { return 0.9 * x * x - 2.4 * x + 0.7; }
@@ -32,9 +29,13 @@ double cubic2(double x) { return 1.8 * x - 2.4; }
 
 // Central differences of f at x with step h.
 template <class F>
-double centralD1(F f, double x, double h) { return (f(x + h) - f(x - h)) / (2 * h); }
+double centralD1(F f, double x, double h) {
+    return (f(x + h) - f(x - h)) / (2 * h);
+}
 template <class F>
-double centralD2(F f, double x, double h) { return (f(x + h) - 2 * f(x) + f(x - h)) / (h * h); }
+double centralD2(F f, double x, double h) {
+    return (f(x + h) - 2 * f(x) + f(x - h)) / (h * h);
+}
 
 std::string validateMessage(const FunctionSpec& f) {
     try {
@@ -166,7 +167,8 @@ TEST(Function, LinearConstantPolynomialMultiplierAreAnalytic) {
     Function1D con(FunctionSpec::constant(3.25));
     // 2 x^3 - x^2 + 4 x - 7 (highest order first, as OpenSim)
     Function1D poly(FunctionSpec::polynomial({2.0, -1.0, 4.0, -7.0}));
-    Function1D mult(FunctionSpec::multiplier(FunctionSpec::polynomial({2.0, -1.0, 4.0, -7.0}), -0.5));
+    Function1D mult(
+        FunctionSpec::multiplier(FunctionSpec::polynomial({2.0, -1.0, 4.0, -7.0}), -0.5));
     for (double x : {-3.0, -0.4, 0.0, 0.9, 2.2}) {
         EXPECT_DOUBLE_EQ(lin.value(x), -2.5 * x + 0.75);
         EXPECT_EQ(lin.derivative(x, 1), -2.5);
@@ -233,7 +235,7 @@ TEST(FunctionValidate, UnsortedKnots) {
     EXPECT_CONTAINS(m, "x[2]");
     // Repeated knots are not strictly increasing either.
     EXPECT_CONTAINS(validateMessage(FunctionSpec::simmSpline({0.0, 1.0, 1.0}, {0, 1, 2})),
-                "strictly increasing");
+                    "strictly increasing");
     EXPECT_THROW(Function1D(FunctionSpec::simmSpline({0.0, 1.0, 0.5}, {0, 1, 2})),
                  std::invalid_argument);
 }
@@ -244,8 +246,7 @@ TEST(FunctionValidate, SizeMismatch) {
 }
 
 TEST(FunctionValidate, TooFewPoints) {
-    EXPECT_CONTAINS(validateMessage(FunctionSpec::simmSpline({0.0}, {1.0})),
-                "at least 2 points");
+    EXPECT_CONTAINS(validateMessage(FunctionSpec::simmSpline({0.0}, {1.0})), "at least 2 points");
     EXPECT_CONTAINS(validateMessage(FunctionSpec::simmSpline({}, {})), "at least 2 points");
 }
 
@@ -253,19 +254,20 @@ TEST(FunctionValidate, NonFiniteValues) {
     const double nan = std::numeric_limits<double>::quiet_NaN();
     const double inf = std::numeric_limits<double>::infinity();
     EXPECT_CONTAINS(validateMessage(FunctionSpec::simmSpline({0.0, nan, 2.0}, {0, 1, 2})),
-                "x is not finite");
+                    "x is not finite");
     EXPECT_CONTAINS(validateMessage(FunctionSpec::simmSpline({0.0, 1.0, 2.0}, {0, inf, 2})),
-                "y is not finite");
+                    "y is not finite");
     EXPECT_CONTAINS(validateMessage(FunctionSpec::constant(nan)), "value is not finite");
     EXPECT_CONTAINS(validateMessage(FunctionSpec::linear(nan, 0)), "slope is not finite");
     EXPECT_CONTAINS(validateMessage(FunctionSpec::linear(1, nan)), "intercept is not finite");
     EXPECT_CONTAINS(validateMessage(FunctionSpec::polynomial({1.0, nan})),
-                "coefficient is not finite");
+                    "coefficient is not finite");
     EXPECT_CONTAINS(validateMessage(FunctionSpec::multiplier(FunctionSpec::constant(1), nan)),
-                "scale is not finite");
+                    "scale is not finite");
     // The inner function of a multiplier is validated too.
-    EXPECT_CONTAINS(validateMessage(FunctionSpec::multiplier(FunctionSpec::simmSpline({0.0}, {0.0}), 2)),
-                "at least 2 points");
+    EXPECT_CONTAINS(
+        validateMessage(FunctionSpec::multiplier(FunctionSpec::simmSpline({0.0}, {0.0}), 2)),
+        "at least 2 points");
 }
 
 TEST(FunctionValidate, EmptyPolynomialAndMissingInner) {

@@ -19,8 +19,8 @@ using namespace neuromech::test;
 
 namespace {
 
-constexpr int kPoses = 4;         // random poses per model and test
-constexpr double kStep = 1e-6;    // finite-difference step for first derivatives
+constexpr int kPoses = 4;       // random poses per model and test
+constexpr double kStep = 1e-6;  // finite-difference step for first derivatives
 constexpr double kStepJdot = 1e-5;
 
 // Stations to test: every body's mass center and a point offset from it, plus all markers.
@@ -37,8 +37,8 @@ std::vector<Station> stations(const Model& model) {
                        model.bodyNames()[b] + " offset point"});
     }
     for (int k = 0; k < model.numMarkers(); ++k)
-        out.push_back({model.markerBody(k), model.markerLocation(k),
-                       "marker " + model.markerNames()[k]});
+        out.push_back(
+            {model.markerBody(k), model.markerLocation(k), "marker " + model.markerNames()[k]});
     return out;
 }
 
@@ -77,7 +77,9 @@ TEST_P(Kinematics, StationJacobianMatchesFiniteDifferences) {
                              (2 * kStep);
             }
             EXPECT_LT((J - Jfd).cwiseAbs().maxCoeff(), 1e-7)
-                << s.what << " at trial " << trial << "\nJ =\n" << J << "\nfd =\n" << Jfd;
+                << s.what << " at trial " << trial << "\nJ =\n"
+                << J << "\nfd =\n"
+                << Jfd;
         }
     }
 }
@@ -95,9 +97,9 @@ TEST_P(Kinematics, StationVelocityIsJacobianTimesSpeeds) {
             const Eigen::Vector3d v = calcStationVelocity(*model, data, s.body, s.p);
             EXPECT_LT((v - J * u).cwiseAbs().maxCoeff(), 1e-12 * (1 + v.norm())) << s.what;
             // Directional finite difference of the position along u (q̇ = u).
-            const Eigen::Vector3d vfd =
-                (stationAt(*model, probe, q + kStep * u, s) - stationAt(*model, probe, q - kStep * u, s)) /
-                (2 * kStep);
+            const Eigen::Vector3d vfd = (stationAt(*model, probe, q + kStep * u, s) -
+                                         stationAt(*model, probe, q - kStep * u, s)) /
+                                        (2 * kStep);
             EXPECT_LT((v - vfd).cwiseAbs().maxCoeff(), 1e-7) << s.what;
         }
     }
@@ -125,11 +127,13 @@ TEST_P(Kinematics, FrameJacobianMatchesFiniteDifferences) {
                 setPosition(*model, probe, qm);
                 const Eigen::Isometry3d Xm = calcBodyTransform(*model, probe, b);
                 // Angular velocity in ground: R(q+h) R(q-h)^T = exp(2h [w]) + O(h^3).
-                Jfd.col(i).head<3>() = rotationVector(Xp.linear() * Xm.linear().transpose()) / (2 * kStep);
+                Jfd.col(i).head<3>() =
+                    rotationVector(Xp.linear() * Xm.linear().transpose()) / (2 * kStep);
                 Jfd.col(i).tail<3>() = (Xp.translation() - Xm.translation()) / (2 * kStep);
             }
-            EXPECT_LT((J - Jfd).cwiseAbs().maxCoeff(), 1e-7)
-                << model->bodyNames()[b] << "\nJ =\n" << J << "\nfd =\n" << Jfd;
+            EXPECT_LT((J - Jfd).cwiseAbs().maxCoeff(), 1e-7) << model->bodyNames()[b] << "\nJ =\n"
+                                                             << J << "\nfd =\n"
+                                                             << Jfd;
             // Linear rows are the station Jacobian of the body origin.
             calcStationJacobian(*model, data, b, Eigen::Vector3d::Zero(), Js);
             EXPECT_LT((J.bottomRows<3>() - Js).cwiseAbs().maxCoeff(), 1e-13);
@@ -149,7 +153,8 @@ TEST_P(Kinematics, BodyTransformIsARigidMotionConsistentWithStations) {
         setPosition(*model, data, randomPose(*model, rng));
         for (int b = 0; b < model->numBodies(); ++b) {
             const Eigen::Isometry3d X = calcBodyTransform(*model, data, b);
-            EXPECT_LT((X.linear() * X.linear().transpose() - Eigen::Matrix3d::Identity()).norm(), 1e-12);
+            EXPECT_LT((X.linear() * X.linear().transpose() - Eigen::Matrix3d::Identity()).norm(),
+                      1e-12);
             EXPECT_NEAR(X.linear().determinant(), 1.0, 1e-12);
             EXPECT_LT((X * p - calcStationPosition(*model, data, b, p)).norm(), 1e-14);
         }
@@ -171,7 +176,8 @@ TEST_P(Kinematics, StationJdotUMatchesFiniteDifferenceOfJu) {
             setPosition(*model, probe, q - kStepJdot * u);
             calcStationJacobian(*model, probe, s.body, s.p, Jm);
             const Eigen::Vector3d afd = (Jp * u - Jm * u) / (2 * kStepJdot);
-            EXPECT_LT((a - afd).cwiseAbs().maxCoeff(), std::sqrt(kStepJdot) * (1 + afd.norm()) * 1e-2)
+            EXPECT_LT((a - afd).cwiseAbs().maxCoeff(),
+                      std::sqrt(kStepJdot) * (1 + afd.norm()) * 1e-2)
                 << s.what << ": Jdot u = " << a.transpose() << ", fd = " << afd.transpose();
         }
     }
@@ -226,7 +232,9 @@ TEST_P(Kinematics, CenterOfMassAndJacobianMatchFiniteDifferences) {
             Jfd.col(i) = (comAt(qp) - comAt(qm)) / (2 * kStep);
         }
         EXPECT_LT((data.comJacobian - Jfd).cwiseAbs().maxCoeff(), 1e-8)
-            << "J =\n" << data.comJacobian << "\nfd =\n" << Jfd;
+            << "J =\n"
+            << data.comJacobian << "\nfd =\n"
+            << Jfd;
         EXPECT_LT((data.comVelocity - data.comJacobian * u).norm(), 1e-12);
 
         // Jdot u of the mass center: d/dh [J(q + h u) u] at h = 0.
@@ -255,7 +263,8 @@ TEST_P(Kinematics, MarkerPositionsAreStationPositions) {
     for (int k = 0; k < model->numMarkers(); ++k) {
         const Eigen::Isometry3d X = calcBodyTransform(*model, data, model->markerBody(k));
         const Eigen::Vector3d expected = X * model->markerLocation(k);
-        EXPECT_LT((data.markers.row(k).transpose() - expected).norm(), 1e-14) << model->markerNames()[k];
+        EXPECT_LT((data.markers.row(k).transpose() - expected).norm(), 1e-14)
+            << model->markerNames()[k];
     }
 }
 
@@ -275,7 +284,8 @@ TEST(KinematicsInput, SetPositionAndSetStateCheckSizesAndFiniteness) {
     EXPECT_CONTAINS(m, "expects 10");
     Eigen::VectorXd q = model->defaultQ();
     q[4] = std::nan("");
-    const std::string mn = thrownMessage<std::invalid_argument>([&] { setPosition(*model, data, q); });
+    const std::string mn =
+        thrownMessage<std::invalid_argument>([&] { setPosition(*model, data, q); });
     EXPECT_CONTAINS(mn, "q[4]");
     EXPECT_CONTAINS(mn, model->coordinateNames()[4]);
     EXPECT_CONTAINS(thrownMessage<std::invalid_argument>([&] {

@@ -29,18 +29,22 @@ std::vector<int> fullIndices(const Model& full, const Model& reduced) {
 // Compares the reduced model at qr with the full model at the matching pose in which the locked
 // coordinates take `lockedValues`: body transforms, mass center, M sub-block, gravity.
 void expectSameMechanics(const Model& full, const Model& reduced, const Eigen::VectorXd& qr,
-                         const std::vector<std::string>& locked, const std::vector<double>& lockedValues) {
+                         const std::vector<std::string>& locked,
+                         const std::vector<double>& lockedValues) {
     const std::vector<int> idx = fullIndices(full, reduced);
     Eigen::VectorXd qf = full.defaultQ();
     for (size_t i = 0; i < idx.size(); ++i) qf[idx[i]] = qr[i];
-    for (size_t i = 0; i < locked.size(); ++i) qf[full.coordinateIndex(locked[i])] = lockedValues[i];
+    for (size_t i = 0; i < locked.size(); ++i)
+        qf[full.coordinateIndex(locked[i])] = lockedValues[i];
     Data df(full), dr(reduced);
     setPosition(full, df, qf);
     setPosition(reduced, dr, qr);
     ASSERT_EQ(full.bodyNames(), reduced.bodyNames());
     for (int b = 1; b < full.numBodies(); ++b) {
-        const Eigen::Isometry3d Xf = calcBodyTransform(full, df, b), Xr = calcBodyTransform(reduced, dr, b);
-        EXPECT_LT((Xf.translation() - Xr.translation()).cwiseAbs().maxCoeff(), 1e-12) << full.bodyNames()[b];
+        const Eigen::Isometry3d Xf = calcBodyTransform(full, df, b),
+                                Xr = calcBodyTransform(reduced, dr, b);
+        EXPECT_LT((Xf.translation() - Xr.translation()).cwiseAbs().maxCoeff(), 1e-12)
+            << full.bodyNames()[b];
         EXPECT_LT((Xf.linear() - Xr.linear()).cwiseAbs().maxCoeff(), 1e-12) << full.bodyNames()[b];
     }
     computeCenterOfMass(full, df);
@@ -103,7 +107,8 @@ TEST(LockCoordinates, NonZeroLockedValuesFreezeThePoseThere) {
     ModelPtr red = Model::build(lockCoordinates(*spec, names, values));
     EXPECT_EQ(red->nq(), 20);
     std::mt19937 rng(20);
-    for (int t = 0; t < 3; ++t) expectSameMechanics(*full, *red, randomPose(*red, rng), names, values);
+    for (int t = 0; t < 3; ++t)
+        expectSameMechanics(*full, *red, randomPose(*red, rng), names, values);
 }
 
 TEST(LockCoordinates, DefaultValuesAreUsedWhenNoValuesAreGiven) {
@@ -119,10 +124,12 @@ TEST(LockCoordinates, DefaultValuesAreUsedWhenNoValuesAreGiven) {
 
 TEST(LockCoordinates, BadRequestsThrow) {
     NM_REQUIRE_SPEC(spec, kGait2392);
-    EXPECT_CONTAINS(thrownMessage<std::out_of_range>([&] { lockCoordinates(*spec, {"hip_twist_r"}); }),
-                    "no coordinate named 'hip_twist_r'");
-    EXPECT_CONTAINS(thrownMessage<std::invalid_argument>(
-                        [&] { lockCoordinates(*spec, {"mtp_angle_r", "mtp_angle_l"}, {0.0}); }),
+    EXPECT_CONTAINS(
+        thrownMessage<std::out_of_range>([&] { lockCoordinates(*spec, {"hip_twist_r"}); }),
+        "no coordinate named 'hip_twist_r'");
+    EXPECT_CONTAINS(thrownMessage<std::invalid_argument>([&] {
+                        lockCoordinates(*spec, {"mtp_angle_r", "mtp_angle_l"}, {0.0});
+                    }),
                     "2 coordinate names but 1 values");
     EXPECT_CONTAINS(thrownMessage<std::invalid_argument>(
                         [&] { lockCoordinates(*spec, {"mtp_angle_r"}, {std::nan("")}); }),
@@ -135,6 +142,7 @@ TEST(LockCoordinates, BadRequestsThrow) {
     c.independentCoordinates = {"knee_angle_r"};
     c.function = FunctionSpec::linear(1.0);
     coupled.couplers.push_back(c);
-    EXPECT_CONTAINS(thrownMessage<std::invalid_argument>([&] { lockCoordinates(coupled, {"knee_angle_r"}); }),
-                    "takes part in constraint 'knee_couple'");
+    EXPECT_CONTAINS(
+        thrownMessage<std::invalid_argument>([&] { lockCoordinates(coupled, {"knee_angle_r"}); }),
+        "takes part in constraint 'knee_couple'");
 }

@@ -66,7 +66,8 @@ Eigen::Isometry3d singleJointPose(JointSpec j, const Eigen::VectorXd& q) {
 
 void expectPose(const Eigen::Isometry3d& actual, const Eigen::Matrix3d& R, const Eigen::Vector3d& p,
                 const std::string& what) {
-    EXPECT_LT((actual.linear() - R).cwiseAbs().maxCoeff(), 1e-14) << what << "\n" << actual.linear();
+    EXPECT_LT((actual.linear() - R).cwiseAbs().maxCoeff(), 1e-14) << what << "\n"
+                                                                  << actual.linear();
     EXPECT_LT((actual.translation() - p).cwiseAbs().maxCoeff(), 1e-14)
         << what << ": " << actual.translation().transpose();
 }
@@ -83,8 +84,10 @@ ModelSpec chain() {
     spec.bodies = {body("upper", 2.0), body("lower", 1.0)};
     spec.bodies[0].line = 11;
     spec.bodies[1].line = 22;
-    spec.joints.push_back(joint("shoulder", JointType::Pin, "ground", "upper", {coord("q1", true, 0.1)}));
-    spec.joints.push_back(joint("elbow", JointType::Pin, "upper", "lower", {coord("q2", true, -0.2)}));
+    spec.joints.push_back(
+        joint("shoulder", JointType::Pin, "ground", "upper", {coord("q1", true, 0.1)}));
+    spec.joints.push_back(
+        joint("elbow", JointType::Pin, "upper", "lower", {coord("q2", true, -0.2)}));
     spec.joints[1].parentFrame.translation = Eigen::Vector3d(0, -0.5, 0);
     spec.joints[0].line = 33;
     spec.joints[1].line = 44;
@@ -114,16 +117,17 @@ TEST(ModelJoints, SliderTranslatesAlongX) {
 
 TEST(ModelJoints, UniversalGimbalBallFreePlanar) {
     const double a = 0.4, b = -0.9, c = 1.3;
-    expectPose(singleJointPose(joint("j", JointType::Universal, "ground", "b", {coord("a"), coord("b")}),
-                               Eigen::Vector2d(a, b)),
-               rot(X, a) * rot(Y, b), Eigen::Vector3d::Zero(), "universal");
+    expectPose(
+        singleJointPose(joint("j", JointType::Universal, "ground", "b", {coord("a"), coord("b")}),
+                        Eigen::Vector2d(a, b)),
+        rot(X, a) * rot(Y, b), Eigen::Vector3d::Zero(), "universal");
     expectPose(singleJointPose(joint("j", JointType::Gimbal, "ground", "b",
                                      {coord("a"), coord("b"), coord("c")}),
                                Eigen::Vector3d(a, b, c)),
                rot(X, a) * rot(Y, b) * rot(Z, c), Eigen::Vector3d::Zero(), "gimbal");
-    expectPose(singleJointPose(joint("j", JointType::Ball, "ground", "b",
-                                     {coord("a"), coord("b"), coord("c")}),
-                               Eigen::Vector3d(a, b, c)),
+    expectPose(singleJointPose(
+                   joint("j", JointType::Ball, "ground", "b", {coord("a"), coord("b"), coord("c")}),
+                   Eigen::Vector3d(a, b, c)),
                rot(X, a) * rot(Y, b) * rot(Z, c), Eigen::Vector3d::Zero(), "ball");
     Eigen::VectorXd q6(6);
     q6 << a, b, c, 0.1, -0.2, 0.3;
@@ -163,12 +167,13 @@ TEST(ModelJoints, SpeedsOfBallFreeAndGimbalJoints) {
     Eigen::VectorXd q6(6);
     q6 << a, b, c, 0.1, -0.2, 0.3;
     J = frameJacobian(joint("j", JointType::Free, "ground", "b",
-                            {coord("a"), coord("b"), coord("c"), coord("x", false), coord("y", false),
-                             coord("z", false)}),
+                            {coord("a"), coord("b"), coord("c"), coord("x", false),
+                             coord("y", false), coord("z", false)}),
                       q6);
     EXPECT_LT((J - Eigen::MatrixXd::Identity(6, 6)).cwiseAbs().maxCoeff(), 1e-14) << J;
-    J = frameJacobian(joint("j", JointType::Gimbal, "ground", "b", {coord("a"), coord("b"), coord("c")}),
-                      Eigen::Vector3d(a, b, c));
+    J = frameJacobian(
+        joint("j", JointType::Gimbal, "ground", "b", {coord("a"), coord("b"), coord("c")}),
+        Eigen::Vector3d(a, b, c));
     Eigen::Matrix3d Jw;
     Jw << X, rot(X, a) * Y, rot(X, a) * rot(Y, b) * Z;
     EXPECT_LT((J.topRows<3>() - Jw).cwiseAbs().maxCoeff(), 1e-14) << J;
@@ -183,7 +188,8 @@ TEST(ModelJoints, BallAndFreeCoordinatesSitAtTheirOwnStateSlots) {
     spec.joints.push_back(joint("free", JointType::Free, "ground", "a",
                                 {coord("r1"), coord("r2"), coord("r3"), coord("tx", false),
                                  coord("ty", false), coord("tz", false)}));
-    spec.joints.push_back(joint("ball", JointType::Ball, "a", "b", {coord("b1"), coord("b2"), coord("b3")}));
+    spec.joints.push_back(
+        joint("ball", JointType::Ball, "a", "b", {coord("b1"), coord("b2"), coord("b3")}));
     spec.joints.push_back(joint("pin", JointType::Pin, "b", "c", {coord("p", true, 0.3)}));
     ModelPtr m = Model::build(spec);
     ASSERT_EQ(m->nq(), 10);
@@ -265,7 +271,8 @@ TEST(Model, ChainPoseMarkersAndDefaults) {
     setPosition(*m, d, Eigen::Vector2d(q1, q2));
     computeMarkerPositions(*m, d);
     const Eigen::Vector3d elbow(0.5 * std::sin(q1), -0.5 * std::cos(q1), 0);
-    const Eigen::Vector3d tip = elbow + Eigen::Vector3d(0.4 * std::sin(q1 + q2), -0.4 * std::cos(q1 + q2), 0);
+    const Eigen::Vector3d tip =
+        elbow + Eigen::Vector3d(0.4 * std::sin(q1 + q2), -0.4 * std::cos(q1 + q2), 0);
     EXPECT_LT((d.markers.row(0).transpose() - tip).norm(), 1e-15);
     const std::string s = m->summary();
     EXPECT_CONTAINS(s, "'chain'");
@@ -282,8 +289,12 @@ TEST(Model, CoordinateIndicesFollowTheMotionWhateverTheJointOrder) {
     Eigen::VectorXd q = Eigen::VectorXd::Zero(2);
     q[m->coordinateIndex("q2")] = 0.8;  // only the elbow moves
     setPosition(*m, d, q);
-    EXPECT_LT((calcBodyTransform(*m, d, m->bodyIndex("upper")).linear() - Eigen::Matrix3d::Identity()).norm(), 1e-15);
-    EXPECT_LT((calcBodyTransform(*m, d, m->bodyIndex("lower")).linear() - rot(Z, 0.8)).norm(), 1e-15);
+    EXPECT_LT(
+        (calcBodyTransform(*m, d, m->bodyIndex("upper")).linear() - Eigen::Matrix3d::Identity())
+            .norm(),
+        1e-15);
+    EXPECT_LT((calcBodyTransform(*m, d, m->bodyIndex("lower")).linear() - rot(Z, 0.8)).norm(),
+              1e-15);
     EXPECT_EQ(m->defaultQ()[m->coordinateIndex("q1")], 0.1);
     EXPECT_EQ(m->defaultQ()[m->coordinateIndex("q2")], -0.2);
 }
@@ -411,7 +422,9 @@ TEST(ModelBuildErrors, JointCoordinates) {
     s.joints[1].spatialTransform[4].function = FunctionSpec::linear(1.0);
     std::string e = buildError(s);
     EXPECT_CONTAINS(e, "chain.osim:44");
-    EXPECT_CONTAINS(e, "joint 'knee' transform axis 4 uses coordinate 'ghost', which the joint does not define");
+    EXPECT_CONTAINS(
+        e,
+        "joint 'knee' transform axis 4 uses coordinate 'ghost', which the joint does not define");
     s.joints[1] = c;
     s.joints[1].spatialTransform[2].axis = Eigen::Vector3d(0, 0, 2);  // collinear with axis 0
     EXPECT_CONTAINS(buildError(s), "joint 'knee' has collinear rotation axes");
@@ -429,7 +442,9 @@ TEST(ModelBuildErrors, Couplers) {
     c.independentCoordinates = {"q7"};
     c.function = FunctionSpec::linear(0.5);
     s.couplers.push_back(c);
-    EXPECT_CONTAINS(buildError(s), "chain.osim:55: CoordinateCouplerConstraint 'couple' refers to coordinate 'q7'");
+    EXPECT_CONTAINS(
+        buildError(s),
+        "chain.osim:55: CoordinateCouplerConstraint 'couple' refers to coordinate 'q7'");
     s.couplers[0].independentCoordinates = {"q1"};
     EXPECT_NO_THROW(Model::build(s));
 }

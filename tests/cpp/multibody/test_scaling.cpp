@@ -58,16 +58,21 @@ TEST(Scaling, ScalesEveryFieldWithItsBodysFactors) {
 
     for (size_t i = 0; i < spec->joints.size(); ++i) {
         const JointSpec &a = spec->joints[i], &b = out.joints[i];
-        EXPECT_LT((b.parentFrame.translation - L(a.parentFrame.body) * a.parentFrame.translation).norm(), 1e-15)
+        EXPECT_LT(
+            (b.parentFrame.translation - L(a.parentFrame.body) * a.parentFrame.translation).norm(),
+            1e-15)
             << a.name;
-        EXPECT_LT((b.childFrame.translation - L(a.childFrame.body) * a.childFrame.translation).norm(), 1e-15)
+        EXPECT_LT(
+            (b.childFrame.translation - L(a.childFrame.body) * a.childFrame.translation).norm(),
+            1e-15)
             << a.name;
         EXPECT_EQ(b.parentFrame.orientation, a.parentFrame.orientation);  // angles do not scale
     }
     // The knee translations are functions in the femur's frame: they scale with the femur.
     const JointSpec &k0 = jointNamed(*spec, "knee_r"), &k1 = jointNamed(out, "knee_r");
     ASSERT_EQ(k1.spatialTransform[3].function.type, FunctionSpec::Type::Multiplier);
-    EXPECT_NEAR(k1.spatialTransform[3].function.scale, 1.1 * 1.2 * k0.spatialTransform[3].function.scale, 1e-15);
+    EXPECT_NEAR(k1.spatialTransform[3].function.scale,
+                1.1 * 1.2 * k0.spatialTransform[3].function.scale, 1e-15);
     const Function1D ty0(k0.spatialTransform[4].function), ty1(k1.spatialTransform[4].function);
     for (double q : {-1.5, -0.5, 0.0, 0.1})
         EXPECT_NEAR(ty1.value(q), 1.1 * 1.2 * ty0.value(q), 1e-15);
@@ -78,7 +83,9 @@ TEST(Scaling, ScalesEveryFieldWithItsBodysFactors) {
 
     ASSERT_EQ(out.markers.size(), spec->markers.size());
     for (size_t i = 0; i < spec->markers.size(); ++i)
-        EXPECT_LT((out.markers[i].location - L(spec->markers[i].body) * spec->markers[i].location).norm(), 1e-15)
+        EXPECT_LT(
+            (out.markers[i].location - L(spec->markers[i].body) * spec->markers[i].location).norm(),
+            1e-15)
             << spec->markers[i].name;
     // The pelvis height translates with the (scaled) default of pelvis_ty; its axis is a degree
     // of freedom in meters and keeps its identity function.
@@ -136,7 +143,8 @@ TEST(Scaling, TranslationalDegreesOfFreedomKeepMetersOtherTranslationsScale) {
     ModelPtr m = Model::build(out);
     Data d(*m);
     setPosition(*m, d, Eigen::Vector2d(0.0, 0.25));
-    EXPECT_LT((calcBodyTransform(*m, d, 2).translation() - Eigen::Vector3d(0.25, 0.2, 0.25)).norm(), 1e-15);
+    EXPECT_LT((calcBodyTransform(*m, d, 2).translation() - Eigen::Vector3d(0.25, 0.2, 0.25)).norm(),
+              1e-15);
 }
 
 class UniformScaling : public ::testing::TestWithParam<const char*> {};
@@ -162,8 +170,10 @@ TEST_P(UniformScaling, ScalesPositionsMassMatrixAndGravity) {
         setPosition(*m0, d0, q);
         setPosition(*m1, d1, q1);
         for (int b = 1; b < m0->numBodies(); ++b) {
-            const Eigen::Isometry3d X0 = calcBodyTransform(*m0, d0, b), X1 = calcBodyTransform(*m1, d1, b);
-            EXPECT_LT((X1.translation() - s * X0.translation()).norm(), 1e-14) << m0->bodyNames()[b];
+            const Eigen::Isometry3d X0 = calcBodyTransform(*m0, d0, b),
+                                    X1 = calcBodyTransform(*m1, d1, b);
+            EXPECT_LT((X1.translation() - s * X0.translation()).norm(), 1e-14)
+                << m0->bodyNames()[b];
             EXPECT_LT((X1.linear() - X0.linear()).norm(), 1e-14) << m0->bodyNames()[b];
         }
         computeCenterOfMass(*m0, d0);
@@ -171,7 +181,8 @@ TEST_P(UniformScaling, ScalesPositionsMassMatrixAndGravity) {
         EXPECT_LT((d1.com - s * d0.com).norm(), 1e-14);
         computeMarkerPositions(*m0, d0);
         computeMarkerPositions(*m1, d1);
-        if (m0->numMarkers() > 0) EXPECT_LT((d1.markers - s * d0.markers).cwiseAbs().maxCoeff(), 1e-14);
+        if (m0->numMarkers() > 0)
+            EXPECT_LT((d1.markers - s * d0.markers).cwiseAbs().maxCoeff(), 1e-14);
         // J1 = s J0 D, so M1 = k s^2 D M0 D and g1 = k s D g0.
         computeMassMatrix(*m0, d0);
         computeMassMatrix(*m1, d1);
@@ -202,7 +213,8 @@ TEST(Scaling, UnitFactorsLeaveTheSpecUnchanged) {
     for (size_t i = 0; i < spec->joints.size(); ++i) {
         EXPECT_EQ(out.joints[i].parentFrame.translation, spec->joints[i].parentFrame.translation);
         for (int a = 3; a < 6; ++a)
-            EXPECT_EQ(out.joints[i].spatialTransform[a].function.y, spec->joints[i].spatialTransform[a].function.y);
+            EXPECT_EQ(out.joints[i].spatialTransform[a].function.y,
+                      spec->joints[i].spatialTransform[a].function.y);
     }
 }
 

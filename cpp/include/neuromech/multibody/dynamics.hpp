@@ -8,11 +8,12 @@
 
 namespace neuromech {
 
-/// External loads: one spatial force per body (index 0 = ground, ignored), expressed in ground,
-/// as (torque [N m]; force [N]) acting at the body frame's origin. Shape [nb x 6].
-using BodyForces = Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor>;
+// BodyForces (rigid_body_tree.hpp): one spatial force per body (index 0 = ground, ignored),
+// expressed in ground, as (torque [N m]; force [N]) acting at the body frame's origin; [nb x 6].
+// The kernels below run on the Model's RigidBodyTree: RNEA for b, g and tau, CRBA for M, its
+// sparse L^T D L factorization for M^-1 (Featherstone 2008, ch. 5 and 6).
 
-/// Fills data.M [nu x nu] at the pose in data.
+/// Fills data.M [nu x nu] at the pose in data (composite-rigid-body algorithm).
 void computeMassMatrix(const Model& model, Data& data);
 /// Fills data.bias = b(q,u), Coriolis, centrifugal and gyroscopic forces (needs setState).
 void computeBias(const Model& model, Data& data);
@@ -21,13 +22,19 @@ void computeGravity(const Model& model, Data& data);
 /// Fills data.tau = M qdd + b + g - J^T F_ext (needs setState). `external` may be empty.
 void computeInverseDynamics(const Model& model, Data& data, VectorRef qdd,
                             const BodyForces* external = nullptr);
-/// Fills data.qdd = M^-1 (tau - b - g + J^T F_ext) in O(n) (needs setState).
+/// Fills data.qdd = M^-1 (tau - b - g + J^T F_ext) (needs setState): one RNEA, then M by the
+/// CRBA and its sparse L^T D L factors, kept in data for later M^-1 products at the same pose.
 void computeForwardDynamics(const Model& model, Data& data, VectorRef tau,
                             const BodyForces* external = nullptr);
-/// out = M^-1 v in O(n) at the pose in data.
+/// out = M^-1 v at the pose in data, with the L^T D L factors of M (computed once per pose).
 void multiplyByMInv(const Model& model, Data& data, VectorRef v, Eigen::Ref<Eigen::VectorXd> out);
-/// out = M v in O(n) at the pose in data.
+/// out = M v in O(n) at the pose in data (RNEA at zero velocity and gravity).
 void multiplyByM(const Model& model, Data& data, VectorRef v, Eigen::Ref<Eigen::VectorXd> out);
+/// out [nu] = J^T F: the generalized forces of body spatial forces F [nb x 6] (rows: torque
+/// [N m]; force [N], in ground, at each body origin; row 0 ignored), at the pose in data. The
+/// equivalent of Simbody's multiplyBySystemJacobianTranspose; allocation-free.
+void multiplyBySystemJacobianTranspose(const Model& model, Data& data, const BodyForces& forces,
+                                       Eigen::Ref<Eigen::VectorXd> out);
 /// Converts a force [N] applied at a point on a body and a torque [N m], both in ground, into the
 /// body's row of a BodyForces array (adds to it).
 void addPointForce(const Model& model, const Data& data, BodyForces& forces, int body,

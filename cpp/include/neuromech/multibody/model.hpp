@@ -1,7 +1,8 @@
 #pragma once
 /// @file model.hpp
-/// The immutable multibody Model built on Simbody from a ModelSpec. Kinematic and dynamic
-/// quantities are computed by free functions into a Data workspace (see data.hpp).
+/// The immutable multibody Model built from a ModelSpec: neuromech's RigidBodyTree, on which the
+/// kinematic and dynamic kernels run (free functions into a Data workspace, see data.hpp), and the
+/// equivalent Simbody system (the reference in the tests, and for code not yet ported).
 #include <Eigen/Core>
 #include <memory>
 #include <string>
@@ -19,10 +20,12 @@ class State;
 
 namespace neuromech {
 
+class RigidBodyTree;
+
 /// A built model. Immutable: every query is const, and several Data objects can use one Model
 /// from several threads. Body index 0 is ground; bodies 1..nb follow the spec order.
 class Model {
-public:
+  public:
     /// Builds the Simbody system. Throws std::invalid_argument naming the element at fault.
     static std::shared_ptr<const Model> build(const ModelSpec& spec);
     ~Model();
@@ -80,7 +83,11 @@ public:
     int markerBody(int marker) const { return markerBody_.at(marker); }
     const Eigen::Vector3d& markerLocation(int marker) const { return markerLocation_.at(marker); }
 
-    /// Simbody internals for kernels in this library.
+    /// neuromech's own kinematic tree (rigid_body_tree.hpp), built with the Simbody system from
+    /// the same spec and topology; the kernels of kinematics.hpp and dynamics.hpp run on it.
+    const RigidBodyTree& tree() const;
+
+    /// Simbody internals (the reference implementation in the tests, and code not yet ported).
     const SimTK::MultibodySystem& system() const;
     const SimTK::SimbodyMatterSubsystem& matter() const;
     const SimTK::MobilizedBody& mobilizedBody(int body) const;
@@ -92,7 +99,7 @@ public:
     /// Human-readable summary: counts, names, mass.
     std::string summary() const;
 
-private:
+  private:
     Model() = default;
     struct Impl;
     std::unique_ptr<Impl> impl_;

@@ -15,7 +15,7 @@ namespace neuromech {
 /// A rigid body. Inertia is about the mass center, expressed in the body frame [kg m^2].
 struct BodySpec {
     std::string name;
-    double mass = 0.0;                                  ///< [kg], >= 0
+    double mass = 0.0;                                     ///< [kg], >= 0
     Eigen::Vector3d massCenter = Eigen::Vector3d::Zero();  ///< in the body frame [m]
     /// Ixx, Iyy, Izz, Ixy, Ixz, Iyz about the mass center [kg m^2] (OpenSim's order).
     Eigen::Matrix<double, 6, 1> inertia = Eigen::Matrix<double, 6, 1>::Zero();
@@ -59,10 +59,10 @@ enum class JointType { Weld, Pin, Slider, Ball, Free, Universal, Planar, Gimbal,
 struct JointSpec {
     std::string name;
     JointType type = JointType::Weld;
-    FrameSpec parentFrame;  ///< fixed to the parent body
-    FrameSpec childFrame;   ///< fixed to the child body
+    FrameSpec parentFrame;                    ///< fixed to the parent body
+    FrameSpec childFrame;                     ///< fixed to the child body
     std::vector<CoordinateSpec> coordinates;  ///< in mobility order
-    TransformAxisSpec spatialTransform[6];   ///< Custom only: rotation1..3, translation1..3
+    TransformAxisSpec spatialTransform[6];    ///< Custom only: rotation1..3, translation1..3
     int line = 0;
 };
 
@@ -90,7 +90,7 @@ struct MarkerSpec {
 struct RawElementSpec {
     std::string type;  ///< XML tag, e.g. "Thelen2003Muscle"
     std::string name;
-    std::string xml;   ///< the element's serialized XML
+    std::string xml;  ///< the element's serialized XML
     int line = 0;
 };
 
@@ -100,14 +100,14 @@ struct ModelSpec {
     std::string sourceFile;  ///< path it was read from, for messages ("" if built in code)
     int formatVersion = 40600;
     Eigen::Vector3d gravity{0.0, -9.80665, 0.0};  ///< [m/s^2] in ground
-    std::vector<BodySpec> bodies;       ///< not including ground
+    std::vector<BodySpec> bodies;                 ///< not including ground
     std::vector<JointSpec> joints;
     std::vector<CouplerSpec> couplers;
     std::vector<MarkerSpec> markers;
-    std::vector<RawElementSpec> forces;        ///< ForceSet entries (muscles, contact, actuators)
+    std::vector<RawElementSpec> forces;  ///< ForceSet entries (muscles, contact, actuators)
     std::vector<RawElementSpec> contactGeometry;
-    std::vector<RawElementSpec> wrapObjects;   ///< WrapObjectSet entries, with `name` = body name
-    std::vector<std::string> warnings;         ///< non-fatal issues found while reading
+    std::vector<RawElementSpec> wrapObjects;  ///< WrapObjectSet entries, with `name` = body name
+    std::vector<std::string> warnings;        ///< non-fatal issues found while reading
 
     /// Index of the body named `name`, or -1 (ground is -1 too: use isGround()).
     int findBody(const std::string& name) const;

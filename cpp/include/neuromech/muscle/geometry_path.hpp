@@ -46,7 +46,8 @@ public:
     /// Ground positions of path `i`'s current points at the pose in data [k x 3]: the active path
     /// points and the tangent points of its wraps, in order (OpenSim's current path).
     Eigen::MatrixXd activePoints(const Model& model, const Data& data, int i) const;
-    /// The current points of path `i` at the pose in data, with bodies and wrap information.
+    /// The current points of path `i` at the pose in data, with bodies and wrap information
+    /// (scratch of this PathSet: valid until its next call).
     const std::vector<WrappedPathPoint>& currentPath(const Model& model, const Data& data, int i) const;
     /// Whether path `i` has PathWraps.
     bool wraps(int i) const { return !paths_.at(i).wraps.empty(); }
