@@ -1,0 +1,192 @@
+"""EMG pipeline: filter response against the Butterworth formula, zero phase, onsets, real EMG file."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+from scipy import signal
+
+from neuromech import emg
+
+FS = 2000.0
+
+
+def butterworth_bandpass_gain(f, fs, lo, hi, n):
+    """|H| of the digital Butterworth band-pass (bilinear, prewarped edges): analog prototype formula
+    |H(jW)|^2 = 1 / (1 + ((W^2 - W0^2) / (W B))^(2n)) at W = 2 fs tan(pi f / fs)."""
+    w = 2 * fs * np.tan(np.pi * np.asarray(f) / fs)
+    w1, w2 = (2 * fs * np.tan(np.pi * e / fs) for e in (lo, hi))
+    x = (w**2 - w1 * w2) / (w * (w2 - w1))
+    return 1 / np.sqrt(1 + x ** (2 * n))
+
+
+@pytest.mark.parametrize("fs", [2000.0, 1500.0, 4000.0])
+def test_bandpass_magnitude_matches_butterworth_formula(fs: float) -> None:
+    sos = emg.bandpass_sos(fs)
+    f = np.geomspace(1.0, 0.49 * fs, 400)
+    _, h = signal.sosfreqz(sos, worN=f, fs=fs)
+    single = butterworth_bandpass_gain(f, fs, 30, 500, 4)
+    np.testing.assert_allclose(np.abs(h), single, rtol=1e-7, atol=1e-12)
+    # Zero-lag (forward-backward) gain at each edge: (1/sqrt 2)^2 = 0.5 = -6.02 dB.
+    _, he = signal.sosfreqz(sos, worN=[30.0, 500.0], fs=fs)
+    np.testing.assert_allclose(20 * np.log10(np.abs(he) ** 2), 20 * np.log10(0.5), atol=1e-9)
+
+
+def _amplitude_phase(y: np.ndarray, t: np.ndarray, f: float) -> tuple[float, float]:
+    A = np.column_stack([np.sin(2 * np.pi * f * t), np.cos(2 * np.pi * f * t)])
+    s, c = np.linalg.lstsq(A, y, rcond=None)[0]
+    return float(np.hypot(s, c)), float(np.arctan2(c, s))
+
+
+@pytest.mark.parametrize("f, gain", [(30.0, 0.5), (500.0, 0.5), (100.0, None), (10.0, None)])
+def test_zero_lag_bandpass_on_sinusoids(f: float, gain: float | None) -> None:
+    t = np.arange(0, 4.0, 1 / FS)
+    y = emg.bandpass(np.sin(2 * np.pi * f * t), FS)
+    mid = (t > 1.0) & (t < 3.0)  # away from the edge transients
+    amp, phase = _amplitude_phase(y[mid], t[mid], f)
+    expected = gain if gain is not None else butterworth_bandpass_gain(f, FS, 30, 500, 4) ** 2
+    assert amp == pytest.approx(expected, rel=2e-3, abs=1e-6)
+    if amp > 1e-3:
+        assert abs(phase) < 1e-3  # zero phase (a single pass shifts 30 Hz by ~ +180 deg)
+
+
+def test_zero_lag_impulse_response_is_symmetric() -> None:
+    x = np.zeros(4001)
+    x[2000] = 1.0
+    h = emg.bandpass(x, FS)
+    np.testing.assert_allclose(h[2000:], h[2000::-1], atol=1e-12)
+    e = emg.linear_envelope(x, FS, band=None)
+    np.testing.assert_allclose(e[2000:], e[2000::-1], atol=1e-7 * e.max())  # edge padding
+
+
+def test_filter_validation() -> None:
+    with pytest.raises(ValueError, match="Nyquist"):
+        emg.bandpass_sos(1000.0)  # 500 Hz edge == Nyquist
+    with pytest.raises(ValueError, match="0 < low < high"):
+        emg.bandpass_sos(2000.0, 600.0, 500.0)
+    with pytest.raises(ValueError, match="Nyquist"):
+        emg.lowpass_sos(10.0, 8.0)
+    with pytest.raises(ValueError, match="non-finite"):
+        emg.bandpass(np.array([0.0, np.nan] * 100), FS)
+    with pytest.raises(ValueError, match="too few"):
+        emg.bandpass(np.zeros(20), FS)
+
+
+def synthetic_burst(seed: int, onset: float, duration: float = 0.5, t_end: float = 2.0):
+    """Baseline noise (SD 0.01) plus a band-limited burst (SD 0.3) starting at ``onset``."""
+    rng = np.random.default_rng(seed)
+    t = np.arange(0, t_end, 1 / FS)
+    burst = emg.bandpass(rng.standard_normal(t.size), FS, 40.0, 250.0, 2)
+    burst *= 0.3 / burst.std()
+    x = 0.01 * rng.standard_normal(t.size) + ((t >= onset) & (t < onset + duration)) * burst
+    return t, x
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_onset_of_synthetic_burst_within_10ms(seed: int) -> None:
+    onset = 0.9 + 0.05 * seed
+    t, x = synthetic_burst(seed, onset)
+    env = emg.onset_envelope(x, FS)
+    on = emg.detect_onsets(env, FS, baseline=(0.2, 0.8), k=8.0, min_duration=0.025)
+    assert on.size >= 1
+    assert abs(on[0] - onset) < 0.010
+    # The 8 Hz linear envelope peaks inside the burst, and the zero-lag envelope leads the onset.
+    lin = emg.linear_envelope(x, FS)
+    assert onset < t[np.argmax(lin)] < onset + 0.5
+    early = emg.detect_onsets(lin, FS, baseline=(0.2, 0.8), k=8.0)
+    assert early[0] < onset
+
+
+def test_detect_onsets_on_steps() -> None:
+    x = np.zeros(3000)
+    x[1000:1040] = 1.0  # 20 ms: shorter than the minimum duration
+    x[2000:2600] = 1.0
+    x += 1e-3 * np.random.default_rng(0).standard_normal(x.size)
+    on = emg.detect_onsets(x, FS, baseline=(0.0, 0.4), min_duration=0.025)
+    np.testing.assert_allclose(on, [1.0])
+    with pytest.raises(ValueError, match="outside"):
+        emg.detect_onsets(x, FS, baseline=(0.0, 10.0))
+
+
+def test_compare_with_activation_recovers_lag_and_onset() -> None:
+    t = np.arange(0, 3.0, 1 / FS)
+    act = 0.05 + 0.6 * np.exp(-0.5 * ((t - 1.4) / 0.12) ** 2) * (t > 1.0)
+    a = pd.Series(act, index=t)
+    shift = 0.05
+    e = pd.Series(np.interp(t - shift, t, act), index=t)
+    c = emg.compare_with_activation(e, a, baseline=(0.1, 0.8))
+    assert c.lag == pytest.approx(shift, abs=0.5 / FS)
+    assert c.r_max == pytest.approx(1.0, abs=1e-9)
+    assert c.r0 < c.r_max
+    assert c.onset_difference == pytest.approx(shift, abs=1.5 / FS)
+    # r0 equals the Pearson correlation at zero lag computed directly.
+    assert c.r0 == pytest.approx(np.corrcoef(e, a)[0, 1], rel=1e-12)
+
+
+def test_normalisation() -> None:
+    e = np.abs(np.random.default_rng(2).standard_normal((100, 3)))
+    np.testing.assert_allclose(emg.normalise(e).max(axis=0), 1.0)
+    np.testing.assert_allclose(emg.normalise(e, [2.0, 4.0, 8.0]), e / [2.0, 4.0, 8.0])
+    with pytest.raises(ValueError, match="positive"):
+        emg.normalise(e, 0.0)
+
+
+def test_raw_processing_from_csv(tmp_path: Path) -> None:
+    t, x = synthetic_burst(1, 1.0)
+    pd.DataFrame({"time": t, "vas_lat": x, "rect_fem": 0.5 * x}).to_csv(
+        tmp_path / "e.csv", index=False
+    )
+    df = emg.read_emg(tmp_path / "e.csv")
+    assert df.attrs["kind"] == "raw" and df.attrs["fs"] == pytest.approx(FS)
+    env = emg.process_emg(df, normalisation={"vas_lat": 1.0, "rect_fem": 0.5})
+    np.testing.assert_allclose(env["vas_lat"], emg.linear_envelope(x, FS), rtol=1e-12)
+    np.testing.assert_allclose(env["rect_fem"], env["vas_lat"], rtol=1e-10)
+    (tmp_path / "bad.csv").write_text("time,a\n0,1\n0.001,2\n0.003,3\n0.004,4\n")
+    with pytest.raises(ValueError, match="non-uniform"):
+        emg.read_emg(tmp_path / "bad.csv")
+    (tmp_path / "x.txt").write_text("1 2\n")
+    with pytest.raises(ValueError, match="unknown EMG file format"):
+        emg.read_emg(tmp_path / "x.txt")
+    with pytest.raises(FileNotFoundError):
+        emg.read_emg(tmp_path / "none.sto")
+
+
+def test_real_walking_emg(opensim_data: Path, tmp_path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    df = emg.read_emg(opensim_data / "emg" / "electromyography.sto")
+    assert df.shape == (4780, 10) and df.attrs["fs"] == pytest.approx(2000.0, rel=1e-9)
+    assert set(df.columns) == set(emg.EMG_TO_GAIT2392)
+    # The shared file holds processed, normalised envelopes (OpenSim Moco example3DWalking).
+    assert df.attrs["kind"] == "envelope"
+    with pytest.raises(ValueError, match="processed envelopes"):
+        emg.process_emg(df, kind="raw")
+    env = emg.process_emg(df)
+    assert env.to_numpy().min() >= 0.0
+    np.testing.assert_allclose(env.max(), 1.0)
+    np.testing.assert_allclose(env, np.clip(df, 0, None) / np.clip(df, 0, None).max(), rtol=1e-12)
+    on = emg.detect_onsets(
+        env["tibialis_anterior"].to_numpy(),
+        df.attrs["fs"],
+        baseline=slice(None),
+        k=0.0,
+        min_fraction=0.5,
+    )
+    assert on.size >= 1
+    fig, axes = plt.subplots(len(env.columns), 1, sharex=True, figsize=(6, 12))
+    for ax, c in zip(axes, env.columns):
+        ax.plot(env.index, env[c], label=c)
+    out = tmp_path / "walking_emg.png"
+    fig.savefig(out)
+    assert out.stat().st_size > 0
+    for ax, c in zip(fig.axes, env.columns):
+        (line,) = ax.get_lines()
+        np.testing.assert_array_equal(line.get_ydata(), env[c].to_numpy())
+        np.testing.assert_array_equal(line.get_xdata(), env.index.to_numpy())
+    plt.close(fig)
