@@ -1,0 +1,247 @@
+"""Quadratic response surfaces of task positions over the CoM ground projection (Mansouri et al. 2017, eq. 1).
+
+Each output (e.g. swing-foot x/y/z, torso x/y/z, in meters) is modelled as
+
+    y = b0 + b1 X + b2 Y + b3 X^2 + b4 X Y + b5 Y^2
+
+where (X, Y) is the projection of the whole-body centre of mass on the support plane (OpenSim's
+ground x and z, since y is up). The coefficients are fitted by linear least squares to the samples
+of one trial. The fit is computed on centred and scaled inputs (for conditioning: the CoM moves a
+few centimetres around a mean far from the origin) and converted exactly back to the raw basis of
+eq. 1, which is what :meth:`Surrogate.evaluate` and the JSON file hold.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+import pandas as pd
+
+__all__ = ["TERMS", "Surrogate", "design_matrix", "fit_surrogate", "load_surrogate"]
+
+#: Names of the six terms of eq. 1, in coefficient order.
+TERMS = ("1", "X", "Y", "X^2", "XY", "Y^2")
+
+#: Default column names: CoM ground projection inputs and the swing-foot / torso outputs.
+DEFAULT_INPUTS = ("com_x", "com_z")
+DEFAULT_OUTPUTS = tuple(f"{task}_{a}" for task in ("swing_foot", "torso") for a in "xyz")
+
+_FORMAT = "neuromech.surrogate"
+
+
+def design_matrix(X, Y) -> np.ndarray:
+    """The (n, 6) matrix [1, X, Y, X^2, XY, Y^2] of eq. 1 for 1-D arrays X, Y."""
+    X = np.asarray(X, dtype=float).ravel()
+    Y = np.asarray(Y, dtype=float).ravel()
+    return np.column_stack([np.ones_like(X), X, Y, X * X, X * Y, Y * Y])
+
+
+@dataclass
+class Surrogate:
+    """Fitted quadratic surfaces: ``coefficients[i]`` = (b0..b5) of ``outputs[i]`` in eq. 1.
+
+    ``r2`` and ``rms`` (residual root mean square, output units) per output; ``n_samples`` used in
+    the fit; ``condition`` the condition number of the (scaled) design matrix; ``x_range`` /
+    ``y_range`` the span of the fitted inputs (surfaces extrapolate outside it).
+    """
+
+    inputs: tuple[str, str]
+    outputs: tuple[str, ...]
+    coefficients: np.ndarray
+    r2: np.ndarray
+    rms: np.ndarray
+    n_samples: int
+    condition: float
+    x_range: tuple[float, float]
+    y_range: tuple[float, float]
+    metadata: dict = field(default_factory=dict)
+
+    def evaluate(self, X, Y) -> np.ndarray:
+        """Outputs at CoM projections (X, Y) [m], broadcast together: shape ``X.shape + (n_outputs,)``."""
+        X, Y = np.broadcast_arrays(np.asarray(X, dtype=float), np.asarray(Y, dtype=float))
+        b = self.coefficients
+        Xe, Ye = X[..., None], Y[..., None]
+        return (
+            b[:, 0] + Xe * (b[:, 1] + b[:, 3] * Xe + b[:, 4] * Ye) + Ye * (b[:, 2] + b[:, 5] * Ye)
+        )
+
+    def predict(self, df: pd.DataFrame) -> pd.DataFrame:
+        """Evaluates at the input columns of ``df``; DataFrame with the output columns, same index."""
+        _check_columns(df, self.inputs, "predict")
+        y = self.evaluate(df[self.inputs[0]].to_numpy(float), df[self.inputs[1]].to_numpy(float))
+        return pd.DataFrame(y, index=df.index, columns=list(self.outputs))
+
+    def report(self) -> pd.DataFrame:
+        """Fit quality and coefficients per output (rows), columns b0..b5, r2, rms."""
+        out = pd.DataFrame(
+            self.coefficients, index=list(self.outputs), columns=[f"b{i}" for i in range(6)]
+        )
+        out["r2"] = self.r2
+        out["rms"] = self.rms
+        out.index.name = "output"
+        return out
+
+    def to_dict(self) -> dict:
+        """JSON-ready dictionary (format ``neuromech.surrogate`` version 1)."""
+        return {
+            "format": _FORMAT,
+            "version": 1,
+            "equation": "y = b0 + b1 X + b2 Y + b3 X^2 + b4 X Y + b5 Y^2",
+            "terms": list(TERMS),
+            "inputs": list(self.inputs),
+            "n_samples": int(self.n_samples),
+            "condition": float(self.condition),
+            "x_range": list(map(float, self.x_range)),
+            "y_range": list(map(float, self.y_range)),
+            "metadata": self.metadata,
+            "outputs": {
+                name: {"coefficients": [float(v) for v in c], "r2": float(r2), "rms": float(rms)}
+                for name, c, r2, rms in zip(self.outputs, self.coefficients, self.r2, self.rms)
+            },
+        }
+
+    def save(self, path: str | os.PathLike) -> None:
+        """Writes the coefficients and fit report as JSON (floats round-trip exactly)."""
+        with open(path, "w", encoding="utf-8") as f:
+            json.dump(self.to_dict(), f, indent=2)
+            f.write("\n")
+
+    @classmethod
+    def from_dict(cls, d: dict, source: str = "surrogate") -> Surrogate:
+        """Inverse of :meth:`to_dict`; ValueError naming the missing or malformed entry."""
+        if d.get("format") != _FORMAT:
+            raise ValueError(f"{source}: not a neuromech surrogate (format = {d.get('format')!r})")
+        if d.get("version") != 1:
+            raise ValueError(f"{source}: unsupported surrogate version {d.get('version')!r}")
+        try:
+            outs = d["outputs"]
+            coef = np.array([outs[k]["coefficients"] for k in outs], dtype=float).reshape(
+                len(outs), -1
+            )
+            if coef.shape[1] != 6:
+                raise ValueError(f"{source}: each output needs 6 coefficients, got {coef.shape[1]}")
+            return cls(
+                inputs=tuple(d["inputs"]),
+                outputs=tuple(outs),
+                coefficients=coef,
+                r2=np.array([outs[k]["r2"] for k in outs], dtype=float),
+                rms=np.array([outs[k]["rms"] for k in outs], dtype=float),
+                n_samples=int(d["n_samples"]),
+                condition=float(d["condition"]),
+                x_range=tuple(d["x_range"]),
+                y_range=tuple(d["y_range"]),
+                metadata=dict(d.get("metadata", {})),
+            )
+        except KeyError as err:
+            raise ValueError(f"{source}: missing entry {err}") from None
+
+
+def load_surrogate(path: str | os.PathLike) -> Surrogate:
+    """Reads a surrogate written by :meth:`Surrogate.save`."""
+    with open(path, encoding="utf-8") as f:
+        try:
+            d = json.load(f)
+        except json.JSONDecodeError as err:
+            raise ValueError(f"{path}: invalid JSON ({err})") from None
+    return Surrogate.from_dict(d, source=os.fspath(path))
+
+
+def _check_columns(df: pd.DataFrame, cols: Sequence[str], what: str) -> None:
+    missing = [c for c in cols if c not in df.columns]
+    if missing:
+        raise ValueError(f"{what}: columns {missing} not in the table (has {list(df.columns)})")
+
+
+def fit_surrogate(
+    trial: pd.DataFrame,
+    *,
+    inputs: Sequence[str] = DEFAULT_INPUTS,
+    outputs: Sequence[str] | None = None,
+    time_window: tuple[float, float] | None = None,
+    metadata: dict | None = None,
+) -> Surrogate:
+    """Least-squares fit of eq. 1 for each output column of one trial.
+
+    ``trial``: time series (rows = samples) with the two input columns (CoM ground projection,
+    default ``com_x``, ``com_z``) and the outputs (default: those of ``swing_foot_{x,y,z}``,
+    ``torso_{x,y,z}`` present). ``time_window`` restricts the rows by index (seconds).
+    Raises ValueError for missing columns, NaN/inf values (naming column and row), fewer than
+    7 samples, or a rank-deficient design (inputs not spanning a 2-D region).
+    """
+    inputs = tuple(inputs)
+    if len(inputs) != 2:
+        raise ValueError(f"fit_surrogate needs exactly two inputs (X, Y), got {inputs}")
+    if outputs is None:
+        outputs = tuple(c for c in DEFAULT_OUTPUTS if c in trial.columns)
+        if not outputs:
+            raise ValueError(
+                f"fit_surrogate: none of the default outputs {DEFAULT_OUTPUTS} are columns; pass outputs="
+            )
+    outputs = tuple(outputs)
+    _check_columns(trial, inputs + outputs, "fit_surrogate")
+    df = trial
+    if time_window is not None:
+        idx = np.asarray(trial.index, dtype=float)
+        df = trial[(idx >= time_window[0]) & (idx <= time_window[1])]
+    data = df[list(inputs + outputs)].to_numpy(dtype=float)
+    bad = ~np.isfinite(data)
+    if bad.any():
+        r, c = np.argwhere(bad)[0]
+        raise ValueError(
+            f"fit_surrogate: column '{(inputs + outputs)[c]}' is not finite at row {r} "
+            f"(index {df.index[r]}); {int(bad.sum())} non-finite values"
+        )
+    n, p = data.shape[0], len(TERMS)
+    if n <= p:
+        raise ValueError(
+            f"fit_surrogate: {n} samples; at least {p + 1} are needed for {p} coefficients"
+        )
+    X, Y, Z = data[:, 0], data[:, 1], data[:, 2:]
+    # Centre and scale the inputs: u = (X - mx) / sx, v = (Y - my) / sy.
+    mx, my = X.mean(), Y.mean()
+    sx, sy = X.std(), Y.std()
+    if sx == 0 or sy == 0:
+        raise ValueError(
+            f"fit_surrogate: rank-deficient design: input '{inputs[0 if sx == 0 else 1]}' is constant"
+        )
+    A = design_matrix((X - mx) / sx, (Y - my) / sy)
+    s = np.linalg.svd(A, compute_uv=False)
+    tol = s[0] * max(A.shape) * np.finfo(float).eps
+    rank = int((s > tol).sum())
+    if rank < p:
+        raise ValueError(
+            f"fit_surrogate: rank-deficient design (rank {rank} < {p}): the CoM projection samples "
+            f"do not span a 2-D region (e.g. they lie on a line or a conic); {n} samples"
+        )
+    c, *_ = np.linalg.lstsq(A, Z, rcond=None)  # (6, m) in the scaled basis
+    # Back to eq. 1: u = a X + d with a = 1/sx, d = -mx/sx (and v = e Y + g likewise).
+    a, d, e, g = 1 / sx, -mx / sx, 1 / sy, -my / sy
+    c0, c1, c2, c3, c4, c5 = c
+    b = np.empty_like(c)
+    b[0] = c0 + c1 * d + c2 * g + c3 * d * d + c4 * d * g + c5 * g * g
+    b[1] = c1 * a + 2 * c3 * a * d + c4 * a * g
+    b[2] = c2 * e + c4 * d * e + 2 * c5 * e * g
+    b[3] = c3 * a * a
+    b[4] = c4 * a * e
+    b[5] = c5 * e * e
+    resid = Z - A @ c
+    ss_res = (resid**2).sum(axis=0)
+    ss_tot = ((Z - Z.mean(axis=0)) ** 2).sum(axis=0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        r2 = np.where(ss_tot > 0, 1 - ss_res / ss_tot, np.where(ss_res == 0, 1.0, 0.0))
+    return Surrogate(
+        inputs=inputs,
+        outputs=outputs,
+        coefficients=b.T.copy(),
+        r2=r2,
+        rms=np.sqrt(ss_res / n),
+        n_samples=n,
+        condition=float(s[0] / s[-1]),
+        x_range=(float(X.min()), float(X.max())),
+        y_range=(float(Y.min()), float(Y.max())),
+        metadata=dict(metadata or {}),
+    )

@@ -1,0 +1,109 @@
+"""Quadratic response surfaces (eq. 1): exact recovery, noise bounds from the LS covariance, I/O, errors."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from neuromech import surrogate as sg
+
+OUTS = sg.DEFAULT_OUTPUTS
+
+
+def trial_like(n: int = 600, seed: int = 0) -> pd.DataFrame:
+    """A CoM ground projection wandering a few cm around (0.08, -0.02) m, as after a perturbation."""
+    rng = np.random.default_rng(seed)
+    t = np.linspace(0, 3, n)
+    X = 0.08 + 0.03 * np.sin(2.1 * t) * np.exp(-0.3 * t) + 0.004 * rng.standard_normal(n)
+    Y = -0.02 + 0.012 * np.sin(3.3 * t + 0.4) + 0.004 * rng.standard_normal(n)
+    return pd.DataFrame({"com_x": X, "com_z": Y}, index=pd.Index(t, name="time"))
+
+
+TRUE = np.array(
+    [
+        [0.10, 1.2, -0.3, 4.0, -2.0, 1.5],  # swing foot x
+        [0.15, 0.2, 0.1, -3.0, 1.0, 0.5],  # swing foot y (lifted)
+        [-0.12, -0.1, 0.9, 0.7, 2.5, -1.0],  # swing foot z
+        [0.02, 0.8, 0.05, -1.0, 0.3, 0.2],  # torso x
+        [1.30, 0.05, -0.02, -0.4, 0.1, 0.3],  # torso y
+        [0.00, 0.1, 0.95, 0.2, -0.5, 2.0],  # torso z
+    ]
+)
+
+
+def with_outputs(df: pd.DataFrame, noise: float = 0.0, seed: int = 1) -> pd.DataFrame:
+    A = sg.design_matrix(df["com_x"], df["com_z"])
+    Z = A @ TRUE.T + noise * np.random.default_rng(seed).standard_normal((len(df), len(OUTS)))
+    return df.assign(**{name: Z[:, i] for i, name in enumerate(OUTS)})
+
+
+def test_recovers_coefficients_exactly_without_noise() -> None:
+    trial = with_outputs(trial_like())
+    s = sg.fit_surrogate(trial)
+    assert s.outputs == OUTS and s.n_samples == 600
+    np.testing.assert_allclose(s.coefficients, TRUE, rtol=1e-9, atol=1e-10)
+    np.testing.assert_allclose(s.r2, 1.0, atol=1e-12)
+    assert np.all(s.rms < 1e-12)
+    pred = s.predict(trial)
+    np.testing.assert_allclose(pred.to_numpy(), trial[list(OUTS)].to_numpy(), atol=1e-13)
+
+
+def test_noisy_fit_within_least_squares_covariance() -> None:
+    sigma = 0.002  # 2 mm
+    trial = with_outputs(trial_like(seed=3), noise=sigma, seed=4)
+    s = sg.fit_surrogate(trial)
+    A = sg.design_matrix(trial["com_x"], trial["com_z"])
+    se = sigma * np.sqrt(np.diag(np.linalg.inv(A.T @ A)))  # Cov(b) = sigma^2 (A^T A)^-1
+    z = (s.coefficients - TRUE) / se
+    assert np.all(np.abs(z) < 4.5), z  # 36 coefficients, P(any |z| > 4.5) ~ 2e-4
+    # Residual RMS: E[SS_res] = sigma^2 (n - 6); SD of the chi-square relative error ~ sqrt(2/(n-6)).
+    n = len(trial)
+    expected = sigma * np.sqrt((n - 6) / n)
+    np.testing.assert_allclose(s.rms, expected, rtol=5 * np.sqrt(0.5 / (n - 6)))
+    Z = trial[list(OUTS)].to_numpy()
+    r2 = 1 - ((Z - s.predict(trial).to_numpy()) ** 2).sum(0) / ((Z - Z.mean(0)) ** 2).sum(0)
+    np.testing.assert_allclose(s.r2, r2, rtol=1e-12)
+
+
+def test_evaluate_is_vectorised_and_matches_equation() -> None:
+    s = sg.fit_surrogate(with_outputs(trial_like()))
+    X, Y = np.meshgrid(np.linspace(0.05, 0.1, 7), np.linspace(-0.03, 0.0, 5))
+    Z = s.evaluate(X, Y)
+    assert Z.shape == (5, 7, 6)
+    direct = (sg.design_matrix(X, Y) @ TRUE.T).reshape(5, 7, 6)
+    np.testing.assert_allclose(Z, direct, rtol=1e-10, atol=1e-12)
+    assert s.evaluate(0.07, -0.01).shape == (6,)
+
+
+def test_json_round_trip(tmp_path: Path) -> None:
+    s = sg.fit_surrogate(with_outputs(trial_like(), noise=0.001), metadata={"subject": 1})
+    s.save(tmp_path / "s.json")
+    back = sg.load_surrogate(tmp_path / "s.json")
+    np.testing.assert_array_equal(back.coefficients, s.coefficients)
+    np.testing.assert_array_equal(back.r2, s.r2)
+    assert back.outputs == s.outputs and back.inputs == s.inputs and back.metadata == {"subject": 1}
+    (tmp_path / "bad.json").write_text('{"format": "other"}')
+    with pytest.raises(ValueError, match="not a neuromech surrogate"):
+        sg.load_surrogate(tmp_path / "bad.json")
+
+
+def test_errors() -> None:
+    trial = with_outputs(trial_like())
+    with pytest.raises(ValueError, match="at least 7"):
+        sg.fit_surrogate(trial.iloc[:6])
+    line = trial.assign(com_z=2.0 * trial["com_x"] - 0.1)  # samples on a line
+    with pytest.raises(ValueError, match="rank-deficient"):
+        sg.fit_surrogate(line)
+    with pytest.raises(ValueError, match="rank-deficient"):
+        sg.fit_surrogate(trial.assign(com_z=0.0))
+    nan = trial.copy()
+    nan.iloc[10, nan.columns.get_loc("torso_y")] = np.nan
+    with pytest.raises(ValueError, match="'torso_y' is not finite at row 10"):
+        sg.fit_surrogate(nan)
+    with pytest.raises(ValueError, match="not in the table"):
+        sg.fit_surrogate(trial, outputs=["pelvis_x"])
+    s = sg.fit_surrogate(trial, time_window=(0.0, 1.0))
+    assert s.n_samples == int((trial.index <= 1.0).sum())
