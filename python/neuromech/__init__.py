@@ -10,6 +10,10 @@ Quick start::
     model = nm.load_model("gait2392_thelen2003muscle.osim")
     q = model.default_q
     M = model.mass_matrix(q)
+
+Analysis modules (pure Python; imported on first use so ``import neuromech`` stays fast):
+``emg`` (EMG envelopes, onsets), ``surrogate`` (eq. 1 response surfaces), ``markers`` (synthetic and
+noisy marker copies), ``tables`` (Tables I/II), ``plots`` (the paper's figures).
 """
 
 from __future__ import annotations
@@ -30,6 +34,29 @@ from .models import load_model, pose_from_dict, shared_data_dir
 
 __version__ = "0.1.0"
 
+# Submodules and names loaded on first access (PEP 562): SciPy and matplotlib cost seconds to import.
+_LAZY_MODULES = ("emg", "markers", "plots", "surrogate", "tables")
+_LAZY_NAMES = {
+    "Surrogate": "surrogate",
+    "fit_surrogate": "surrogate",
+    "load_surrogate": "surrogate",
+}
+
+
+def __getattr__(name: str):
+    import importlib
+
+    if name in _LAZY_MODULES:
+        return importlib.import_module(f".{name}", __name__)
+    if name in _LAZY_NAMES:
+        return getattr(importlib.import_module(f".{_LAZY_NAMES[name]}", __name__), name)
+    raise AttributeError(f"module 'neuromech' has no attribute '{name}'")
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))
+
+
 __all__ = [
     "BodySpec",
     "CoordinateSpec",
@@ -38,11 +65,19 @@ __all__ = [
     "Model",
     "ModelSpec",
     "RawElementSpec",
+    "Surrogate",
+    "emg",
+    "fit_surrogate",
     "io",
+    "load_surrogate",
     "load_model",
+    "markers",
+    "plots",
     "pose_from_dict",
     "read_osim",
     "read_osim_string",
     "shared_data_dir",
+    "surrogate",
+    "tables",
     "tools",
 ]

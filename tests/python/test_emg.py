@@ -155,10 +155,7 @@ def test_raw_processing_from_csv(tmp_path: Path) -> None:
 
 
 def test_real_walking_emg(opensim_data: Path, tmp_path: Path) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from neuromech import plots
 
     df = emg.read_emg(opensim_data / "emg" / "electromyography.sto")
     assert df.shape == (4780, 10) and df.attrs["fs"] == pytest.approx(2000.0, rel=1e-9)
@@ -179,14 +176,13 @@ def test_real_walking_emg(opensim_data: Path, tmp_path: Path) -> None:
         min_fraction=0.5,
     )
     assert on.size >= 1
-    fig, axes = plt.subplots(len(env.columns), 1, sharex=True, figsize=(6, 12))
-    for ax, c in zip(axes, env.columns):
-        ax.plot(env.index, env[c], label=c)
+    fig = plots.emg_envelopes_figure(env)
     out = tmp_path / "walking_emg.png"
-    fig.savefig(out)
-    assert out.stat().st_size > 0
+    fig.savefig(out, dpi=40)
+    assert out.stat().st_size > 1000
+    assert len(fig.axes) == len(env.columns)
     for ax, c in zip(fig.axes, env.columns):
         (line,) = ax.get_lines()
+        assert ax.get_ylabel() == c
         np.testing.assert_array_equal(line.get_ydata(), env[c].to_numpy())
         np.testing.assert_array_equal(line.get_xdata(), env.index.to_numpy())
-    plt.close(fig)

@@ -90,6 +90,14 @@ def test_json_round_trip(tmp_path: Path) -> None:
         sg.load_surrogate(tmp_path / "bad.json")
 
 
+def test_reexported_from_package() -> None:
+    import neuromech as nm
+
+    assert nm.fit_surrogate is sg.fit_surrogate and nm.Surrogate is sg.Surrogate
+    for name in nm.__all__:
+        assert getattr(nm, name) is not None
+
+
 def test_errors() -> None:
     trial = with_outputs(trial_like())
     with pytest.raises(ValueError, match="at least 7"):

@@ -1,0 +1,270 @@
+"""Matplotlib figures of the balance study (Mansouri et al. 2017): each function returns a Figure.
+
+Figures are built with :class:`matplotlib.figure.Figure` directly (no pyplot state, Agg canvas), so
+they work headless; save them with ``fig.savefig(path)``. Time in seconds, positions in meters
+(plotted in the given units), activations and normalised envelopes dimensionless.
+
+- :func:`com_displacement_figure`: CoM displacement relative to the base of support, simulated vs
+  trial mean +- SD, one column per perturbation direction, one row per component.
+- :func:`task_displacement_figure`: the same layout for swing-foot and torso displacements.
+- :func:`surrogate_surface_figure`: 3-D response surfaces of eq. 1 with the trial's points.
+- :func:`activation_emg_figure`: simulated activations vs EMG envelopes of the eight measured muscles.
+- :func:`emg_envelopes_figure`: every channel of an envelope table.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+
+import numpy as np
+import pandas as pd
+from matplotlib.figure import Figure
+
+from .emg import PAPER_MUSCLES
+
+__all__ = [
+    "activation_emg_figure",
+    "com_displacement_figure",
+    "emg_envelopes_figure",
+    "mean_sd_figure",
+    "surrogate_surface_figure",
+    "task_displacement_figure",
+    "trial_mean_sd",
+]
+
+#: Columns of the shared walking EMG (and usual spellings) for the paper's muscle labels.
+EMG_ALIASES: dict[str, tuple[str, ...]] = {
+    "gluteus maximus": ("gluteus_maximus", "glut_max"),
+    "gluteus medius": ("gluteus_medius", "glut_med"),
+    "rectus femoris": ("rectus_femoris", "rect_fem"),
+    "vastus lateralis": ("vastus_lateralis", "vas_lat"),
+    "vastus medialis": ("vastus_medialis", "vastus_medius", "vas_med"),
+    "biceps femoris": ("biceps_femoris", "bifemlh"),
+    "semitendinosus": ("semitendinosus", "medial_hamstrings", "semiten"),
+    "medial gastrocnemius": ("medial_gastrocnemius", "gastrocnemius", "med_gas"),
+}
+
+
+def trial_mean_sd(
+    trials: Sequence[pd.DataFrame], t, columns: Sequence[str]
+) -> tuple[np.ndarray, np.ndarray]:
+    """Mean and sample SD (ddof=1) across trials at times ``t`` [s], per column: (len(t), len(columns)).
+
+    Each trial is linearly interpolated onto ``t``; outside a trial's span it contributes nothing
+    (NaN where fewer than one trial, SD NaN where fewer than two)."""
+    t = np.asarray(t, dtype=float)
+    if len(trials) == 0:
+        raise ValueError("trial_mean_sd: no trials")
+    stack = np.full((len(trials), t.size, len(columns)), np.nan)
+    for i, tr in enumerate(trials):
+        missing = [c for c in columns if c not in tr.columns]
+        if missing:
+            raise ValueError(f"trial {i} lacks columns {missing}")
+        ti = np.asarray(tr.index, dtype=float)
+        inside = (t >= ti[0]) & (t <= ti[-1])
+        for j, c in enumerate(columns):
+            stack[i, inside, j] = np.interp(t[inside], ti, tr[c].to_numpy(float))
+    count = np.sum(np.isfinite(stack), axis=0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        total = np.nansum(stack, axis=0)
+        mean = np.where(count > 0, total / np.maximum(count, 1), np.nan)
+        dev = np.nansum((stack - mean) ** 2, axis=0)
+        sd = np.where(count > 1, np.sqrt(dev / np.maximum(count - 1, 1)), np.nan)
+    return mean, sd
+
+
+def mean_sd_figure(
+    simulated: Mapping[str, pd.DataFrame],
+    trials: Mapping[str, Sequence[pd.DataFrame]],
+    *,
+    components: Sequence[str] | None = None,
+    scale: float = 1.0,
+    unit: str = "m",
+    title: str = "",
+) -> Figure:
+    """Grid: one column per key of ``simulated``, one row per component (column name).
+
+    Each panel: the simulated series (line labelled ``simulated``), the trial mean (line ``trial
+    mean``) and a band mean +- SD (``trial mean ± SD``), all multiplied by ``scale`` (e.g. 100 for
+    cm; then ``unit="cm"``). Keys of ``trials`` must match those of ``simulated``.
+    """
+    keys = list(simulated)
+    if not keys:
+        raise ValueError("mean_sd_figure: nothing to plot")
+    comps = list(components or simulated[keys[0]].columns)
+    fig = Figure(figsize=(4.0 * len(keys), 2.6 * len(comps)), layout="constrained")
+    axes = fig.subplots(len(comps), len(keys), sharex="col", squeeze=False)
+    for j, k in enumerate(keys):
+        sim = simulated[k]
+        if k not in trials:
+            raise ValueError(f"mean_sd_figure: no trials for '{k}'")
+        missing = [c for c in comps if c not in sim.columns]
+        if missing:
+            raise ValueError(f"mean_sd_figure: simulated '{k}' lacks columns {missing}")
+        t = np.asarray(sim.index, dtype=float)
+        mean, sd = trial_mean_sd(trials[k], t, comps)
+        for i, c in enumerate(comps):
+            ax = axes[i, j]
+            ax.fill_between(
+                t,
+                scale * (mean[:, i] - sd[:, i]),
+                scale * (mean[:, i] + sd[:, i]),
+                color="0.8",
+                label="trial mean ± SD",
+            )
+            ax.plot(t, scale * mean[:, i], color="0.3", lw=1.2, label="trial mean")
+            ax.plot(t, scale * sim[c].to_numpy(float), color="C3", lw=1.5, label="simulated")
+            ax.set_ylabel(f"{c} [{unit}]")
+            if i == 0:
+                ax.set_title(str(k))
+            if i == len(comps) - 1:
+                ax.set_xlabel("time [s]")
+    axes[0, 0].legend(loc="best", fontsize="small")
+    if title:
+        fig.suptitle(title)
+    return fig
+
+
+def com_displacement_figure(
+    simulated: Mapping[str, pd.DataFrame],
+    trials: Mapping[str, Sequence[pd.DataFrame]],
+    *,
+    components: Sequence[str] | None = None,
+    scale: float = 100.0,
+    unit: str = "cm",
+) -> Figure:
+    """CoM displacement relative to the base of support, simulated vs trial mean ± SD.
+
+    ``simulated[direction]`` (e.g. ``"anterior"``, ``"posterior"``): time x components (e.g.
+    ``x``, ``z`` and ``distance``) [m]; ``trials[direction]``: the subject's other trials, same
+    columns. Plotted in cm by default."""
+    return mean_sd_figure(
+        simulated,
+        trials,
+        components=components,
+        scale=scale,
+        unit=unit,
+        title="CoM displacement relative to the base of support",
+    )
+
+
+def task_displacement_figure(
+    simulated: Mapping[str, pd.DataFrame],
+    trials: Mapping[str, Sequence[pd.DataFrame]],
+    *,
+    components: Sequence[str] | None = None,
+    scale: float = 100.0,
+    unit: str = "cm",
+) -> Figure:
+    """Swing-foot and torso displacements (keys e.g. ``"swing foot"``, ``"torso"``) vs trials."""
+    return mean_sd_figure(
+        simulated, trials, components=components, scale=scale, unit=unit, title="Task displacements"
+    )
+
+
+def surrogate_surface_figure(
+    surrogate, trial: pd.DataFrame, *, outputs: Sequence[str] | None = None, grid: int = 25
+) -> Figure:
+    """3-D response surfaces of eq. 1 over the CoM projection, with the trial's samples as points.
+
+    One panel per output (default all). The surface is evaluated on a ``grid`` x ``grid`` mesh over
+    the trial's input range (5 % margin) and coloured by height; the points are the trial's
+    (X, Y, output) samples (a Line3D with markers only)."""
+    outs = list(outputs or surrogate.outputs)
+    unknown = [o for o in outs if o not in surrogate.outputs]
+    if unknown:
+        raise ValueError(f"surrogate_surface_figure: outputs {unknown} are not in the surrogate")
+    xn, yn = surrogate.inputs
+    X, Y = trial[xn].to_numpy(float), trial[yn].to_numpy(float)
+    px, py = 0.05 * np.ptp(X), 0.05 * np.ptp(Y)
+    Xg, Yg = np.meshgrid(
+        np.linspace(X.min() - px, X.max() + px, grid), np.linspace(Y.min() - py, Y.max() + py, grid)
+    )
+    Zg = surrogate.evaluate(Xg, Yg)
+    ncol = min(3, len(outs))
+    nrow = int(np.ceil(len(outs) / ncol))
+    fig = Figure(figsize=(4.2 * ncol, 3.8 * nrow), layout="constrained")
+    for k, o in enumerate(outs):
+        ax = fig.add_subplot(nrow, ncol, k + 1, projection="3d")
+        i = surrogate.outputs.index(o)
+        ax.plot_surface(Xg, Yg, Zg[..., i], cmap="viridis", alpha=0.7, linewidth=0)
+        ax.plot(X, Y, trial[o].to_numpy(float), "k.", ms=2, ls="", label="trial")
+        ax.set_xlabel(f"{xn} [m]")
+        ax.set_ylabel(f"{yn} [m]")
+        ax.set_zlabel(f"{o} [m]")
+        ax.set_title(f"{o}  (R² = {surrogate.r2[i]:.3f})")
+    return fig
+
+
+def _activation(acts: pd.DataFrame, names: Sequence[str]) -> pd.Series | None:
+    cols = [n for n in names if n in acts.columns]
+    return acts[cols].mean(axis=1) if cols else None
+
+
+def activation_emg_figure(
+    activations: pd.DataFrame,
+    envelopes: pd.DataFrame | None = None,
+    *,
+    muscles: Mapping[str, Sequence[str]] | None = None,
+    emg_columns: Mapping[str, str] | None = None,
+) -> Figure:
+    """Simulated activations vs EMG envelopes, one panel per muscle (default: the paper's eight).
+
+    ``activations``: time x model muscles (e.g. gait2392 ``glut_max1_r``...), in [0, 1]; a muscle
+    represented by several model muscles is their mean (:data:`neuromech.emg.PAPER_MUSCLES`).
+    ``envelopes``: time x EMG channels (normalised envelopes, :func:`neuromech.emg.process_emg`);
+    channels are found by ``emg_columns`` or the usual spellings. Panels without EMG show only the
+    activation. Raises ValueError if a muscle has none of its model muscles."""
+    muscles = dict(muscles or PAPER_MUSCLES)
+    fig = Figure(figsize=(9, 2.0 * int(np.ceil(len(muscles) / 2))), layout="constrained")
+    axes = fig.subplots(int(np.ceil(len(muscles) / 2)), 2, sharex=True, squeeze=False).ravel()
+    for ax in axes[len(muscles) :]:
+        ax.set_visible(False)
+    for ax, (label, names) in zip(axes, muscles.items()):
+        a = _activation(activations, names)
+        if a is None:
+            raise ValueError(
+                f"activation_emg_figure: no activation column for '{label}' (looked for {list(names)})"
+            )
+        ax.plot(np.asarray(a.index, float), a.to_numpy(float), color="C0", label="activation")
+        if envelopes is not None:
+            col = (emg_columns or {}).get(label)
+            if col is None:
+                col = next(
+                    (
+                        c
+                        for c in EMG_ALIASES.get(label, (label.replace(" ", "_"),))
+                        if c in envelopes.columns
+                    ),
+                    None,
+                )
+            if col is not None:
+                ax.plot(
+                    np.asarray(envelopes.index, float),
+                    envelopes[col].to_numpy(float),
+                    color="0.4",
+                    ls="--",
+                    label=f"EMG ({col})",
+                )
+        ax.set_title(label)
+        ax.set_ylim(bottom=0)
+        ax.legend(loc="upper right", fontsize="x-small")
+    for ax in axes[-2:]:
+        ax.set_xlabel("time [s]")
+    return fig
+
+
+def emg_envelopes_figure(envelopes: pd.DataFrame, *, title: str = "EMG linear envelopes") -> Figure:
+    """One panel per channel of an envelope table (time index)."""
+    n = envelopes.shape[1]
+    if n == 0:
+        raise ValueError("emg_envelopes_figure: no channels")
+    fig = Figure(figsize=(7, 1.3 * n + 0.6), layout="constrained")
+    axes = fig.subplots(n, 1, sharex=True, squeeze=False)[:, 0]
+    t = np.asarray(envelopes.index, dtype=float)
+    for ax, c in zip(axes, envelopes.columns):
+        ax.plot(t, envelopes[c].to_numpy(float), lw=1.0)
+        ax.set_ylabel(str(c), rotation=0, ha="right", fontsize="small")
+    axes[-1].set_xlabel("time [s]")
+    fig.suptitle(title)
+    return fig
