@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 
-__all__ = ["TERMS", "Surrogate", "design_matrix", "fit_surrogate", "load_surrogate"]
+__all__ = ["TERMS", "Surrogate", "design_matrix", "fit_surrogate", "load_surrogate", "trial_table"]
 
 #: Names of the six terms of eq. 1, in coefficient order.
 TERMS = ("1", "X", "Y", "X^2", "XY", "Y^2")
@@ -245,3 +245,26 @@ def fit_surrogate(
         y_range=(float(Y.min()), float(Y.max())),
         metadata=dict(metadata or {}),
     )
+
+
+def trial_table(
+    model,
+    q: pd.DataFrame,
+    *,
+    swing_foot: tuple[str, object] = ("calcn_l", None),
+    torso: tuple[str, object] = ("torso", None),
+) -> pd.DataFrame:
+    """The fitting table of one trial from its coordinates ``q`` (time x coordinates, model units).
+
+    Columns ``com_x``, ``com_z`` (whole-body CoM projected on the ground plane, y up) and
+    ``swing_foot_{x,y,z}``, ``torso_{x,y,z}``: ground positions [m] of a body station
+    ``(body, station)`` (station None = the body's mass centre; default left calcaneus for
+    single-leg stance on the right foot, and the torso)."""
+    from .tables import task_positions
+
+    pos = task_positions(model, q, {"com": None, "swing_foot": swing_foot, "torso": torso})
+    out = pd.DataFrame({"com_x": pos["com"]["x"], "com_z": pos["com"]["z"]}, index=q.index)
+    for task in ("swing_foot", "torso"):
+        for a in "xyz":
+            out[f"{task}_{a}"] = pos[task][a]
+    return out

@@ -90,6 +90,30 @@ def test_json_round_trip(tmp_path: Path) -> None:
         sg.load_surrogate(tmp_path / "bad.json")
 
 
+def test_trial_table_from_model(opensim_data: Path) -> None:
+    import neuromech as nm
+    from neuromech import io
+
+    d = opensim_data / "gait2392"
+    model = nm.load_model(d / "subject01_simbody.osim")
+    q = io.coordinates_to_model_units(io.read_storage(d / "subject01_walk1_ik.mot"), model).iloc[
+        :40
+    ]
+    tab = sg.trial_table(model, q)
+    assert list(tab.columns) == ["com_x", "com_z", *OUTS]
+    i = 11
+    qi = q.iloc[i].to_numpy()
+    com = np.ravel(model.center_of_mass(qi))
+    np.testing.assert_allclose(tab[["com_x", "com_z"]].iloc[i], com[[0, 2]], rtol=1e-14)
+    T = model.body_transform(qi, "calcn_l")
+    foot = T[:3, :3] @ np.ravel(model.body_mass_center("calcn_l")) + T[:3, 3]
+    np.testing.assert_allclose(
+        tab[["swing_foot_x", "swing_foot_y", "swing_foot_z"]].iloc[i], foot, atol=1e-12
+    )
+    s = sg.fit_surrogate(tab)
+    assert s.outputs == OUTS and np.all(s.r2 <= 1.0)
+
+
 def test_reexported_from_package() -> None:
     import neuromech as nm
 
