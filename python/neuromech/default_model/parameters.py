@@ -1,0 +1,337 @@
+"""Parameters of the default model: segment masses, mass centres, inertias and geometry scales.
+
+Everything is computed from the cited tables in ``data/default_model`` (see the header of each CSV):
+segment inertia parameters of de Leva 1996 (J Biomech 29:1223, Table 4, males), whole-body ratios of
+Winter 2009, the hip joint centre of Bell et al. 1990, the ankle and subtalar axes of Inman 1976, the
+MTP axis of Isman & Inman 1969, and the project's own anatomical construction where a CSV says so.
+
+The geometry is held as the *reference subject* (de Leva's male mean, 1.741 m, 73 kg) plus one scale
+vector per body (x, y, z): a point of a body at reference coordinates ``p_ref`` is at
+``p_ref * scale[body]`` in the subject. Inertias are held as per-axis second moments of mass
+``S_k = sum m x_k^2`` (principal, body axes), so scaling a body by ``(sx, sy, sz)`` maps ``S_k`` to
+``S_k * s_k^2``; ``I_xx = S_y + S_z`` etc.
+"""
+
+from __future__ import annotations
+
+import copy
+import csv
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+#: Bodies of the model, in BodySet order.
+BODIES = [
+    "pelvis",
+    "femur_r",
+    "tibia_r",
+    "talus_r",
+    "calcn_r",
+    "toes_r",
+    "femur_l",
+    "tibia_l",
+    "talus_l",
+    "calcn_l",
+    "toes_l",
+    "torso",
+]
+LEG_SEGMENTS = ["femur", "tibia", "talus", "calcn", "toes"]
+
+
+def data_dir() -> Path:
+    """The folder of the default model's tables (installed copy first, then the source tree)."""
+    here = Path(__file__).resolve()
+    for cand in (
+        here.parents[1] / "data" / "default_model",
+        here.parents[3] / "data" / "default_model",
+    ):
+        if (cand / "segments_deleva1996.csv").is_file():
+            return cand
+    raise FileNotFoundError(f"default-model tables not found beside {here}")
+
+
+def read_table(name: str) -> list[dict[str, str]]:
+    """Rows of a CSV table of ``data/default_model`` (``#`` lines are the citation header)."""
+    with open(data_dir() / name, newline="") as f:
+        lines = [ln for ln in f if not ln.startswith("#")]
+    return list(csv.DictReader(lines))
+
+
+def _dimensions() -> dict[str, float]:
+    return {r["name"]: float(r["value"]) for r in read_table("dimensions.csv")}
+
+
+def _segments() -> dict[str, dict[str, float]]:
+    out = {}
+    for r in read_table("segments_deleva1996.csv"):
+        out[r["segment"]] = {
+            k: float(r[k])
+            for k in ("length_mm", "mass_pct", "com_pct", "r_sag_pct", "r_trans_pct", "r_long_pct")
+        }
+    return out
+
+
+@dataclass
+class DefaultModelParameters:
+    """The editable parameters of one default model (SI units, radians).
+
+    Attributes:
+        height, mass: stature [m] and body mass [kg] the model was made for.
+        body_mass: kg per body (``BODIES``).
+        body_com: mass centre per body in its own frame at reference coordinates [m] (scaled with
+            ``scale`` when written).
+        body_second_moments: per-axis second moments of mass S_x, S_y, S_z [kg m^2] about the mass
+            centre, in the subject (already scaled).
+        scale: per-body (sx, sy, sz) geometry scale from the reference subject.
+        ref: reference-subject geometry: joint locations, landmarks and dimensions [m].
+        patella_radius, patella_angle0, patella_rate: the patella's path about the knee axis in the
+            femur frame (reference radius [m], angle at full extension [rad], d(angle)/d(knee_angle)).
+        muscle_overrides: muscle name -> {OpenSim property: value} applied when writing.
+    """
+
+    height: float
+    mass: float
+    body_mass: dict[str, float]
+    body_com: dict[str, np.ndarray]
+    body_second_moments: dict[str, np.ndarray]
+    scale: dict[str, np.ndarray]
+    ref: dict[str, object]
+    patella_radius: float = 0.05
+    patella_angle0: float = math.radians(25.0)
+    patella_rate: float = 0.6
+    muscle_overrides: dict[str, dict[str, float]] = field(default_factory=dict)
+
+    def copy(self) -> DefaultModelParameters:
+        """A deep copy (the variation functions return modified copies)."""
+        return copy.deepcopy(self)
+
+    @property
+    def total_mass(self) -> float:
+        """Sum of the body masses [kg]."""
+        return float(sum(self.body_mass.values()))
+
+    def inertia(self, body: str) -> np.ndarray:
+        """Principal moments (Ixx, Iyy, Izz) about the mass centre in body axes [kg m^2]."""
+        s = self.body_second_moments[body]
+        return np.array([s[1] + s[2], s[0] + s[2], s[0] + s[1]])
+
+    def set_inertia(self, body: str, moments: np.ndarray) -> None:
+        """Sets the principal moments (Ixx, Iyy, Izz) [kg m^2] (must satisfy the triangle inequality)."""
+        ixx, iyy, izz = (float(v) for v in moments)
+        s = 0.5 * np.array([iyy + izz - ixx, ixx + izz - iyy, ixx + iyy - izz])
+        if np.any(s < 0):
+            raise ValueError(f"{body}: moments {moments} violate the triangle inequality")
+        self.body_second_moments[body] = s
+
+
+def _moments_from_radii(m: float, length: float, r_sag: float, r_trans: float, r_long: float):
+    """Per-axis second moments S from de Leva's radii of gyration (x: sagittal axis = AP, y:
+    longitudinal, z: transverse) of a segment of mass m and length [m]; radii in % of length."""
+    ixx, iyy, izz = (m * (r / 100.0 * length) ** 2 for r in (r_sag, r_long, r_trans))
+    return 0.5 * np.array([iyy + izz - ixx, ixx + izz - iyy, ixx + iyy - izz])
+
+
+def _reference() -> tuple[
+    dict[str, object], dict[str, float], dict[str, np.ndarray], dict[str, np.ndarray]
+]:
+    """Reference-subject geometry, body masses (fractions of body mass), mass centres and second
+    moments per unit body mass."""
+    dim = _dimensions()
+    seg = _segments()
+    H = dim["reference_stature"]
+    ankle_h = dim["ankle_height"] * H
+    # de Leva's lengths scaled so that the stacked segments (head, trunk, thigh, shank) plus the ankle
+    # height equal the stature (construction: the table's lengths come from different samples).
+    stack = sum(seg[s]["length_mm"] for s in ("head", "trunk", "thigh", "shank")) / 1000.0
+    k = (H - ankle_h) / stack
+
+    def L(s: str) -> float:
+        return seg[s]["length_mm"] / 1000.0 * k
+
+    thigh, shank = L("thigh"), L("shank")
+    lt, mt, ut, head = L("lower_trunk"), L("middle_trunk"), L("upper_trunk"), L("head")
+    foot_len = dim["foot_length"] * H
+    ias = dim["inter_asis_width"] * H
+    hjc_z = ias * (0.5 - dim["hjc_medial"])
+    lumbar = np.array([-dim["lumbar_joint_posterior"] * lt, lt, 0.0])
+    x_axis = -lumbar[0]  # trunk axis above the hip centres, in the torso frame
+    heel_to_ankle = dim["ankle_from_heel"] * foot_len
+    ankle_c = np.array([heel_to_ankle, ankle_h, 0.0])  # ankle centre in the calcn frame
+    subtalar_c = np.array(
+        [dim["subtalar_from_heel"] * foot_len, dim["subtalar_height"] * ankle_h, 0.0]
+    )
+    mtp_c = np.array([dim["mtp_from_heel"] * foot_len, dim["mtp_height"] * ankle_h, 0.0])
+
+    def axis_deg(a: float) -> float:
+        return math.radians(dim[a])
+
+    fa, ta = axis_deg("ankle_axis_frontal_tilt"), axis_deg("ankle_axis_transverse_tilt")
+    ankle_axis = np.array([-math.sin(ta), -math.sin(fa), 1.0])
+    ankle_axis /= np.linalg.norm(ankle_axis)
+    el, dv = axis_deg("subtalar_axis_elevation"), axis_deg("subtalar_axis_deviation")
+    subtalar_axis = np.array(
+        [math.cos(el) * math.cos(dv), math.sin(el), -math.cos(el) * math.sin(dv)]
+    )
+    ma = axis_deg("mtp_axis_angle")
+    mtp_axis = np.array([-math.cos(ma), 0.0, math.sin(ma)])
+
+    ref: dict[str, object] = {
+        "stature": H,
+        "body_mass": dim["reference_mass"],
+        "thigh_length": thigh,
+        "shank_length": shank,
+        "foot_length": foot_len,
+        "ankle_height": ankle_h,
+        "foot_width": dim["foot_width"] * H,
+        "inter_asis_width": ias,
+        "hip_r": np.array([0.0, 0.0, hjc_z]),
+        "lumbar": lumbar,
+        "knee": np.array([0.0, -thigh, 0.0]),
+        "ankle": np.array([0.0, -shank, 0.0]),
+        "subtalar_in_talus": subtalar_c - ankle_c,
+        "subtalar_in_calcn": subtalar_c,
+        "mtp_in_calcn": mtp_c,
+        "ankle_axis": ankle_axis,
+        "subtalar_axis": subtalar_axis,
+        "mtp_axis": mtp_axis,
+        "contact_heel_radius": dim["contact_heel_radius"] * foot_len,
+        "contact_front_radius": dim["contact_front_radius"] * foot_len,
+    }
+
+    frac: dict[str, float] = {}
+    com: dict[str, np.ndarray] = {}
+    S: dict[str, np.ndarray] = {}  # per kg of body mass
+
+    def pct(s: str) -> float:
+        return seg[s]["mass_pct"] / 100.0
+
+    def radii(s: str, m: float, length: float) -> np.ndarray:
+        g = seg[s]
+        return _moments_from_radii(m, length, g["r_sag_pct"], g["r_trans_pct"], g["r_long_pct"])
+
+    # Pelvis = de Leva's lower trunk (OMPH-MIDH): the lumbar joint is at the omphalion level.
+    frac["pelvis"] = pct("lower_trunk")
+    com["pelvis"] = np.array([0.0, lt * (1.0 - seg["lower_trunk"]["com_pct"] / 100.0), 0.0])
+    S["pelvis"] = radii("lower_trunk", frac["pelvis"], lt)
+
+    # Torso = middle + upper trunk + head + both arms hanging beside the trunk (parallel axes).
+    y_xyph, y_cerv = mt, mt + ut
+    parts = [
+        (
+            "middle_trunk",
+            np.array([x_axis, y_xyph - seg["middle_trunk"]["com_pct"] / 100 * mt, 0.0]),
+            mt,
+        ),
+        (
+            "upper_trunk",
+            np.array([x_axis, y_cerv - seg["upper_trunk"]["com_pct"] / 100 * ut, 0.0]),
+            ut,
+        ),
+        (
+            "head",
+            np.array([x_axis, y_cerv + head - seg["head"]["com_pct"] / 100 * head, 0.0]),
+            head,
+        ),
+    ]
+    sjc_y = y_cerv - dim["shoulder_below_cerv"] * ut
+    sjc_z = dim["shoulder_lateral"] * dim["biacromial_width"] * H
+    ua, fa_len, hand = L("upper_arm"), L("forearm"), L("hand")
+    for side in (1.0, -1.0):
+        y = sjc_y
+        for s, ln in (("upper_arm", ua), ("forearm", fa_len), ("hand", hand)):
+            parts.append(
+                (s, np.array([x_axis, y - seg[s]["com_pct"] / 100 * ln, side * sjc_z]), ln)
+            )
+            y -= ln
+    m_t = sum(pct(s) for s, _, _ in parts)
+    c_t = sum(pct(s) * c for s, c, _ in parts) / m_t
+    s_t = np.zeros(3)
+    for s, c, ln in parts:
+        s_t += radii(s, pct(s), ln) + pct(s) * (c - c_t) ** 2
+    frac["torso"], com["torso"], S["torso"] = m_t, c_t, s_t
+    ref["torso_parts"] = [s for s, _, _ in parts]
+
+    # Thigh and shank.
+    for body, s, ln in (("femur", "thigh", thigh), ("tibia", "shank", shank)):
+        frac[body] = pct(s)
+        com[body] = np.array([0.0, -seg[s]["com_pct"] / 100 * ln, 0.0])
+        S[body] = radii(s, pct(s), ln)
+
+    # Foot = talus + calcn + toes (construction shares); whole-foot mass centre as de Leva's.
+    m_f = pct("foot")
+    g = seg["foot"]
+    # The foot's long axis is x: de Leva's longitudinal radius is about x, sagittal about y.
+    ixx, iyy, izz = (
+        m_f * (r / 100 * foot_len) ** 2 for r in (g["r_long_pct"], g["r_sag_pct"], g["r_trans_pct"])
+    )
+    s_f = 0.5 * np.array([iyy + izz - ixx, ixx + izz - iyy, ixx + iyy - izz])
+    c_f = np.array(
+        [g["com_pct"] / 100 * foot_len, dim["foot_com_height"] * ankle_h, 0.0]
+    )  # calcn frame
+    m_ta, m_to = dim["talus_mass_fraction"] * m_f, dim["toes_mass_fraction"] * m_f
+    m_c = m_f - m_ta - m_to
+    toe_len = foot_len - mtp_c[0]
+    c_to = np.array([0.4 * toe_len, -0.5 * mtp_c[1], 0.0])  # toes frame
+    c_ta = np.zeros(3)  # talus mass centre at the ankle centre
+    c_c = (m_f * c_f - m_ta * (ankle_c + c_ta) - m_to * (mtp_c + c_to)) / m_c
+    frac.update(talus=m_ta, calcn=m_c, toes=m_to)
+    com.update(talus=c_ta, calcn=c_c, toes=c_to)
+    S["calcn"] = s_f * (m_c / m_f)
+    S["talus"] = m_ta * (0.2 * ankle_h) ** 2 * np.ones(3)
+    S["toes"] = m_to * np.array(
+        [(0.3 * toe_len) ** 2, (0.15 * ankle_h) ** 2, (0.25 * ref["foot_width"]) ** 2]
+    )
+
+    fr: dict[str, float] = {}
+    cm: dict[str, np.ndarray] = {}
+    sm: dict[str, np.ndarray] = {}
+    for b in BODIES:
+        base = b[:-2] if b.endswith(("_r", "_l")) else b
+        fr[b] = frac[base]
+        c = com[base].copy()
+        if b.endswith("_l"):
+            c[2] = -c[2]
+        cm[b] = c
+        sm[b] = S[base].copy()
+    return ref, fr, cm, sm
+
+
+def default_parameters(
+    height: float, mass: float, foot_length: float | None = None
+) -> DefaultModelParameters:
+    """The default model's parameters for a subject of given stature [m] and mass [kg].
+
+    Masses scale with body mass (de Leva's fractions), lengths with stature (the foot's length with
+    ``foot_length`` when given, its height and width with stature), inertias as mass x length^2.
+
+    Raises:
+        ValueError: a non-positive height, mass or foot length.
+    """
+    if not (height > 0 and mass > 0):
+        raise ValueError(f"height and mass must be positive; got {height} m, {mass} kg")
+    ref, frac, com, s_unit = _reference()
+    s = height / float(ref["stature"])
+    fl = float(ref["foot_length"]) * s if foot_length is None else float(foot_length)
+    if not fl > 0:
+        raise ValueError(f"foot_length must be positive; got {foot_length}")
+    sf = fl / float(ref["foot_length"])
+    scale = {}
+    for b in BODIES:
+        if b.startswith(("talus", "calcn", "toes")):
+            scale[b] = np.array([sf, s, s])
+        else:
+            scale[b] = np.array([s, s, s])
+    body_mass = {b: frac[b] * mass for b in BODIES}
+    # Second moments: per unit body mass at the reference, times mass, times scale^2 per axis.
+    sm = {b: s_unit[b] * mass * scale[b] ** 2 for b in BODIES}
+    return DefaultModelParameters(
+        height=float(height),
+        mass=float(mass),
+        body_mass=body_mass,
+        body_com=com,
+        body_second_moments=sm,
+        scale=scale,
+        ref=ref,
+    )
