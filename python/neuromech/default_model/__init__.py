@@ -55,6 +55,7 @@ def make_parameters(
     *,
     foot_length: float | None = None,
     overrides: Mapping[str, Any] | None = None,
+    tendon_slack: str = "mid_range",
 ) -> DefaultModelParameters:
     """The parameters of a default model scaled to a subject.
 
@@ -67,6 +68,12 @@ def make_parameters(
             "body_scale": {body: (sx, sy, sz)}, "muscles": {muscle: {property: value}},
             "variations": {name: x}}`` (variations: keys of ``VARIATIONS``, applied in the given
             order after the other overrides).
+        tendon_slack: ``"mid_range"`` (default): each tendon slack length is set from the model's
+            own paths so that the fiber is at its optimal length (pennation as at optimum) at the
+            middle of the muscle-tendon length range over the ranges of the joints it crosses
+            (the rationale of Manal & Buchanan 2004, J Appl Biomech 20:195: tendon slack lengths
+            belong to a path geometry, and Delp's belong to Delp's). ``"delp1990"``: Delp et al.
+            1990's published values scaled with stature.
 
     Raises:
         ValueError: bad sizes, unknown bodies, muscles, override keys or variations.
@@ -97,6 +104,10 @@ def make_parameters(
         if sc.shape != (3,) or np.any(sc <= 0):
             raise ValueError(f"body_scale[{b}] must be 3 positive factors; got {sc}")
         p.scale[b] = sc
+    if tendon_slack == "mid_range":
+        p = calibrate_tendon_slack(p)
+    elif tendon_slack != "delp1990":
+        raise ValueError(f"tendon_slack must be 'mid_range' or 'delp1990'; got {tendon_slack!r}")
     muscles = overrides.get("muscles", {})
     names = set(muscle_table(p))
     unknown = set(muscles) - names
@@ -111,6 +122,44 @@ def make_parameters(
     return p
 
 
+def calibrate_tendon_slack(p: DefaultModelParameters) -> DefaultModelParameters:
+    """A copy of p whose tendon slack lengths put each fiber at its optimal length at the middle of
+    its muscle-tendon length range (see ``make_parameters``); the range is sampled over every
+    coordinate the muscle crosses (non-zero moment arm in the neutral pose), one at a time over its
+    range with the others at zero (pelvis coordinates excluded). Tendons are at least 10% of the
+    optimal fiber length."""
+    from .. import _core
+
+    model = build_model(p)
+    paths = _core.PathSet(model)
+    q0 = np.array(model.default_q)
+    R0 = np.asarray(paths.moment_arms(model, q0))
+    names = list(paths.names)
+    lo, hi = np.asarray(model.range_min), np.asarray(model.range_max)
+    grid = np.linspace(0.0, 1.0, 13)
+    lengths = {}
+    for j, c in enumerate(model.coordinate_names):
+        if c.startswith("pelvis_") or not np.any(np.abs(R0[:, j]) > 1e-6):
+            continue
+        L = []
+        for t in grid:
+            q = q0.copy()
+            q[j] = lo[j] + t * (hi[j] - lo[j])
+            L.append(np.asarray(paths.lengths(model, q)))
+        lengths[j] = np.array(L)  # (grid, muscles)
+    q = p.copy()
+    table = muscle_table(p)
+    for i, n in enumerate(names):
+        crossed = [j for j in lengths if abs(R0[i, j]) > 1e-6]
+        samples = np.concatenate([lengths[j][:, i] for j in crossed])
+        mid = 0.5 * (samples.min() + samples.max())
+        lo_fib = table[n]["optimal_fiber_length"] * np.cos(table[n]["pennation_angle_at_optimal"])
+        # Floor: a tendon of at least 10% of the optimal fiber length (short paths after variations).
+        lts = max(mid - lo_fib, 0.1 * table[n]["optimal_fiber_length"])
+        q.muscle_overrides.setdefault(n, {})["tendon_slack_length"] = float(lts)
+    return q
+
+
 def write_model(
     path: str | os.PathLike,
     height: float | DefaultModelParameters = 1.80,
@@ -118,6 +167,7 @@ def write_model(
     *,
     foot_length: float | None = None,
     overrides: Mapping[str, Any] | None = None,
+    tendon_slack: str = "mid_range",
 ) -> Path:
     """Writes the default model as an OpenSim 4.x ``.osim`` file (format 40600); returns the path.
 
@@ -127,7 +177,9 @@ def write_model(
     p = (
         height
         if isinstance(height, DefaultModelParameters)
-        else make_parameters(height, mass, foot_length=foot_length, overrides=overrides)
+        else make_parameters(
+            height, mass, foot_length=foot_length, overrides=overrides, tendon_slack=tendon_slack
+        )
     )
     path = Path(path)
     path.write_text(osim_text(p))
@@ -140,6 +192,7 @@ def build_model(
     *,
     foot_length: float | None = None,
     overrides: Mapping[str, Any] | None = None,
+    tendon_slack: str = "mid_range",
     lock: Sequence[str] = (),
 ):
     """Builds the default model for a subject and loads it with neuromech's ``.osim`` reader.
@@ -166,6 +219,7 @@ __all__ = [
     "VARIATIONS",
     "DefaultModelParameters",
     "build_model",
+    "calibrate_tendon_slack",
     "contact_spheres",
     "data_dir",
     "make_parameters",

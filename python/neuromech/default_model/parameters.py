@@ -98,9 +98,9 @@ class DefaultModelParameters:
     body_second_moments: dict[str, np.ndarray]
     scale: dict[str, np.ndarray]
     ref: dict[str, object]
-    patella_radius: float = 0.05
+    patella_radius: float = 0.055
     patella_angle0: float = math.radians(25.0)
-    patella_rate: float = 0.6
+    patella_rate: float = 0.7
     muscle_overrides: dict[str, dict[str, float]] = field(default_factory=dict)
 
     def copy(self) -> DefaultModelParameters:
@@ -196,6 +196,8 @@ def _reference() -> tuple[
         "ankle_axis": ankle_axis,
         "subtalar_axis": subtalar_axis,
         "mtp_axis": mtp_axis,
+        "hip_wrap_radius": dim["hip_wrap_radius"],
+        "hip_wrap_length": dim["hip_wrap_length"],
         "contact_heel_radius": dim["contact_heel_radius"] * foot_len,
         "contact_front_radius": dim["contact_front_radius"] * foot_len,
     }
@@ -326,7 +328,11 @@ def default_parameters(
     body_mass = {b: frac[b] * mass for b in BODIES}
     # Second moments: per unit body mass at the reference, times mass, times scale^2 per axis.
     sm = {b: s_unit[b] * mass * scale[b] ** 2 for b in BODIES}
+    dim = _dimensions()
     return DefaultModelParameters(
+        patella_radius=dim["patella_radius"] * float(ref["stature"]) / dim["reference_stature"],
+        patella_angle0=math.radians(dim["patella_angle_extended"]),
+        patella_rate=dim["patella_rate"],
         height=float(height),
         mass=float(mass),
         body_mass=body_mass,

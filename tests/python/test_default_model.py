@@ -1,0 +1,490 @@
+"""The default model (``neuromech.default_model``): structure, OpenSim equality on the exported file,
+scaling and the seed-003 variations, and plausibility against gait2392 at the same height and mass.
+
+* OpenSim 4.6 (PyPI, in a subprocess) loads the exported ``.osim`` (format 40600) and gives the same
+  mass matrix, mass centre, markers and body origins (``opensim_oracle``), and the same muscle-tendon
+  lengths, speeds and moment arms (``path_oracle``) at seeded random poses.
+* Scaling: masses follow body mass, lengths stature, inertias mass x length^2; each variation changes
+  exactly what it names and keeps the total mass where the seed-003 experiment does.
+* Plausibility against gait2392 (1.80 m, its own total mass): segment masses, each muscle's moment arm
+  about its main coordinate over the common range, and maximal isometric joint moments. The table is
+  written to ``default_model_vs_gait2392.md`` in the pytest tmp dir (and to
+  ``$NEUROMECH_DEFAULT_MODEL_TABLE`` when set) and printed; the assertions are the figures measured
+  when the model was built (see the README), so that a regression shows.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import os
+from pathlib import Path
+
+import numpy as np
+import pytest
+from opensim_oracle import run_oracle
+from path_oracle import run_path_oracle
+from test_multibody_opensim import M_TOL, POS_TOL, _neuromech, _rel, _sample
+
+import neuromech as nm
+from neuromech import _core
+from neuromech import default_model as dm
+
+GAIT2392 = "gait2392/gait2392_thelen2003muscle.osim"
+GAIT2392_HEIGHT = 1.80  # m (OpenSim's documentation of the generic gait2392 subject)
+NPOSE = 8
+LENGTH_TOL = 1e-9  # m
+MOMENT_ARM_TOL = 1e-7  # m
+
+
+def _opensim_or_skip() -> None:
+    if importlib.util.find_spec("opensim") is None:
+        msg = "the opensim package is not installed (pip install opensim==4.6)"
+        if os.environ.get("CI"):
+            pytest.fail(msg)
+        pytest.skip(msg)
+
+
+@pytest.fixture(scope="module")
+def subject(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, nm.Model]:
+    """The exported model of a 1.72 m, 68 kg subject and neuromech's model of it."""
+    path = dm.write_model(tmp_path_factory.mktemp("default_model") / "subject.osim", 1.72, 68.0)
+    return path, nm.load_model(path)
+
+
+# ---------------------------------------------------------------------------------------------
+# Structure.
+
+
+def test_structure_follows_gait2392(subject, opensim_data: Path) -> None:
+    _, model = subject
+    ref = nm.load_model(opensim_data / GAIT2392)
+    assert list(model.coordinate_names) == list(ref.coordinate_names)
+    assert sorted(model.body_names) == sorted(ref.body_names)
+    ours, theirs = _core.MuscleSet(model), _core.MuscleSet(ref)
+    assert len(ours) == 92
+    assert sorted(ours.names) == sorted(theirs.names)
+    assert set(ours.types) == {"Thelen2003Muscle"}
+    assert model.total_mass == pytest.approx(68.0, rel=1e-12)
+    locked = dm.build_model(1.72, 68.0, lock=dm.LOCK_19DOF)
+    assert locked.nq == 19 and "hip_rotation_r" not in locked.coordinate_names
+    spheres = [c for c in model.spec.contact_geometry if c.type == "ContactSphere"]
+    assert len(spheres) == 10
+    assert sum(f.type == "HuntCrossleyForce" for f in model.spec.forces) == 2
+
+
+def test_contact_spheres_and_sole_touch_the_floor(subject) -> None:
+    """In the default pose (pelvis at the standing height) every sphere touches y = 0."""
+    _, model = subject
+    p = dm.make_parameters(1.72, 68.0)
+    q = np.array(model.default_q)
+    for name, body, centre, radius in dm.contact_spheres(p):
+        c = model.station_position(q, body, centre)
+        assert c[1] == pytest.approx(radius, abs=1e-12), name
+    heel, tip = (model.marker_positions(q)[model.marker_index(m)] for m in ("R.Heel", "R.Toe.Tip"))
+    assert tip[0] - heel[0] == pytest.approx(
+        dm.make_parameters(1.72, 68.0).ref["foot_length"] * 1.72 / 1.741, rel=0.05
+    )
+
+
+# ---------------------------------------------------------------------------------------------
+# OpenSim on the exported file.
+
+
+def test_opensim_equality_multibody(subject) -> None:
+    _opensim_or_skip()
+    path, model = subject
+    q, u, udot = _sample(model, "default model", NPOSE)
+    ours = _neuromech(model, q, u, udot)
+    ref = run_oracle(
+        {
+            "model": str(path),
+            "coordinates": list(model.coordinate_names),
+            "q": q,
+            "u": u,
+            "udot": udot,
+        }
+    )
+    assert [str(n) for n in ref["marker_names"]] == list(model.marker_names)
+    assert [str(n) for n in ref["body_names"]] == list(model.body_names[1:])
+    err_m = np.abs(ours["markers"] - ref["markers"]).max()
+    err_b = np.abs(ours["body_origins"] - ref["body_origins"]).max()
+    err_c = np.abs(ours["com"] - ref["com"]).max()
+    err_M = _rel(ours["M"], ref["M"], (1, 2)).max()
+    err_tau = _rel(ours["tau"], ref["tau"], 1).max()
+    print(
+        f"default model vs OpenSim: markers {err_m:.1e} m, origins {err_b:.1e} m, CoM {err_c:.1e} m, "
+        f"M {err_M:.1e} rel, ID {err_tau:.1e} rel"
+    )
+    assert err_m <= POS_TOL and err_b <= POS_TOL and err_c <= POS_TOL
+    assert err_M <= M_TOL
+    assert err_tau <= 1e-10
+
+
+def test_opensim_equality_paths(subject) -> None:
+    _opensim_or_skip()
+    path, model = subject
+    paths = _core.PathSet(model)
+    q, u, _ = _sample(model, "default model paths", NPOSE)
+    length = np.array([paths.lengths(model, qq) for qq in q])
+    speed = np.array([paths.speeds(model, qq, uu) for qq, uu in zip(q, u)])
+    moment = np.array([paths.moment_arms(model, qq) for qq in q])
+    ref = run_path_oracle(
+        {"model": str(path), "coordinates": list(model.coordinate_names), "q": q, "u": u}
+    )
+    names = [str(n) for n in ref["path_names"]]
+    assert sorted(names) == sorted(paths.names)
+    idx = [names.index(n) for n in paths.names]
+    e_l = np.abs(length - ref["length"][:, idx]).max()
+    e_s = np.abs(speed - ref["speed"][:, idx]).max()
+    e_r = np.abs(moment - ref["moment_arm"][:, idx]).max()
+    print(
+        f"default model paths vs OpenSim: length {e_l:.1e} m, speed {e_s:.1e} m/s, moment arm {e_r:.1e} m"
+    )
+    assert e_l < LENGTH_TOL and e_s < LENGTH_TOL and e_r < MOMENT_ARM_TOL
+
+
+# ---------------------------------------------------------------------------------------------
+# Scaling and variations (on the parameters and on the loaded models).
+
+
+def _bodies(model: nm.Model) -> dict[str, tuple[float, np.ndarray, np.ndarray]]:
+    return {
+        b.name: (b.mass, np.array(b.mass_center), np.array(b.inertia)) for b in model.spec.bodies
+    }
+
+
+def _neutral_markers(model: nm.Model) -> np.ndarray:
+    """Markers relative to the pelvis origin in the default pose [m]."""
+    q = np.array(model.default_q)
+    return model.marker_positions(q) - model.body_transform(q, "pelvis")[:3, 3]
+
+
+def test_scaling_with_height_and_mass() -> None:
+    a = dm.build_model(1.72, 68.0, tendon_slack="delp1990")
+    b = dm.build_model(1.72 * 1.1, 68.0 * 1.3, tendon_slack="delp1990")
+    ba, bb = _bodies(a), _bodies(b)
+    for name in ba:
+        assert bb[name][0] == pytest.approx(1.3 * ba[name][0], rel=1e-12)
+        np.testing.assert_allclose(bb[name][1], 1.1 * ba[name][1], rtol=1e-12, atol=1e-15)
+        np.testing.assert_allclose(bb[name][2], 1.3 * 1.1**2 * ba[name][2], rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(
+        _neutral_markers(b), 1.1 * _neutral_markers(a), rtol=1e-12, atol=1e-14
+    )
+    pa, pb = _core.PathSet(a), _core.PathSet(b)
+    np.testing.assert_allclose(
+        pb.lengths(b, b.default_q), 1.1 * pa.lengths(a, a.default_q), rtol=1e-12
+    )
+    # The foot length sets the foot's antero-posterior geometry only.
+    c = dm.build_model(1.72, 68.0, foot_length=0.30, tendon_slack="delp1990")
+    heel, tip = c.marker_index("R.Heel"), c.marker_index("R.Toe.Tip")
+    ratio = 0.30 / dm.make_parameters(1.72, 68.0).ref["foot_length"] / (1.72 / 1.741)
+    d_a = _neutral_markers(a)[tip] - _neutral_markers(a)[heel]
+    d_c = _neutral_markers(c)[tip] - _neutral_markers(c)[heel]
+    assert d_c[0] == pytest.approx(ratio * d_a[0], rel=1e-12)
+    assert d_c[1] == pytest.approx(d_a[1], abs=1e-12) and d_c[2] == pytest.approx(d_a[2], abs=1e-12)
+    assert c.total_mass == pytest.approx(68.0, rel=1e-12)
+
+
+@pytest.fixture(scope="module")
+def base() -> dm.DefaultModelParameters:
+    return dm.make_parameters(1.79, 84.5, tendon_slack="delp1990")
+
+
+def _legs(side: str) -> list[str]:
+    return [f"{b}_{side}" for b in ("femur", "tibia", "talus", "calcn", "toes")]
+
+
+def _check_only(p, q, *, mass=(), inertia=(), scale=()) -> None:
+    """q differs from p exactly in the named bodies' masses / inertias / scales."""
+    for b in dm.BODIES:
+        same_m = p.body_mass[b] == q.body_mass[b]
+        same_i = np.array_equal(p.inertia(b), q.inertia(b))
+        same_s = np.array_equal(p.scale[b], q.scale[b])
+        assert same_m != (b in mass), f"{b} mass"
+        assert same_i != (b in inertia), f"{b} inertia"
+        assert same_s != (b in scale), f"{b} scale"
+        np.testing.assert_array_equal(p.body_com[b], q.body_com[b])
+
+
+def test_variation_masses(base) -> None:
+    q = dm.vary_masses(base, 0.2)
+    _check_only(base, q, mass=dm.BODIES, inertia=dm.BODIES)
+    assert q.total_mass == pytest.approx(1.2 * base.total_mass, rel=1e-12)
+    for b in dm.BODIES:
+        np.testing.assert_allclose(
+            q.inertia(b) / q.body_mass[b], base.inertia(b) / base.body_mass[b], rtol=1e-12
+        )
+
+
+def test_variation_inertias(base) -> None:
+    q = dm.vary_inertias(base, -0.3)
+    _check_only(base, q, inertia=dm.BODIES)
+    for b in dm.BODIES:
+        np.testing.assert_allclose(q.inertia(b), 0.7 * base.inertia(b), rtol=1e-12)
+    model = dm.build_model(q)
+    assert model.total_mass == pytest.approx(84.5, rel=1e-12)
+
+
+def test_variation_lengths(base) -> None:
+    q = dm.vary_lengths(base, 0.1)
+    _check_only(base, q, scale=dm.BODIES)
+    a, b = dm.build_model(base), dm.build_model(q)
+    np.testing.assert_allclose(
+        _neutral_markers(b), 1.1 * _neutral_markers(a), rtol=1e-12, atol=1e-14
+    )
+    assert b.total_mass == pytest.approx(a.total_mass, rel=1e-12)
+    ma, mb = _core.MuscleSet(a), _core.MuscleSet(b)
+    for n in ("vas_lat_r", "soleus_l", "ercspn_r"):
+        for k in ("optimal_fiber_length", "tendon_slack_length"):
+            assert mb.parameters(n)[k] == pytest.approx(1.1 * ma.parameters(n)[k], rel=1e-12)
+
+
+def test_variation_upper_body_to_legs(base) -> None:
+    q = dm.redistribute_upper_to_legs(base, 0.1)
+    legs = _legs("r") + _legs("l")
+    _check_only(base, q, mass=["torso", "pelvis", *legs], inertia=["torso", "pelvis", *legs])
+    assert q.total_mass == pytest.approx(base.total_mass, rel=1e-12)
+    upper = base.body_mass["torso"] + base.body_mass["pelvis"]
+    assert q.body_mass["torso"] + q.body_mass["pelvis"] == pytest.approx(0.9 * upper, rel=1e-12)
+    gain = sum(q.body_mass[b] - base.body_mass[b] for b in legs)
+    assert gain == pytest.approx(0.1 * upper, rel=1e-12)
+
+
+def test_variation_right_to_left(base) -> None:
+    q = dm.redistribute_right_to_left(base, 0.15)
+    _check_only(base, q, mass=_legs("r") + _legs("l"), inertia=_legs("r") + _legs("l"))
+    assert q.total_mass == pytest.approx(base.total_mass, rel=1e-12)
+    right = sum(base.body_mass[b] for b in _legs("r"))
+    assert sum(q.body_mass[b] for b in _legs("r")) == pytest.approx(0.85 * right, rel=1e-12)
+    assert sum(q.body_mass[b] for b in _legs("l")) == pytest.approx(1.15 * right, rel=1e-12)
+
+
+def test_variation_thigh_shank(base) -> None:
+    q = dm.vary_thigh_shank(base, 0.1)
+    _check_only(base, q, scale=["femur_r", "femur_l", "tibia_r", "tibia_l"])
+    a, b = dm.build_model(base), dm.build_model(q)
+    qa, qb = np.array(a.default_q), np.array(b.default_q)
+
+    def seg(m, qq, p, d):
+        return np.linalg.norm(m.body_transform(qq, p)[:3, 3] - m.body_transform(qq, d)[:3, 3])
+
+    for s in "rl":
+        assert seg(b, qb, f"femur_{s}", f"tibia_{s}") == pytest.approx(
+            1.1 * seg(a, qa, f"femur_{s}", f"tibia_{s}"), rel=1e-12
+        )
+        assert seg(b, qb, f"tibia_{s}", f"talus_{s}") == pytest.approx(
+            0.9 * seg(a, qa, f"tibia_{s}", f"talus_{s}"), rel=1e-12
+        )
+    assert b.total_mass == pytest.approx(a.total_mass, rel=1e-12)
+
+
+def test_variation_pelvis_width(base) -> None:
+    q = dm.vary_pelvis_width(base, 0.2)
+    _check_only(base, q, scale=["pelvis"])
+    a, b = dm.build_model(base), dm.build_model(q)
+
+    def width(m):
+        qq = np.array(m.default_q)
+        return m.body_transform(qq, "femur_r")[2, 3] - m.body_transform(qq, "femur_l")[2, 3]
+
+    assert width(b) == pytest.approx(1.2 * width(a), rel=1e-12)
+    for c in ("R.ASIS", "L.ASIS"):
+        i = a.marker_index(c)
+        assert _neutral_markers(b)[i][2] == pytest.approx(
+            1.2 * _neutral_markers(a)[i][2], rel=1e-12
+        )
+        assert _neutral_markers(b)[i][1] == pytest.approx(_neutral_markers(a)[i][1], rel=1e-12)
+
+
+def test_overrides_and_bad_input() -> None:
+    p = dm.make_parameters(
+        1.72,
+        68.0,
+        overrides={"body_mass": {"torso": 30.0}, "variations": {"masses": 0.1}},
+        tendon_slack="delp1990",
+    )
+    assert p.body_mass["torso"] == pytest.approx(33.0, rel=1e-12)
+    with pytest.raises(ValueError, match="unknown bodies"):
+        dm.make_parameters(1.72, 68.0, overrides={"body_mass": {"head": 5.0}})
+    with pytest.raises(ValueError, match="unknown variation"):
+        dm.make_parameters(1.72, 68.0, overrides={"variations": {"arms": 0.1}})
+    with pytest.raises(ValueError, match="positive"):
+        dm.make_parameters(-1.0, 68.0)
+    with pytest.raises(ValueError, match="tendon_slack"):
+        dm.make_parameters(1.72, 68.0, tendon_slack="guess")
+
+
+# ---------------------------------------------------------------------------------------------
+# Plausibility against gait2392.
+
+SEGMENTS = {
+    "pelvis": ["pelvis"],
+    "torso": ["torso"],
+    "thigh": ["femur_r"],
+    "shank": ["tibia_r"],
+    "foot": ["talus_r", "calcn_r", "toes_r"],
+}
+ISOMETRIC_DOFS = [
+    "hip_flexion_r",
+    "hip_adduction_r",
+    "hip_rotation_r",
+    "knee_angle_r",
+    "ankle_angle_r",
+    "subtalar_angle_r",
+    "lumbar_extension",
+    "lumbar_bending",
+    "lumbar_rotation",
+]
+
+
+def _moment_arm_curve(model, paths, muscle: int, j: int, grid) -> np.ndarray:
+    out = []
+    for v in grid:
+        q = np.array(model.default_q)
+        q[j] = v
+        out.append(paths.moment_arms(model, q)[muscle, j])
+    return np.array(out)
+
+
+def _isometric(model, j: int, grid) -> tuple[np.ndarray, np.ndarray]:
+    """Maximal isometric moments (positive, negative) about coordinate j at full activation:
+    sum of r F over the muscles whose moment has that sign (tendon force at equilibrium, zero speed)."""
+    paths, muscles = _core.PathSet(model), _core.MuscleSet(model)
+    idx = [list(paths.names).index(n) for n in muscles.names]
+    pos, neg = [], []
+    for v in grid:
+        q = np.array(model.default_q)
+        q[j] = v
+        lengths = np.asarray(paths.lengths(model, q))[idx]
+        r = np.asarray(paths.moment_arms(model, q))[idx, j]
+        f = muscles.equilibrium(lengths, np.zeros(len(idx)), np.ones(len(idx)))["tendon_force"]
+        tau = r * f
+        pos.append(tau[tau > 0].sum())
+        neg.append(tau[tau < 0].sum())
+    return np.array(pos), np.array(neg)
+
+
+def _common_grid(a, b, coord: str, n: int) -> np.ndarray:
+    ia, ib = a.coordinate_index(coord), b.coordinate_index(coord)
+    lo = max(a.range_min[ia], b.range_min[ib])
+    hi = min(a.range_max[ia], b.range_max[ib])
+    return np.linspace(lo, hi, n)
+
+
+@pytest.fixture(scope="module")
+def plausibility(opensim_data: Path, tmp_path_factory: pytest.TempPathFactory) -> dict:
+    ref = nm.load_model(opensim_data / GAIT2392)
+    ours = dm.build_model(GAIT2392_HEIGHT, ref.total_mass)
+    lines = [f"# Default model vs gait2392 at {GAIT2392_HEIGHT} m, {ref.total_mass:.4g} kg", ""]
+    # Segment masses.
+    lines += ["| segment | gait2392 [kg] | default [kg] | difference |", "|---|---|---|---|"]
+    seg = {}
+    for s, bodies in SEGMENTS.items():
+        g = sum(ref.body_mass(b) for b in bodies)
+        d = sum(ours.body_mass(b) for b in bodies)
+        seg[s] = d / g - 1.0
+        lines.append(f"| {s} | {g:.3f} | {d:.3f} | {seg[s]:+.1%} |")
+    # Moment arms about the main coordinate.
+    main = {
+        r["muscle"]: r["main_coordinate"] for r in dm.parameters.read_table("muscles_delp1990.csv")
+    }
+    pr, pd = _core.PathSet(ref), _core.PathSet(ours)
+    lines += [
+        "",
+        "| muscle | coordinate | gait2392 mean [cm] | default mean [cm] | max error / peak | same sign | within 30% |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    arms = {}
+    for m, c in main.items():
+        for side in "rl":
+            name = f"{m}_{side}"
+            coord = c if c.startswith("lumbar") else f"{c}_{side}"
+            grid = _common_grid(ref, ours, coord, 15)
+            rg = _moment_arm_curve(
+                ref, pr, list(pr.names).index(name), ref.coordinate_index(coord), grid
+            )
+            rd = _moment_arm_curve(
+                ours, pd, list(pd.names).index(name), ours.coordinate_index(coord), grid
+            )
+            peak = np.abs(rg).max()
+            err = float(np.abs(rd - rg).max() / peak)
+            big = np.abs(rg) > 0.1 * peak
+            same = bool(np.all(np.sign(rd[big]) == np.sign(rg[big])))
+            arms[name] = (err, same)
+            lines.append(
+                f"| {name} | {coord} | {100 * rg.mean():+.2f} | {100 * rd.mean():+.2f} | {err:.2f} | "
+                f"{'yes' if same else 'NO'} | {'yes' if err <= 0.3 and same else 'no'} |"
+            )
+    # Maximal isometric joint moments.
+    lines += [
+        "",
+        "| coordinate | direction | gait2392 peak [N m] | default peak [N m] | difference |",
+        "|---|---|---|---|---|",
+    ]
+    iso = {}
+    for c in ISOMETRIC_DOFS:
+        grid = _common_grid(ref, ours, c, 9)
+        pg, ng = _isometric(ref, ref.coordinate_index(c), grid)
+        p_d, n_d = _isometric(ours, ours.coordinate_index(c), grid)
+        for sign, g, d in (("+", pg.max(), p_d.max()), ("-", -ng.min(), -n_d.min())):
+            iso[(c, sign)] = d / g - 1.0
+            lines.append(f"| {c} | {sign} | {g:.1f} | {d:.1f} | {iso[(c, sign)]:+.0%} |")
+    n_ok = sum(e <= 0.3 and s for e, s in arms.values())
+    n_sign = sum(s for _, s in arms.values())
+    n_iso = sum(abs(v) <= 0.3 for v in iso.values())
+    lines += [
+        "",
+        f"moment arms within 30% and same sign: {n_ok}/{len(arms)}; same sign: {n_sign}/{len(arms)}; "
+        f"isometric moments within 30%: {n_iso}/{len(iso)}",
+    ]
+    text = "\n".join(lines) + "\n"
+    out = tmp_path_factory.mktemp("plausibility") / "default_model_vs_gait2392.md"
+    out.write_text(text)
+    if os.environ.get("NEUROMECH_DEFAULT_MODEL_TABLE"):
+        Path(os.environ["NEUROMECH_DEFAULT_MODEL_TABLE"]).write_text(text)
+    print(f"\n{text}(written to {out})")
+    return {
+        "ref": ref,
+        "ours": ours,
+        "segments": seg,
+        "arms": arms,
+        "iso": iso,
+        "n_ok": n_ok,
+        "n_sign": n_sign,
+        "n_iso": n_iso,
+    }
+
+
+def test_plausibility_total_and_segment_masses(plausibility) -> None:
+    assert plausibility["ours"].total_mass == pytest.approx(
+        plausibility["ref"].total_mass, rel=1e-12
+    )
+    seg = plausibility["segments"]
+    # de Leva 1996 against gait2392's distribution (measured): torso within 10%; pelvis, thigh,
+    # shank and foot are not (pelvis -29%, thigh +14%, shank -12%, foot -34%: see the README).
+    assert abs(seg["torso"]) <= 0.10
+    for s in ("pelvis", "thigh", "shank", "foot"):
+        assert abs(seg[s]) <= 0.40, s
+
+
+def test_plausibility_moment_arms(plausibility) -> None:
+    arms = plausibility["arms"]
+    # Left and right legs mirror each other: the same verdict per muscle.
+    for n, v in arms.items():
+        if n.endswith("_r"):
+            assert v == pytest.approx(arms[n[:-2] + "_l"], abs=1e-9), n
+    assert plausibility["n_ok"] >= MIN_ARMS_WITHIN_30
+    assert plausibility["n_sign"] >= MIN_ARMS_SAME_SIGN
+
+
+def test_plausibility_isometric_moments(plausibility) -> None:
+    assert plausibility["n_iso"] >= MIN_ISOMETRIC_WITHIN_30
+    for v in plausibility["iso"].values():
+        assert -0.7 <= v <= 3.5
+
+
+# Figures measured when the model was built (README, "The default model"); lower bounds so that a
+# change that makes the model less like gait2392 fails here.
+MIN_ARMS_WITHIN_30 = 64
+MIN_ARMS_SAME_SIGN = 88
+MIN_ISOMETRIC_WITHIN_30 = 11
