@@ -49,6 +49,8 @@ if(NEUROMECH_BUILD_PYTHON)
   target_link_libraries(_core PRIVATE neuromech_core)
   target_compile_options(_core PRIVATE -Wall -Wextra -Wno-unused-parameter)
   install(TARGETS _core DESTINATION neuromech)
+  # The default model's cited tables (python/neuromech/default_model finds them here when installed).
+  install(DIRECTORY data/default_model DESTINATION neuromech/data)
 endif()
 
 if(NEUROMECH_BUILD_TESTS)

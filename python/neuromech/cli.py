@@ -1,4 +1,5 @@
-"""Command line: ``neuromech demo [MODEL]`` and ``neuromech info MODEL``."""
+"""Command line: ``neuromech demo [MODEL]``, ``neuromech info MODEL`` and
+``neuromech default-model OUT.osim``."""
 
 from __future__ import annotations
 
@@ -10,21 +11,20 @@ import numpy as np
 
 
 def _demo(args: argparse.Namespace) -> int:
-    from .models import load_model, shared_data_dir
+    from .models import load_model
 
     path = args.model
     if path is None:
-        cand = shared_data_dir() / "opensim" / "gait2392" / "gait2392_thelen2003muscle.osim"
-        if not cand.is_file():
-            print(
-                "neuromech demo: no model given and the default model is not built yet; "
-                "pass a .osim path (e.g. neuromech demo path/to/model.osim)",
-                file=sys.stderr,
-            )
-            return 2
-        path = cand
-    print(f"[1/3] loading {path}", flush=True)
-    model = load_model(path, strict=False)
+        from .default_model import build_model
+
+        print(
+            f"[1/3] building neuromech's default model ({args.height:g} m, {args.mass:g} kg)",
+            flush=True,
+        )
+        model = build_model(args.height, args.mass)
+    else:
+        print(f"[1/3] loading {path}", flush=True)
+        model = load_model(path, strict=False)
     print(model.summary())
     rng = np.random.default_rng(args.seed)
     lo = np.maximum(model.range_min, -np.pi)
@@ -57,6 +57,14 @@ def _info(args: argparse.Namespace) -> int:
     return 0
 
 
+def _default_model(args: argparse.Namespace) -> int:
+    from .default_model import write_model
+
+    path = write_model(args.out, args.height, args.mass, foot_length=args.foot_length)
+    print(f"wrote {path} (OpenSim 4.x, format 40600): {args.height:g} m, {args.mass:g} kg")
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``neuromech`` command."""
     p = argparse.ArgumentParser(prog="neuromech", description=__doc__)
@@ -65,7 +73,15 @@ def main(argv: list[str] | None = None) -> int:
     d.add_argument("model", nargs="?", help=".osim file (default: the project's default model)")
     d.add_argument("--poses", type=int, default=50)
     d.add_argument("--seed", type=int, default=0)
+    d.add_argument("--height", type=float, default=1.80, help="default model: stature [m]")
+    d.add_argument("--mass", type=float, default=75.0, help="default model: body mass [kg]")
     d.set_defaults(func=_demo)
+    w = sub.add_parser("default-model", help="write the default model as an OpenSim .osim file")
+    w.add_argument("out", help="output .osim path")
+    w.add_argument("--height", type=float, default=1.80, help="stature [m]")
+    w.add_argument("--mass", type=float, default=75.0, help="body mass [kg]")
+    w.add_argument("--foot-length", type=float, default=None, help="heel to toe tip [m]")
+    w.set_defaults(func=_default_model)
     i = sub.add_parser("info", help="print a model summary")
     i.add_argument("model")
     i.add_argument("--lenient", action="store_true", help="unknown elements are warnings")

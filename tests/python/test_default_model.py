@@ -488,3 +488,50 @@ def test_plausibility_isometric_moments(plausibility) -> None:
 MIN_ARMS_WITHIN_30 = 64
 MIN_ARMS_SAME_SIGN = 88
 MIN_ISOMETRIC_WITHIN_30 = 11
+
+
+def test_cli_demo_and_export_use_the_default_model(tmp_path: Path) -> None:
+    import subprocess
+    import sys
+
+    out = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "neuromech",
+            "demo",
+            "--poses",
+            "3",
+            "--height",
+            "1.72",
+            "--mass",
+            "68",
+        ],
+        capture_output=True,
+        text=True,
+    )
+    assert out.returncode == 0, out.stderr
+    assert "default model (1.72 m, 68 kg)" in out.stdout and "total mass 68 kg" in out.stdout
+    assert "[3/3] done: 3 poses" in out.stdout
+    path = tmp_path / "subject.osim"
+    out = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "neuromech",
+            "default-model",
+            str(path),
+            "--height",
+            "1.79",
+            "--mass",
+            "84.5",
+        ],
+        capture_output=True,
+        text=True,
+    )
+    assert out.returncode == 0, out.stderr
+    model = nm.load_model(path)
+    assert model.total_mass == pytest.approx(84.5, rel=1e-12) and model.nq == 23
+    assert path.read_text().startswith(
+        '<?xml version="1.0" encoding="UTF-8" ?>\n<OpenSimDocument Version="40600">'
+    )
