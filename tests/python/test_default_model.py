@@ -485,9 +485,9 @@ def test_plausibility_isometric_moments(plausibility) -> None:
 
 # Figures measured when the model was built (README, "The default model"); lower bounds so that a
 # change that makes the model less like gait2392 fails here.
-MIN_ARMS_WITHIN_30 = 64
+MIN_ARMS_WITHIN_30 = 66
 MIN_ARMS_SAME_SIGN = 88
-MIN_ISOMETRIC_WITHIN_30 = 11
+MIN_ISOMETRIC_WITHIN_30 = 12
 
 
 def test_cli_demo_and_export_use_the_default_model(tmp_path: Path) -> None:

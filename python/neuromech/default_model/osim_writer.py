@@ -16,7 +16,8 @@ import numpy as np
 
 from .parameters import BODIES, DefaultModelParameters, read_table
 
-#: Coordinate ranges [deg or m] (construction: typical adult ranges of motion).
+#: Coordinate ranges [deg or m] (construction: typical adult ranges of motion; the lumbar joint stands
+#: for the thoraco-lumbar spine).
 RANGES = {
     "pelvis_tilt": (-90.0, 90.0),
     "pelvis_list": (-90.0, 90.0),
@@ -31,9 +32,9 @@ RANGES = {
     "ankle_angle": (-40.0, 30.0),
     "subtalar_angle": (-20.0, 20.0),
     "mtp_angle": (-30.0, 30.0),
-    "lumbar_extension": (-90.0, 90.0),
-    "lumbar_bending": (-90.0, 90.0),
-    "lumbar_rotation": (-90.0, 90.0),
+    "lumbar_extension": (-90.0, 45.0),
+    "lumbar_bending": (-45.0, 45.0),
+    "lumbar_rotation": (-45.0, 45.0),
 }
 
 #: Thelen 2003 (J Biomech Eng 125:70) parameters shared by all muscles (OpenSim's defaults).
