@@ -535,3 +535,56 @@ def test_cli_demo_and_export_use_the_default_model(tmp_path: Path) -> None:
     assert path.read_text().startswith(
         '<?xml version="1.0" encoding="UTF-8" ?>\n<OpenSimDocument Version="40600">'
     )
+
+
+def test_static_optimization_finds_standing_activations() -> None:
+    """19-DoF model in a slightly crouched stance, half the body weight under each foot at the point
+    below the mass centre (so the pelvis residuals vanish): the joint moments of inverse dynamics are
+    met by muscle activations in [0.01, 1] (static optimisation, min sum a^2, the Thelen muscles at
+    fiber-tendon equilibrium, solved by Newton steps on the bounded least-norm QP)."""
+    model = dm.build_model(1.72, 68.0, lock=dm.LOCK_19DOF)
+    pose = {"hip_flexion": 15, "knee_angle": -25, "ankle_angle": 10}
+    q = nm.pose_from_dict(
+        model,
+        {**{f"{k}_{s}": v for k, v in pose.items() for s in "rl"}, "lumbar_extension": -5},
+        degrees=True,
+    )
+    weight = model.total_mass * 9.80665
+    com = model.center_of_mass(q)
+    forces = np.zeros((model.num_bodies, 6))
+    for s in "rl":
+        origin = model.body_transform(q, f"calcn_{s}")[:3, 3]
+        f = np.array([0.0, weight / 2, 0.0])
+        forces[model.body_index(f"calcn_{s}"), :3] = np.cross(
+            np.array([com[0], 0.0, origin[2]]) - origin, f
+        )
+        forces[model.body_index(f"calcn_{s}"), 3:] = f
+    tau = model.inverse_dynamics(q, np.zeros(model.nu), np.zeros(model.nu), forces)
+    names = list(model.coordinate_names)
+    pelvis = [i for i, c in enumerate(names) if c.startswith("pelvis")]
+    rows = [i for i in range(model.nu) if i not in pelvis]
+    assert np.abs(tau[pelvis]).max() < 1e-9 * weight
+    assert np.abs(tau[rows]).max() > 10.0  # the knees and the back carry real moments
+
+    paths, muscles = _core.PathSet(model), _core.MuscleSet(model)
+    idx = [list(paths.names).index(n) for n in muscles.names]
+    lengths = np.asarray(paths.lengths(model, q))[idx]
+    R = np.asarray(paths.moment_arms(model, q))[idx][:, rows].T
+    n, zero = len(idx), np.zeros(len(idx))
+
+    def force(a):
+        return muscles.equilibrium(lengths, zero, a)["tendon_force"]
+
+    a = np.full(n, 0.01)
+    qp = _core.BoundedQP(len(rows), n)
+    for _ in range(8):
+        f0, f1 = force(a), force(np.minimum(a + 1e-3, 1.0))
+        A = R * ((f1 - f0) / (np.minimum(a + 1e-3, 1.0) - a))
+        a, res = qp.solve(A, tau[rows] - R @ f0 + A @ a, np.ones(n), np.full(n, 0.01), np.ones(n))
+        assert res.status == _core.QPStatus.optimal
+    err = np.abs(R @ force(a) - tau[rows]).max()
+    print(
+        f"standing static optimisation: max |R F(a) - tau| = {err:.1e} N m, max activation {a.max():.3f}"
+    )
+    assert err < 1e-6
+    assert a.min() >= 0.01 - 1e-12 and a.max() < 1.0
