@@ -37,7 +37,6 @@ BODIES = [
     "toes_l",
     "torso",
 ]
-LEG_SEGMENTS = ["femur", "tibia", "talus", "calcn", "toes"]
 
 
 def data_dir() -> Path:
