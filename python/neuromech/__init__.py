@@ -18,7 +18,7 @@ noisy marker copies), ``tables`` (Tables I/II), ``plots`` (the paper's figures).
 
 from __future__ import annotations
 
-from . import io, tools  # noqa: E402  (submodules: data files, OpenSim-style tools)
+from . import default_model, io, tools  # noqa: E402  (submodules: default model, data files, tools)
 from ._core import (
     BodySpec,
     CoordinateSpec,
@@ -66,6 +66,7 @@ __all__ = [
     "ModelSpec",
     "RawElementSpec",
     "Surrogate",
+    "default_model",
     "emg",
     "fit_surrogate",
     "io",

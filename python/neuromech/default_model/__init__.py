@@ -1,0 +1,238 @@
+"""neuromech's own default musculoskeletal model: a parametric gait2392-family builder.
+
+23 coordinates named as in gait2392 (pelvis 6-DoF free; lumbar 3 DoF; per leg hip 3, knee 1, ankle,
+subtalar and mtp 1 each; lock hip rotation and mtp for the 19-DoF configuration), 12 bodies, 92
+Thelen2003Muscles named as in Delp et al. 1990 / gait2392, anatomical markers and five contact spheres
+per foot. Numbers come from the cited tables in ``data/default_model`` (de Leva 1996 segment inertia
+parameters, Delp et al. 1990 muscle parameters, Winter 2009 and Bell et al. 1990 dimensions, Inman
+1976 joint axes) and the project's own anatomical construction of the muscle paths.
+
+The builder writes an OpenSim 4.x ``.osim`` document (format 40600) and loads it with the regular
+reader, so export and re-import hold by construction::
+
+    import neuromech as nm
+    model = nm.default_model.build_model(1.72, 68.0)                 # 23 DoF
+    balance = nm.default_model.build_model(1.79, 84.5, lock=nm.default_model.LOCK_19DOF)
+    nm.default_model.write_model("subject.osim", 1.72, 68.0)         # open it in OpenSim
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .osim_writer import (
+    contact_spheres,
+    muscle_table,
+    osim_text,
+    patella_location,
+    standing_pelvis_height,
+)
+from .parameters import BODIES, DefaultModelParameters, data_dir, default_parameters
+from .variations import (
+    VARIATIONS,
+    redistribute_right_to_left,
+    redistribute_upper_to_legs,
+    vary_inertias,
+    vary_lengths,
+    vary_masses,
+    vary_pelvis_width,
+    vary_thigh_shank,
+)
+
+#: Coordinates locked for the 19-DoF (balance) configuration.
+LOCK_19DOF = ["hip_rotation_r", "hip_rotation_l", "mtp_angle_r", "mtp_angle_l"]
+
+
+def make_parameters(
+    height: float = 1.80,
+    mass: float = 75.0,
+    *,
+    foot_length: float | None = None,
+    overrides: Mapping[str, Any] | None = None,
+    tendon_slack: str = "mid_range",
+) -> DefaultModelParameters:
+    """The parameters of a default model scaled to a subject.
+
+    Args:
+        height: stature [m]; lengths scale with it.
+        mass: body mass [kg]; masses scale with it, inertias with mass x length^2.
+        foot_length: heel-to-toe length [m] (default: de Leva's 14.82% of stature); sets the foot's
+            antero-posterior dimensions and the contact spheres.
+        overrides: ``{"body_mass": {body: kg}, "body_inertia": {body: (Ixx, Iyy, Izz)},
+            "body_scale": {body: (sx, sy, sz)}, "muscles": {muscle: {property: value}},
+            "variations": {name: x}}`` (variations: keys of ``VARIATIONS``, applied in the given
+            order after the other overrides).
+        tendon_slack: ``"mid_range"`` (default): each tendon slack length is set from the model's
+            own paths so that the fiber is at its optimal length (pennation as at optimum) at the
+            middle of the muscle-tendon length range over the ranges of the joints it crosses
+            (the rationale of Manal & Buchanan 2004, J Appl Biomech 20:195: tendon slack lengths
+            belong to a path geometry, and Delp's belong to Delp's). ``"delp1990"``: Delp et al.
+            1990's published values scaled with stature.
+
+    Raises:
+        ValueError: bad sizes, unknown bodies, muscles, override keys or variations.
+    """
+    p = default_parameters(height, mass, foot_length)
+    overrides = dict(overrides or {})
+    known = {"body_mass", "body_inertia", "body_scale", "muscles", "variations"}
+    bad = set(overrides) - known
+    if bad:
+        raise ValueError(f"unknown override keys {sorted(bad)}; expected {sorted(known)}")
+
+    def bodies(key: str) -> Mapping[str, Any]:
+        d = overrides.get(key, {})
+        unknown = set(d) - set(BODIES)
+        if unknown:
+            raise ValueError(f"{key}: unknown bodies {sorted(unknown)}; bodies are {BODIES}")
+        return d
+
+    for b, m in bodies("body_mass").items():
+        if not m > 0:
+            raise ValueError(f"body_mass[{b}] must be positive; got {m}")
+        p.body_second_moments[b] = p.body_second_moments[b] * (float(m) / p.body_mass[b])
+        p.body_mass[b] = float(m)
+    for b, inertia in bodies("body_inertia").items():
+        p.set_inertia(b, np.asarray(inertia, dtype=float))
+    for b, sc in bodies("body_scale").items():
+        sc = np.asarray(sc, dtype=float)
+        if sc.shape != (3,) or np.any(sc <= 0):
+            raise ValueError(f"body_scale[{b}] must be 3 positive factors; got {sc}")
+        p.scale[b] = sc
+    if tendon_slack == "mid_range":
+        p = calibrate_tendon_slack(p)
+    elif tendon_slack != "delp1990":
+        raise ValueError(f"tendon_slack must be 'mid_range' or 'delp1990'; got {tendon_slack!r}")
+    muscles = overrides.get("muscles", {})
+    names = set(muscle_table(p))
+    unknown = set(muscles) - names
+    if unknown:
+        raise ValueError(f"muscles: unknown muscles {sorted(unknown)}")
+    for m, props in muscles.items():
+        p.muscle_overrides.setdefault(m, {}).update({k: float(v) for k, v in props.items()})
+    for name, x in overrides.get("variations", {}).items():
+        if name not in VARIATIONS:
+            raise ValueError(f"unknown variation {name!r}; known: {sorted(VARIATIONS)}")
+        p = VARIATIONS[name](p, x)
+    return p
+
+
+def calibrate_tendon_slack(p: DefaultModelParameters) -> DefaultModelParameters:
+    """A copy of p whose tendon slack lengths put each fiber at its optimal length at the middle of
+    its muscle-tendon length range (see ``make_parameters``); the range is sampled over every
+    coordinate the muscle crosses (non-zero moment arm in the neutral pose), one at a time over its
+    range with the others at zero (pelvis coordinates excluded). Tendons are at least 10% of the
+    optimal fiber length."""
+    from .. import _core
+
+    model = build_model(p)
+    paths = _core.PathSet(model)
+    q0 = np.array(model.default_q)
+    R0 = np.asarray(paths.moment_arms(model, q0))
+    names = list(paths.names)
+    lo, hi = np.asarray(model.range_min), np.asarray(model.range_max)
+    grid = np.linspace(0.0, 1.0, 13)
+    lengths = {}
+    for j, c in enumerate(model.coordinate_names):
+        if c.startswith("pelvis_") or not np.any(np.abs(R0[:, j]) > 1e-6):
+            continue
+        L = []
+        for t in grid:
+            q = q0.copy()
+            q[j] = lo[j] + t * (hi[j] - lo[j])
+            L.append(np.asarray(paths.lengths(model, q)))
+        lengths[j] = np.array(L)  # (grid, muscles)
+    q = p.copy()
+    table = muscle_table(p)
+    for i, n in enumerate(names):
+        crossed = [j for j in lengths if abs(R0[i, j]) > 1e-6]
+        samples = np.concatenate([lengths[j][:, i] for j in crossed])
+        mid = 0.5 * (samples.min() + samples.max())
+        lo_fib = table[n]["optimal_fiber_length"] * np.cos(table[n]["pennation_angle_at_optimal"])
+        # Floor: a tendon of at least 10% of the optimal fiber length (short paths after variations).
+        lts = max(mid - lo_fib, 0.1 * table[n]["optimal_fiber_length"])
+        q.muscle_overrides.setdefault(n, {})["tendon_slack_length"] = float(lts)
+    return q
+
+
+def write_model(
+    path: str | os.PathLike,
+    height: float | DefaultModelParameters = 1.80,
+    mass: float = 75.0,
+    *,
+    foot_length: float | None = None,
+    overrides: Mapping[str, Any] | None = None,
+    tendon_slack: str = "mid_range",
+) -> Path:
+    """Writes the default model as an OpenSim 4.x ``.osim`` file (format 40600); returns the path.
+
+    ``height`` may be a :class:`DefaultModelParameters` (e.g. from a variation function); otherwise
+    the arguments are those of :func:`make_parameters`.
+    """
+    p = (
+        height
+        if isinstance(height, DefaultModelParameters)
+        else make_parameters(
+            height, mass, foot_length=foot_length, overrides=overrides, tendon_slack=tendon_slack
+        )
+    )
+    path = Path(path)
+    path.write_text(osim_text(p))
+    return path
+
+
+def build_model(
+    height: float | DefaultModelParameters = 1.80,
+    mass: float = 75.0,
+    *,
+    foot_length: float | None = None,
+    overrides: Mapping[str, Any] | None = None,
+    tendon_slack: str = "mid_range",
+    lock: Sequence[str] = (),
+):
+    """Builds the default model for a subject and loads it with neuromech's ``.osim`` reader.
+
+    Arguments as :func:`write_model`; ``lock``: coordinates to freeze (e.g. ``LOCK_19DOF``).
+    Returns a :class:`neuromech.Model`.
+    """
+    from ..models import load_model
+
+    with tempfile.TemporaryDirectory(prefix="nm_default_model_") as tmp:
+        path = write_model(
+            Path(tmp) / "default_model.osim",
+            height,
+            mass,
+            foot_length=foot_length,
+            overrides=overrides,
+        )
+        return load_model(path, lock=lock)
+
+
+__all__ = [
+    "BODIES",
+    "LOCK_19DOF",
+    "VARIATIONS",
+    "DefaultModelParameters",
+    "build_model",
+    "calibrate_tendon_slack",
+    "contact_spheres",
+    "data_dir",
+    "make_parameters",
+    "muscle_table",
+    "osim_text",
+    "patella_location",
+    "redistribute_right_to_left",
+    "redistribute_upper_to_legs",
+    "standing_pelvis_height",
+    "vary_inertias",
+    "vary_lengths",
+    "vary_masses",
+    "vary_pelvis_width",
+    "vary_thigh_shank",
+    "write_model",
+]
