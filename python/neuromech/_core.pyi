@@ -7,7 +7,7 @@ import numpy
 import numpy.typing
 import typing
 muscle_curves: typing.Any  # submodule of curve functions (see neuromech._core.muscle_curves.__doc__)
-__all__: list[str] = ['BodySpec', 'BoundedQP', 'BoundedQPResult', 'CoordinateSpec', 'EQUILIBRIUM_STATUS', 'ExternalForceSpec', 'ExternalLoads', 'ExternalLoadsSpec', 'InverseKinematicsReport', 'InverseKinematicsSolver', 'JointSpec', 'MarkerSpec', 'MarkerTable', 'Model', 'ModelSpec', 'MuscleSet', 'NaturalCubicSpline', 'PathSet', 'QPStatus', 'RawElementSpec', 'SmoothingSpline', 'TimeSeriesTable', 'muscle_curves', 'read_external_loads', 'read_osim', 'read_osim_string', 'read_storage', 'read_storage_string', 'read_trc', 'read_trc_string', 'write_storage', 'write_trc']
+__all__: list[str] = ['BodySpec', 'BoundedQP', 'BoundedQPResult', 'ControlLinear', 'ControlSet', 'CoordinateSpec', 'EQUILIBRIUM_STATUS', 'ExternalForceSpec', 'ExternalLoads', 'ExternalLoadsSpec', 'IntegratorSettings', 'InverseKinematicsReport', 'InverseKinematicsSolver', 'JointSpec', 'MarkerSpec', 'MarkerTable', 'Model', 'ModelSpec', 'MuscleDrivenModel', 'MuscleSet', 'NaturalCubicSpline', 'PathSet', 'QPStatus', 'RawElementSpec', 'SimulationError', 'SmoothingSpline', 'TimeSeriesTable', 'muscle_curves', 'read_controls', 'read_controls_string', 'read_external_loads', 'read_osim', 'read_osim_string', 'read_storage', 'read_storage_string', 'read_trc', 'read_trc_string', 'uniform_report_times', 'write_storage', 'write_trc']
 class NaturalCubicSpline:
     """
     Interpolating natural cubic spline of several columns.
@@ -695,10 +695,228 @@ class MuscleSet:
         """
         OpenSim class of each muscle.
         """
+class SimulationError(RuntimeError):
+    """
+    The integration failed or blew up: .time [s], .index (state component or -1), .quantity (its name).
+    """
+class IntegratorSettings:
+    """
+    Accuracy and limits of the Dormand-Prince 5(4) integration.
+    """
+    def __init__(self) -> None:
+        ...
+    @property
+    def absolute_tolerance(self) -> float:
+        ...
+    @absolute_tolerance.setter
+    def absolute_tolerance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def accuracy(self) -> float:
+        """
+        relative tolerance per component
+        """
+    @accuracy.setter
+    def accuracy(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def blowup_threshold(self) -> float:
+        """
+        |x_i| above this is a blow-up
+        """
+    @blowup_threshold.setter
+    def blowup_threshold(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def initial_step(self) -> float:
+        """
+        [s]
+        """
+    @initial_step.setter
+    def initial_step(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_step(self) -> float:
+        """
+        [s]
+        """
+    @max_step.setter
+    def max_step(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_steps(self) -> int:
+        """
+        accepted + rejected steps
+        """
+    @max_steps.setter
+    def max_steps(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def min_step(self) -> float:
+        """
+        [s]
+        """
+    @min_step.setter
+    def min_step(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class ControlLinear:
+    """
+    One OpenSim ControlLinear (value nodes of one control).
+    """
+    extrapolate: bool
+    is_model_control: bool
+    name: str
+    use_steps: bool
+    def __init__(self) -> None:
+        ...
+    def value(self, t: typing.SupportsFloat | typing.SupportsIndex) -> float:
+        """
+        The value at t [s] as OpenSim's ControlLinear::getControlValue.
+        """
+    @property
+    def default_max(self) -> float:
+        ...
+    @default_max.setter
+    def default_max(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def default_min(self) -> float:
+        ...
+    @default_min.setter
+    def default_min(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def line(self) -> int:
+        ...
+    @property
+    def times(self) -> list[float]:
+        """
+        node times [s]
+        """
+    @times.setter
+    def times(self, arg0: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex]) -> None:
+        ...
+    @property
+    def values(self) -> list[float]:
+        """
+        node values
+        """
+    @values.setter
+    def values(self, arg0: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex]) -> None:
+        ...
+class ControlSet:
+    """
+    An OpenSim ControlSet (controls .xml).
+    """
+    name: str
+    source_file: str
+    def __init__(self) -> None:
+        ...
+    @property
+    def controls(self) -> list[ControlLinear]:
+        ...
+    @controls.setter
+    def controls(self, arg0: collections.abc.Sequence[ControlLinear]) -> None:
+        ...
+class MuscleDrivenModel:
+    """
+    A model with its muscles compiled for forward dynamics. State x = (q, u, activations, fiber states); controls = one excitation per muscle.
+    """
+    def __init__(self, model: Model) -> None:
+        ...
+    def activation_index(self, muscle: typing.SupportsInt | typing.SupportsIndex) -> int:
+        """
+        Index in x of the muscle's activation, or -1.
+        """
+    def activations(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        Activations the muscles used at the last derivative().
+        """
+    def compute_muscles(self, x: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], excitations: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        The muscles at x (lengths, moment arms, states, tendon forces; no multibody dynamics); returns the tendon forces [N] and leaves the rest for lengths(), moment_arms(), ...
+        """
+    def default_state(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    def derivative(self, t: typing.SupportsFloat | typing.SupportsIndex, x: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], excitations: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        xdot = f(t, x, e) [num_states]; leaves the muscles' quantities for lengths(), tensions(), ...
+        """
+    def equilibrate(self, x: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], excitations: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        x with its fiber states at the fiber-tendon equilibrium (OpenSim's equilibrateMuscles).
+        """
+    def fiber_state_index(self, muscle: typing.SupportsInt | typing.SupportsIndex) -> int:
+        """
+        Index in x of the muscle's fiber state, or -1 (rigid tendon).
+        """
+    def initial_state(self, table: TimeSeriesTable, t0: typing.SupportsFloat | typing.SupportsIndex = 0.0, allow_missing: bool = False) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], list[str]]:
+        """
+        (x0, defaulted state names) from an OpenSim states table, as ForwardTool.
+        """
+    def lengths(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        MTU lengths [m] at the last derivative().
+        """
+    def moment_arms(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        Moment arms R [muscles x nu] at the last derivative().
+        """
+    def muscle_generalized_forces(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        R^T F_T [nu] at the last derivative().
+        """
+    def simulate(self, controls: typing.Any, t0: typing.SupportsFloat | typing.SupportsIndex, x0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], report_times: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], settings: IntegratorSettings = ...) -> tuple[TimeSeriesTable, dict]:
+        """
+        Integrates from (t0, x0) driven by a ControlSet or a callable e(t); returns (TimeSeriesTable of the states at report_times, integrator stats). Raises SimulationError on failure.
+        """
+    def speeds(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        MTU lengthening speeds [m/s] at the last derivative().
+        """
+    def tensions(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        Tendon forces [N] at the last derivative().
+        """
+    def uncontrolled_muscles(self, controls: ControlSet) -> list[str]:
+        """
+        Muscles no control of the set drives (checks the names).
+        """
+    @property
+    def legacy_state_names(self) -> list[str]:
+        """
+        OpenSim 3.x state names in x order.
+        """
+    @property
+    def muscle_names(self) -> list[str]:
+        ...
+    @property
+    def nq(self) -> int:
+        ...
+    @property
+    def nu(self) -> int:
+        ...
+    @property
+    def num_muscles(self) -> int:
+        ...
+    @property
+    def num_states(self) -> int:
+        ...
+    @property
+    def state_names(self) -> list[str]:
+        """
+        OpenSim 4.x state names in x order.
+        """
 def _bench_multibody(model: typing.Any, q_matrix: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], u_matrix: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], repeats: typing.SupportsInt | typing.SupportsIndex, qdd_matrix: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"] | None = None, station_body: str = 'calcn_r', keep_samples: bool = False) -> dict:
     """
-    Times the multibody kernels in C++ (for bench/bench_multibody.py). Each sample is one call at one pose: set q (or q, u) and realize, then compute. Poses are the rows of q_matrix [P x nq], u_matrix [P x nu] and qdd_matrix [P x nu] (zeros if None); every pose is visited `repeats` times after one warm-up sweep. Returns {'kernels': {name: {'median_ns', 'q25_ns', 'q75_ns', 'min_ns', 'count'}}, ...} for timer_overhead, set_position, set_state, mass_matrix, marker_positions, com_jacobian, station_jacobian (mass center of `station_body`) and inverse_dynamics.
+    Times the multibody kernels in C++ (for bench/bench_multibody.py). Each sample is one call at one pose: set q (or q, u) and realize, then compute. Poses are the rows of q_matrix [P x nq], u_matrix [P x nu] and qdd_matrix [P x nu] (zeros if None); every pose is visited `repeats` times after one warm-up sweep. Returns {'kernels': {name: {'median_ns', 'q25_ns', 'q75_ns', 'min_ns', 'count'}}, ...} for timer_overhead, set_position, set_state, mass_matrix, marker_positions, com_jacobian, station_jacobian (mass center of `station_body`), inverse_dynamics, forward_dynamics (tau = 0: gravity and velocity terms only), bias_and_gravity and frame_jacobian (of `station_body`).
     """
+def read_controls(path: str) -> ControlSet:
+    """
+    Reads an OpenSim ControlSet .xml (ControlLinear value nodes). Raises ValueError naming the file, line and control.
+    """
+def read_controls_string(xml: str, source_name: str = '<string>') -> ControlSet:
+    ...
 def read_external_loads(path: str) -> ExternalLoadsSpec:
     """
     Reads an ExternalLoads .xml; ValueError names file, line and element.
@@ -723,6 +941,10 @@ def read_trc(path: str) -> MarkerTable:
     """
 def read_trc_string(text: str, source: str = '<string>') -> MarkerTable:
     ...
+def uniform_report_times(t0: typing.SupportsFloat | typing.SupportsIndex, t_final: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex) -> list[float]:
+    """
+    t0, t0 + dt, ..., t_final. Raises ValueError unless t_final > t0 and dt > 0.
+    """
 def write_storage(table: TimeSeriesTable, path: str) -> None:
     ...
 def write_trc(markers: MarkerTable, path: str, units: str = 'mm') -> None:

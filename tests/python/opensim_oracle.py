@@ -27,6 +27,14 @@ bias_gravity       (npose, n)                      b + g: residual at udot=0, gr
 tau                (npose, n)                      M udot + b + g: residual with udot
 =================  ==============================  ==========================================
 
+A request with ``"kind": "forward"`` runs OpenSim's ForwardTool instead
+(:func:`run_forward_oracle`) on a setup written in the subprocess: a ControlSetController reading
+the request's controls file, the initial state from a states ``.sto`` or, without one, the
+model's default state with given coordinate values and activations and, if asked,
+``equilibrateMuscles`` (written to a states file), and the given integrator accuracy and step
+limits. It returns ForwardTool's states output (every integrator step): ``time``, ``labels``
+(4.x state names) and ``data``, and the wall time of each ``tool.run()`` (``wall_s``).
+
 Generalized forces follow ``M udot + b + g = tau`` (OpenSim's InverseDynamicsSolver sign). All
 forces of the ForceSet (muscles, contact, actuators) are disabled so that gravity is the only
 applied force; coordinates are unlocked, unclamped and not prescribed, and values are set
@@ -95,8 +103,229 @@ def run_oracle(request: dict[str, Any], timeout: float = TIMEOUT) -> dict[str, n
             return {k: z[k] for k in z.files}
 
 
+def run_forward_oracle(request: dict[str, Any], timeout: float = TIMEOUT) -> dict[str, np.ndarray]:
+    """Runs OpenSim's ForwardTool (muscle-driven, open loop) in a subprocess.
+
+    Args:
+        request: ``model`` (path), ``controls`` (ControlSet .xml path), ``t_final`` [s], and
+            optionally ``initial_states`` (.sto path), ``coordinates`` (name -> value, when there
+            is no states file), ``activations`` (muscle -> value), ``equilibrate`` (bool),
+            ``accuracy`` (integrator_error_tolerance, default 1e-5), ``min_step`` (1e-8),
+            ``max_step`` (1.0), ``repeats`` (1; for timing).
+
+    Returns:
+        ``time`` (nt,), ``labels`` (ns,), ``data`` (nt, ns), ``wall_s`` (repeats,).
+    """
+    payload = dict(request)
+    payload["kind"] = "forward"
+    for key in ("model", "controls", "initial_states"):
+        if payload.get(key):
+            payload[key] = str(Path(payload[key]).resolve())
+    with tempfile.TemporaryDirectory(prefix="nm_oracle_fwd_") as tmp:
+        req_path = Path(tmp) / "request.json"
+        out_path = Path(tmp) / "answer.npz"
+        req_path.write_text(json.dumps(payload))
+        proc = subprocess.run(
+            [sys.executable, str(Path(__file__).resolve()), str(req_path), str(out_path)],
+            capture_output=True,
+            text=True,
+            timeout=timeout,
+            cwd=tmp,
+        )
+        if proc.returncode != 0 or not out_path.is_file():
+            raise RuntimeError(
+                f"OpenSim forward oracle failed (exit {proc.returncode}) on {payload['model']}:\n"
+                f"{proc.stderr[-4000:]}"
+            )
+        with np.load(out_path, allow_pickle=False) as z:
+            return {k: z[k] for k in z.files}
+
+
+def run_muscle_timing_oracle(
+    request: dict[str, Any], timeout: float = TIMEOUT
+) -> dict[str, np.ndarray]:
+    """Times OpenSim's muscle lengths, moment-arm matrix and tendon forces at one state.
+
+    Args:
+        request: ``model`` (path), ``coordinates`` (name -> value; others at default),
+            ``activation`` (all muscles, default 0.2), ``repeats``.
+
+    Returns:
+        ``wall_s`` (repeats,): seconds per evaluation (set q, realizeDynamics, then
+        ``getLength``, ``computeMomentArm`` for every coordinate and ``getTendonForce`` of
+        every muscle); ``lengths`` (nm,), ``moment_arms`` (nm, nc), ``tendon_forces`` (nm,),
+        ``muscle_names``, ``coordinate_names``; ``state`` (4.x state names -> values) as
+        ``state_labels``/``state_values``.
+    """
+    payload = dict(request)
+    payload["kind"] = "muscle_timing"
+    payload["model"] = str(Path(payload["model"]).resolve())
+    with tempfile.TemporaryDirectory(prefix="nm_oracle_mt_") as tmp:
+        req_path = Path(tmp) / "request.json"
+        out_path = Path(tmp) / "answer.npz"
+        req_path.write_text(json.dumps(payload))
+        proc = subprocess.run(
+            [sys.executable, str(Path(__file__).resolve()), str(req_path), str(out_path)],
+            capture_output=True,
+            text=True,
+            timeout=timeout,
+            cwd=tmp,
+        )
+        if proc.returncode != 0 or not out_path.is_file():
+            raise RuntimeError(
+                f"OpenSim muscle timing failed (exit {proc.returncode}):\n{proc.stderr[-4000:]}"
+            )
+        with np.load(out_path, allow_pickle=False) as z:
+            return {k: z[k] for k in z.files}
+
+
 # --------------------------------------------------------------------------------------------
 # The subprocess side: imports opensim, never neuromech.
+
+
+def _names(array) -> list[str]:
+    """An OpenSim ArrayStr as a list."""
+    return [array.get(i) for i in range(array.getSize())]
+
+
+def _muscle_timing(payload: dict[str, Any]) -> dict[str, np.ndarray]:
+    import time
+
+    import opensim as osim
+
+    osim.Logger.setLevelString("error")
+    model = osim.Model(payload["model"])
+    state = model.initSystem()
+    cset = model.getCoordinateSet()
+    for name, value in payload.get("coordinates", {}).items():
+        cset.get(name).setValue(state, float(value), False)
+    muscles = [model.getMuscles().get(i) for i in range(model.getMuscles().getSize())]
+    for m in muscles:
+        m.setActivation(state, float(payload.get("activation", 0.2)))
+    model.equilibrateMuscles(state)
+    coords = [cset.get(i) for i in range(cset.getSize())]
+    c0, v0 = coords[0], coords[0].getValue(state)
+    walls = []
+    for _ in range(int(payload.get("repeats", 5))):
+        t = time.perf_counter()
+        c0.setValue(state, v0, False)  # invalidates the position stage: nothing cached
+        model.realizeDynamics(state)
+        lengths = [m.getLength(state) for m in muscles]
+        arms = [[m.computeMomentArm(state, c) for c in coords] for m in muscles]
+        forces = [m.getTendonForce(state) for m in muscles]
+        walls.append(time.perf_counter() - t)
+    names = _names(model.getStateVariableNames())
+    return {
+        "wall_s": np.array(walls),
+        "lengths": np.array(lengths),
+        "moment_arms": np.array(arms),
+        "tendon_forces": np.array(forces),
+        "muscle_names": np.array([m.getName() for m in muscles], dtype=str),
+        "coordinate_names": np.array([c.getName() for c in coords], dtype=str),
+        "state_labels": np.array(names, dtype=str),
+        "state_values": np.array([model.getStateVariableValue(state, n) for n in names]),
+    }
+
+
+_FORWARD_SETUP = """<?xml version="1.0" encoding="UTF-8"?>
+<OpenSimDocument Version="40000">
+  <ForwardTool name="nm_forward">
+    <model_file>{model}</model_file>
+    <replace_force_set>false</replace_force_set>
+    <force_set_files></force_set_files>
+    <results_directory>{results}</results_directory>
+    <output_precision>17</output_precision>
+    <initial_time>0</initial_time>
+    <final_time>{t_final!r}</final_time>
+    <solve_for_equilibrium_for_auxiliary_states>false</solve_for_equilibrium_for_auxiliary_states>
+    <maximum_number_of_integrator_steps>10000000</maximum_number_of_integrator_steps>
+    <maximum_integrator_step_size>{max_step!r}</maximum_integrator_step_size>
+    <minimum_integrator_step_size>{min_step!r}</minimum_integrator_step_size>
+    <integrator_error_tolerance>{accuracy!r}</integrator_error_tolerance>
+    <AnalysisSet name="Analyses"><objects/><groups/></AnalysisSet>
+    <ControllerSet name="Controllers">
+      <objects>
+        <ControlSetController name="ControlSetController">
+          <controls_file>{controls}</controls_file>
+        </ControlSetController>
+      </objects>
+      <groups/>
+    </ControllerSet>
+    <external_loads_file></external_loads_file>
+    <states_file>{states}</states_file>
+    <use_specified_dt>false</use_specified_dt>
+  </ForwardTool>
+</OpenSimDocument>
+"""
+
+
+def _forward(payload: dict[str, Any]) -> dict[str, np.ndarray]:
+    """OpenSim's ForwardTool on a setup written here (ControlSetController, states file)."""
+    import time
+
+    import opensim as osim
+
+    osim.Logger.setLevelString("error")
+    states = payload.get("initial_states")
+    if not states:
+        # The initial state as a states file: default state, given pose and activations, and
+        # (if asked) the muscles at equilibrium.
+        model = osim.Model(payload["model"])
+        state = model.initSystem()
+        cset = model.getCoordinateSet()
+        for name, value in payload.get("coordinates", {}).items():
+            cset.get(name).setValue(state, float(value), False)
+        for name, value in payload.get("activations", {}).items():
+            osim.Muscle.safeDownCast(model.getForceSet().get(name)).setActivation(
+                state, float(value)
+            )
+        if payload.get("equilibrate"):
+            model.equilibrateMuscles(state)
+        names = _names(model.getStateVariableNames())
+        values = [model.getStateVariableValue(state, n) for n in names]
+        states = str(Path.cwd() / "initial_states.sto")
+        Path(states).write_text(
+            f"initial_states\nversion=1\nnRows=1\nnColumns={len(names) + 1}\ninDegrees=no\nendheader\n"
+            + "\t".join(["time", *names])
+            + "\n"
+            + "\t".join(repr(float(v)) for v in [0.0, *values])
+            + "\n"
+        )
+    walls = []
+    results = Path.cwd() / "results"
+    for k in range(int(payload.get("repeats", 1))):
+        setup = Path.cwd() / f"setup_forward_{k}.xml"
+        setup.write_text(
+            _FORWARD_SETUP.format(
+                model=payload["model"],
+                results=results,
+                t_final=float(payload["t_final"]),
+                max_step=float(payload.get("max_step", 1.0)),
+                min_step=float(payload.get("min_step", 1e-8)),
+                accuracy=float(payload.get("accuracy", 1e-5)),
+                controls=payload["controls"],
+                states=states,
+            )
+        )
+        tool = osim.ForwardTool(str(setup))
+        t = time.perf_counter()
+        tool.run()
+        walls.append(time.perf_counter() - t)
+    sto = osim.Storage(str(results / "nm_forward_states.sto"))
+    cl = sto.getColumnLabels()
+    labels = [cl.get(i) for i in range(1, cl.getSize())]
+    times, rows = [], []
+    for i in range(sto.getSize()):
+        sv = sto.getStateVector(i)
+        times.append(sv.getTime())
+        data = sv.getData()
+        rows.append([data.get(j) for j in range(data.getSize())])
+    return {
+        "time": np.array(times, dtype=float),
+        "labels": np.array(labels, dtype=str),
+        "data": np.array(rows, dtype=float),
+        "wall_s": np.array(walls),
+    }
 
 
 def _evaluate(payload: dict[str, Any]) -> dict[str, np.ndarray]:
@@ -221,7 +450,8 @@ def _main(argv: list[str]) -> int:
         print(f"usage: {argv[0]} REQUEST.json ANSWER.npz", file=sys.stderr)
         return 2
     payload = json.loads(Path(argv[1]).read_text())
-    out = _evaluate(payload)
+    kinds = {"forward": _forward, "muscle_timing": _muscle_timing}
+    out = kinds.get(payload.get("kind"), _evaluate)(payload)
     np.savez(argv[2], **out)
     return 0
 

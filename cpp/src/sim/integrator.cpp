@@ -57,14 +57,16 @@ void DormandPrince45::integrate(const OdeFunction& f, double t0, Eigen::VectorXd
     constexpr double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920, e5 = -17253.0 / 339200,
                      e6 = 22.0 / 525, e7 = -1.0 / 40;
 
+    // Evaluates f; returns the first component of k that is not finite, or -1.
     auto eval = [&](double t, const Eigen::VectorXd& yy, Eigen::VectorXd& k) {
         f(t, yy, k);
         ++stats_.evaluations;
-        const int bad = badComponent(k, std::numeric_limits<double>::infinity());
-        if (bad >= 0)
-            throw SimulationError(message("simulation failed at t = ", t, " s: the derivative of '",
-                                          nameOf(names, bad), "' is ", k[bad]),
-                                  t, bad, nameOf(names, bad));
+        return badComponent(k, std::numeric_limits<double>::infinity());
+    };
+    auto derivativeError = [&](double t, int bad, const Eigen::VectorXd& k, const char* why) {
+        return SimulationError(message("simulation failed at t = ", t, " s: the derivative of '",
+                                       nameOf(names, bad), "' is ", k[bad], why),
+                               t, bad, nameOf(names, bad));
     };
     int bad = badComponent(y, s.blowupThreshold);
     if (bad >= 0)
@@ -75,7 +77,8 @@ void DormandPrince45::integrate(const OdeFunction& f, double t0, Eigen::VectorXd
     size_t next = 0;
     while (next < reportTimes.size() && reportTimes[next] <= t0) report(reportTimes[next++], y);
     if (next >= reportTimes.size()) return;
-    eval(t, y, k1_);
+    bad = eval(t, y, k1_);
+    if (bad >= 0) throw derivativeError(t, bad, k1_, "");
     while (next < reportTimes.size()) {
         if (stats_.accepted + stats_.rejected >= s.maxSteps)
             throw SimulationError(message("simulation stopped at t = ", t, " s after ", s.maxSteps,
@@ -88,24 +91,52 @@ void DormandPrince45::integrate(const OdeFunction& f, double t0, Eigen::VectorXd
             step = target - t;
             landing = true;
         }
+        // A stage whose derivative is not finite (e.g. a trial state outside a muscle model's
+        // domain) rejects the step: retry with a quarter of it, down to minStep.
+        int badStage = -1;
+        double badTime = t;
+        const Eigen::VectorXd* badK = nullptr;
+        auto stage = [&](double ts, const Eigen::VectorXd& yy, Eigen::VectorXd& k) {
+            if (badStage >= 0) return;
+            const int b = eval(ts, yy, k);
+            if (b >= 0) {
+                badStage = b;
+                badTime = ts;
+                badK = &k;
+            }
+        };
         ytmp_ = y + step * a21 * k1_;
-        eval(t + c2 * step, ytmp_, k2_);
+        stage(t + c2 * step, ytmp_, k2_);
         ytmp_ = y + step * (a31 * k1_ + a32 * k2_);
-        eval(t + c3 * step, ytmp_, k3_);
+        stage(t + c3 * step, ytmp_, k3_);
         ytmp_ = y + step * (a41 * k1_ + a42 * k2_ + a43 * k3_);
-        eval(t + c4 * step, ytmp_, k4_);
+        stage(t + c4 * step, ytmp_, k4_);
         ytmp_ = y + step * (a51 * k1_ + a52 * k2_ + a53 * k3_ + a54 * k4_);
-        eval(t + c5 * step, ytmp_, k5_);
+        stage(t + c5 * step, ytmp_, k5_);
         ytmp_ = y + step * (a61 * k1_ + a62 * k2_ + a63 * k3_ + a64 * k4_ + a65 * k5_);
-        eval(t + step, ytmp_, k6_);
+        stage(t + step, ytmp_, k6_);
         ynew_ = y + step * (b1 * k1_ + b3 * k3_ + b4 * k4_ + b5 * k5_ + b6 * k6_);
-        eval(t + step, ynew_, k7_);
+        stage(t + step, ynew_, k7_);
+        if (badStage >= 0) {
+            ++stats_.rejected;
+            h = 0.25 * step;
+            if (h < s.minStep)
+                throw derivativeError(badTime, badStage, *badK,
+                                      message(" (steps down to minStep = ", s.minStep, " s did not avoid it)").c_str());
+            continue;
+        }
         err_ = step * (e1 * k1_ + e3 * k3_ + e4 * k4_ + e5 * k5_ + e6 * k6_ + e7 * k7_);
         // Hairer's RMS error norm against the mixed tolerance.
-        double norm = 0.0;
+        double norm = 0.0, worstError = -1.0;
+        int worst = -1;  // the component with the largest scaled error
         for (int i = 0; i < n; ++i) {
             const double sc = s.absoluteTolerance + s.accuracy * std::max(std::abs(y[i]), std::abs(ynew_[i]));
-            norm += (err_[i] / sc) * (err_[i] / sc);
+            const double e = (err_[i] / sc) * (err_[i] / sc);
+            norm += e;
+            if (e > worstError) {
+                worstError = e;
+                worst = i;
+            }
         }
         norm = std::sqrt(norm / n);
         const double factor = norm == 0.0 ? 5.0 : std::clamp(0.9 * std::pow(norm, -0.2), 0.2, 5.0);
@@ -129,8 +160,9 @@ void DormandPrince45::integrate(const OdeFunction& f, double t0, Eigen::VectorXd
             h = step * std::max(0.2, factor);
             if (h < s.minStep)
                 throw SimulationError(message("simulation failed at t = ", t, " s: the step fell below minStep = ",
-                                              s.minStep, " s (error norm ", norm, ")"),
-                                      t, -1, "");
+                                              s.minStep, " s (error norm ", norm, ", largest in '",
+                                              nameOf(names, worst), "' = ", ynew_[worst], ")"),
+                                      t, worst, nameOf(names, worst));
         }
     }
 }

@@ -1,5 +1,7 @@
-"""OpenSim-style tools on whole trials: inverse kinematics, inverse dynamics, static optimization."""
+"""OpenSim-style tools on whole trials: inverse kinematics, inverse dynamics, static optimization,
+forward simulation."""
 
+from .forward import run_forward
 from .inverse_dynamics import InverseDynamicsSetup, lowpass_iir, pad_signal, run_inverse_dynamics
 from .inverse_kinematics import IKTasks, run_inverse_kinematics
 from .static_optimization import (
@@ -17,6 +19,7 @@ __all__ = [
     "max_isometric_forces",
     "pad_signal",
     "read_actuators",
+    "run_forward",
     "run_inverse_dynamics",
     "run_inverse_kinematics",
     "run_static_optimization",

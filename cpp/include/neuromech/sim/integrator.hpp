@@ -55,7 +55,10 @@ public:
     explicit DormandPrince45(int n, IntegratorSettings settings = {});
     /// Integrates from (t0, y) through `reportTimes` (strictly increasing, >= t0), calling
     /// `report` at each; y holds the final state. `names` (size n or empty) names components in
-    /// errors. Throws SimulationError; the states reported so far stay with the caller.
+    /// errors. A step whose stage derivatives are not finite (a trial state outside the model's
+    /// domain) is rejected and retried with a quarter of its size; below minStep, or at t0, it is
+    /// a SimulationError naming the component. Throws SimulationError; the states reported so
+    /// far stay with the caller.
     void integrate(const OdeFunction& f, double t0, Eigen::VectorXd& y,
                    const std::vector<double>& reportTimes, const ReportFunction& report,
                    const std::vector<std::string>& names = {});
