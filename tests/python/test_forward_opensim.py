@@ -187,3 +187,24 @@ def test_bad_inputs_are_clear_errors(opensim_data, tmp_path):
         run_forward(model, lambda t: np.full(6, np.nan), d / "arm26_InitialStates.sto", t_final=0.1)
     assert err.value.quantity == "/forceset/TRIlong/activation"
     assert err.value.time == 0.0
+
+
+def test_controls_from_sto_equal_the_same_control_set(opensim_data, tmp_path):
+    """A controls .sto (OpenSim's ControlSet(Storage): a ControlLinear per column) drives the
+    model exactly as the ControlSet .xml with the same nodes."""
+    d = opensim_data / "arm26"
+    model = nm.load_model(d / "arm26_v40000.osim")
+    cs = nm._core.read_controls(str(d / "arm26_StaticOptimization_controls.xml"))
+    times = np.array(cs.controls[0].times)
+    assert all(np.array_equal(c.times, times) for c in cs.controls)
+    table = pd.DataFrame(
+        {c.name: c.values for c in cs.controls}, index=pd.Index(times, name="time")
+    )
+    sto = tmp_path / "controls.sto"
+    nm.io.write_storage(table, sto, in_degrees=False)
+    kw = dict(t_final=0.2, report_interval=0.05, accuracy=1e-7)
+    a = run_forward(
+        model, d / "arm26_StaticOptimization_controls.xml", d / "arm26_InitialStates.sto", **kw
+    )
+    b = run_forward(model, sto, d / "arm26_InitialStates.sto", **kw)
+    np.testing.assert_allclose(b.to_numpy(), a.to_numpy(), rtol=0, atol=1e-12)

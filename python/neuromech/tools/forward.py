@@ -48,7 +48,10 @@ def _controls(controls: Controls, mdm: _core.MuscleDrivenModel):
         path = Path(controls)
         if not path.is_file():
             raise FileNotFoundError(f"controls file not found: {path}")
-        controls = _core.read_controls(os.fspath(path))
+        if path.suffix.lower() in (".sto", ".mot"):
+            controls = _control_set_from_table(_core.read_storage(os.fspath(path)))
+        else:
+            controls = _core.read_controls(os.fspath(path))
     if isinstance(controls, _core.ControlSet):
         mdm.uncontrolled_muscles(controls)  # raises ValueError for a control naming no muscle
         return controls
@@ -63,6 +66,25 @@ def _controls(controls: Controls, mdm: _core.MuscleDrivenModel):
     else:
         e = np.broadcast_to(np.asarray(controls, dtype=float), (len(names),)).copy()
     return lambda t: e
+
+
+def _control_set_from_table(table: _core.TimeSeriesTable) -> _core.ControlSet:
+    """OpenSim's ControlSet(Storage): one ControlLinear per column, a node at every row (linear
+    interpolation, extrapolation), named by the column label."""
+    cs = _core.ControlSet()
+    cs.name = table.name
+    cs.source_file = table.source_file
+    time = np.asarray(table.time, dtype=float).tolist()
+    data = np.asarray(table.data, dtype=float)
+    controls = []
+    for j, label in enumerate(table.labels):
+        c = _core.ControlLinear()
+        c.name = label
+        c.times = time
+        c.values = data[:, j].tolist()
+        controls.append(c)
+    cs.controls = controls
+    return cs
 
 
 def _table(df: pd.DataFrame) -> _core.TimeSeriesTable:
@@ -99,6 +121,8 @@ def run_forward(
             are not simulated).
         controls: an OpenSim ControlSet ``.xml`` path or ``ControlSet`` (controls named
             ``<muscle>`` or ``<muscle>.excitation``; muscles without one get excitation 0), a
+            controls ``.sto`` (one column per control, linear between rows, as OpenSim's
+            ControlSet(Storage)), a
             callable ``e(t)`` returning one excitation per muscle, a mapping muscle -> constant
             excitation (others 0), or a constant (scalar or per-muscle array).
         initial_states: an OpenSim states ``.sto`` or DataFrame (row at the latest time <=
