@@ -111,7 +111,8 @@ def run_forward_oracle(request: dict[str, Any], timeout: float = TIMEOUT) -> dic
             optionally ``initial_states`` (.sto path), ``coordinates`` (name -> value, when there
             is no states file), ``activations`` (muscle -> value), ``equilibrate`` (bool),
             ``accuracy`` (integrator_error_tolerance, default 1e-5), ``min_step`` (1e-8),
-            ``max_step`` (1.0), ``repeats`` (1; for timing).
+            ``max_step`` (1.0), ``repeats`` (1; for timing), ``muscles_only`` (drop every force
+            element that is not a muscle, e.g. contact, before simulating).
 
     Returns:
         ``time`` (nt,), ``labels`` (ns,), ``data`` (nt, ns), ``wall_s`` (repeats,).
@@ -266,6 +267,18 @@ def _forward(payload: dict[str, Any]) -> dict[str, np.ndarray]:
     import opensim as osim
 
     osim.Logger.setLevelString("error")
+    if payload.get("muscles_only"):
+        # Only the muscles apply forces (as in neuromech's muscle-driven dynamics): switch the
+        # other force elements (contact, actuators; ForceSet or <components>) off and simulate
+        # that copy of the model.
+        model = osim.Model(payload["model"])
+        for comp in model.getComponentsList():
+            force = osim.Force.safeDownCast(comp)
+            if force is not None and osim.Muscle.safeDownCast(comp) is None:
+                force.set_appliesForce(False)
+        stripped = Path.cwd() / "model_muscles_only.osim"
+        model.printToXML(str(stripped))
+        payload = {**payload, "model": str(stripped)}
     states = payload.get("initial_states")
     if not states:
         # The initial state as a states file: default state, given pose and activations, and
@@ -275,10 +288,13 @@ def _forward(payload: dict[str, Any]) -> dict[str, np.ndarray]:
         cset = model.getCoordinateSet()
         for name, value in payload.get("coordinates", {}).items():
             cset.get(name).setValue(state, float(value), False)
+        muscles = {}
+        for comp in model.getComponentsList():  # ForceSet and <components>
+            mus = osim.Muscle.safeDownCast(comp)
+            if mus is not None:
+                muscles[mus.getName()] = mus
         for name, value in payload.get("activations", {}).items():
-            osim.Muscle.safeDownCast(model.getForceSet().get(name)).setActivation(
-                state, float(value)
-            )
+            muscles[name].setActivation(state, float(value))
         if payload.get("equilibrate"):
             model.equilibrateMuscles(state)
         names = _names(model.getStateVariableNames())

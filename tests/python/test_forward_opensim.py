@@ -208,3 +208,48 @@ def test_controls_from_sto_equal_the_same_control_set(opensim_data, tmp_path):
     )
     b = run_forward(model, sto, d / "arm26_InitialStates.sto", **kw)
     np.testing.assert_allclose(b.to_numpy(), a.to_numpy(), rtol=0, atol=1e-12)
+
+
+def test_gait2d_degroote_forward_matches_opensim_forward_tool(opensim_data, tmp_path):
+    """2D_gait: 18 DeGrooteFregly2016Muscle (rigid tendons, tanh-smoothed activation dynamics),
+    0.2 s of excitation ramps, against ForwardTool on the model without its contact forces
+    (neuromech's muscle-driven dynamics applies only the muscles)."""
+    from opensim_oracle import run_forward_oracle
+
+    model_path = opensim_data / "gait2d" / "2D_gait.osim"
+    model = nm.load_model(model_path)
+    muscles = list(nm.MuscleDrivenModel(model).muscle_names)
+    rng = np.random.default_rng(7)
+    t_final = 0.2
+    ramps = {m: (float(rng.uniform(0.05, 0.4)), float(rng.uniform(0.05, 0.6))) for m in muscles}
+    controls = tmp_path / "ramps_controls.xml"
+    _write_controls(controls, ramps, t_final)
+    osim = run_forward_oracle(
+        {
+            "model": str(model_path),
+            "controls": str(controls),
+            "t_final": t_final,
+            "activations": {m: e0 for m, (e0, _) in ramps.items()},
+            "accuracy": 1e-8,
+            "max_step": 0.01,
+            "muscles_only": True,
+        }
+    )
+    ref = pd.DataFrame(osim["data"], columns=list(osim["labels"]), index=osim["time"])
+    ours = run_forward(
+        model,
+        controls,
+        ref.iloc[[0]],
+        t_final=t_final,
+        report_times=ref.index.to_numpy()[1:],
+        accuracy=1e-8,
+    )
+    ref = ref.iloc[1:]
+    # 2D_gait lists its muscles under <components>: OpenSim names their states /<muscle>/...,
+    # neuromech /forceset/<muscle>/... (it does not keep where a force element was listed).
+    ref.columns = [c if c.startswith("/jointset/") else "/forceset" + c for c in ref.columns]
+    worst_q = max(_rms(ours[c], ref[c]) for c in ours.columns if c.endswith("/value"))
+    worst_a = max(_rms(ours[c], ref[c]) for c in ours.columns if c.endswith("/activation"))
+    print(f"2D_gait 0.2 s: worst RMS q {worst_q:.3g}, activation {worst_a:.3g}")
+    assert worst_q <= GAIT_Q_TOL
+    assert worst_a <= GAIT_A_TOL
