@@ -12,7 +12,10 @@
 ///
 /// The derivative is a pure function of (t, x, e) (and the hook): it keeps nothing between calls
 /// except scratch in its workspace, so finite differences of it are exact differences of the
-/// model (for predictive simulation). After the workspace is made it allocates nothing.
+/// model (for predictive simulation). Its own code allocates nothing once the workspace is made;
+/// the PathSet calls it makes still do (measured per call: arm26 126, gait10dof18musc 147,
+/// gait2392 639 heap allocations, all in PathSet::computeMomentArms, which syncs and realizes the
+/// Simbody state and builds a row per path, and in the wrapped paths' lengths).
 #include <Eigen/Core>
 #include <functional>
 #include <string>
@@ -61,7 +64,8 @@ class MuscleDrivenModel {
     FiberStateKind fiberStateKind(int muscle) const { return fiberKind_.at(muscle); }
     /// OpenSim 4.x state names, in x order: /jointset/<joint>/<coordinate>/value and /speed,
     /// /forceset/<muscle>/activation, /forceset/<muscle>/fiber_length or
-    /// normalized_tendon_force.
+    /// normalized_tendon_force (also for muscles listed under <components>, which OpenSim names
+    /// /<muscle>/...).
     const std::vector<std::string>& stateNames() const { return stateNames_; }
     /// OpenSim 3.x names of the same states: <coordinate>, <coordinate>_u,
     /// <muscle>.activation, <muscle>.fiber_length (or .normalized_tendon_force).
