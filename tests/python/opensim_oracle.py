@@ -27,6 +27,11 @@ bias_gravity       (npose, n)                      b + g: residual at udot=0, gr
 tau                (npose, n)                      M udot + b + g: residual with udot
 =================  ==============================  ==========================================
 
+A request with ``"kind": "contact"`` (see :func:`run_contact_oracle`) instead keeps the model's
+forces and returns, per pose, the record values of every HuntCrossleyForce and
+SmoothSphereHalfSpaceForce (``contact_labels`` (nl,), ``contact_values`` (npose, nl)): body
+forces (force; torque about the body origin) in ground, as OpenSim's force reporter writes them.
+
 Generalized forces follow ``M udot + b + g = tau`` (OpenSim's InverseDynamicsSolver sign). All
 forces of the ForceSet (muscles, contact, actuators) are disabled so that gravity is the only
 applied force; coordinates are unlocked, unclamped and not prescribed, and values are set
@@ -95,8 +100,97 @@ def run_oracle(request: dict[str, Any], timeout: float = TIMEOUT) -> dict[str, n
             return {k: z[k] for k in z.files}
 
 
+def run_contact_oracle(
+    model: str | Path,
+    coordinates: list[str],
+    q: np.ndarray,
+    u: np.ndarray,
+    timeout: float = TIMEOUT,
+) -> dict[str, np.ndarray]:
+    """OpenSim's contact forces (HuntCrossleyForce, SmoothSphereHalfSpaceForce) at poses q, u.
+
+    Returns ``contact_labels`` (nl,) and ``contact_values`` (npose, nl), in OpenSim's record
+    order: for SmoothSphereHalfSpaceForce ``<name>.Sphere.force.X`` .. ``.torque.Z`` then
+    ``.HalfSpace.``; for HuntCrossleyForce ``<name>.<frame>.force.X`` .. per geometry.
+    """
+    return _run(
+        {"kind": "contact", "model": model, "coordinates": coordinates, "q": q, "u": u}, timeout
+    )
+
+
+def _run(request: dict[str, Any], timeout: float) -> dict[str, np.ndarray]:
+    coords = [str(c) for c in request["coordinates"]]
+    q = np.atleast_2d(np.asarray(request["q"], dtype=float))
+    u = np.atleast_2d(np.asarray(request.get("u", np.zeros_like(q)), dtype=float))
+    payload = {
+        "kind": request.get("kind", "dynamics"),
+        "model": str(Path(request["model"]).resolve()),
+        "coordinates": coords,
+        "q": q.tolist(),
+        "u": u.tolist(),
+        "udot": np.zeros_like(q).tolist(),
+    }
+    with tempfile.TemporaryDirectory(prefix="nm_oracle_") as tmp:
+        req_path = Path(tmp) / "request.json"
+        out_path = Path(tmp) / "answer.npz"
+        req_path.write_text(json.dumps(payload))
+        proc = subprocess.run(
+            [sys.executable, str(Path(__file__).resolve()), str(req_path), str(out_path)],
+            capture_output=True,
+            text=True,
+            timeout=timeout,
+            cwd=tmp,
+        )
+        if proc.returncode != 0 or not out_path.is_file():
+            raise RuntimeError(
+                f"OpenSim oracle failed (exit {proc.returncode}) on {payload['model']}:\n"
+                f"{proc.stderr[-4000:]}"
+            )
+        with np.load(out_path, allow_pickle=False) as z:
+            return {k: z[k] for k in z.files}
+
+
 # --------------------------------------------------------------------------------------------
 # The subprocess side: imports opensim, never neuromech.
+
+
+def _evaluate_contact(payload: dict[str, Any]) -> dict[str, np.ndarray]:
+    import opensim as osim
+
+    osim.Logger.setLevelString("error")
+    model = osim.Model(payload["model"])
+    state = model.initSystem()
+    cset = model.getCoordinateSet()
+    forces = []
+    for comp in model.getComponentsList():
+        for kind in (osim.SmoothSphereHalfSpaceForce, osim.HuntCrossleyForce):
+            f = kind.safeDownCast(comp)
+            if f is not None:
+                forces.append(f)
+    labels: list[str] = []
+    for f in forces:
+        lab = f.getRecordLabels()
+        labels += [lab.get(i) for i in range(lab.getSize())]
+    q_all = np.asarray(payload["q"], dtype=float)
+    u_all = np.asarray(payload["u"], dtype=float)
+    values = np.zeros((q_all.shape[0], len(labels)))
+    for k in range(q_all.shape[0]):
+        s = osim.State(state)
+        for i in range(cset.getSize()):
+            c = cset.get(i)
+            c.setValue(s, c.getDefaultValue(), False)
+            c.setSpeedValue(s, 0.0)
+        for j, name in enumerate(payload["coordinates"]):
+            c = cset.get(name)
+            c.setValue(s, float(q_all[k, j]), False)
+            c.setSpeedValue(s, float(u_all[k, j]))
+        model.realizeDynamics(s)
+        row: list[float] = []
+        for f in forces:
+            v = f.getRecordValues(s)
+            row += [v.get(i) for i in range(v.getSize())]
+        values[k] = row
+    return {"contact_labels": np.array(labels, dtype=str), "contact_values": values}
 
 
 def _evaluate(payload: dict[str, Any]) -> dict[str, np.ndarray]:
@@ -221,7 +315,7 @@ def _main(argv: list[str]) -> int:
         print(f"usage: {argv[0]} REQUEST.json ANSWER.npz", file=sys.stderr)
         return 2
     payload = json.loads(Path(argv[1]).read_text())
-    out = _evaluate(payload)
+    out = _evaluate_contact(payload) if payload.get("kind") == "contact" else _evaluate(payload)
     np.savez(argv[2], **out)
     return 0
 

@@ -17,6 +17,11 @@ DormandPrince45::DormandPrince45(int n, IntegratorSettings s) : settings_(s) {
     for (auto* v : {&k1_, &k2_, &k3_, &k4_, &k5_, &k6_, &k7_, &ytmp_, &ynew_, &err_}) v->setZero(n);
 }
 
+void DormandPrince45::setInitialStep(double h) {
+    if (!(h > 0)) fail("integrator: initialStep must be > 0, got ", h);
+    settings_.initialStep = h;
+}
+
 namespace {
 std::string nameOf(const std::vector<std::string>& names, int i) {
     return i >= 0 && i < static_cast<int>(names.size()) ? names[i] : message("y[", i, "]");

@@ -61,6 +61,9 @@ public:
                    const std::vector<std::string>& names = {});
     const IntegratorStats& stats() const { return stats_; }
     const IntegratorSettings& settings() const { return settings_; }
+    /// Step size [s] tried first by the next integrate() (e.g. the last step of the previous
+    /// call, when integration resumes after a control update); must be > 0.
+    void setInitialStep(double h);
 
 private:
     IntegratorSettings settings_;

@@ -1,0 +1,116 @@
+// Bindings for the closed loop: Controller (subclassable from Python), JointPDController,
+// DelayLine and ClosedLoopSimulation (sim/closed_loop_simulation).
+#include <pybind11/eigen.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include "neuromech/control/controller.hpp"
+#include "neuromech/control/delay_line.hpp"
+#include "neuromech/control/joint_pd_controller.hpp"
+#include "neuromech/sim/closed_loop_simulation.hpp"
+#include "py_model.hpp"
+
+namespace py = pybind11;
+using namespace neuromech;
+using neuromech::py_bindings::PyModel;
+
+namespace {
+
+using Vec = Eigen::VectorXd;
+
+// Python subclasses override compute(self, t, q, u) -> tau (array of nu), and optionally
+// name(self) and initialize(self, model_nq, model_nu). Calls happen with the GIL held.
+class PyController : public Controller {
+  public:
+    std::string name() const override {
+        py::gil_scoped_acquire gil;
+        py::function f = py::get_override(static_cast<const Controller*>(this), "name");
+        if (f) return f().cast<std::string>();
+        return py::type::of(py::cast(this)).attr("__name__").cast<std::string>();
+    }
+    void compute(const ControllerInput& in, ControllerOutput& out) override {
+        py::gil_scoped_acquire gil;
+        py::function f = py::get_override(static_cast<const Controller*>(this), "compute");
+        if (!f) fail("controller '", name(), "' does not define compute(self, t, q, u)");
+        py::object r = f(in.time, *in.q, *in.u);
+        const Vec tau = r.cast<Vec>();
+        if (tau.size() != out.tau.size())
+            fail("compute() returned ", tau.size(), " torques; the model has ", out.tau.size(),
+                 " coordinates");
+        out.tau = tau;
+    }
+};
+
+}  // namespace
+
+void bindSimLoop(py::module_& m) {
+    py::class_<Controller, PyController, std::shared_ptr<Controller>>(
+        m, "Controller",
+        "A controller in the closed loop. Subclass it in Python and define compute(self, t, q, u) "
+        "returning joint torques [nu] (held until the next control tick); name(self) optional.")
+        .def(py::init<>())
+        .def("name", &Controller::name);
+    py::class_<JointPDController, Controller, std::shared_ptr<JointPDController>>(
+        m, "JointPDController",
+        "tau = kp (q_ref - q) - kd u per coordinate (zero gains: unactuated).")
+        .def(py::init<Vec, Vec, Vec, std::string>(), py::arg("q_ref"), py::arg("kp"), py::arg("kd"),
+             py::arg("name") = "joint_pd")
+        .def_property_readonly("q_ref", &JointPDController::qRef)
+        .def_property_readonly("kp", &JointPDController::kp)
+        .def_property_readonly("kd", &JointPDController::kd);
+    py::class_<DelayLine>(m, "DelayLine", "Delays a vector signal by exactly N control periods.")
+        .def(py::init<int, int, const Vec&>(), py::arg("size"), py::arg("delay_samples"),
+             py::arg("initial") = Vec())
+        .def_static("from_duration", &DelayLine::fromDuration, py::arg("size"), py::arg("delay"),
+                    py::arg("rate"), py::arg("initial") = Vec(),
+                    "A delay of `delay` s at `rate` Hz (must be a whole number of periods).")
+        .def(
+            "push", [](DelayLine& d, const Vec& x) { return Vec(d.push(x)); }, py::arg("x"),
+            "Puts in this period's sample; returns the one from N periods before.")
+        .def("reset", &DelayLine::reset, py::arg("initial") = Vec())
+        .def_property_readonly("delay_samples", &DelayLine::delaySamples)
+        .def_property_readonly("size", &DelayLine::size);
+
+    py::class_<ClosedLoopSettings>(m, "ClosedLoopSettings", "Settings of a closed-loop run.")
+        .def(py::init<>())
+        .def_readwrite("duration", &ClosedLoopSettings::duration)
+        .def_readwrite("control_rate", &ClosedLoopSettings::controlRate)
+        .def_readwrite("record_every", &ClosedLoopSettings::recordEvery)
+        .def_property(
+            "accuracy", [](const ClosedLoopSettings& s) { return s.integrator.accuracy; },
+            [](ClosedLoopSettings& s, double v) { s.integrator.accuracy = v; })
+        .def_property(
+            "absolute_tolerance",
+            [](const ClosedLoopSettings& s) { return s.integrator.absoluteTolerance; },
+            [](ClosedLoopSettings& s, double v) { s.integrator.absoluteTolerance = v; })
+        .def_property(
+            "max_step", [](const ClosedLoopSettings& s) { return s.integrator.maxStep; },
+            [](ClosedLoopSettings& s, double v) { s.integrator.maxStep = v; })
+        .def_readwrite("fall_body", &ClosedLoopSettings::fallBody)
+        .def_readwrite("fall_height", &ClosedLoopSettings::fallHeight);
+    py::class_<ClosedLoopResult>(m, "ClosedLoopResult", "Recorded columns and how the run ended.")
+        .def_property_readonly(
+            "status", [](const ClosedLoopResult& r) { return simulationStatusName(r.status); })
+        .def_readonly("message", &ClosedLoopResult::message)
+        .def_readonly("end_time", &ClosedLoopResult::endTime)
+        .def_readonly("columns", &ClosedLoopResult::columns)
+        .def_readonly("values", &ClosedLoopResult::values)
+        .def_readonly("final_q", &ClosedLoopResult::finalQ)
+        .def_readonly("final_u", &ClosedLoopResult::finalU)
+        .def_readonly("steps", &ClosedLoopResult::steps)
+        .def_readonly("rejected", &ClosedLoopResult::rejected)
+        .def_readonly("evaluations", &ClosedLoopResult::evaluations);
+    py::class_<ClosedLoopSimulation>(
+        m, "ClosedLoopSimulation",
+        "Forward simulation with contact and a controller at a fixed rate.")
+        .def(py::init([](const PyModel& pm, std::shared_ptr<ContactSet> contact,
+                         std::shared_ptr<Controller> controller) {
+                 return new ClosedLoopSimulation(
+                     pm.model, std::shared_ptr<const ContactSet>(contact), std::move(controller));
+             }),
+             py::arg("model"), py::arg("contact") = nullptr, py::arg("controller") = nullptr,
+             py::keep_alive<1, 4>())
+        .def("run", &ClosedLoopSimulation::run, py::arg("q0"), py::arg("u0"), py::arg("settings"),
+             py::call_guard<py::gil_scoped_release>(),
+             "Runs from (q0, u0) at t = 0; returns a ClosedLoopResult (status, columns, values).");
+}

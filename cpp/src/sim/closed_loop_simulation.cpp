@@ -1,0 +1,240 @@
+#include "neuromech/sim/closed_loop_simulation.hpp"
+
+#include <cmath>
+
+#include "neuromech/core/error.hpp"
+
+namespace neuromech {
+
+const char* simulationStatusName(SimulationStatus s) {
+    switch (s) {
+        case SimulationStatus::Completed:
+            return "completed";
+        case SimulationStatus::Fell:
+            return "fell";
+        case SimulationStatus::BlewUp:
+            return "blew_up";
+        case SimulationStatus::IntegrationFailed:
+            return "integration_failed";
+        case SimulationStatus::ControllerFailed:
+            return "controller_failed";
+    }
+    return "?";
+}
+
+ClosedLoopSimulation::ClosedLoopSimulation(ModelPtr model,
+                                           std::shared_ptr<const ContactSet> contact,
+                                           std::shared_ptr<Controller> controller)
+    : model_(std::move(model)),
+      contact_(std::move(contact)),
+      controller_(std::move(controller)),
+      data_(*model_) {
+    for (const JointSpec& j : model_->spec().joints)
+        if (j.type == JointType::Ball || j.type == JointType::Free)
+            fail("closed-loop simulation: joint '", j.name, "' of model '", model_->name(),
+                 "' is a ", j.type == JointType::Ball ? "Ball" : "Free",
+                 " joint, whose qdot differs from u; not supported yet (use a CustomJoint)");
+    if (contact_) contactData_ = contact_->makeData();
+    bodyForces_ = BodyForces::Zero(model_->numBodies(), 6);
+}
+
+std::vector<std::string> ClosedLoopSimulation::stateNames() const {
+    std::vector<std::string> names = model_->coordinateNames();
+    for (const auto& c : model_->coordinateNames()) names.push_back(c + "_u");
+    return names;
+}
+
+void ClosedLoopSimulation::computeStateDerivative(double t, const Eigen::VectorXd& y,
+                                                  const ControllerOutput& controls,
+                                                  Eigen::VectorXd& ydot) {
+    const int nq = model_->nq(), nu = model_->nu();
+    setState(*model_, data_, y.head(nq), y.segment(nq, nu));
+    const BodyForces* ext = nullptr;
+    if (contact_) {
+        bodyForces_.setZero();
+        contact_->computeForces(*model_, data_, t, contactData_, &bodyForces_);
+        ext = &bodyForces_;
+    }
+    computeForwardDynamics(*model_, data_, controls.tau, ext);
+    ydot.head(nq) = y.segment(nq, nu);  // qdot = u (no Ball or Free joints)
+    ydot.segment(nq, nu) = data_.qdd;
+}
+
+ClosedLoopResult ClosedLoopSimulation::run(const Eigen::VectorXd& q0, const Eigen::VectorXd& u0,
+                                           const ClosedLoopSettings& s) {
+    const Model& m = *model_;
+    const int nq = m.nq(), nu = m.nu(), n = stateSize();
+    checkSize("q0", q0.size(), nq);
+    checkSize("u0", u0.size(), nu);
+    if (!(s.controlRate > 0) || !std::isfinite(s.controlRate))
+        fail("closed-loop simulation: the control rate must be > 0 Hz, got ", s.controlRate);
+    if (!(s.duration > 0) || !std::isfinite(s.duration))
+        fail("closed-loop simulation: the duration must be > 0 s, got ", s.duration);
+    if (s.recordEvery < 1)
+        fail("closed-loop simulation: recordEvery must be >= 1, got ", s.recordEvery);
+    int fallBody = -1;
+    if (!s.fallBody.empty()) fallBody = m.bodyIndex(s.fallBody);
+    const Eigen::Vector3d up = m.gravity().norm() > 0 ? Eigen::Vector3d(-m.gravity().normalized())
+                                                      : Eigen::Vector3d::UnitY();
+    const std::string ctrlName = controller_ ? controller_->name() : "none";
+    if (controller_) controller_->initialize(m);
+
+    ClosedLoopResult r;
+    // Columns.
+    auto& cols = r.columns;
+    cols.push_back("time");
+    for (const auto& c : m.coordinateNames()) cols.push_back(c);
+    for (const auto& c : m.coordinateNames()) cols.push_back(c + "_u");
+    for (const auto& c : m.coordinateNames()) cols.push_back(c + "_tau");
+    const int ne = numExcitations();
+    for (int i = 0; i < ne; ++i) cols.push_back(message("excitation_", i));
+    const char* xyz[] = {"_x", "_y", "_z"};
+    if (contact_) {
+        for (const auto& g : contact_->groupNames()) {
+            for (const char* what : {"_force", "_moment", "_cop"})
+                for (const char* a : xyz) cols.push_back(g + what + a);
+        }
+        for (const char* what : {"surface_position", "surface_velocity"})
+            for (const char* a : xyz) cols.push_back(std::string(what) + a);
+    }
+    for (const char* a : xyz) cols.push_back(std::string("com") + a);
+    const int ncol = static_cast<int>(cols.size());
+
+    const double dt = 1.0 / s.controlRate;
+    const long ticks = static_cast<long>(std::ceil(s.duration * s.controlRate - 1e-9));
+    const long maxRecords = ticks / s.recordEvery + 2;
+    r.values.resize(maxRecords, ncol);
+    long nrec = 0;
+
+    Eigen::VectorXd y(n);
+    y.head(nq) = q0;
+    y.segment(nq, nu) = u0;
+    // Extra states of derived systems start at zero unless they set them in an override.
+    if (n > nq + nu) y.tail(n - nq - nu).setZero();
+    ControllerOutput controls;
+    controls.tau = Eigen::VectorXd::Zero(nu);
+    controls.excitations = Eigen::VectorXd::Zero(ne);
+    Eigen::VectorXd qk(nq), uk(nu);
+    DormandPrince45 integrator(n, s.integrator);
+    const std::vector<std::string> names = stateNames();
+    std::vector<double> reportTimes(1);
+
+    auto record = [&](double t) {
+        auto row = r.values.row(nrec);
+        int c = 0;
+        row[c++] = t;
+        row.segment(c, nq) = y.head(nq).transpose();
+        c += nq;
+        row.segment(c, nu) = y.segment(nq, nu).transpose();
+        c += nu;
+        row.segment(c, nu) = controls.tau.transpose();
+        c += nu;
+        row.segment(c, ne) = controls.excitations.transpose();
+        c += ne;
+        if (contact_) {
+            for (int g = 0; g < contact_->numGroups(); ++g) {
+                row.segment<3>(c) = contactData_.groupForce.row(g);
+                row.segment<3>(c + 3) = contactData_.groupMoment.row(g);
+                row.segment<3>(c + 6) = contactData_.groupCenterOfPressure.row(g);
+                c += 9;
+            }
+            row.segment<3>(c) = contactData_.surface.position.transpose();
+            row.segment<3>(c + 3) = contactData_.surface.velocity.transpose();
+            c += 6;
+        }
+        computeCenterOfMass(m, data_, false);
+        row.segment<3>(c) = data_.com.transpose();
+        ++nrec;
+    };
+    auto finish = [&](SimulationStatus st, std::string msg, double t) {
+        r.status = st;
+        r.message = std::move(msg);
+        r.endTime = t;
+        r.values.conservativeResize(nrec, ncol);
+        r.finalQ = y.head(nq);
+        r.finalU = y.segment(nq, nu);
+        return r;
+    };
+
+    for (long k = 0;; ++k) {
+        const double t = k == ticks ? s.duration : k * dt;
+        // Kinematics and contact at the tick, then the controller (zero-order hold until t + dt).
+        qk = y.head(nq);
+        uk = y.segment(nq, nu);
+        setState(m, data_, qk, uk);
+        if (contact_) contact_->computeForces(m, data_, t, contactData_, nullptr);
+        if (controller_) {
+            controls.tau.setZero();
+            controls.excitations.setZero();
+            ControllerInput in;
+            in.time = t;
+            in.model = &m;
+            in.data = &data_;
+            in.q = &qk;
+            in.u = &uk;
+            in.contact = contact_ ? &contactData_ : nullptr;
+            try {
+                controller_->compute(in, controls);
+            } catch (const std::exception& e) {
+                return finish(
+                    SimulationStatus::ControllerFailed,
+                    message("controller '", ctrlName, "' failed at t = ", t, " s: ", e.what()), t);
+            }
+            if (controls.tau.size() != nu || controls.excitations.size() != ne)
+                return finish(SimulationStatus::ControllerFailed,
+                              message("controller '", ctrlName, "' returned ", controls.tau.size(),
+                                      " torques and ", controls.excitations.size(),
+                                      " excitations; expected ", nu, " and ", ne),
+                              t);
+            for (int i = 0; i < nu; ++i)
+                if (!std::isfinite(controls.tau[i]))
+                    return finish(
+                        SimulationStatus::ControllerFailed,
+                        message("controller '", ctrlName, "' returned ", controls.tau[i],
+                                " for coordinate '", m.coordinateNames()[i], "' at t = ", t, " s"),
+                        t);
+            for (int i = 0; i < ne; ++i)
+                if (!std::isfinite(controls.excitations[i]))
+                    return finish(
+                        SimulationStatus::ControllerFailed,
+                        message("controller '", ctrlName, "' returned ", controls.excitations[i],
+                                " for excitation ", i, " at t = ", t, " s"),
+                        t);
+        }
+        if (k % s.recordEvery == 0 || k == ticks) record(t);
+        if (fallBody >= 0) {
+            const double h = up.dot(data_.tree.p[fallBody]);
+            if (h < s.fallHeight)
+                return finish(SimulationStatus::Fell,
+                              message("body '", s.fallBody, "' fell to ", h, " m (below ",
+                                      s.fallHeight, " m) at t = ", t, " s"),
+                              t);
+        }
+        if (k == ticks) break;
+        const double tNext = k + 1 == ticks ? s.duration : (k + 1) * dt;
+        reportTimes[0] = tNext;
+        try {
+            integrator.integrate(
+                [&](double tt, const Eigen::VectorXd& yy, Eigen::VectorXd& yd) {
+                    computeStateDerivative(tt, yy, controls, yd);
+                },
+                t, y, reportTimes, [](double, const Eigen::VectorXd&) {}, names);
+        } catch (const SimulationError& e) {
+            r.steps += integrator.stats().accepted;
+            r.rejected += integrator.stats().rejected;
+            r.evaluations += integrator.stats().evaluations;
+            return finish(
+                e.index() >= 0 ? SimulationStatus::BlewUp : SimulationStatus::IntegrationFailed,
+                e.what(), t);
+        }
+        const IntegratorStats& st = integrator.stats();
+        r.steps += st.accepted;
+        r.rejected += st.rejected;
+        r.evaluations += st.evaluations;
+        // Resume with the last accepted step (capped: a landing step can be short).
+        integrator.setInitialStep(std::max(st.lastStep, s.integrator.initialStep));
+    }
+    return finish(SimulationStatus::Completed, "", s.duration);
+}
+
+}  // namespace neuromech

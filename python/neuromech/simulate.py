@@ -1,0 +1,138 @@
+"""Closed-loop forward simulation: a controller in the loop, contact, a moving platform.
+
+The controller runs at a fixed control rate; its torques are held (zero-order hold) while the
+error-controlled Dormand-Prince integrator advances the model with its contact forces. Results
+come back as a :class:`SimulationResult` whose ``data`` is a pandas DataFrame with one row per
+recorded control tick (columns: ``time``, coordinates, ``<coord>_u``, ``<coord>_tau``, per
+contact group ``<group>_force_x``.. ``_moment_`` .. ``_cop_``, ``surface_position_*``,
+``surface_velocity_*``, ``com_x``, ``com_y``, ``com_z``).
+
+Example::
+
+    import neuromech as nm
+    model = nm.load_model("2D_gait.osim")
+    contact = nm.ContactSet(model, nm.read_contact_spec(model.spec))
+
+    class Hold(nm.Controller):
+        def compute(self, t, q, u):
+            return 500.0 * (model.default_q - q) - 50.0 * u
+
+    result = nm.simulate(model, Hold(), duration=1.0, contact=contact)
+    result.data["com_y"].plot()
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+
+from ._core import (
+    ClosedLoopSettings,
+    ClosedLoopSimulation,
+    ContactSet,
+    ContactSpec,
+    Controller,
+    Model,
+    SupportSurface,
+)
+
+__all__ = ["SimulationResult", "simulate"]
+
+
+@dataclass
+class SimulationResult:
+    """What a closed-loop run produced.
+
+    Attributes:
+        status: ``"completed"``, ``"fell"``, ``"blew_up"``, ``"integration_failed"`` or
+            ``"controller_failed"``.
+        message: why the run ended early ("" when completed); names the controller and the
+            coordinate when a controller returned NaN.
+        end_time: time of the last state reached [s].
+        data: recorded columns, one row per recorded control tick (kept up to the end).
+        final_q, final_u: state at ``end_time``.
+        steps, evaluations: integrator totals (accepted steps, derivative evaluations).
+    """
+
+    status: str
+    message: str
+    end_time: float
+    data: pd.DataFrame
+    final_q: np.ndarray
+    final_u: np.ndarray
+    steps: int
+    evaluations: int
+
+    @property
+    def completed(self) -> bool:
+        """True when the run reached its final time."""
+        return self.status == "completed"
+
+
+def simulate(
+    model: Model,
+    controller: Controller | None = None,
+    *,
+    duration: float,
+    q0: np.ndarray | None = None,
+    u0: np.ndarray | None = None,
+    contact: ContactSet | ContactSpec | None = None,
+    support_surface: SupportSurface | None = None,
+    control_rate: float = 1000.0,
+    record_every: int = 1,
+    accuracy: float = 1e-6,
+    absolute_tolerance: float = 1e-8,
+    max_step: float = 0.01,
+    fall_body: str = "",
+    fall_height: float = 0.0,
+) -> SimulationResult:
+    """Runs a closed-loop forward simulation from (q0, u0) at t = 0.
+
+    Args:
+        model: the model (no Ball or Free joints).
+        controller: a :class:`neuromech.Controller` (C++ one such as ``JointPDController`` or
+            a Python subclass defining ``compute(self, t, q, u) -> tau``); None: no controls.
+        duration: simulated time [s].
+        q0, u0: initial state (default: the model's default pose, at rest).
+        contact: a ContactSet, or a ContactSpec resolved here (with ``support_surface``).
+        support_surface: moving platform for a ContactSpec's half-spaces marked
+            ``on_support_surface``.
+        control_rate: controller calls per second [Hz].
+        record_every: record every n-th control tick.
+        accuracy, absolute_tolerance, max_step: integrator error control.
+        fall_body, fall_height: stop with status "fell" when this body's origin is lower
+            than ``fall_height`` [m] (e.g. "pelvis", 0.6).
+
+    Raises:
+        ValueError: bad settings (control rate <= 0, sizes, unknown fall body).
+    """
+    if isinstance(contact, ContactSpec):
+        contact = ContactSet(model, contact, support_surface or SupportSurface())
+    elif support_surface is not None:
+        raise ValueError("support_surface applies to a ContactSpec; a ContactSet already has one")
+    q0 = np.array(model.default_q if q0 is None else q0, dtype=float)
+    u0 = np.array(np.zeros(model.nu) if u0 is None else u0, dtype=float)
+    s = ClosedLoopSettings()
+    s.duration = float(duration)
+    s.control_rate = float(control_rate)
+    s.record_every = int(record_every)
+    s.accuracy = float(accuracy)
+    s.absolute_tolerance = float(absolute_tolerance)
+    s.max_step = float(max_step)
+    s.fall_body = fall_body
+    s.fall_height = float(fall_height)
+    sim = ClosedLoopSimulation(model, contact, controller)
+    r = sim.run(q0, u0, s)
+    data = pd.DataFrame(np.asarray(r.values), columns=list(r.columns))
+    return SimulationResult(
+        status=r.status,
+        message=r.message,
+        end_time=r.end_time,
+        data=data,
+        final_q=np.asarray(r.final_q),
+        final_u=np.asarray(r.final_u),
+        steps=int(r.steps),
+        evaluations=int(r.evaluations),
+    )

@@ -1,0 +1,182 @@
+// ClosedLoopSimulation: energy conservation of a bouncing ball (no dissipation, no friction),
+// a block carried by the moving platform through friction, zero-order hold at the control
+// rate, termination statuses (controller NaN, fall) and bad settings.
+#include "neuromech/sim/closed_loop_simulation.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "../contact/contact_models.hpp"
+#include "neuromech/io/osim_reader.hpp"
+#include "neuromech/multibody/dynamics.hpp"
+
+using namespace neuromech;
+
+namespace {
+
+int column(const ClosedLoopResult& r, const std::string& name) {
+    for (size_t i = 0; i < r.columns.size(); ++i)
+        if (r.columns[i] == name) return static_cast<int>(i);
+    ADD_FAILURE() << "no column " << name;
+    return 0;
+}
+
+class ConstantController : public Controller {
+public:
+    explicit ConstantController(Eigen::VectorXd tau) : tau_(std::move(tau)) {}
+    std::string name() const override { return "constant"; }
+    void compute(const ControllerInput& in, ControllerOutput& out) override {
+        out.tau = tau_;
+        times.push_back(in.time);
+    }
+    std::vector<double> times;
+
+private:
+    Eigen::VectorXd tau_;
+};
+
+class NaNController : public Controller {
+public:
+    std::string name() const override { return "broken_balance"; }
+    void compute(const ControllerInput& in, ControllerOutput& out) override {
+        if (in.time >= 0.0195) out.tau[2] = std::nan("");
+    }
+};
+
+}  // namespace
+
+TEST(ClosedLoopSimulation, BouncingBallConservesEnergy) {
+    const ModelSpec spec = readOsimString(test::planarBodyOsim(
+        2.0, 0.002, 0.3, test::sphereXml("ball", "body", "0 0 0", 0.05),
+        test::huntCrossleyXml("hc", "ball floor", 1e7, 0, 0, 0, 0, 0.1)));
+    const auto model = Model::build(spec);
+    auto contact = std::make_shared<const ContactSet>(*model, readContactSpec(spec));
+    ClosedLoopSimulation sim(model, contact, nullptr);
+    ClosedLoopSettings s;
+    s.duration = 0.6;  // falls 0.25 m (0.226 s), bounces, comes back up
+    s.controlRate = 100;
+    s.integrator.accuracy = 1e-9;
+    s.integrator.absoluteTolerance = 1e-11;
+    Eigen::VectorXd q0 = model->defaultQ(), u0 = Eigen::VectorXd::Zero(3);
+    u0[1] = 0.3;  // some horizontal speed and spin: nothing may couple without friction
+    u0[0] = 2.0;
+    const ClosedLoopResult r = sim.run(q0, u0, s);
+    ASSERT_EQ(r.status, SimulationStatus::Completed) << r.message;
+    Data d(*model);
+    ContactData cd = contact->makeData();
+    double e0 = 0, maxDev = 0, minY = 1;
+    for (int i = 0; i < r.values.rows(); ++i) {
+        const Eigen::VectorXd q = r.values.row(i).segment(1, 3).transpose();
+        const Eigen::VectorXd u = r.values.row(i).segment(4, 3).transpose();
+        setState(*model, d, q, u);
+        computeMassMatrix(*model, d);
+        contact->computeForces(*model, d, 0, cd, nullptr);
+        const double e = 0.5 * u.dot(d.M * u) + 2.0 * 9.80665 * q[2] + cd.potentialEnergy;
+        if (i == 0) e0 = e;
+        maxDev = std::max(maxDev, std::abs(e - e0));
+        minY = std::min(minY, q[2]);
+    }
+    EXPECT_LT(minY, 0.05);  // it did hit the ground
+    EXPECT_GT(r.values(r.values.rows() - 1, 3), 0.2);  // and bounced back up
+    EXPECT_LT(maxDev / e0, 1e-6) << "energy drift " << maxDev << " J of " << e0;
+    // Without friction the horizontal speed and spin are untouched.
+    EXPECT_NEAR(r.finalU[1], 0.3, 1e-9);
+    EXPECT_NEAR(r.finalU[0], 2.0, 1e-9);
+}
+
+TEST(ClosedLoopSimulation, BlockRidesTheMovingPlatform) {
+    // A 10 kg block on two spheres (planar), friction 0.8, the platform moves 6 cm at 40 cm/s.
+    const std::string spheres =
+        test::sphereXml("a", "body", "-0.1 -0.05 0", 0.02) + test::sphereXml("b", "body", "0.1 -0.05 0", 0.02);
+    const ModelSpec spec = readOsimString(
+        test::planarBodyOsim(10.0, 0.05, 0.0689, spheres, test::huntCrossleyXml("hc", "a b floor", 2e7, 5.0, 0.8, 0.8, 0, 0.01)));
+    const auto model = Model::build(spec);
+    ContactSpec cs = readContactSpec(spec);
+    cs.halfSpaces[0].onSupportSurface = true;
+    TrapezoidalTranslation m;
+    m.distance = 0.06;
+    m.peakSpeed = 0.4;
+    m.acceleration = 4.0;
+    m.onsetTime = 0.2;
+    auto contact = std::make_shared<const ContactSet>(*model, cs, SupportSurface(m));
+    ClosedLoopSimulation sim(model, contact, nullptr);
+    ClosedLoopSettings s;
+    s.duration = 0.8;
+    s.controlRate = 200;
+    const ClosedLoopResult r = sim.run(model->defaultQ(), Eigen::VectorXd::Zero(3), s);
+    ASSERT_EQ(r.status, SimulationStatus::Completed) << r.message;
+    const int tx = column(r, "tx"), vx = column(r, "tx_u"), px = column(r, "surface_position_x");
+    const double x0 = r.values(static_cast<int>(0.2 * 200), tx);
+    for (int i = 0; i < r.values.rows(); ++i) {
+        const double t = r.values(i, 0);
+        EXPECT_NEAR(r.values(i, tx) - x0, r.values(i, px), 2e-3) << "t = " << t;
+        if (t > 0.33 && t < 0.34) EXPECT_NEAR(r.values(i, vx), 0.4, 0.02) << "cruise at t = " << t;
+    }
+    EXPECT_NEAR(r.values(r.values.rows() - 1, px), 0.06, 1e-15);
+    EXPECT_NEAR(r.finalQ[1] - x0, 0.06, 2e-3);
+    EXPECT_NEAR(r.finalU[1], 0.0, 0.01);
+}
+
+TEST(ClosedLoopSimulation, ZeroOrderHoldAtTheControlRate) {
+    const ModelSpec spec = readOsimString(test::planarBodyOsim(1.0, 0.01, 0.3, "", ""));
+    const auto model = Model::build(spec);
+    Eigen::VectorXd tau(3);
+    tau << 0.0, 0.5, 1.0 * 9.80665;  // weight cancelled, 0.5 N along x
+    auto ctrl = std::make_shared<ConstantController>(tau);
+    ClosedLoopSimulation sim(model, nullptr, ctrl);
+    ClosedLoopSettings s;
+    s.duration = 0.1;
+    s.controlRate = 250;
+    const ClosedLoopResult r = sim.run(model->defaultQ(), Eigen::VectorXd::Zero(3), s);
+    ASSERT_EQ(r.status, SimulationStatus::Completed);
+    ASSERT_EQ(ctrl->times.size(), 26u);  // t = 0, 4 ms, ..., 100 ms
+    EXPECT_NEAR(ctrl->times[3], 0.012, 1e-15);
+    EXPECT_NEAR(r.finalQ[1], 0.5 * 0.5 * 0.01, 1e-12);  // x = a t^2 / 2
+    EXPECT_NEAR(r.finalQ[2], 0.3, 1e-12);
+    EXPECT_EQ(r.values.rows(), 26);
+    EXPECT_EQ(r.values(5, column(r, "tx_tau")), 0.5);
+}
+
+TEST(ClosedLoopSimulation, ControllerNaNStopsWithItsName) {
+    const ModelSpec spec = readOsimString(test::planarBodyOsim(1.0, 0.01, 0.3, "", ""));
+    const auto model = Model::build(spec);
+    ClosedLoopSimulation sim(model, nullptr, std::make_shared<NaNController>());
+    ClosedLoopSettings s;
+    s.duration = 1.0;
+    s.controlRate = 1000;
+    const ClosedLoopResult r = sim.run(model->defaultQ(), Eigen::VectorXd::Zero(3), s);
+    EXPECT_EQ(r.status, SimulationStatus::ControllerFailed);
+    EXPECT_NE(r.message.find("broken_balance"), std::string::npos) << r.message;
+    EXPECT_NE(r.message.find("'ty'"), std::string::npos) << r.message;
+    EXPECT_NEAR(r.endTime, 0.02, 1e-12);
+    EXPECT_EQ(r.values.rows(), 20);  // t = 0 ... 19 ms kept
+    EXPECT_NEAR(r.values(19, 0), 0.019, 1e-15);
+    // Free fall so far: y = 0.3 - g t^2 / 2.
+    EXPECT_NEAR(r.finalQ[2], 0.3 - 0.5 * 9.80665 * 0.02 * 0.02, 1e-10);
+}
+
+TEST(ClosedLoopSimulation, FallAndBadSettings) {
+    const ModelSpec spec = readOsimString(test::planarBodyOsim(1.0, 0.01, 0.3, "", ""));
+    const auto model = Model::build(spec);
+    ClosedLoopSimulation sim(model, nullptr, nullptr);
+    ClosedLoopSettings s;
+    s.duration = 1.0;
+    s.fallBody = "body";
+    s.fallHeight = 0.1;
+    const ClosedLoopResult r = sim.run(model->defaultQ(), Eigen::VectorXd::Zero(3), s);
+    EXPECT_EQ(r.status, SimulationStatus::Fell);
+    const double tFall = std::sqrt(2 * 0.2 / 9.80665);  // 0.2019 s
+    EXPECT_GT(r.endTime, tFall);
+    EXPECT_LT(r.endTime, tFall + 0.0011);
+    EXPECT_NE(r.message.find("body 'body' fell"), std::string::npos) << r.message;
+    s.controlRate = 0;
+    EXPECT_THROW(sim.run(model->defaultQ(), Eigen::VectorXd::Zero(3), s), std::invalid_argument);
+    s.controlRate = -5;
+    try {
+        sim.run(model->defaultQ(), Eigen::VectorXd::Zero(3), s);
+        FAIL();
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("control rate must be > 0"), std::string::npos);
+    }
+}
