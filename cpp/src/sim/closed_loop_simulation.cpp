@@ -53,6 +53,11 @@ void ClosedLoopSimulation::computeStateDerivative(double t, const Eigen::VectorX
     if (contact_) {
         bodyForces_.setZero();
         contact_->computeForces(*model_, data_, t, contactData_, &bodyForces_);
+        if (!bodyForces_.allFinite()) {
+            // A trial state far outside the valid range: let the integrator reject the step.
+            ydot.setConstant(std::numeric_limits<double>::quiet_NaN());
+            return;
+        }
         ext = &bodyForces_;
     }
     computeForwardDynamics(*model_, data_, controls.tau, ext);
@@ -226,6 +231,15 @@ ClosedLoopResult ClosedLoopSimulation::run(const Eigen::VectorXd& q0, const Eige
             return finish(
                 e.index() >= 0 ? SimulationStatus::BlewUp : SimulationStatus::IntegrationFailed,
                 e.what(), t);
+        } catch (const std::exception& e) {
+            // A kernel refused the state (e.g. non-finite contact forces): the run blew up.
+            r.steps += integrator.stats().accepted;
+            r.rejected += integrator.stats().rejected;
+            r.evaluations += integrator.stats().evaluations;
+            return finish(
+                SimulationStatus::BlewUp,
+                message("simulation blew up between t = ", t, " s and ", tNext, " s: ", e.what()),
+                t);
         }
         const IntegratorStats& st = integrator.stats();
         r.steps += st.accepted;

@@ -10,7 +10,8 @@ namespace neuromech {
 DormandPrince45::DormandPrince45(int n, IntegratorSettings s) : settings_(s) {
     if (n <= 0) fail("integrator: state size must be positive, got ", n);
     if (!(s.accuracy > 0)) fail("integrator: accuracy must be > 0, got ", s.accuracy);
-    if (!(s.absoluteTolerance > 0)) fail("integrator: absoluteTolerance must be > 0, got ", s.absoluteTolerance);
+    if (!(s.absoluteTolerance > 0))
+        fail("integrator: absoluteTolerance must be > 0, got ", s.absoluteTolerance);
     if (!(s.minStep > 0) || !(s.maxStep >= s.minStep))
         fail("integrator: need 0 < minStep <= maxStep, got ", s.minStep, " and ", s.maxStep);
     if (!(s.initialStep > 0)) fail("integrator: initialStep must be > 0, got ", s.initialStep);
@@ -35,7 +36,8 @@ int badComponent(const Eigen::VectorXd& v, double threshold) {
 }  // namespace
 
 void DormandPrince45::integrate(const OdeFunction& f, double t0, Eigen::VectorXd& y,
-                                const std::vector<double>& reportTimes, const ReportFunction& report,
+                                const std::vector<double>& reportTimes,
+                                const ReportFunction& report,
                                 const std::vector<std::string>& names) {
     const int n = static_cast<int>(k1_.size());
     checkSize("y", y.size(), n);
@@ -59,8 +61,8 @@ void DormandPrince45::integrate(const OdeFunction& f, double t0, Eigen::VectorXd
                      a65 = -5103.0 / 18656;
     constexpr double b1 = 35.0 / 384, b3 = 500.0 / 1113, b4 = 125.0 / 192, b5 = -2187.0 / 6784,
                      b6 = 11.0 / 84;
-    constexpr double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920, e5 = -17253.0 / 339200,
-                     e6 = 22.0 / 525, e7 = -1.0 / 40;
+    constexpr double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920,
+                     e5 = -17253.0 / 339200, e6 = 22.0 / 525, e7 = -1.0 / 40;
 
     auto eval = [&](double t, const Eigen::VectorXd& yy, Eigen::VectorXd& k) {
         f(t, yy, k);
@@ -73,8 +75,8 @@ void DormandPrince45::integrate(const OdeFunction& f, double t0, Eigen::VectorXd
     };
     int bad = badComponent(y, s.blowupThreshold);
     if (bad >= 0)
-        throw SimulationError(message("simulation cannot start at t = ", t0, " s: '", nameOf(names, bad),
-                                      "' is ", y[bad]),
+        throw SimulationError(message("simulation cannot start at t = ", t0, " s: '",
+                                      nameOf(names, bad), "' is ", y[bad]),
                               t0, bad, nameOf(names, bad));
     double t = t0, h = std::min(s.initialStep, s.maxStep);
     size_t next = 0;
@@ -93,23 +95,46 @@ void DormandPrince45::integrate(const OdeFunction& f, double t0, Eigen::VectorXd
             step = target - t;
             landing = true;
         }
+        // Trial stages. A non-finite derivative at a trial state (a step too large for a stiff
+        // system, e.g. deep contact penetration) rejects the step; it is an error only at an
+        // accepted state or once the step has shrunk below minStep.
+        int badStage = -1;
+        double badTime = t;
+        auto stage = [&](double ts, const Eigen::VectorXd& yy, Eigen::VectorXd& k) {
+            if (badStage >= 0) return;
+            f(ts, yy, k);
+            ++stats_.evaluations;
+            badStage = badComponent(k, std::numeric_limits<double>::infinity());
+            badTime = ts;
+        };
         ytmp_ = y + step * a21 * k1_;
-        eval(t + c2 * step, ytmp_, k2_);
+        stage(t + c2 * step, ytmp_, k2_);
         ytmp_ = y + step * (a31 * k1_ + a32 * k2_);
-        eval(t + c3 * step, ytmp_, k3_);
+        stage(t + c3 * step, ytmp_, k3_);
         ytmp_ = y + step * (a41 * k1_ + a42 * k2_ + a43 * k3_);
-        eval(t + c4 * step, ytmp_, k4_);
+        stage(t + c4 * step, ytmp_, k4_);
         ytmp_ = y + step * (a51 * k1_ + a52 * k2_ + a53 * k3_ + a54 * k4_);
-        eval(t + c5 * step, ytmp_, k5_);
+        stage(t + c5 * step, ytmp_, k5_);
         ytmp_ = y + step * (a61 * k1_ + a62 * k2_ + a63 * k3_ + a64 * k4_ + a65 * k5_);
-        eval(t + step, ytmp_, k6_);
+        stage(t + step, ytmp_, k6_);
         ynew_ = y + step * (b1 * k1_ + b3 * k3_ + b4 * k4_ + b5 * k5_ + b6 * k6_);
-        eval(t + step, ynew_, k7_);
+        stage(t + step, ynew_, k7_);
+        if (badStage >= 0) {
+            ++stats_.rejected;
+            h = 0.2 * step;
+            if (h < s.minStep)
+                throw SimulationError(message("simulation failed at t = ", badTime,
+                                              " s: the derivative of '", nameOf(names, badStage),
+                                              "' is not finite even with a step of ", step, " s"),
+                                      badTime, badStage, nameOf(names, badStage));
+            continue;
+        }
         err_ = step * (e1 * k1_ + e3 * k3_ + e4 * k4_ + e5 * k5_ + e6 * k6_ + e7 * k7_);
         // Hairer's RMS error norm against the mixed tolerance.
         double norm = 0.0;
         for (int i = 0; i < n; ++i) {
-            const double sc = s.absoluteTolerance + s.accuracy * std::max(std::abs(y[i]), std::abs(ynew_[i]));
+            const double sc =
+                s.absoluteTolerance + s.accuracy * std::max(std::abs(y[i]), std::abs(ynew_[i]));
             norm += (err_[i] / sc) * (err_[i] / sc);
         }
         norm = std::sqrt(norm / n);
@@ -122,10 +147,12 @@ void DormandPrince45::integrate(const OdeFunction& f, double t0, Eigen::VectorXd
             k1_ = k7_;  // first same as last
             bad = badComponent(y, s.blowupThreshold);
             if (bad >= 0)
-                throw SimulationError(message("simulation blew up at t = ", t, " s: '", nameOf(names, bad),
-                                              "' is ", y[bad], " (threshold ", s.blowupThreshold, ")"),
-                                      t, bad, nameOf(names, bad));
-            while (next < reportTimes.size() && reportTimes[next] <= t + 1e-14 * std::max(1.0, std::abs(t)))
+                throw SimulationError(
+                    message("simulation blew up at t = ", t, " s: '", nameOf(names, bad), "' is ",
+                            y[bad], " (threshold ", s.blowupThreshold, ")"),
+                    t, bad, nameOf(names, bad));
+            while (next < reportTimes.size() &&
+                   reportTimes[next] <= t + 1e-14 * std::max(1.0, std::abs(t)))
                 report(reportTimes[next++], y);
             // Keep the proposed size after a landing step that was cut short.
             h = landing ? std::max(h, step * factor) : step * factor;
@@ -133,8 +160,9 @@ void DormandPrince45::integrate(const OdeFunction& f, double t0, Eigen::VectorXd
             ++stats_.rejected;
             h = step * std::max(0.2, factor);
             if (h < s.minStep)
-                throw SimulationError(message("simulation failed at t = ", t, " s: the step fell below minStep = ",
-                                              s.minStep, " s (error norm ", norm, ")"),
+                throw SimulationError(message("simulation failed at t = ", t,
+                                              " s: the step fell below minStep = ", s.minStep,
+                                              " s (error norm ", norm, ")"),
                                       t, -1, "");
         }
     }

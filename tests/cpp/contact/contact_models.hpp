@@ -13,7 +13,8 @@ inline std::string planarBodyOsim(double mass, double inertia, double y0,
     return R"(<?xml version="1.0"?><OpenSimDocument Version="40000"><Model name="planar">
 <gravity>0 -9.80665 0</gravity>
 <BodySet><objects><Body name="body"><mass>)" +
-           std::to_string(mass) + R"(</mass><mass_center>0 0 0</mass_center><inertia>)" + I + " " + I + " " + I +
+           std::to_string(mass) + R"(</mass><mass_center>0 0 0</mass_center><inertia>)" + I + " " +
+           I + " " + I +
            R"( 0 0 0</inertia></Body></objects></BodySet>
 <JointSet><objects><PlanarJoint name="planar"><socket_parent_frame>g</socket_parent_frame>
 <socket_child_frame>b</socket_child_frame><coordinates>
@@ -27,25 +28,27 @@ inline std::string planarBodyOsim(double mass, double inertia, double y0,
 <ForceSet><objects>)" +
            forces + R"(</objects></ForceSet>
 <ContactGeometrySet><objects>)" +
-           spheres + R"(<ContactHalfSpace name="floor"><socket_frame>/ground</socket_frame><location>0 0 0</location><orientation>0 0 -1.5707963267948966</orientation></ContactHalfSpace>
+           spheres +
+           R"(<ContactHalfSpace name="floor"><socket_frame>/ground</socket_frame><location>0 0 0</location><orientation>0 0 -1.5707963267948966</orientation></ContactHalfSpace>
 </objects></ContactGeometrySet></Model></OpenSimDocument>)";
 }
 
-inline std::string sphereXml(const std::string& name, const std::string& body, const std::string& loc,
-                             double radius) {
-    return "<ContactSphere name=\"" + name + "\"><socket_frame>/bodyset/" + body + "</socket_frame><radius>" +
-           std::to_string(radius) + "</radius><location>" + loc + "</location></ContactSphere>";
+inline std::string sphereXml(const std::string& name, const std::string& body,
+                             const std::string& loc, double radius) {
+    return "<ContactSphere name=\"" + name + "\"><socket_frame>/bodyset/" + body +
+           "</socket_frame><radius>" + std::to_string(radius) + "</radius><location>" + loc +
+           "</location></ContactSphere>";
 }
 
-inline std::string huntCrossleyXml(const std::string& name, const std::string& geometry, double k, double c,
-                                   double us, double ud, double uv, double vt) {
+inline std::string huntCrossleyXml(const std::string& name, const std::string& geometry, double k,
+                                   double c, double us, double ud, double uv, double vt) {
     auto num = [](double v) { return std::to_string(v); };
     return "<HuntCrossleyForce name=\"" + name +
            "\"><contact_parameters><HuntCrossleyForce::ContactParametersSet><objects>"
            "<HuntCrossleyForce::ContactParameters><geometry>" +
            geometry + "</geometry><stiffness>" + num(k) + "</stiffness><dissipation>" + num(c) +
-           "</dissipation><static_friction>" + num(us) + "</static_friction><dynamic_friction>" + num(ud) +
-           "</dynamic_friction><viscous_friction>" + num(uv) +
+           "</dissipation><static_friction>" + num(us) + "</static_friction><dynamic_friction>" +
+           num(ud) + "</dynamic_friction><viscous_friction>" + num(uv) +
            "</viscous_friction></HuntCrossleyForce::ContactParameters></objects>"
            "</HuntCrossleyForce::ContactParametersSet></contact_parameters><transition_velocity>" +
            num(vt) + "</transition_velocity></HuntCrossleyForce>";

@@ -1,14 +1,13 @@
 // ContactSet: reading contact from .osim (2D_gait's SmoothSphereHalfSpaceForce, inline
 // HuntCrossleyForce), the force laws against analytic identities (Hertz energy, friction
 // limits, finite differences), center of pressure, and clear errors on bad input.
-#include "neuromech/contact/contact_set.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "../test_support.hpp"
 #include "contact_models.hpp"
+#include "neuromech/contact/contact_set.hpp"
 #include "neuromech/io/osim_reader.hpp"
 
 using namespace neuromech;
@@ -44,7 +43,8 @@ TEST(HuntCrossley, HertzForceIsTheGradientOfItsEnergy) {
     for (double depth : {1e-4, 1e-3, 4e-3}) {
         const double h = 1e-7;
         auto at = [&](double d) {
-            g.center = g.planePoint + (g.radius - d) * g.normal + Eigen::Vector3d(0.05, 0, 0.02).cross(g.normal);
+            g.center = g.planePoint + (g.radius - d) * g.normal +
+                       Eigen::Vector3d(0.05, 0, 0.02).cross(g.normal);
             return calcHuntCrossleyForce(p, g);
         };
         const PointContactForce f = at(depth);
@@ -52,7 +52,9 @@ TEST(HuntCrossley, HertzForceIsTheGradientOfItsEnergy) {
         EXPECT_NEAR(f.depth, depth, 1e-15);
         const double dE = (at(depth + h).potentialEnergy - at(depth - h).potentialEnergy) / (2 * h);
         EXPECT_NEAR(f.force.dot(g.normal), dE, 1e-6 * dE);
-        EXPECT_NEAR((f.force - f.force.dot(g.normal) * g.normal).norm(), 0.0, 1e-12 * f.force.norm());
+        EXPECT_NEAR((f.force - f.force.dot(g.normal) * g.normal).norm(), 0.0,
+                    1e-12 * f.force.norm());
+        at(depth);  // back to the pose of f
         // The point lies between the surfaces: depth * k1/(k1+k2) of the softer's share below
         // the sphere's lowest point (Simbody's series-spring split).
         const double k1 = std::pow(5e6, 2.0 / 3), k2 = std::pow(2e6, 2.0 / 3);
@@ -76,7 +78,8 @@ TEST(HuntCrossley, StribeckFrictionLimits) {
         const double fn = f.force.y();
         // fn = fH (1 + 1.5 c vn) with vn = 0.1
         const double k = 0.5 * std::pow(1e6, 2.0 / 3), d = 0.002;
-        EXPECT_NEAR(fn, 4.0 / 3 * k * d * std::sqrt(0.05 * k * d) * (1 + 1.5 * 0.5 * 0.1), 1e-9 * fn);
+        EXPECT_NEAR(fn, 4.0 / 3 * k * d * std::sqrt(0.05 * k * d) * (1 + 1.5 * 0.5 * 0.1),
+                    1e-9 * fn);
         const double vr = vs / 0.01;
         const double mu = std::min(vr, 1.0) * (0.6 + 2 * (0.9 - 0.6) / (1 + vr * vr)) + 0.05 * vs;
         EXPECT_NEAR(f.force.x(), -mu * fn, 1e-12 * fn) << vs;
@@ -89,6 +92,7 @@ TEST(SmoothSphereHalfSpace, ApproachesHertzDeepInContact) {
     p.stiffness = 1e6;
     p.constantContactForce = 0;  // no smoothing offset: exactly Hertz times tanh factors
     SphereHalfSpaceGeometry g;
+    g.sphereMotion.velocity = Eigen::Vector3d(0.1, 0, 0);  // v_slip = 0 would be 0/0 with cf = 0
     g.radius = 0.03;
     const double d = 0.02;  // bd d = 6: tanh ~ 1 - 1.2e-5
     g.center = Eigen::Vector3d(0, g.radius - d, 0);
@@ -121,10 +125,11 @@ TEST(ContactSet, ReadsGait2dSmoothContacts) {
 
 TEST(ContactSet, CenterOfPressureAndMoment) {
     ModelSpec spec;
-    spec = readOsimString(test::planarBodyOsim(
-        10.0, 0.1, 0.05,
-        test::sphereXml("a", "body", "-0.1 0 0", 0.05) + test::sphereXml("b", "body", "0.2 0 0", 0.05),
-        test::huntCrossleyXml("hc", "a b floor", 1e6, 0, 0, 0, 0, 0.1)));
+    spec = readOsimString(
+        test::planarBodyOsim(10.0, 0.1, 0.05,
+                             test::sphereXml("a", "body", "-0.1 0 0", 0.05) +
+                                 test::sphereXml("b", "body", "0.2 0 0", 0.05),
+                             test::huntCrossleyXml("hc", "a b floor", 1e6, 0, 0, 0, 0, 0.1)));
     const auto model = Model::build(spec);
     const ContactSet set(*model, readContactSpec(spec));
     ASSERT_EQ(set.numForces(), 2);
@@ -145,7 +150,8 @@ TEST(ContactSet, CenterOfPressureAndMoment) {
     // Body force: torque about the body origin of the two point forces.
     const Eigen::Vector3d o(0.3, 0.045, 0);
     const double tz = ((out.contacts[0].point - o).cross(out.contacts[0].force) +
-                       (out.contacts[1].point - o).cross(out.contacts[1].force)).z();
+                       (out.contacts[1].point - o).cross(out.contacts[1].force))
+                          .z();
     EXPECT_NEAR(f(1, 2), tz, 1e-9);
 }
 
@@ -165,8 +171,10 @@ TEST(ContactSet, BadInputsAreClearErrors) {
     // In the file: a sphere on a missing body, a negative stiffness.
     expectThrowsWith(
         [] {
-            readContactSpec(readOsimString(test::planarBodyOsim(
-                1, 0.01, 0.3, test::sphereXml("s", "femur", "0 0 0", 0.05), ""), "bad.osim"));
+            readContactSpec(
+                readOsimString(test::planarBodyOsim(
+                                   1, 0.01, 0.3, test::sphereXml("s", "femur", "0 0 0", 0.05), ""),
+                               "bad.osim"));
         },
         "femur");
     expectThrowsWith(

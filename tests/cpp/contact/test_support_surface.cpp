@@ -1,10 +1,10 @@
 // SupportSurface: the trapezoidal profile against its defining identities (finite differences
 // of position give velocity, of velocity give acceleration; distance, peak speed, timing).
-#include "neuromech/contact/support_surface.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
+
+#include "neuromech/contact/support_surface.hpp"
 
 using namespace neuromech;
 
@@ -35,7 +35,8 @@ TEST(SupportSurface, TrapezoidProfileIsExact) {
     // Finite differences at many times (away from the switching instants).
     const double h = 1e-6;
     for (double t = 0.4013; t < 0.9; t += 0.0117) {
-        const auto k = s.calcKinematics(t), kp = s.calcKinematics(t + h), km = s.calcKinematics(t - h);
+        const auto k = s.calcKinematics(t), kp = s.calcKinematics(t + h),
+                   km = s.calcKinematics(t - h);
         EXPECT_NEAR((kp.position.x() - km.position.x()) / (2 * h), k.velocity.x(), 1e-8) << t;
         EXPECT_NEAR((kp.velocity.x() - km.velocity.x()) / (2 * h), k.acceleration.x(), 1e-6) << t;
     }

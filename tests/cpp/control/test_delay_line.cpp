@@ -1,7 +1,7 @@
 // DelayLine: output at period k is the input at period k - N, exactly, at any rate.
-#include "neuromech/control/delay_line.hpp"
-
 #include <gtest/gtest.h>
+
+#include "neuromech/control/delay_line.hpp"
 
 using namespace neuromech;
 

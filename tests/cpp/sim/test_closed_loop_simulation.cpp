@@ -1,8 +1,6 @@
 // ClosedLoopSimulation: energy conservation of a bouncing ball (no dissipation, no friction),
 // a block carried by the moving platform through friction, zero-order hold at the control
 // rate, termination statuses (controller NaN, fall) and bad settings.
-#include "neuromech/sim/closed_loop_simulation.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,6 +8,7 @@
 #include "../contact/contact_models.hpp"
 #include "neuromech/io/osim_reader.hpp"
 #include "neuromech/multibody/dynamics.hpp"
+#include "neuromech/sim/closed_loop_simulation.hpp"
 
 using namespace neuromech;
 
@@ -23,7 +22,7 @@ int column(const ClosedLoopResult& r, const std::string& name) {
 }
 
 class ConstantController : public Controller {
-public:
+  public:
     explicit ConstantController(Eigen::VectorXd tau) : tau_(std::move(tau)) {}
     std::string name() const override { return "constant"; }
     void compute(const ControllerInput& in, ControllerOutput& out) override {
@@ -32,12 +31,12 @@ public:
     }
     std::vector<double> times;
 
-private:
+  private:
     Eigen::VectorXd tau_;
 };
 
 class NaNController : public Controller {
-public:
+  public:
     std::string name() const override { return "broken_balance"; }
     void compute(const ControllerInput& in, ControllerOutput& out) override {
         if (in.time >= 0.0195) out.tau[2] = std::nan("");
@@ -47,9 +46,9 @@ public:
 }  // namespace
 
 TEST(ClosedLoopSimulation, BouncingBallConservesEnergy) {
-    const ModelSpec spec = readOsimString(test::planarBodyOsim(
-        2.0, 0.002, 0.3, test::sphereXml("ball", "body", "0 0 0", 0.05),
-        test::huntCrossleyXml("hc", "ball floor", 1e7, 0, 0, 0, 0, 0.1)));
+    const ModelSpec spec = readOsimString(
+        test::planarBodyOsim(2.0, 0.002, 0.3, test::sphereXml("ball", "body", "0 0 0", 0.05),
+                             test::huntCrossleyXml("hc", "ball floor", 1e7, 0, 0, 0, 0, 0.1)));
     const auto model = Model::build(spec);
     auto contact = std::make_shared<const ContactSet>(*model, readContactSpec(spec));
     ClosedLoopSimulation sim(model, contact, nullptr);
@@ -77,7 +76,7 @@ TEST(ClosedLoopSimulation, BouncingBallConservesEnergy) {
         maxDev = std::max(maxDev, std::abs(e - e0));
         minY = std::min(minY, q[2]);
     }
-    EXPECT_LT(minY, 0.05);  // it did hit the ground
+    EXPECT_LT(minY, 0.05);                             // it did hit the ground
     EXPECT_GT(r.values(r.values.rows() - 1, 3), 0.2);  // and bounced back up
     EXPECT_LT(maxDev / e0, 1e-6) << "energy drift " << maxDev << " J of " << e0;
     // Without friction the horizontal speed and spin are untouched.
@@ -87,10 +86,11 @@ TEST(ClosedLoopSimulation, BouncingBallConservesEnergy) {
 
 TEST(ClosedLoopSimulation, BlockRidesTheMovingPlatform) {
     // A 10 kg block on two spheres (planar), friction 0.8, the platform moves 6 cm at 40 cm/s.
-    const std::string spheres =
-        test::sphereXml("a", "body", "-0.1 -0.05 0", 0.02) + test::sphereXml("b", "body", "0.1 -0.05 0", 0.02);
-    const ModelSpec spec = readOsimString(
-        test::planarBodyOsim(10.0, 0.05, 0.0689, spheres, test::huntCrossleyXml("hc", "a b floor", 2e7, 5.0, 0.8, 0.8, 0, 0.01)));
+    const std::string spheres = test::sphereXml("a", "body", "-0.1 -0.05 0", 0.02) +
+                                test::sphereXml("b", "body", "0.1 -0.05 0", 0.02);
+    const ModelSpec spec = readOsimString(test::planarBodyOsim(
+        10.0, 0.05, 0.0689, spheres,
+        test::huntCrossleyXml("hc", "a b floor", 2e7, 5.0, 0.8, 0.8, 0, 0.01)));
     const auto model = Model::build(spec);
     ContactSpec cs = readContactSpec(spec);
     cs.halfSpaces[0].onSupportSurface = true;
