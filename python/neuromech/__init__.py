@@ -14,7 +14,7 @@ Quick start::
 
 from __future__ import annotations
 
-from . import io, tools  # noqa: E402  (submodules: data files, OpenSim-style tools)
+from . import contact, io, tools  # noqa: E402  (submodules: data files, OpenSim-style tools)
 from ._core import (
     BodySpec,
     ContactForceSpec,
@@ -65,6 +65,7 @@ __all__ = [
     "SupportSurface",
     "TrapezoidalTranslation",
     "add_foot_contact_spheres",
+    "contact",
     "read_contact_spec",
     "simulate",
     "CoordinateSpec",

@@ -84,3 +84,87 @@ def test_delay_line_from_python() -> None:
     assert out[:30] == [0.0] * 30 and out[30:] == [float(k) for k in range(10)]
     with pytest.raises(ValueError, match="whole number of control periods"):
         nm.DelayLine.from_duration(1, 0.06, 333.0)
+
+
+# --------------------------------------------------------------------------------------------
+# gait2392, 19 DoF (hip rotation and mtp locked), standing on ten spheres.
+
+LOCK = ["hip_rotation_r", "hip_rotation_l", "mtp_angle_r", "mtp_angle_l"]
+#: PD posture gains (documented in the README of the test): stiffness [N m/rad] and damping
+#: [N m s/rad] per joint group; the pelvis is unactuated. The damping is ~0.2 I_eff / dt of
+#: each joint (I_eff = 1/(M^-1)_ii: 0.08 hip, 0.085 knee, 0.011 ankle, 0.005 subtalar,
+#: 0.12 lumbar kg m^2), below the 2 I_eff / dt where a 1 kHz zero-order hold goes unstable.
+GAINS = {
+    "hip": (1500.0, 15.0),
+    "knee": (1500.0, 15.0),
+    "ankle": (1500.0, 2.0),
+    "subtalar": (300.0, 1.0),
+    "lumbar": (1500.0, 20.0),
+}
+LEAN = 0.07  # rad: pelvis tilted forward, ankles dorsiflexed: the mass center over the midfoot
+
+
+def standing_pose(model: nm.Model, contact: nm.ContactSet, depth: float = 0.002) -> np.ndarray:
+    names = list(model.coordinate_names)
+    q = np.array(model.default_q)
+    q[names.index("pelvis_tilt")] = -LEAN
+    q[names.index("ankle_angle_r")] = q[names.index("ankle_angle_l")] = LEAN
+    d = contact.compute(model, q, np.zeros(model.nu))["depth"]
+    q[names.index("pelvis_ty")] += d.max() - depth
+    return q
+
+
+def posture_controller(model: nm.Model, q_ref: np.ndarray) -> nm.JointPDController:
+    kp, kd = np.zeros(model.nu), np.zeros(model.nu)
+    for j, name in enumerate(model.coordinate_names):
+        for group, (p, d) in GAINS.items():
+            if name.startswith(group):
+                kp[j], kd[j] = p, d
+    return nm.JointPDController(q_ref, kp, kd, "posture_pd")
+
+
+def test_gait2392_stands_and_rides_the_platform(opensim_data: Path) -> None:
+    model = nm.load_model(opensim_data / "gait2392" / "gait2392_thelen2003muscle.osim", lock=LOCK)
+    assert model.nq == 19
+    onset = 1.5
+    surface = nm.SupportSurface(
+        nm.TrapezoidalTranslation(0.06, 0.4, 5.0, np.array([1.0, 0, 0]), onset)
+    )
+    contact = nm.contact.foot_contact_set(model, surface)
+    assert contact.group_names == ["foot_r", "foot_l"] and contact.num_forces == 10
+    q0 = standing_pose(model, contact)
+    # Feet nearly flat (the oblique ankle axis tilts them a little with the lean).
+    depth = contact.compute(model, q0, np.zeros(model.nu))["depth"]
+    assert depth.max() == pytest.approx(0.002) and np.ptp(depth) < 5e-4
+    r = nm.simulate(
+        model,
+        posture_controller(model, q0),
+        duration=3.0,
+        q0=q0,
+        contact=contact,
+        control_rate=1000.0,
+        record_every=10,
+        fall_body="pelvis",
+        fall_height=0.8,
+    )
+    assert r.status == "completed", r.message
+    d = r.data
+    weight = model.total_mass * 9.80665
+    still = d[(d.time > 0.5) & (d.time < onset)]
+    # Standing still: the feet carry the weight, the pelvis stays within 5 mm of its start.
+    np.testing.assert_allclose(still.foot_r_force_y + still.foot_l_force_y, weight, rtol=0.02)
+    assert (still.pelvis_ty - q0[4]).abs().max() < 0.005
+    assert (still.com_x - still.com_x.iloc[0]).abs().max() < 0.02
+    # Through the translation: upright (pelvis height within 1.5 cm, trunk lean < 0.1 rad
+    # from the start), the feet carried 6 cm by friction, the weight still on the feet.
+    assert (d.pelvis_ty - q0[4]).abs().max() < 0.015
+    assert (d.pelvis_tilt - q0[0]).abs().max() < 0.1
+    assert d.surface_position_x.iloc[-1] == pytest.approx(0.06, abs=1e-15)
+    moved = [
+        np.asarray(model.body_transform(r.final_q, f"calcn_{s}"))[0, 3]
+        - np.asarray(model.body_transform(q0, f"calcn_{s}"))[0, 3]
+        for s in "rl"
+    ]
+    np.testing.assert_allclose(moved, 0.06, atol=0.003)
+    late = d[d.time > 2.5]
+    np.testing.assert_allclose(late.foot_r_force_y + late.foot_l_force_y, weight, rtol=0.05)
