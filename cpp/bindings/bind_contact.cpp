@@ -165,7 +165,7 @@ void bindContactModels(py::module_& m) {
         .def(py::init([](const PyModel& pm, const ContactSpec& spec, const SupportSurface& surface) {
                  return std::make_shared<ContactSet>(pm.M(), spec, surface);
              }),
-             py::arg("model"), py::arg("spec"), py::arg("support_surface") = SupportSurface())
+             py::arg("model"), py::arg("spec"), py::arg_v("support_surface", SupportSurface(), "SupportSurface()"))
         .def_property_readonly("force_names", &ContactSet::forceNames)
         .def_property_readonly("group_names", &ContactSet::groupNames)
         .def_property_readonly("num_forces", &ContactSet::numForces)

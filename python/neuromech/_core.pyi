@@ -7,7 +7,7 @@ import numpy
 import numpy.typing
 import typing
 muscle_curves: typing.Any  # submodule of curve functions (see neuromech._core.muscle_curves.__doc__)
-__all__: list[str] = ['BodySpec', 'BoundedQP', 'BoundedQPResult', 'CoordinateSpec', 'EQUILIBRIUM_STATUS', 'ExternalForceSpec', 'ExternalLoads', 'ExternalLoadsSpec', 'InverseKinematicsReport', 'InverseKinematicsSolver', 'JointSpec', 'MarkerSpec', 'MarkerTable', 'Model', 'ModelSpec', 'MuscleSet', 'NaturalCubicSpline', 'PathSet', 'QPStatus', 'RawElementSpec', 'SmoothingSpline', 'TimeSeriesTable', 'muscle_curves', 'read_external_loads', 'read_osim', 'read_osim_string', 'read_storage', 'read_storage_string', 'read_trc', 'read_trc_string', 'write_storage', 'write_trc']
+__all__: list[str] = ['BodySpec', 'BoundedQP', 'BoundedQPResult', 'ClosedLoopResult', 'ClosedLoopSettings', 'ClosedLoopSimulation', 'ContactForceSpec', 'ContactHalfSpaceSpec', 'ContactSet', 'ContactSpec', 'ContactSphereSpec', 'Controller', 'CoordinateSpec', 'DelayLine', 'EQUILIBRIUM_STATUS', 'ExternalForceSpec', 'ExternalLoads', 'ExternalLoadsSpec', 'FootSpheresPlacement', 'HuntCrossleyMaterial', 'HuntCrossleyParameters', 'InverseKinematicsReport', 'InverseKinematicsSolver', 'JointPDController', 'JointSpec', 'MarkerSpec', 'MarkerTable', 'Model', 'ModelSpec', 'MuscleSet', 'NaturalCubicSpline', 'PathSet', 'QPStatus', 'RawElementSpec', 'SmoothSphereHalfSpaceParameters', 'SmoothingSpline', 'SupportSurface', 'TimeSeriesTable', 'TrapezoidalTranslation', 'add_foot_contact_spheres', 'muscle_curves', 'read_contact_spec', 'read_external_loads', 'read_osim', 'read_osim_string', 'read_storage', 'read_storage_string', 'read_trc', 'read_trc_string', 'write_storage', 'write_trc']
 class NaturalCubicSpline:
     """
     Interpolating natural cubic spline of several columns.
@@ -463,6 +463,324 @@ class ExternalLoads:
     @property
     def num_forces(self) -> int:
         ...
+class HuntCrossleyMaterial:
+    """
+    Surface material of a Hunt-Crossley contact (SI units).
+    """
+    @typing.overload
+    def __init__(self) -> None:
+        ...
+    @typing.overload
+    def __init__(self, stiffness: typing.SupportsFloat | typing.SupportsIndex, dissipation: typing.SupportsFloat | typing.SupportsIndex = 0.0, static_friction: typing.SupportsFloat | typing.SupportsIndex = 0.0, dynamic_friction: typing.SupportsFloat | typing.SupportsIndex = 0.0, viscous_friction: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
+        ...
+    @property
+    def dissipation(self) -> float:
+        ...
+    @dissipation.setter
+    def dissipation(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def dynamic_friction(self) -> float:
+        ...
+    @dynamic_friction.setter
+    def dynamic_friction(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def static_friction(self) -> float:
+        ...
+    @static_friction.setter
+    def static_friction(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def stiffness(self) -> float:
+        ...
+    @stiffness.setter
+    def stiffness(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def viscous_friction(self) -> float:
+        ...
+    @viscous_friction.setter
+    def viscous_friction(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class HuntCrossleyParameters:
+    """
+    Materials of the sphere and the half-space, transition velocity [m/s].
+    """
+    half_space: HuntCrossleyMaterial
+    sphere: HuntCrossleyMaterial
+    def __init__(self) -> None:
+        ...
+    @property
+    def transition_velocity(self) -> float:
+        ...
+    @transition_velocity.setter
+    def transition_velocity(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class SmoothSphereHalfSpaceParameters:
+    """
+    OpenSim SmoothSphereHalfSpaceForce parameters (its defaults).
+    """
+    def __init__(self) -> None:
+        ...
+    @property
+    def derivative_smoothing(self) -> float:
+        ...
+    @derivative_smoothing.setter
+    def derivative_smoothing(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def dissipation(self) -> float:
+        ...
+    @dissipation.setter
+    def dissipation(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def dynamic_friction(self) -> float:
+        ...
+    @dynamic_friction.setter
+    def dynamic_friction(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def hertz_smoothing(self) -> float:
+        ...
+    @hertz_smoothing.setter
+    def hertz_smoothing(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def hunt_crossley_smoothing(self) -> float:
+        ...
+    @hunt_crossley_smoothing.setter
+    def hunt_crossley_smoothing(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def static_friction(self) -> float:
+        ...
+    @static_friction.setter
+    def static_friction(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def stiffness(self) -> float:
+        ...
+    @stiffness.setter
+    def stiffness(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def transition_velocity(self) -> float:
+        ...
+    @transition_velocity.setter
+    def transition_velocity(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def viscous_friction(self) -> float:
+        ...
+    @viscous_friction.setter
+    def viscous_friction(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class ContactSphereSpec:
+    """
+    A contact sphere fixed to a body.
+    """
+    body: str
+    name: str
+    def __init__(self, name: str, body: str, location: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], radius: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def location(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @location.setter
+    def location(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+        ...
+    @property
+    def radius(self) -> float:
+        ...
+    @radius.setter
+    def radius(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class ContactHalfSpaceSpec:
+    """
+    A contact half-space: x > 0 of a frame on a body (outward normal -x).
+    """
+    body: str
+    name: str
+    on_support_surface: bool
+    def __init__(self, name: str, body: str = 'ground', location: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"] = ..., orientation: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"] = ..., on_support_surface: bool = False) -> None:
+        """
+        Default orientation (0, 0, -pi/2) makes the ground plane y = 0 with normal +y.
+        """
+    @property
+    def location(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @location.setter
+    def location(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+        ...
+    @property
+    def orientation(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @orientation.setter
+    def orientation(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+        ...
+class ContactForceSpec:
+    """
+    A sphere-half-space force element.
+    """
+    group: str
+    half_space: str
+    hunt_crossley: HuntCrossleyParameters
+    name: str
+    smooth: SmoothSphereHalfSpaceParameters
+    sphere: str
+    def __init__(self, name: str, model: str = 'HuntCrossleyForce', sphere: str = '', half_space: str = '', group: str = '') -> None:
+        ...
+    @property
+    def model(self) -> str:
+        ...
+class ContactSpec:
+    """
+    Contact spheres, half-spaces and force elements of a model.
+    """
+    def __init__(self) -> None:
+        ...
+    @property
+    def forces(self) -> list[ContactForceSpec]:
+        ...
+    @forces.setter
+    def forces(self, arg0: collections.abc.Sequence[ContactForceSpec]) -> None:
+        ...
+    @property
+    def half_spaces(self) -> list[ContactHalfSpaceSpec]:
+        ...
+    @half_spaces.setter
+    def half_spaces(self, arg0: collections.abc.Sequence[ContactHalfSpaceSpec]) -> None:
+        ...
+    @property
+    def spheres(self) -> list[ContactSphereSpec]:
+        ...
+    @spheres.setter
+    def spheres(self, arg0: collections.abc.Sequence[ContactSphereSpec]) -> None:
+        ...
+class FootSpheresPlacement:
+    """
+    Where five contact spheres go under a foot.
+    """
+    calcaneus: str
+    right: bool
+    toes: str
+    def __init__(self) -> None:
+        ...
+    @property
+    def foot_length(self) -> float:
+        ...
+    @foot_length.setter
+    def foot_length(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def foot_width(self) -> float:
+        ...
+    @foot_width.setter
+    def foot_width(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def heel_offset(self) -> float:
+        ...
+    @heel_offset.setter
+    def heel_offset(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def radius(self) -> float:
+        ...
+    @radius.setter
+    def radius(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def sole_height(self) -> float:
+        ...
+    @sole_height.setter
+    def sole_height(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def toes_origin(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @toes_origin.setter
+    def toes_origin(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+        ...
+class TrapezoidalTranslation:
+    """
+    Point-to-point translation with a trapezoidal velocity profile.
+    """
+    def __init__(self, distance: typing.SupportsFloat | typing.SupportsIndex = 0.0, peak_speed: typing.SupportsFloat | typing.SupportsIndex = 0.4, acceleration: typing.SupportsFloat | typing.SupportsIndex = 5.0, direction: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"] = ..., onset_time: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
+        ...
+    @property
+    def acceleration(self) -> float:
+        ...
+    @acceleration.setter
+    def acceleration(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def direction(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @direction.setter
+    def direction(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+        ...
+    @property
+    def distance(self) -> float:
+        ...
+    @distance.setter
+    def distance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def onset_time(self) -> float:
+        ...
+    @onset_time.setter
+    def onset_time(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def peak_speed(self) -> float:
+        ...
+    @peak_speed.setter
+    def peak_speed(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class SupportSurface:
+    """
+    A support surface translating on a prescribed trajectory.
+    """
+    @typing.overload
+    def __init__(self) -> None:
+        ...
+    @typing.overload
+    def __init__(self, motion: TrapezoidalTranslation) -> None:
+        ...
+    def kinematics(self, t: typing.SupportsFloat | typing.SupportsIndex) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]]:
+        """
+        (position, velocity, acceleration) in ground at time t [s].
+        """
+    @property
+    def end_time(self) -> float:
+        ...
+    @property
+    def reached_speed(self) -> float:
+        ...
+class ContactSet:
+    """
+    A ContactSpec resolved against a Model.
+    """
+    def __init__(self, model: Model, spec: ContactSpec, support_surface: SupportSurface = ...) -> None:
+        ...
+    def compute(self, model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], u: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], t: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> dict:
+        """
+        Contact outputs at (q, u, t): body_forces (num_bodies, 6) rows (torque about the body origin; force) in ground; per element force on the sphere, point, depth, potential_energy; per group force, moment about the ground origin and center of pressure.
+        """
+    def sphere_body(self, force: typing.SupportsInt | typing.SupportsIndex) -> int:
+        ...
+    @property
+    def force_names(self) -> list[str]:
+        ...
+    @property
+    def group_names(self) -> list[str]:
+        ...
+    @property
+    def num_forces(self) -> int:
+        ...
 class PathSet:
     """
     The muscle-tendon paths of a model (every force element with a GeometryPath), resolved for fast lengths, speeds and moment arms.
@@ -695,9 +1013,156 @@ class MuscleSet:
         """
         OpenSim class of each muscle.
         """
+class Controller:
+    """
+    A controller in the closed loop. Subclass it in Python and define compute(self, t, q, u) returning joint torques [nu] (held until the next control tick); name(self) optional.
+    """
+    def __init__(self) -> None:
+        ...
+    def name(self) -> str:
+        ...
+class JointPDController(Controller):
+    """
+    tau = kp (q_ref - q) - kd u per coordinate (zero gains: unactuated).
+    """
+    def __init__(self, q_ref: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], kp: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], kd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], name: str = 'joint_pd') -> None:
+        ...
+    @property
+    def kd(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def kp(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def q_ref(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+class DelayLine:
+    """
+    Delays a vector signal by exactly N control periods.
+    """
+    @staticmethod
+    def from_duration(size: typing.SupportsInt | typing.SupportsIndex, delay: typing.SupportsFloat | typing.SupportsIndex, rate: typing.SupportsFloat | typing.SupportsIndex, initial: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] = ...) -> DelayLine:
+        """
+        A delay of `delay` s at `rate` Hz (must be a whole number of periods).
+        """
+    def __init__(self, size: typing.SupportsInt | typing.SupportsIndex, delay_samples: typing.SupportsInt | typing.SupportsIndex, initial: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] = ...) -> None:
+        ...
+    def push(self, x: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        Puts in this period's sample; returns the one from N periods before.
+        """
+    def reset(self, initial: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] = ...) -> None:
+        ...
+    @property
+    def delay_samples(self) -> int:
+        ...
+    @property
+    def size(self) -> int:
+        ...
+class ClosedLoopSettings:
+    """
+    Settings of a closed-loop run.
+    """
+    fall_body: str
+    def __init__(self) -> None:
+        ...
+    @property
+    def absolute_tolerance(self) -> float:
+        ...
+    @absolute_tolerance.setter
+    def absolute_tolerance(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def accuracy(self) -> float:
+        ...
+    @accuracy.setter
+    def accuracy(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def control_rate(self) -> float:
+        ...
+    @control_rate.setter
+    def control_rate(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def duration(self) -> float:
+        ...
+    @duration.setter
+    def duration(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def fall_height(self) -> float:
+        ...
+    @fall_height.setter
+    def fall_height(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_step(self) -> float:
+        ...
+    @max_step.setter
+    def max_step(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def record_every(self) -> int:
+        ...
+    @record_every.setter
+    def record_every(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+class ClosedLoopResult:
+    """
+    Recorded columns and how the run ended.
+    """
+    @property
+    def columns(self) -> list[str]:
+        ...
+    @property
+    def end_time(self) -> float:
+        ...
+    @property
+    def evaluations(self) -> int:
+        ...
+    @property
+    def final_q(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def final_u(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def message(self) -> str:
+        ...
+    @property
+    def rejected(self) -> int:
+        ...
+    @property
+    def status(self) -> str:
+        ...
+    @property
+    def steps(self) -> int:
+        ...
+    @property
+    def values(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+class ClosedLoopSimulation:
+    """
+    Forward simulation with contact and a controller at a fixed rate.
+    """
+    def __init__(self, model: Model, contact: ContactSet = None, controller: Controller = None) -> None:
+        ...
+    def run(self, q0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], u0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], settings: ClosedLoopSettings) -> ClosedLoopResult:
+        """
+        Runs from (q0, u0) at t = 0; returns a ClosedLoopResult (status, columns, values).
+        """
 def _bench_multibody(model: typing.Any, q_matrix: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], u_matrix: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], repeats: typing.SupportsInt | typing.SupportsIndex, qdd_matrix: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"] | None = None, station_body: str = 'calcn_r', keep_samples: bool = False) -> dict:
     """
-    Times the multibody kernels in C++ (for bench/bench_multibody.py). Each sample is one call at one pose: set q (or q, u) and realize, then compute. Poses are the rows of q_matrix [P x nq], u_matrix [P x nu] and qdd_matrix [P x nu] (zeros if None); every pose is visited `repeats` times after one warm-up sweep. Returns {'kernels': {name: {'median_ns', 'q25_ns', 'q75_ns', 'min_ns', 'count'}}, ...} for timer_overhead, set_position, set_state, mass_matrix, marker_positions, com_jacobian, station_jacobian (mass center of `station_body`) and inverse_dynamics.
+    Times the multibody kernels in C++ (for bench/bench_multibody.py). Each sample is one call at one pose: set q (or q, u) and realize, then compute. Poses are the rows of q_matrix [P x nq], u_matrix [P x nu] and qdd_matrix [P x nu] (zeros if None); every pose is visited `repeats` times after one warm-up sweep. Returns {'kernels': {name: {'median_ns', 'q25_ns', 'q75_ns', 'min_ns', 'count'}}, ...} for timer_overhead, set_position, set_state, mass_matrix, marker_positions, com_jacobian, station_jacobian (mass center of `station_body`), inverse_dynamics, forward_dynamics (tau = 0: gravity and velocity terms only), bias_and_gravity and frame_jacobian (of `station_body`).
+    """
+def add_foot_contact_spheres(contact: ContactSpec, placement: FootSpheresPlacement, prefix: str, half_space: str, force: ContactForceSpec, group: str) -> None:
+    """
+    Adds five spheres and forces under one foot to `contact` (in place).
+    """
+def read_contact_spec(spec: ModelSpec) -> ContactSpec:
+    """
+    Contact geometry and HuntCrossleyForce / SmoothSphereHalfSpaceForce elements of a ModelSpec.
     """
 def read_external_loads(path: str) -> ExternalLoadsSpec:
     """
