@@ -40,6 +40,10 @@ enum class ContactForceModel { HuntCrossley, SmoothSphereHalfSpace };
 
 /// One sphere-half-space force element. An OpenSim HuntCrossleyForce holding several spheres
 /// and half-spaces becomes one element per sphere-half-space pair, named "force/sphere".
+/// Differences from Simbody in that case (none when each force holds one sphere and one
+/// half-space, as OpenSim's gait models do): every pair is evaluated, whereas Simbody's
+/// HuntCrossleyForceImpl::calcForce returns at the first contact whose force is <= 0 and skips
+/// the rest; sphere-sphere contacts within one force are not modelled.
 struct ContactForceSpec {
     std::string name;
     ContactForceModel model = ContactForceModel::HuntCrossley;
