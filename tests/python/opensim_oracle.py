@@ -27,7 +27,8 @@ bias_gravity       (npose, n)                      b + g: residual at udot=0, gr
 tau                (npose, n)                      M udot + b + g: residual with udot
 =================  ==============================  ==========================================
 
-A request with ``"kind": "contact"`` (see :func:`run_contact_oracle`) instead keeps the model's
+A request with ``"kind": "forward"`` (:func:`run_forward_oracle`) runs OpenSim's forward
+simulation instead. A request with ``"kind": "contact"`` (see :func:`run_contact_oracle`) instead keeps the model's
 forces and returns, per pose, the record values of every HuntCrossleyForce and
 SmoothSphereHalfSpaceForce (``contact_labels`` (nl,), ``contact_values`` (npose, nl)): body
 forces (force; torque about the body origin) in ground, as OpenSim's force reporter writes them.
@@ -118,6 +119,32 @@ def run_contact_oracle(
     )
 
 
+def run_forward_oracle(
+    model: str | Path,
+    coordinates: list[str],
+    q0: np.ndarray,
+    u0: np.ndarray,
+    times: np.ndarray,
+    accuracy: float = 1e-9,
+    timeout: float = TIMEOUT,
+) -> dict[str, np.ndarray]:
+    """OpenSim's forward simulation (Manager, Runge-Kutta-Merson at ``accuracy``) of ``model``
+    with all its forces, from (q0, u0) at t = 0 through ``times``; returns ``q`` and ``u``
+    (len(times), n) in the order of ``coordinates``."""
+    return _run(
+        {
+            "kind": "forward",
+            "model": model,
+            "coordinates": coordinates,
+            "q": np.atleast_2d(q0),
+            "u": np.atleast_2d(u0),
+            "times": [float(t) for t in times],
+            "accuracy": float(accuracy),
+        },
+        timeout,
+    )
+
+
 def _run(request: dict[str, Any], timeout: float) -> dict[str, np.ndarray]:
     coords = [str(c) for c in request["coordinates"]]
     q = np.atleast_2d(np.asarray(request["q"], dtype=float))
@@ -129,6 +156,8 @@ def _run(request: dict[str, Any], timeout: float) -> dict[str, np.ndarray]:
         "q": q.tolist(),
         "u": u.tolist(),
         "udot": np.zeros_like(q).tolist(),
+        "times": request.get("times", []),
+        "accuracy": request.get("accuracy", 1e-9),
     }
     with tempfile.TemporaryDirectory(prefix="nm_oracle_") as tmp:
         req_path = Path(tmp) / "request.json"
@@ -152,6 +181,32 @@ def _run(request: dict[str, Any], timeout: float) -> dict[str, np.ndarray]:
 
 # --------------------------------------------------------------------------------------------
 # The subprocess side: imports opensim, never neuromech.
+
+
+def _evaluate_forward(payload: dict[str, Any]) -> dict[str, np.ndarray]:
+    import opensim as osim
+
+    osim.Logger.setLevelString("error")
+    model = osim.Model(payload["model"])
+    state = model.initSystem()
+    cset = model.getCoordinateSet()
+    names = payload["coordinates"]
+    for j, name in enumerate(names):
+        cset.get(name).setValue(state, float(payload["q"][0][j]), False)
+        cset.get(name).setSpeedValue(state, float(payload["u"][0][j]))
+    state.setTime(0.0)
+    manager = osim.Manager(model)
+    manager.setIntegratorAccuracy(payload["accuracy"])
+    manager.initialize(state)
+    times = payload["times"]
+    q = np.zeros((len(times), len(names)))
+    u = np.zeros_like(q)
+    for k, t in enumerate(times):
+        s = manager.integrate(t) if t > 0 else state
+        for j, name in enumerate(names):
+            q[k, j] = cset.get(name).getValue(s)
+            u[k, j] = cset.get(name).getSpeedValue(s)
+    return {"q": q, "u": u}
 
 
 def _evaluate_contact(payload: dict[str, Any]) -> dict[str, np.ndarray]:
@@ -315,7 +370,13 @@ def _main(argv: list[str]) -> int:
         print(f"usage: {argv[0]} REQUEST.json ANSWER.npz", file=sys.stderr)
         return 2
     payload = json.loads(Path(argv[1]).read_text())
-    out = _evaluate_contact(payload) if payload.get("kind") == "contact" else _evaluate(payload)
+    kind = payload.get("kind")
+    if kind == "contact":
+        out = _evaluate_contact(payload)
+    elif kind == "forward":
+        out = _evaluate_forward(payload)
+    else:
+        out = _evaluate(payload)
     np.savez(argv[2], **out)
     return 0
 

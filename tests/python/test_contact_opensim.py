@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from opensim_oracle import run_contact_oracle
+from opensim_oracle import run_contact_oracle, run_forward_oracle
 
 import neuromech as nm
 
@@ -203,3 +203,42 @@ def test_bad_contact_inputs(tmp_path: Path) -> None:
     spec.forces = forces
     with pytest.raises(ValueError, match="stiffness must be finite and >= 0, got -3"):
         nm.ContactSet(model, spec)
+
+
+def test_ball_drop_matches_opensim_forward(tmp_path: Path) -> None:
+    """A sphere dropped on the plane with Hunt-Crossley dissipation and friction, sliding and
+    spinning: neuromech's closed-loop run (no controller) against OpenSim's Manager."""
+    osim = sphere_plane_osim().replace(
+        '<ContactSphere name="s_smooth">', '<ContactSphere name="s_unused">'
+    )
+    osim = osim.replace(_smooth("smooth", "s_smooth", 3.0e6, 2.0), "")
+    path = tmp_path / "drop.osim"
+    path.write_text(osim)
+    model = nm.Model(nm.read_osim(str(path)))
+    names = list(model.coordinate_names)
+    q0 = np.array([0.1, 0.0, 0.35, 0.2, -0.1, 0.3])
+    u0 = np.array([1.0, 0.8, 0.0, 0.5, -0.5, 0.2])
+    contact = nm.ContactSet(model, nm.read_contact_spec(model.spec))
+    r = nm.simulate(
+        model,
+        None,
+        duration=0.6,
+        q0=q0,
+        u0=u0,
+        contact=contact,
+        control_rate=500.0,
+        accuracy=1e-10,
+        absolute_tolerance=1e-12,
+    )
+    assert r.completed, r.message
+    times = r.data.time.to_numpy()[::10]
+    ref = run_forward_oracle(path, names, q0, u0, times, accuracy=1e-10)
+    ours = r.data[names].to_numpy()[::10]
+    # It bounced: the carrier came within contact and the ball hit the floor.
+    depth = np.array(
+        [contact.compute(model, q, np.zeros(6))["depth"] for q in r.data[names].to_numpy()]
+    )
+    assert (depth[:, 0] > 0).any()
+    err = np.abs(ours - ref["q"]).max()
+    print(f"ball drop: max |q - q_OpenSim| = {err:.2e} over {len(times)} times")
+    assert err < 1e-7
