@@ -126,11 +126,18 @@ def run_forward_oracle(
     u0: np.ndarray,
     times: np.ndarray,
     accuracy: float = 1e-9,
+    contact: dict[str, Any] | None = None,
     timeout: float = TIMEOUT,
 ) -> dict[str, np.ndarray]:
     """OpenSim's forward simulation (Manager, Runge-Kutta-Merson at ``accuracy``) of ``model``
     with all its forces, from (q0, u0) at t = 0 through ``times``; returns ``q`` and ``u``
-    (len(times), n) in the order of ``coordinates``."""
+    (len(times), n) in the order of ``coordinates`` and ``com`` (len(times), 3).
+
+    ``contact`` (optional) replaces the ForceSet by spheres on a ground plane y = 0:
+    ``{"spheres": [{"name", "body", "location", "radius"}], "material": {"stiffness",
+    "dissipation", "static_friction", "dynamic_friction", "viscous_friction",
+    "transition_velocity"}, "lock": [coordinate names to lock]}``, one HuntCrossleyForce per
+    sphere with the same material on both surfaces."""
     return _run(
         {
             "kind": "forward",
@@ -140,6 +147,7 @@ def run_forward_oracle(
             "u": np.atleast_2d(u0),
             "times": [float(t) for t in times],
             "accuracy": float(accuracy),
+            "contact": contact,
         },
         timeout,
     )
@@ -158,6 +166,7 @@ def _run(request: dict[str, Any], timeout: float) -> dict[str, np.ndarray]:
         "udot": np.zeros_like(q).tolist(),
         "times": request.get("times", []),
         "accuracy": request.get("accuracy", 1e-9),
+        "contact": request.get("contact"),
     }
     with tempfile.TemporaryDirectory(prefix="nm_oracle_") as tmp:
         req_path = Path(tmp) / "request.json"
@@ -188,8 +197,35 @@ def _evaluate_forward(payload: dict[str, Any]) -> dict[str, np.ndarray]:
 
     osim.Logger.setLevelString("error")
     model = osim.Model(payload["model"])
-    state = model.initSystem()
     cset = model.getCoordinateSet()
+    extra = payload.get("contact")
+    if extra is not None:
+        # Replace the ForceSet by spheres with one HuntCrossleyForce each on a ground plane.
+        model.updForceSet().clearAndDestroy()
+        model.updControllerSet().clearAndDestroy()
+        floor = osim.ContactHalfSpace(
+            osim.Vec3(0), osim.Vec3(0, 0, -np.pi / 2), model.getGround(), "nm_floor"
+        )
+        model.addContactGeometry(floor)
+        m = extra["material"]
+        for sph in extra["spheres"]:
+            body = model.getBodySet().get(sph["body"])
+            g = osim.ContactSphere(sph["radius"], osim.Vec3(*sph["location"]), body, sph["name"])
+            model.addContactGeometry(g)
+            f = osim.HuntCrossleyForce()
+            f.setName("hc_" + sph["name"])
+            f.addGeometry(sph["name"])
+            f.addGeometry("nm_floor")
+            f.setStiffness(m["stiffness"])
+            f.setDissipation(m["dissipation"])
+            f.setStaticFriction(m["static_friction"])
+            f.setDynamicFriction(m["dynamic_friction"])
+            f.setViscousFriction(m["viscous_friction"])
+            f.setTransitionVelocity(m["transition_velocity"])
+            model.addForce(f)
+        for name in extra.get("lock", []):
+            cset.get(name).setDefaultLocked(True)
+    state = model.initSystem()
     names = payload["coordinates"]
     for j, name in enumerate(names):
         cset.get(name).setValue(state, float(payload["q"][0][j]), False)
@@ -201,12 +237,15 @@ def _evaluate_forward(payload: dict[str, Any]) -> dict[str, np.ndarray]:
     times = payload["times"]
     q = np.zeros((len(times), len(names)))
     u = np.zeros_like(q)
+    com = np.zeros((len(times), 3))
     for k, t in enumerate(times):
         s = manager.integrate(t) if t > 0 else state
+        model.realizePosition(s)
+        com[k] = model.calcMassCenterPosition(s).to_numpy()
         for j, name in enumerate(names):
             q[k, j] = cset.get(name).getValue(s)
             u[k, j] = cset.get(name).getSpeedValue(s)
-    return {"q": q, "u": u}
+    return {"q": q, "u": u, "com": com}
 
 
 def _evaluate_contact(payload: dict[str, Any]) -> dict[str, np.ndarray]:

@@ -168,3 +168,51 @@ def test_gait2392_stands_and_rides_the_platform(opensim_data: Path) -> None:
     np.testing.assert_allclose(moved, 0.06, atol=0.003)
     late = d[d.time > 2.5]
     np.testing.assert_allclose(late.foot_r_force_y + late.foot_l_force_y, weight, rtol=0.05)
+
+
+def test_gait2392_passive_drop_matches_opensim(opensim_data: Path) -> None:
+    """The 19-DoF model with its ten foot spheres dropped from 2 cm, no control: neuromech's
+    run against OpenSim's Manager on the same model (its coordinates locked, the same spheres
+    and Hunt-Crossley forces), mass center RMS difference over 0.5 s (it lands at ~0.06 s and collapses)."""
+    from opensim_oracle import run_forward_oracle
+
+    path = opensim_data / "gait2392" / "gait2392_thelen2003muscle.osim"
+    model = nm.load_model(path, lock=LOCK)
+    spec = nm.contact.foot_contact_spec(model, on_support_surface=False)
+    contact = nm.ContactSet(model, spec)
+    q0 = standing_pose(model, contact, depth=-0.02)
+    r = nm.simulate(
+        model,
+        None,
+        duration=0.5,
+        q0=q0,
+        contact=contact,
+        control_rate=100.0,
+        accuracy=1e-8,
+        absolute_tolerance=1e-10,
+    )
+    assert r.completed, r.message
+    extra = {
+        "spheres": [
+            {"name": s.name, "body": s.body, "location": list(s.location), "radius": s.radius}
+            for s in spec.spheres
+        ],
+        "material": {
+            "stiffness": 1.0e7,
+            "dissipation": 3.0,
+            "static_friction": 0.8,
+            "dynamic_friction": 0.6,
+            "viscous_friction": 0.0,
+            "transition_velocity": 0.01,
+        },
+        "lock": LOCK,
+    }
+    times = r.data.time.to_numpy()
+    ref = run_forward_oracle(
+        path, list(model.coordinate_names), q0, np.zeros(model.nu), times, 1e-8, contact=extra
+    )
+    com = r.data[["com_x", "com_y", "com_z"]].to_numpy()
+    rms = np.sqrt(np.mean(np.sum((com - ref["com"]) ** 2, axis=1)))
+    print(f"passive drop: CoM RMS difference {rms:.2e} m, CoM fell {com[0, 1] - com[-1, 1]:.3f} m")
+    assert (r.data.foot_r_force_y > 0).any()  # it landed
+    assert rms < 1e-3
