@@ -4,6 +4,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include "neuromech/contact/body_load.hpp"
 #include "neuromech/control/controller.hpp"
 #include "neuromech/control/delay_line.hpp"
 #include "neuromech/control/joint_pd_controller.hpp"
@@ -100,6 +101,29 @@ void bindSimLoop(py::module_& m) {
         .def_readonly("steps", &ClosedLoopResult::steps)
         .def_readonly("rejected", &ClosedLoopResult::rejected)
         .def_readonly("evaluations", &ClosedLoopResult::evaluations);
+    py::class_<BodyLoad, std::shared_ptr<BodyLoad>>(m, "BodyLoad",
+                                                    "A load applied to bodies during simulation.")
+        .def("name", &BodyLoad::name);
+    py::class_<PointTrackingSpringDamper, BodyLoad, std::shared_ptr<PointTrackingSpringDamper>>(
+        m, "PointTrackingSpringDamper",
+        "F = k (r(t) - p) + c (r'(t) - v_p) on a body point p, r(t) a cubic spline through "
+        "samples.")
+        .def(py::init([](const PyModel& pm, std::string name, const std::string& body,
+                         const Eigen::Vector3d& point, double k, double c, const Vec& times,
+                         const Eigen::MatrixXd& positions) {
+                 return std::make_shared<PointTrackingSpringDamper>(pm.M(), std::move(name), body,
+                                                                    point, k, c, times, positions);
+             }),
+             py::arg("model"), py::arg("name"), py::arg("body"), py::arg("point"),
+             py::arg("stiffness"), py::arg("damping"), py::arg("times"), py::arg("positions"))
+        .def(
+            "reference",
+            [](const PointTrackingSpringDamper& s, double t) {
+                Eigen::Vector3d p, v;
+                s.calcReference(t, p, v);
+                return py::make_tuple(Vec(p), Vec(v));
+            },
+            py::arg("t"), "(position, velocity) of the reference at time t.");
     py::class_<ClosedLoopSimulation>(
         m, "ClosedLoopSimulation",
         "Forward simulation with contact and a controller at a fixed rate.")
@@ -110,6 +134,21 @@ void bindSimLoop(py::module_& m) {
              }),
              py::arg("model"), py::arg("contact") = nullptr, py::arg("controller") = nullptr,
              py::keep_alive<1, 4>())
+        .def(
+            "add_load",
+            [](ClosedLoopSimulation& sim, std::shared_ptr<BodyLoad> l) {
+                sim.addLoad(std::move(l));
+            },
+            py::arg("load"), py::keep_alive<1, 2>(), "Adds a BodyLoad applied at every evaluation.")
+        .def(
+            "add_external_loads",
+            [](ClosedLoopSimulation& sim, const ExternalLoadsSpec& spec,
+               const TimeSeriesTable& data) {
+                auto loads = std::make_shared<const ExternalLoads>(sim.model(), spec, data);
+                sim.addLoad(std::make_shared<ExternalLoadsBodyLoad>(loads, spec.name));
+            },
+            py::arg("spec"), py::arg("data"),
+            "Applies measured ExternalLoads (force plates) during the run.")
         .def("run", &ClosedLoopSimulation::run, py::arg("q0"), py::arg("u0"), py::arg("settings"),
              py::call_guard<py::gil_scoped_release>(),
              "Runs from (q0, u0) at t = 0; returns a ClosedLoopResult (status, columns, values).");

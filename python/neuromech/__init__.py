@@ -16,6 +16,7 @@ from __future__ import annotations
 
 from . import contact, io, tools  # noqa: E402  (submodules: data files, OpenSim-style tools)
 from ._core import (
+    BodyLoad,
     BodySpec,
     ContactForceSpec,
     ContactHalfSpaceSpec,
@@ -33,6 +34,7 @@ from ._core import (
     MarkerSpec,
     Model,
     ModelSpec,
+    PointTrackingSpringDamper,
     RawElementSpec,
     SmoothSphereHalfSpaceParameters,
     SupportSurface,
@@ -48,7 +50,9 @@ from .simulate import SimulationResult, simulate
 __version__ = "0.1.0"
 
 __all__ = [
+    "BodyLoad",
     "BodySpec",
+    "PointTrackingSpringDamper",
     "ContactForceSpec",
     "ContactHalfSpaceSpec",
     "ContactSet",

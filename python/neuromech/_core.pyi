@@ -7,7 +7,7 @@ import numpy
 import numpy.typing
 import typing
 muscle_curves: typing.Any  # submodule of curve functions (see neuromech._core.muscle_curves.__doc__)
-__all__: list[str] = ['BodySpec', 'BoundedQP', 'BoundedQPResult', 'ClosedLoopResult', 'ClosedLoopSettings', 'ClosedLoopSimulation', 'ContactForceSpec', 'ContactHalfSpaceSpec', 'ContactSet', 'ContactSpec', 'ContactSphereSpec', 'Controller', 'CoordinateSpec', 'DelayLine', 'EQUILIBRIUM_STATUS', 'ExternalForceSpec', 'ExternalLoads', 'ExternalLoadsSpec', 'FootSpheresPlacement', 'HuntCrossleyMaterial', 'HuntCrossleyParameters', 'InverseKinematicsReport', 'InverseKinematicsSolver', 'JointPDController', 'JointSpec', 'MarkerSpec', 'MarkerTable', 'Model', 'ModelSpec', 'MuscleSet', 'NaturalCubicSpline', 'PathSet', 'QPStatus', 'RawElementSpec', 'SmoothSphereHalfSpaceParameters', 'SmoothingSpline', 'SupportSurface', 'TimeSeriesTable', 'TrapezoidalTranslation', 'add_foot_contact_spheres', 'muscle_curves', 'read_contact_spec', 'read_external_loads', 'read_osim', 'read_osim_string', 'read_storage', 'read_storage_string', 'read_trc', 'read_trc_string', 'write_storage', 'write_trc']
+__all__: list[str] = ['BodyLoad', 'BodySpec', 'BoundedQP', 'BoundedQPResult', 'ClosedLoopResult', 'ClosedLoopSettings', 'ClosedLoopSimulation', 'ContactForceSpec', 'ContactHalfSpaceSpec', 'ContactSet', 'ContactSpec', 'ContactSphereSpec', 'Controller', 'CoordinateSpec', 'DelayLine', 'EQUILIBRIUM_STATUS', 'ExternalForceSpec', 'ExternalLoads', 'ExternalLoadsSpec', 'FootSpheresPlacement', 'HuntCrossleyMaterial', 'HuntCrossleyParameters', 'InverseKinematicsReport', 'InverseKinematicsSolver', 'JointPDController', 'JointSpec', 'MarkerSpec', 'MarkerTable', 'Model', 'ModelSpec', 'MuscleSet', 'NaturalCubicSpline', 'PathSet', 'PointTrackingSpringDamper', 'QPStatus', 'RawElementSpec', 'SmoothSphereHalfSpaceParameters', 'SmoothingSpline', 'SupportSurface', 'TimeSeriesTable', 'TrapezoidalTranslation', 'add_foot_contact_spheres', 'muscle_curves', 'read_contact_spec', 'read_external_loads', 'read_osim', 'read_osim_string', 'read_storage', 'read_storage_string', 'read_trc', 'read_trc_string', 'write_storage', 'write_trc']
 class NaturalCubicSpline:
     """
     Interpolating natural cubic spline of several columns.
@@ -1142,12 +1142,36 @@ class ClosedLoopResult:
     @property
     def values(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
         ...
+class BodyLoad:
+    """
+    A load applied to bodies during simulation.
+    """
+    def name(self) -> str:
+        ...
+class PointTrackingSpringDamper(BodyLoad):
+    """
+    F = k (r(t) - p) + c (r'(t) - v_p) on a body point p, r(t) a cubic spline through samples.
+    """
+    def __init__(self, model: Model, name: str, body: str, point: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], stiffness: typing.SupportsFloat | typing.SupportsIndex, damping: typing.SupportsFloat | typing.SupportsIndex, times: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], positions: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"]) -> None:
+        ...
+    def reference(self, t: typing.SupportsFloat | typing.SupportsIndex) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]]:
+        """
+        (position, velocity) of the reference at time t.
+        """
 class ClosedLoopSimulation:
     """
     Forward simulation with contact and a controller at a fixed rate.
     """
     def __init__(self, model: Model, contact: ContactSet = None, controller: Controller = None) -> None:
         ...
+    def add_external_loads(self, spec: ExternalLoadsSpec, data: TimeSeriesTable) -> None:
+        """
+        Applies measured ExternalLoads (force plates) during the run.
+        """
+    def add_load(self, load: BodyLoad) -> None:
+        """
+        Adds a BodyLoad applied at every evaluation.
+        """
     def run(self, q0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], u0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], settings: ClosedLoopSettings) -> ClosedLoopResult:
         """
         Runs from (q0, u0) at t = 0; returns a ClosedLoopResult (status, columns, values).

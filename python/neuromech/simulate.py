@@ -23,19 +23,23 @@ Example::
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
 
 from ._core import (
+    BodyLoad,
     ClosedLoopSettings,
     ClosedLoopSimulation,
     ContactSet,
     ContactSpec,
     Controller,
+    ExternalLoadsSpec,
     Model,
     SupportSurface,
+    TimeSeriesTable,
 )
 
 __all__ = ["SimulationResult", "simulate"]
@@ -87,6 +91,8 @@ def simulate(
     max_step: float = 0.01,
     fall_body: str = "",
     fall_height: float = 0.0,
+    loads: Sequence[BodyLoad] = (),
+    external_loads: tuple[ExternalLoadsSpec, TimeSeriesTable] | None = None,
 ) -> SimulationResult:
     """Runs a closed-loop forward simulation from (q0, u0) at t = 0.
 
@@ -104,6 +110,8 @@ def simulate(
         accuracy, absolute_tolerance, max_step: integrator error control.
         fall_body, fall_height: stop with status "fell" when this body's origin is lower
             than ``fall_height`` [m] (e.g. "pelvis", 0.6).
+        loads: body loads applied throughout (e.g. ``PointTrackingSpringDamper``).
+        external_loads: measured loads, (``read_external_loads(...)``, its data table).
 
     Raises:
         ValueError: bad settings (control rate <= 0, sizes, unknown fall body).
@@ -124,6 +132,10 @@ def simulate(
     s.fall_body = fall_body
     s.fall_height = float(fall_height)
     sim = ClosedLoopSimulation(model, contact, controller)
+    for load in loads:
+        sim.add_load(load)
+    if external_loads is not None:
+        sim.add_external_loads(*external_loads)
     r = sim.run(q0, u0, s)
     data = pd.DataFrame(np.asarray(r.values), columns=list(r.columns))
     return SimulationResult(

@@ -216,3 +216,43 @@ def test_gait2392_passive_drop_matches_opensim(opensim_data: Path) -> None:
     print(f"passive drop: CoM RMS difference {rms:.2e} m, CoM fell {com[0, 1] - com[-1, 1]:.3f} m")
     assert (r.data.foot_r_force_y > 0).any()  # it landed
     assert rms < 1e-3
+
+
+def test_measured_loads_and_spring_damper_enter_the_dynamics(opensim_data: Path) -> None:
+    """Over a 1 us step from rest, (u(T) - u0) / T is the forward dynamics with the measured
+    ground reactions and a spring-damper on the pelvis (Model.forward_dynamics with the same
+    body forces), and differs clearly from the dynamics without them."""
+    from neuromech import _core
+
+    d = opensim_data / "gait2392"
+    model = nm.load_model(d / "subject01_simbody.osim")
+    spec = _core.read_external_loads(str(d / "subject01_walk1_grf.xml"))
+    table = _core.read_storage(spec.resolved_data_file)
+    q0 = np.array(model.default_q)
+    pelvis = model.body_index("pelvis")
+    p0 = np.asarray(model.body_transform(q0, pelvis))[:3, 3]
+    target = p0 + np.array([0.05, -0.02, 0.01])
+    spring = nm.PointTrackingSpringDamper(
+        model, "pelvis_hold", "pelvis", np.zeros(3), 5000.0, 300.0, np.array([0.0]), target[None, :]
+    )
+    loads = _core.ExternalLoads(model, spec, table)
+    T = 1e-6
+    r = nm.simulate(
+        model,
+        None,
+        duration=T,
+        q0=q0,
+        control_rate=1.0 / T,
+        accuracy=1e-12,
+        absolute_tolerance=1e-14,
+        loads=[spring],
+        external_loads=(spec, table),
+    )
+    assert r.completed, r.message
+    bf = np.asarray(loads.body_forces(model, q0, 0.0))
+    f = 5000.0 * (target - p0)  # at rest: no damping force
+    bf[pelvis, 3:] += f  # applied at the pelvis origin: no moment
+    qdd = np.asarray(model.forward_dynamics(q0, np.zeros(model.nu), np.zeros(model.nu), bf))
+    np.testing.assert_allclose(r.final_u / T, qdd, rtol=1e-3, atol=1e-3)
+    free = np.asarray(model.forward_dynamics(q0, np.zeros(model.nu), np.zeros(model.nu)))
+    assert np.abs(free - qdd).max() > 1.0

@@ -249,7 +249,7 @@ void addFootContactSpheres(ContactSpec& contact, const FootSpheresPlacement& p,
 }
 
 ContactSet::ContactSet(const Model& model, const ContactSpec& spec, const SupportSurface& surface)
-    : spec_(spec), surface_(surface) {
+    : spec_(spec), surface_(surface), numBodies_(model.numBodies()) {
     auto bodyOf = [&](const std::string& body, const std::string& what) {
         if (body == "ground") return 0;
         const auto& names = model.bodyNames();
@@ -318,6 +318,9 @@ void ContactSet::computeForces(const Model& model, const Data& data, double t, C
         fail(
             "ContactSet::computeForces: the ContactData was not made by this ContactSet "
             "(makeData)");
+    if (model.numBodies() != numBodies_)
+        fail("ContactSet::computeForces: the set was made for a model with ", numBodies_,
+             " bodies; '", model.name(), "' has ", model.numBodies());
     if (forces && forces->rows() != model.numBodies())
         fail("ContactSet::computeForces: body forces have ", forces->rows(),
              " rows, the model has ", model.numBodies(), " bodies");

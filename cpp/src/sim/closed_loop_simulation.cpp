@@ -34,8 +34,19 @@ ClosedLoopSimulation::ClosedLoopSimulation(ModelPtr model,
             fail("closed-loop simulation: joint '", j.name, "' of model '", model_->name(),
                  "' is a ", j.type == JointType::Ball ? "Ball" : "Free",
                  " joint, whose qdot differs from u; not supported yet (use a CustomJoint)");
-    if (contact_) contactData_ = contact_->makeData();
+    if (contact_) {
+        if (contact_->numBodies() != model_->numBodies())
+            fail("closed-loop simulation: the contact set was made for a model with ",
+                 contact_->numBodies(), " bodies; '", model_->name(), "' has ",
+                 model_->numBodies());
+        contactData_ = contact_->makeData();
+    }
     bodyForces_ = BodyForces::Zero(model_->numBodies(), 6);
+}
+
+void ClosedLoopSimulation::addLoad(std::shared_ptr<const BodyLoad> load) {
+    if (!load) fail("closed-loop simulation: addLoad needs a load, got null");
+    loads_.push_back(std::move(load));
 }
 
 std::vector<std::string> ClosedLoopSimulation::stateNames() const {
@@ -50,9 +61,10 @@ void ClosedLoopSimulation::computeStateDerivative(double t, const Eigen::VectorX
     const int nq = model_->nq(), nu = model_->nu();
     setState(*model_, data_, y.head(nq), y.segment(nq, nu));
     const BodyForces* ext = nullptr;
-    if (contact_) {
+    if (contact_ || !loads_.empty()) {
         bodyForces_.setZero();
-        contact_->computeForces(*model_, data_, t, contactData_, &bodyForces_);
+        if (contact_) contact_->computeForces(*model_, data_, t, contactData_, &bodyForces_);
+        for (const auto& load : loads_) load->addBodyForces(*model_, data_, t, bodyForces_);
         if (!bodyForces_.allFinite()) {
             // A trial state far outside the valid range: let the integrator reject the step.
             ydot.setConstant(std::numeric_limits<double>::quiet_NaN());

@@ -180,3 +180,36 @@ TEST(ClosedLoopSimulation, FallAndBadSettings) {
         EXPECT_NE(std::string(e.what()).find("control rate must be > 0"), std::string::npos);
     }
 }
+
+TEST(ClosedLoopSimulation, SpringDamperToAPointIsADampedOscillator) {
+    const ModelSpec spec = readOsimString(test::planarBodyOsim(2.0, 0.01, 0.3, "", ""));
+    const auto model = Model::build(spec);
+    const double m = 2.0, k = 200.0, c = 4.0, g = 9.80665;
+    ClosedLoopSimulation sim(model, nullptr, nullptr);
+    sim.addLoad(std::make_shared<PointTrackingSpringDamper>(
+        *model, "hold", "body", Eigen::Vector3d::Zero(), k, c, Eigen::VectorXd::Zero(1),
+        Eigen::RowVector3d(0.0, 0.3, 0.0)));
+    ClosedLoopSettings s;
+    s.duration = 1.0;
+    s.controlRate = 100;
+    s.integrator.accuracy = 1e-11;
+    s.integrator.absoluteTolerance = 1e-13;
+    const ClosedLoopResult r = sim.run(model->defaultQ(), Eigen::VectorXd::Zero(3), s);
+    ASSERT_EQ(r.status, SimulationStatus::Completed) << r.message;
+    // z = y - y_eq: z'' + (c/m) z' + (k/m) z = 0 from z(0) = m g / k, z'(0) = 0.
+    const double w0 = std::sqrt(k / m), zeta = c / (2 * m * w0),
+                 wd = w0 * std::sqrt(1 - zeta * zeta);
+    const double z0 = m * g / k, yeq = 0.3 - z0;
+    for (int i = 0; i < r.values.rows(); ++i) {
+        const double t = r.values(i, 0);
+        const double z =
+            z0 * std::exp(-zeta * w0 * t) * (std::cos(wd * t) + zeta * w0 / wd * std::sin(wd * t));
+        EXPECT_NEAR(r.values(i, 3), yeq + z, 1e-8) << t;
+    }
+    EXPECT_THROW(PointTrackingSpringDamper(*model, "bad", "femur", Eigen::Vector3d::Zero(), k, c,
+                                           Eigen::VectorXd::Zero(1), Eigen::RowVector3d(0, 0, 0)),
+                 std::invalid_argument);
+    EXPECT_THROW(PointTrackingSpringDamper(*model, "bad", "body", Eigen::Vector3d::Zero(), -1, c,
+                                           Eigen::VectorXd::Zero(1), Eigen::RowVector3d(0, 0, 0)),
+                 std::invalid_argument);
+}

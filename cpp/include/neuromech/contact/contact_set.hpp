@@ -112,6 +112,8 @@ class ContactSet {
     /// body other than ground throws std::invalid_argument naming the element.
     ContactSet(const Model& model, const ContactSpec& spec, const SupportSurface& surface = {});
     int numForces() const { return static_cast<int>(pairs_.size()); }
+    /// Number of bodies (with ground) of the model it was made for.
+    int numBodies() const { return numBodies_; }
     int numGroups() const { return static_cast<int>(groups_.size()); }
     const std::vector<std::string>& forceNames() const { return forceNames_; }
     const std::vector<std::string>& groupNames() const { return groups_; }
@@ -145,7 +147,8 @@ class ContactSet {
     SupportSurface surface_;
     std::vector<Pair> pairs_;
     std::vector<std::string> forceNames_, groups_;
-    std::vector<int> groupPlane_;  // a force of each group, whose plane holds the COP
+    std::vector<int> groupPlane_;
+    int numBodies_ = 0;  // a force of each group, whose plane holds the COP
 };
 
 }  // namespace neuromech

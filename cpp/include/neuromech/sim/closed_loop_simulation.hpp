@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "neuromech/contact/body_load.hpp"
 #include "neuromech/contact/contact_set.hpp"
 #include "neuromech/control/controller.hpp"
 #include "neuromech/sim/integrator.hpp"
@@ -78,6 +79,10 @@ class ClosedLoopSimulation {
     virtual void computeStateDerivative(double t, const Eigen::VectorXd& y,
                                         const ControllerOutput& controls, Eigen::VectorXd& ydot);
 
+    /// Adds a load applied at every derivative evaluation (measured external loads, a
+    /// spring-damper to a trajectory). Throws std::invalid_argument if null.
+    void addLoad(std::shared_ptr<const BodyLoad> load);
+
     const Model& model() const { return *model_; }
     const ContactSet* contact() const { return contact_.get(); }
 
@@ -85,6 +90,7 @@ class ClosedLoopSimulation {
     ModelPtr model_;
     std::shared_ptr<const ContactSet> contact_;
     std::shared_ptr<Controller> controller_;
+    std::vector<std::shared_ptr<const BodyLoad>> loads_;
     Data data_;
     ContactData contactData_;
     BodyForces bodyForces_;
