@@ -12,6 +12,7 @@ void bindMuscle(py::module_& m);
 void bindOptim(py::module_& m);
 void bindMuscleModels(py::module_& m);
 void bindSim(py::module_& m);
+void bindSimLoop(py::module_& m);
 
 PYBIND11_MODULE(_core, m) {
     m.doc() = "neuromech C++ core: OpenSim model import, multibody kinematics and dynamics.";
@@ -23,5 +24,6 @@ PYBIND11_MODULE(_core, m) {
     bindOptim(m);
     bindMuscleModels(m);
     bindSim(m);
+    bindSimLoop(m);
     bindBench(m);
 }

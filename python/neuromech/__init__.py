@@ -18,10 +18,22 @@ noisy marker copies), ``tables`` (Tables I/II), ``plots`` (the paper's figures).
 
 from __future__ import annotations
 
-from . import default_model, io, tools  # noqa: E402  (submodules: default model, data files, tools)
+from . import contact, default_model, io, tools  # noqa: E402  (submodules)
 from ._core import (
+    BodyLoad,
     BodySpec,
+    ContactForceSpec,
+    ContactHalfSpaceSpec,
+    ContactSet,
+    ContactSpec,
+    ContactSphereSpec,
+    Controller,
     CoordinateSpec,
+    DelayLine,
+    FootSpheresPlacement,
+    HuntCrossleyMaterial,
+    HuntCrossleyParameters,
+    JointPDController,
     JointSpec,
     MarkerSpec,
     Model,
@@ -29,10 +41,18 @@ from ._core import (
     MuscleDrivenModel,
     RawElementSpec,
     SimulationError,
+    PointTrackingSpringDamper,
+    RawElementSpec,
+    SmoothSphereHalfSpaceParameters,
+    SupportSurface,
+    TrapezoidalTranslation,
+    add_foot_contact_spheres,
+    read_contact_spec,
     read_osim,
     read_osim_string,
 )
 from .models import load_model, pose_from_dict, shared_data_dir
+from .simulate import SimulationResult, simulate
 
 __version__ = "0.1.0"
 
@@ -60,7 +80,28 @@ def __dir__() -> list[str]:
 
 
 __all__ = [
+    "BodyLoad",
     "BodySpec",
+    "PointTrackingSpringDamper",
+    "ContactForceSpec",
+    "ContactHalfSpaceSpec",
+    "ContactSet",
+    "ContactSpec",
+    "ContactSphereSpec",
+    "Controller",
+    "DelayLine",
+    "FootSpheresPlacement",
+    "HuntCrossleyMaterial",
+    "HuntCrossleyParameters",
+    "JointPDController",
+    "SimulationResult",
+    "SmoothSphereHalfSpaceParameters",
+    "SupportSurface",
+    "TrapezoidalTranslation",
+    "add_foot_contact_spheres",
+    "contact",
+    "read_contact_spec",
+    "simulate",
     "CoordinateSpec",
     "JointSpec",
     "MarkerSpec",

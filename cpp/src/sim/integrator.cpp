@@ -29,6 +29,11 @@ int badComponent(const Eigen::VectorXd& v, double threshold) {
 }
 }  // namespace
 
+void DormandPrince45::setInitialStep(double h) {
+    if (!(h > 0)) fail("integrator: initialStep must be > 0, got ", h);
+    settings_.initialStep = h;
+}
+
 void DormandPrince45::integrate(const OdeFunction& f, double t0, Eigen::VectorXd& y,
                                 const std::vector<double>& reportTimes, const ReportFunction& report,
                                 const std::vector<std::string>& names) {
