@@ -7,7 +7,7 @@ import numpy
 import numpy.typing
 import typing
 muscle_curves: typing.Any  # submodule of curve functions (see neuromech._core.muscle_curves.__doc__)
-__all__: list[str] = ['BodySpec', 'BoundedQP', 'BoundedQPResult', 'CoordinateSpec', 'EQUILIBRIUM_STATUS', 'ExternalForceSpec', 'ExternalLoads', 'ExternalLoadsSpec', 'InverseKinematicsReport', 'InverseKinematicsSolver', 'JointSpec', 'MarkerSpec', 'MarkerTable', 'Model', 'ModelSpec', 'MuscleSet', 'NaturalCubicSpline', 'PathSet', 'QPStatus', 'RawElementSpec', 'SmoothingSpline', 'TimeSeriesTable', 'muscle_curves', 'read_external_loads', 'read_osim', 'read_osim_string', 'read_storage', 'read_storage_string', 'read_trc', 'read_trc_string', 'write_storage', 'write_trc']
+__all__: list[str] = ['BodySpec', 'BoundedQP', 'BoundedQPResult', 'CoordinateSpec', 'EQUILIBRIUM_STATUS', 'ExternalForceSpec', 'ExternalLoads', 'ExternalLoadsSpec', 'InextensibleTendonForce', 'InverseKinematicsReport', 'InverseKinematicsSolver', 'IpoptSOResult', 'IpoptSOStatus', 'JointSpec', 'MarkerSpec', 'MarkerTable', 'Model', 'ModelSpec', 'MuscleSet', 'NaturalCubicSpline', 'PathSet', 'QPStatus', 'RawElementSpec', 'SmoothingSpline', 'StaticOptimizationIpopt', 'TimeSeriesTable', 'muscle_curves', 'read_external_loads', 'read_osim', 'read_osim_string', 'read_storage', 'read_storage_string', 'read_trc', 'read_trc_string', 'write_storage', 'write_trc']
 class NaturalCubicSpline:
     """
     Interpolating natural cubic spline of several columns.
@@ -695,9 +695,108 @@ class MuscleSet:
         """
         OpenSim class of each muscle.
         """
+class InextensibleTendonForce:
+    """
+    Muscle force per unit activation [N] as OpenSim 4.6's StaticOptimization computes it with
+    use_muscle_physiology = true (calcInextensibleTendonActiveFiberForce(s, 1)): the active fiber
+    force at full activation with a rigid tendon, from the MTU length and lengthening speed (force-
+    length and force-velocity; Thelen2003Muscle and Millard2012EquilibriumMuscle along the tendon,
+    DeGrooteFregly2016Muscle along the fiber, as OpenSim). No passive fiber force enters (OpenSim
+    overrides the muscles' actuation with a * this force).
+    """
+    def __init__(self, muscles: MuscleSet) -> None:
+        """
+        Compiles the muscles of a MuscleSet (same order).
+        """
+    def __len__(self) -> int:
+        ...
+    def calc(self, lengths: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], speeds: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        Force per unit activation [N] per muscle at MTU lengths [m] and lengthening speeds [m/s].
+        """
+class IpoptSOStatus:
+    """
+    Members:
+    
+      optimal
+    
+      infeasible
+    
+      failed
+    """
+    __members__: typing.ClassVar[dict[str, IpoptSOStatus]]
+    failed: typing.ClassVar[IpoptSOStatus]
+    infeasible: typing.ClassVar[IpoptSOStatus]
+    optimal: typing.ClassVar[IpoptSOStatus]
+    @typing.overload
+    def __eq__(self, other: IpoptSOStatus) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: IpoptSOStatus) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class IpoptSOResult:
+    """
+    Outcome of a StaticOptimizationIpopt solve.
+    """
+    @property
+    def cost(self) -> float:
+        ...
+    @property
+    def equality_residual(self) -> float:
+        ...
+    @property
+    def ipopt_status(self) -> int:
+        ...
+    @property
+    def iterations(self) -> int:
+        ...
+    @property
+    def message(self) -> str:
+        ...
+    @property
+    def status(self) -> IpoptSOStatus:
+        ...
+class StaticOptimizationIpopt:
+    """
+    min sum w |x|^p s.t. A x = b, lo <= x <= hi, by Ipopt (exact derivatives; limited-memory Hessian for p < 2).
+    """
+    def __init__(self, m: typing.SupportsInt | typing.SupportsIndex, n: typing.SupportsInt | typing.SupportsIndex, exponent: typing.SupportsFloat | typing.SupportsIndex = 2.0, tolerance: typing.SupportsFloat | typing.SupportsIndex = 1e-12, constraint_tolerance: typing.SupportsFloat | typing.SupportsIndex = 1e-10, max_iterations: typing.SupportsInt | typing.SupportsIndex = 1000) -> None:
+        ...
+    def solve(self, A: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], b: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], w: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], lo: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], hi: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], x0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], IpoptSOResult]:
+        """
+        Returns (x, result); x0 is the starting point.
+        """
 def _bench_multibody(model: typing.Any, q_matrix: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], u_matrix: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], repeats: typing.SupportsInt | typing.SupportsIndex, qdd_matrix: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"] | None = None, station_body: str = 'calcn_r', keep_samples: bool = False) -> dict:
     """
-    Times the multibody kernels in C++ (for bench/bench_multibody.py). Each sample is one call at one pose: set q (or q, u) and realize, then compute. Poses are the rows of q_matrix [P x nq], u_matrix [P x nu] and qdd_matrix [P x nu] (zeros if None); every pose is visited `repeats` times after one warm-up sweep. Returns {'kernels': {name: {'median_ns', 'q25_ns', 'q75_ns', 'min_ns', 'count'}}, ...} for timer_overhead, set_position, set_state, mass_matrix, marker_positions, com_jacobian, station_jacobian (mass center of `station_body`) and inverse_dynamics.
+    Times the multibody kernels in C++ (for bench/bench_multibody.py). Each sample is one call at one pose: set q (or q, u) and realize, then compute. Poses are the rows of q_matrix [P x nq], u_matrix [P x nu] and qdd_matrix [P x nu] (zeros if None); every pose is visited `repeats` times after one warm-up sweep. Returns {'kernels': {name: {'median_ns', 'q25_ns', 'q75_ns', 'min_ns', 'count'}}, ...} for timer_overhead, set_position, set_state, mass_matrix, marker_positions, com_jacobian, station_jacobian (mass center of `station_body`), inverse_dynamics, forward_dynamics (tau = 0: gravity and velocity terms only), bias_and_gravity and frame_jacobian (of `station_body`).
     """
 def read_external_loads(path: str) -> ExternalLoadsSpec:
     """

@@ -2,9 +2,11 @@
 
 Per frame: minimize sum_i a_i^2 over muscle activations and reserve/residual actuator controls,
 subject to  R(q)^T (a * F_opt) + sum_k c_k G_k(q) = tau_ID(q, qdot, qddot, F_ext)  and the control
-bounds (muscles: min_control or minimum_activation .. max_control, as OpenSim). F_opt is the maximum isometric force, or with muscle physiology the active
-fiber force along the tendon at full activation with a rigid tendon (OpenSim's
-calcInextensibleTendonActiveFiberForce); G_k are the actuators' generalized forces per unit control.
+bounds (muscles: min_control or minimum_activation .. max_control, as OpenSim). F_opt is the
+maximum isometric force, or with muscle physiology (the default, as OpenSim) the active fiber
+force at full activation with a rigid tendon (OpenSim's calcInextensibleTendonActiveFiberForce);
+no passive fiber force enters, as in OpenSim, whose muscles apply exactly a * F_opt. G_k are the
+actuators' generalized forces per unit control. p != 2 (sum a^p) is solved by Ipopt.
 The exactly quadratic problem is solved in C++ (BoundedQP, warm started); every frame's status,
 KKT multipliers and unmet coordinates are reported, never hidden.
 """
@@ -13,6 +15,7 @@ from __future__ import annotations
 
 import os
 import re
+import warnings
 import xml.etree.ElementTree as ET
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -173,6 +176,34 @@ def max_isometric_forces(model: _core.Model) -> dict[str, float]:
 
 ForceModel = Callable[[np.ndarray, np.ndarray, np.ndarray, np.ndarray], np.ndarray]
 
+#: Solvers of run_static_optimization.
+SOLVERS = ("qp", "ipopt")
+
+
+def _kkt_error(A, x, lam, lo, hi, tol=1e-9):
+    """Largest violation of the KKT conditions of min 1/2|x|^2, A x = b, lo <= x <= hi
+    (stationarity on the free set, sign of the bound multipliers at active bounds)."""
+    mu = A.T @ lam - x  # > 0 pushes up (upper bound active), < 0 down (lower bound active)
+    at_lo = x <= lo + tol
+    at_hi = x >= hi - tol
+    free = ~(at_lo | at_hi)
+    err = np.abs(mu[free]).max(initial=0.0)
+    err = max(err, np.maximum(mu[at_lo & ~at_hi], 0.0).max(initial=0.0))
+    return max(err, np.maximum(-mu[at_hi & ~at_lo], 0.0).max(initial=0.0))
+
+
+def _classify_failure(A, tau, lo, hi, names, status, unmet):
+    """A frame the solver did not solve: the bounded least-squares problem min |A x - tau| over
+    the bounds certifies infeasibility (a positive minimum) and names the coordinates whose
+    generalized force cannot be met, largest shortfall first."""
+    from scipy.optimize import lsq_linear
+
+    r = lsq_linear(A, tau, bounds=(lo, hi), method="bvls", tol=1e-12)
+    short = np.abs(A @ r.x - tau)
+    if short.max() > 1e-6 * max(1.0, np.abs(tau).max()):
+        return "infeasible", [names[i] for i in np.argsort(-short) if short[i] > 1e-6]
+    return status, unmet
+
 
 def run_static_optimization(
     model: _core.Model | str | os.PathLike,
@@ -182,20 +213,47 @@ def run_static_optimization(
     actuators: list[Actuator] | str | os.PathLike | None = None,
     lowpass_hz: float | None = None,
     time_range: tuple[float, float] | None = None,
+    use_muscle_physiology: bool = True,
+    exponent: float = 2.0,
+    solver: str = "qp",
+    step_interval: int = 1,
+    activation_bounds: dict[str, tuple[float, float]] | None = None,
     optimal_force: ForceModel | None = None,
     in_degrees: bool | None = None,
 ) -> tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame]:
     """Activations (and actuator controls), forces and a per-frame report.
 
     Args:
+        use_muscle_physiology: as OpenSim's option of that name (default true, as OpenSim):
+            force per unit activation from the muscle's force-length-velocity curves with a
+            rigid tendon, as OpenSim 4.6 computes it (_core.InextensibleTendonForce); false:
+            the maximum isometric force.
+        exponent: p of the objective sum a^p (OpenSim's activation_exponent); p != 2 needs
+            solver="ipopt".
+        solver: "qp" (exact dual active-set solver, p = 2) or "ipopt" (any p >= 1).
+        step_interval: solve every n-th frame of the range (OpenSim's step_interval).
+        activation_bounds: (min, max) per muscle name, replacing muscle_control_bounds(model)
+            for the muscles named (e.g. OpenSim 3.x models whose minimum_activation is 0).
         optimal_force: muscle force per unit activation, f(q, u, lengths, speeds) -> [muscles];
-            default: the maximum isometric force (OpenSim's use_muscle_physiology=false).
+            overrides use_muscle_physiology.
 
     Returns:
         (activations, forces, report): activations/controls and forces [N or N m] per actuator,
-        indexed by time; the report has status, iterations, the joint-torque residual
-        max |R^T F - tau| [N m] and the coordinates the actuators could not balance.
+        indexed by time; the report has status (optimal, infeasible, iteration_limit, failed),
+        iterations, the joint-torque residual max |R^T F + G c - tau| [N m], the KKT error of
+        the quadratic problem (qp solver) and the coordinates the actuators could not balance.
+        If any frame is not optimal, the three frames carry attrs ``failed = True`` and
+        ``failed_frames`` (times) and a warning names the frames and coordinates: results are
+        sealed as failed, never silently wrong.
     """
+    if solver not in SOLVERS:
+        raise ValueError(f"solver must be one of {SOLVERS}, found '{solver}'")
+    if not exponent >= 1.0:
+        raise ValueError(f"exponent must be >= 1, found {exponent}")
+    if exponent != 2.0 and solver == "qp":
+        raise ValueError(f"exponent {exponent} != 2 needs solver='ipopt'")
+    if step_interval < 1:
+        raise ValueError(f"step_interval must be >= 1, found {step_interval}")
     if not isinstance(model, _core.Model):
         model = load_model(model)
     if isinstance(actuators, (str, os.PathLike)):
@@ -208,6 +266,14 @@ def run_static_optimization(
         raise ValueError(f"model '{model.name}': some muscles have no path")
     rows = [paths.names.index(n) for n in muscles]
     F0 = np.array([fmax[n] for n in muscles])
+    physiology = None
+    if use_muscle_physiology and optimal_force is None and muscles:
+        mset = _core.MuscleSet(model)
+        missing = [n for n in muscles if n not in mset.names]
+        if missing:
+            raise ValueError(f"model '{model.name}': no muscle model for {missing}")
+        order = [mset.index(n) for n in muscles]
+        physiology = _core.InextensibleTendonForce(mset)
     spline, idx, frames, src, knots = coordinate_splines(
         model,
         coordinates,
@@ -216,6 +282,7 @@ def run_static_optimization(
         in_degrees=in_degrees,
         return_knots=True,
     )
+    frames = frames[::step_interval]
     # As OpenSim's AnalyzeTool + StaticOptimization: speeds are the q-spline's derivative at the
     # samples; accelerations the derivative of a second quintic spline through those speeds.
     speed_spline = _core.SmoothingSpline(5, knots, np.array([spline(t, 1) for t in knots]), 0.0)
@@ -224,14 +291,24 @@ def run_static_optimization(
         spec = _core.read_external_loads(os.fspath(external_loads))
         loads = _core.ExternalLoads(model, spec, _core.read_storage(spec.resolved_data_file))
     nm, na, nu = len(muscles), len(actuators), model.nu
-    qp = _core.BoundedQP(nu, nm + na)
+    if solver == "qp":
+        qp = _core.BoundedQP(nu, nm + na)
+    else:
+        qp = _core.StaticOptimizationIpopt(nu, nm + na, exponent=exponent)
     w = np.ones(nm + na)
     bounds = muscle_control_bounds(model)
+    for name, b in (activation_bounds or {}).items():
+        if name not in bounds:
+            raise ValueError(f"activation_bounds: '{name}' is not a muscle of model '{model.name}'")
+        if not b[0] <= b[1]:
+            raise ValueError(f"activation_bounds: '{name}' has min {b[0]} > max {b[1]}")
+        bounds[name] = (float(b[0]), float(b[1]))
     lo = np.concatenate([[bounds[n][0] for n in muscles], [a.min_control for a in actuators]])
     hi = np.concatenate([[bounds[n][1] for n in muscles], [a.max_control for a in actuators]])
     q = np.array(model.default_q, dtype=float)
     u = np.zeros(nu)
     qdd = np.zeros(nu)
+    x = np.clip(np.zeros(nm + na), lo, hi)
     acts, forces, report = [], [], []
     names = list(model.coordinate_names)
     for tk in frames:
@@ -239,42 +316,65 @@ def run_static_optimization(
         bf = loads.body_forces(model, q, tk) if loads is not None else None
         tau = model.inverse_dynamics(q, u, qdd, bf)
         R = paths.moment_arms(model, q)[rows]  # (muscles, nu)
-        fopt = (
-            F0
-            if optimal_force is None
-            else np.asarray(
+        if optimal_force is not None:
+            fopt = np.asarray(
                 optimal_force(q, u, paths.lengths(model, q)[rows], paths.speeds(model, q, u)[rows]),
                 float,
             )
-        )
+        elif physiology is not None:
+            lmt = np.full(len(mset.names), 1.0)
+            vmt = np.zeros(len(mset.names))
+            lmt[order] = paths.lengths(model, q)[rows]
+            vmt[order] = paths.speeds(model, q, u)[rows]
+            fopt = physiology.calc(lmt, vmt)[order]
+        else:
+            fopt = F0
         A = np.empty((nu, nm + na))
         A[:, :nm] = R.T * fopt
         for k, a in enumerate(actuators):
             A[:, nm + k] = a.generalized_force(model, q)
-        x, res = qp.solve(A, tau, w, lo, hi)
+        kkt = np.nan
+        if solver == "qp":
+            x, res = qp.solve(A, tau, w, lo, hi)
+            status = str(res.status).split(".")[-1]
+            unmet = [names[i] for i in res.unmet_rows]
+            if status == "optimal":
+                kkt = _kkt_error(A, x, qp.multipliers, lo, hi)
+        else:
+            x, res = qp.solve(A, tau, w, lo, hi, x)
+            status = str(res.status).split(".")[-1]
+            r = np.abs(A @ x - tau)
+            unmet = [] if status == "optimal" else [names[i] for i in np.argsort(-r) if r[i] > 1e-6]
+        if status != "optimal":
+            status, unmet = _classify_failure(A, tau, lo, hi, names, status, unmet)
         resid = A @ x - tau
-        unmet = [names[i] for i in res.unmet_rows]
         acts.append(x)
         forces.append(
             np.concatenate([x[:nm] * fopt, x[nm:] * [a.optimal_force for a in actuators]])
         )
-        report.append(
-            (
-                str(res.status).split(".")[-1],
-                res.iterations,
-                float(np.abs(resid).max()),
-                ", ".join(unmet),
-            )
-        )
+        report.append((status, res.iterations, float(np.abs(resid).max()), kkt, ", ".join(unmet)))
     cols = muscles + [a.name for a in actuators]
     index = pd.Index(frames, name="time")
-    act = pd.DataFrame(np.array(acts), columns=cols, index=index)
-    frc = pd.DataFrame(np.array(forces), columns=cols, index=index)
+    act = pd.DataFrame(np.array(acts).reshape(len(frames), nm + na), columns=cols, index=index)
+    frc = pd.DataFrame(np.array(forces).reshape(len(frames), nm + na), columns=cols, index=index)
     rep = pd.DataFrame(
         report,
-        columns=["status", "iterations", "torque_residual", "unmet_coordinates"],
+        columns=["status", "iterations", "torque_residual", "kkt_error", "unmet_coordinates"],
         index=index,
     )
-    for df in (act, frc):
-        df.attrs.update(source=src, in_degrees=False)
+    bad = rep.index[rep["status"] != "optimal"]
+    for df in (act, frc, rep):
+        df.attrs.update(
+            source=src, in_degrees=False, failed=bool(len(bad)), failed_frames=list(bad)
+        )
+    if len(bad):
+        first = rep.loc[bad[0]]
+        warnings.warn(
+            f"static optimization failed at {len(bad)} of {len(rep)} frames (first t = "
+            f"{bad[0]:.4f} s, {first['status']}); coordinates lacking strength: "
+            f"{first['unmet_coordinates'] or 'none reported'}; results sealed as failed "
+            "(attrs['failed'])",
+            RuntimeWarning,
+            stacklevel=2,
+        )
     return act, frc, rep
