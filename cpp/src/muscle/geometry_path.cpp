@@ -3,10 +3,10 @@
 #include <Simbody.h>
 
 #include <limits>
-
 #include <pugixml.hpp>
 
 #include "neuromech/core/error.hpp"
+#include "neuromech/multibody/dynamics.hpp"
 #include "neuromech/multibody/frame_math.hpp"
 #include "neuromech/multibody/kinematics.hpp"
 #include "neuromech/muscle/path_reader.hpp"
@@ -38,7 +38,8 @@ PathSet::PathSet(const Model& model, const std::vector<PathSpec>& paths,
 }
 
 PathSet::PathSet(const Model& model, const std::vector<PathSpec>& paths,
-                 const std::vector<std::string>& names, const std::vector<WrapObjectSpec>& wrapObjects)
+                 const std::vector<std::string>& names,
+                 const std::vector<WrapObjectSpec>& wrapObjects)
     : names_(names) {
     build(model, paths, wrapObjects, {});
 }
@@ -69,7 +70,8 @@ void PathSet::build(const Model& model, const std::vector<PathSpec>& paths,
                     pt.body = b;
                     found = true;
                 }
-            if (!found) fail(at, " is on body '", s.body, "', which is not in model '", model.name(), "'");
+            if (!found)
+                fail(at, " is on body '", s.body, "', which is not in model '", model.name(), "'");
             if (!s.location.allFinite()) fail(at, " has a non-finite location");
             pt.location = s.location;
             pt.kind = static_cast<int>(s.kind);
@@ -100,11 +102,13 @@ void PathSet::build(const Model& model, const std::vector<PathSpec>& paths,
             if (obj < 0) {
                 for (const auto& [name, type] : unsupported)
                     if (name == ws.wrapObject)
-                        fail(who, " wraps over <", type, "> '", name,
-                             "': unsupported wrap object type (supported: WrapCylinder, WrapSphere, "
-                             "WrapEllipsoid)");
+                        fail(
+                            who, " wraps over <", type, "> '", name,
+                            "': unsupported wrap object type (supported: WrapCylinder, WrapSphere, "
+                            "WrapEllipsoid)");
                 std::string known;
-                for (const WrapObjectSpec& o : wrapObjects) known += (known.empty() ? "" : ", ") + o.name;
+                for (const WrapObjectSpec& o : wrapObjects)
+                    known += (known.empty() ? "" : ", ") + o.name;
                 fail(at, ": no wrap object of that name in model '", model.name(), "' (",
                      known.empty() ? std::string("it has none") : "it has: " + known, ")");
             }
@@ -117,7 +121,8 @@ void PathSet::build(const Model& model, const std::vector<PathSpec>& paths,
             use.method = parseWrapMethod(ws.method, at);
             use.rangeBegin = ws.rangeBegin;
             use.rangeEnd = ws.rangeEnd;
-            const int b = use.rangeBegin < 1 ? 1 : use.rangeBegin, e = use.rangeEnd < 1 ? np : use.rangeEnd;
+            const int b = use.rangeBegin < 1 ? 1 : use.rangeBegin,
+                      e = use.rangeEnd < 1 ? np : use.rangeEnd;
             if (b > np || e > np || b > e)
                 fail(at, ": range (", ws.rangeBegin, ", ", ws.rangeEnd, ") is not within the ", np,
                      " path points (1-based; -1 for the first or last)");
@@ -203,10 +208,11 @@ void PathSet::computeSpeeds(const Model& model, const Data& data,
     }
 }
 
-void PathSet::computeMomentArms(const Model& model, Data& data, Eigen::Ref<Eigen::MatrixXd> R) const {
+void PathSet::computeMomentArms(const Model& model, Data& data,
+                                Eigen::Ref<Eigen::MatrixXd> R) const {
     if (R.rows() != size() || R.cols() != model.nu())
-        fail("moment-arm matrix has shape (", R.rows(), ", ", R.cols(), "); expected (", size(), ", ",
-             model.nu(), ")");
+        fail("moment-arm matrix has shape (", R.rows(), ", ", R.cols(), "); expected (", size(),
+             ", ", model.nu(), ")");
     for (int k = 0; k < size(); ++k) {
         const Path& path = paths_[k];
         gather(model, data, path);
@@ -215,16 +221,18 @@ void PathSet::computeMomentArms(const Model& model, Data& data, Eigen::Ref<Eigen
         // (Delp & Loan 1995; OpenSim GeometryPath::produceForces and MomentArmSolver). Tangent
         // points are fixed on their surface's body; a moving path point adds the work of its
         // motion in its body.
-        data.sbBodyForces.setToZero();
-        Eigen::RowVectorXd row = Eigen::RowVectorXd::Zero(model.nu());
+        // neuromech's own J^T (rigid_body_tree), no Simbody state needed; allocation-free.
+        BodyForces& F = data.bodyForces;
+        F.setZero();
+        auto row = R.row(k);
+        row.setZero();
         auto addForce = [&](const WrappedPathPoint& w, const Eigen::Vector3d& f) {
-            const SimTK::MobilizedBody& mb = model.mobilizedBody(w.body);
-            const SimTK::Vec3 r = mb.getBodyRotation(data.state) * toSimTK(w.local);
-            data.sbBodyForces[mb.getMobilizedBodyIndex()] += SimTK::SpatialVec(r % toSimTK(f), toSimTK(f));
+            addPointForce(model, data, F, w.body, w.local, f);
             if (w.pathPoint < 0) return;
             const Point& pt = path.points[w.pathPoint];
             if (pt.kind != 2) return;
-            const Eigen::Vector3d fb = calcBodyTransform(model, data, pt.body).linear().transpose() * f;
+            const Eigen::Vector3d fb =
+                calcBodyTransform(model, data, pt.body).linear().transpose() * f;
             for (int a = 0; a < 3; ++a)
                 if (pt.axisCoordinate[a] >= 0)
                     row[pt.axisCoordinate[a]] +=
@@ -239,12 +247,13 @@ void PathSet::computeMomentArms(const Model& model, Data& data, Eigen::Ref<Eigen
             addForce(a, d / n);
             addForce(b, -d / n);
         }
-        model.matter().multiplyBySystemJacobianTranspose(data.state, data.sbBodyForces, data.sbTmp);
-        for (int j = 0; j < model.nu(); ++j) R(k, j) = row[j] + data.sbTmp[j];
+        multiplyBySystemJacobianTranspose(model, data, F, data.generalizedForces);
+        row += data.generalizedForces.transpose();
     }
 }
 
-const std::vector<WrappedPathPoint>& PathSet::currentPath(const Model& model, const Data& data, int i) const {
+const std::vector<WrappedPathPoint>& PathSet::currentPath(const Model& model, const Data& data,
+                                                          int i) const {
     if (i < 0 || i >= size()) failIndex("path index ", i, " out of range [0, ", size(), ")");
     gather(model, data, paths_[i]);
     return current_;
