@@ -3,8 +3,11 @@ on the same files and frames in the same run (OpenSim in a subprocess: it bundle
 
     .venv/bin/python bench/bench_tools.py [--trial gait2392|gait10dof18musc] [--repeats 5]
 
-Static optimization here is without muscle physiology (force = activation x max isometric force)
-until the muscle models land; both tools solve the same problem (checked: activations agree).
+Static optimization with muscle physiology (OpenSim's default; --no-physiology: force =
+activation x max isometric force) on both sides; both tools solve the same problem (checked:
+activations agree). neuromech's SO is reported twice: the whole tool call per frame, and the C++
+frame loop alone (inverse dynamics with external loads, 92 moment-arm rows, muscle forces,
+actuator Jacobians, the QP, KKT check), which is the per-frame cost a controller pays.
 """
 
 from __future__ import annotations
@@ -66,7 +69,7 @@ setup = f'''<?xml version="1.0" encoding="UTF-8" ?>
  <AnalysisSet name="Analyses"><objects><StaticOptimization name="StaticOptimization">
   <on>true</on><start_time>{a["t0"]}</start_time><end_time>{a["t1"]}</end_time><step_interval>1</step_interval>
   <use_model_force_set>true</use_model_force_set><activation_exponent>2</activation_exponent>
-  <use_muscle_physiology>false</use_muscle_physiology>
+  <use_muscle_physiology>{a["physiology"]}</use_muscle_physiology>
  </StaticOptimization></objects></AnalysisSet>
  <external_loads_file>{a["loads"]}</external_loads_file><coordinates_file>{a["coords"]}</coordinates_file>
  <lowpass_cutoff_frequency_for_coordinates>6</lowpass_cutoff_frequency_for_coordinates>
@@ -84,6 +87,7 @@ def main() -> int:
     )
     p.add_argument("--trial", choices=sorted(TRIALS), default="gait2392")
     p.add_argument("--repeats", type=int, default=5)
+    p.add_argument("--no-physiology", action="store_true", help="SO without muscle physiology")
     args = p.parse_args()
     from neuromech import io
     from neuromech.tools import read_actuators, run_inverse_dynamics, run_static_optimization
@@ -100,7 +104,8 @@ def main() -> int:
         f"load average {os.getloadavg()[0]:.2f}"
     )
     tmp = Path(tempfile.mkdtemp())
-    ours_id, ours_so = [], []
+    ours_id, ours_so, ours_loop = [], [], []
+    physiology = not args.no_physiology
     for _ in range(args.repeats):
         t = time.perf_counter()
         tau = run_inverse_dynamics(
@@ -119,15 +124,25 @@ def main() -> int:
             actuators=read_actuators(files["actuators"]),
             lowpass_hz=6.0,
             time_range=(tr["t0"], tr["t1"]),
+            use_muscle_physiology=physiology,
         )
         ours_so.append(time.perf_counter() - t)
+        ours_loop.append(rep.attrs["solve_seconds"])
     n_id, n_so = len(tau), len(act)
     r = subprocess.run(
         [
             sys.executable,
             "-c",
             OPENSIM,
-            json.dumps({**files, "t0": tr["t0"], "t1": tr["t1"], "out": str(tmp)}),
+            json.dumps(
+                {
+                    **files,
+                    "t0": tr["t0"],
+                    "t1": tr["t1"],
+                    "out": str(tmp),
+                    "physiology": "true" if physiology else "false",
+                }
+            ),
         ],
         capture_output=True,
         text=True,
@@ -148,17 +163,19 @@ def main() -> int:
     for name, frames, ours, theirs in (
         ("inverse dynamics", n_id, ours_id, os_times["id_s"]),
         ("static optimization", n_so, ours_so, os_times["so_s"]),
+        ("  SO C++ frame loop", n_so, ours_loop, os_times["so_s"]),
     ):
         o = 1e3 * float(np.median(ours)) / frames
         t = 1e3 * theirs / frames
-        print(f"{name:28s}{frames:8d}{o:22.3f}{t:20.3f}{t / o:8.1f}")
+        print(f"{name:28s}{frames:8d}{o:22.4f}{t:20.3f}{t / o:8.0f}")
     print(
         f"\nneuromech: median of {args.repeats} runs of the whole tool call (file reading, filtering, splines, "
         "per-frame solves) divided by frames; OpenSim: one run of its tool (InverseDynamicsTool; AnalyzeTool "
         "with StaticOptimization), wall time divided by frames, model loading excluded for ID, included in SO."
     )
     print(
-        f"max |activation difference| vs OpenSim on {n} frames: {diff:.2e}; all frames optimal: "
+        f"physiology {physiology}; max |activation difference| vs OpenSim on {n} frames: "
+        f"{diff:.2e}; all frames optimal: "
         f"{bool((rep['status'] == 'optimal').all())}"
     )
     return 0

@@ -4,14 +4,30 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <chrono>
+#include <optional>
+#include <tuple>
 #include <vector>
 
+#include "neuromech/contact/external_loads.hpp"
 #include "neuromech/muscle/inextensible_tendon_force.hpp"
 #include "neuromech/muscle/muscle_equilibrium.hpp"
 #include "neuromech/optim/static_optimization_ipopt.hpp"
+#include "neuromech/optim/static_optimization_trial.hpp"
+#include "py_model.hpp"
 
 namespace py = pybind11;
 using namespace neuromech;
+using neuromech::py_bindings::PyModel;
+
+namespace {
+// Keeps the Python model and path set alive with the C++ trial that refers to them.
+struct PyTrial {
+    py::object modelRef, pathsRef;
+    std::unique_ptr<Data> data;
+    std::unique_ptr<StaticOptimizationTrial> trial;
+};
+}  // namespace
 
 void bindStaticOptimization(py::module_& m) {
     py::class_<InextensibleTendonForce>(m, "InextensibleTendonForce", R"doc(
@@ -79,4 +95,129 @@ overrides the muscles' actuation with a * this force).)doc")
             },
             py::arg("A"), py::arg("b"), py::arg("w"), py::arg("lo"), py::arg("hi"), py::arg("x0"),
             "Returns (x, result); x0 is the starting point.");
+
+    py::class_<PyTrial>(m, "StaticOptimizationTrial", R"doc(
+Static optimization of a whole trial in C++ (exponent 2, BoundedQP warm started frame to frame):
+per frame inverse dynamics with external loads, moment arms, muscle force per unit activation
+(maximum isometric force, or OpenSim's rigid-tendon active force with physiology) and the
+actuators' generalized forces; allocation-free per frame. Used by
+neuromech.tools.run_static_optimization.)doc")
+        .def(py::init([](py::object model, py::object paths, std::vector<int> pathRows,
+                         Eigen::VectorXd fmax, py::object muscles, std::vector<int> muscleIndices,
+                         py::list actuators, Eigen::VectorXd lo, Eigen::VectorXd hi) {
+                 PyModel& pm = model.cast<PyModel&>();
+                 const PathSet& ps = paths.cast<const PathSet&>();
+                 std::optional<InextensibleTendonForce> phys;
+                 if (!muscles.is_none()) {
+                     const MuscleSet& ms = muscles.cast<const MuscleSet&>();
+                     std::vector<MuscleSpec> specs;
+                     for (int i : muscleIndices) specs.push_back(ms.spec(i));
+                     phys.emplace(specs);
+                 }
+                 std::vector<SOActuatorSpec> acts;
+                 for (py::handle h : actuators) {
+                     py::dict d = h.cast<py::dict>();
+                     SOActuatorSpec a;
+                     const std::string kind = d["kind"].cast<std::string>();
+                     a.kind = kind == "CoordinateActuator" ? SOActuatorSpec::Kind::Coordinate
+                              : kind == "PointActuator"    ? SOActuatorSpec::Kind::Point
+                              : kind == "TorqueActuator"
+                                  ? SOActuatorSpec::Kind::Torque
+                                  : (fail("unknown actuator kind '", kind, "'"),
+                                     SOActuatorSpec::Kind::Coordinate);
+                     a.optimalForce = d["optimal_force"].cast<double>();
+                     a.coordinate = d["coordinate"].cast<int>();
+                     a.body = d["body"].cast<int>();
+                     a.bodyB = d["body_b"].cast<int>();
+                     a.point = d["point"].cast<Eigen::Vector3d>();
+                     a.direction = d["direction"].cast<Eigen::Vector3d>();
+                     a.pointIsGlobal = d["point_is_global"].cast<bool>();
+                     a.forceIsGlobal = d["force_is_global"].cast<bool>();
+                     acts.push_back(a);
+                 }
+                 auto p = std::make_unique<PyTrial>();
+                 p->modelRef = model;
+                 p->pathsRef = paths;
+                 p->data = std::make_unique<Data>(pm.M());
+                 p->trial = std::make_unique<StaticOptimizationTrial>(
+                     pm.M(), ps, std::move(pathRows), std::move(fmax), std::move(phys),
+                     std::move(acts), std::move(lo), std::move(hi));
+                 return p;
+             }),
+             py::arg("model"), py::arg("paths"), py::arg("path_rows"),
+             py::arg("max_isometric_forces"), py::arg("muscles"), py::arg("muscle_indices"),
+             py::arg("actuators"), py::arg("lower"), py::arg("upper"),
+             "muscles: a MuscleSet for physiology (muscle_indices: its index of each SO muscle) or "
+             "None; "
+             "actuators: dicts with kind, optimal_force, coordinate (u index), body, body_b (body "
+             "indices, -1 none), point, direction, point_is_global, force_is_global.")
+        .def(
+            "solve",
+            [](PyTrial& p, const Eigen::VectorXd& times, const Eigen::MatrixXd& Q,
+               const Eigen::MatrixXd& U, const Eigen::MatrixXd& QDD, py::object loads) {
+                const int F = static_cast<int>(times.size());
+                const Model& model = p.modelRef.cast<PyModel&>().M();
+                const int n = p.trial->numMuscles() + p.trial->numActuators();
+                if (Q.rows() != F || U.rows() != F || QDD.rows() != F || Q.cols() != model.nq() ||
+                    U.cols() != model.nu() || QDD.cols() != model.nu())
+                    fail("StaticOptimizationTrial.solve: Q, U, QDD must be (", F,
+                         ", nq/nu); found (", Q.rows(), ", ", Q.cols(), "), (", U.rows(), ", ",
+                         U.cols(), "), (", QDD.rows(), ", ", QDD.cols(), ")");
+                const ExternalLoads* el =
+                    loads.is_none() ? nullptr : &loads.cast<const ExternalLoads&>();
+                Eigen::MatrixXd X(F, n), Fo(F, n);
+                Eigen::VectorXi status(F), iters(F);
+                Eigen::VectorXd resid(F), kkt(F);
+                py::dict failed;
+                std::vector<std::tuple<int, Eigen::MatrixXd, Eigen::VectorXd>> bad;
+                double seconds = 0;
+                {
+                    py::gil_scoped_release release;
+                    Eigen::VectorXd x = Eigen::VectorXd::Zero(n), f(n), q(model.nq()),
+                                    u(model.nu()), qdd(model.nu());
+                    BodyForces ext = BodyForces::Zero(model.numBodies(), 6);
+                    const auto t0 = std::chrono::steady_clock::now();
+                    for (int k = 0; k < F; ++k) {
+                        q = Q.row(k).transpose();
+                        u = U.row(k).transpose();
+                        qdd = QDD.row(k).transpose();
+                        if (el) {
+                            setPosition(model, *p.data, q);
+                            ext.setZero();
+                            el->addBodyForces(model, *p.data, times[k], ext);
+                        }
+                        SOFrameReport r =
+                            p.trial->solveFrame(*p.data, q, u, qdd, el ? &ext : nullptr, x, f);
+                        X.row(k) = x.transpose();
+                        Fo.row(k) = f.transpose();
+                        status[k] = static_cast<int>(r.status);
+                        iters[k] = r.iterations;
+                        resid[k] = r.torqueResidual;
+                        kkt[k] = r.kktError;
+                        if (r.status != BoundedQPResult::Status::Optimal)
+                            bad.emplace_back(k, p.trial->A(), p.trial->tau());
+                    }
+                    seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
+                                  .count();
+                }
+                for (auto& [k, A, tau] : bad) failed[py::int_(k)] = py::make_tuple(A, tau);
+                py::dict out;
+                out["x"] = X;
+                out["forces"] = Fo;
+                out["status"] = status;
+                out["iterations"] = iters;
+                out["torque_residual"] = resid;
+                out["kkt_error"] = kkt;
+                out["failed"] = failed;
+                out["seconds"] = seconds;
+                return out;
+            },
+            py::arg("times"), py::arg("q"), py::arg("u"), py::arg("qdd"),
+            py::arg("external_loads") = py::none(),
+            "Solves every frame (rows of q [F x nq], u, qdd [F x nu] at times [F]). Returns a "
+            "dict: x and "
+            "forces [F x n], status (0 optimal, 1 infeasible, 2 iteration limit), iterations, "
+            "torque_residual, kkt_error [F], failed {frame: (A, tau)} and seconds (C++ wall time "
+            "of "
+            "the frame loop, external loads included).");
 }

@@ -7,7 +7,7 @@ import numpy
 import numpy.typing
 import typing
 muscle_curves: typing.Any  # submodule of curve functions (see neuromech._core.muscle_curves.__doc__)
-__all__: list[str] = ['BodySpec', 'BoundedQP', 'BoundedQPResult', 'CoordinateSpec', 'EQUILIBRIUM_STATUS', 'ExternalForceSpec', 'ExternalLoads', 'ExternalLoadsSpec', 'InextensibleTendonForce', 'InverseKinematicsReport', 'InverseKinematicsSolver', 'IpoptSOResult', 'IpoptSOStatus', 'JointSpec', 'MarkerSpec', 'MarkerTable', 'Model', 'ModelSpec', 'MuscleSet', 'NaturalCubicSpline', 'PathSet', 'QPStatus', 'RawElementSpec', 'SmoothingSpline', 'StaticOptimizationIpopt', 'TimeSeriesTable', 'muscle_curves', 'read_external_loads', 'read_osim', 'read_osim_string', 'read_storage', 'read_storage_string', 'read_trc', 'read_trc_string', 'write_storage', 'write_trc']
+__all__: list[str] = ['BodySpec', 'BoundedQP', 'BoundedQPResult', 'CoordinateSpec', 'EQUILIBRIUM_STATUS', 'ExternalForceSpec', 'ExternalLoads', 'ExternalLoadsSpec', 'InextensibleTendonForce', 'InverseKinematicsReport', 'InverseKinematicsSolver', 'IpoptSOResult', 'IpoptSOStatus', 'JointSpec', 'MarkerSpec', 'MarkerTable', 'Model', 'ModelSpec', 'MuscleSet', 'NaturalCubicSpline', 'PathSet', 'QPStatus', 'RawElementSpec', 'SmoothingSpline', 'StaticOptimizationIpopt', 'StaticOptimizationTrial', 'TimeSeriesTable', 'muscle_curves', 'read_external_loads', 'read_osim', 'read_osim_string', 'read_storage', 'read_storage_string', 'read_trc', 'read_trc_string', 'write_storage', 'write_trc']
 class NaturalCubicSpline:
     """
     Interpolating natural cubic spline of several columns.
@@ -793,6 +793,22 @@ class StaticOptimizationIpopt:
     def solve(self, A: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], b: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], w: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], lo: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], hi: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], x0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], IpoptSOResult]:
         """
         Returns (x, result); x0 is the starting point.
+        """
+class StaticOptimizationTrial:
+    """
+    Static optimization of a whole trial in C++ (exponent 2, BoundedQP warm started frame to frame):
+    per frame inverse dynamics with external loads, moment arms, muscle force per unit activation
+    (maximum isometric force, or OpenSim's rigid-tendon active force with physiology) and the
+    actuators' generalized forces; allocation-free per frame. Used by
+    neuromech.tools.run_static_optimization.
+    """
+    def __init__(self, model: typing.Any, paths: typing.Any, path_rows: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], max_isometric_forces: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], muscles: typing.Any, muscle_indices: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], actuators: list, lower: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], upper: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> None:
+        """
+        muscles: a MuscleSet for physiology (muscle_indices: its index of each SO muscle) or None; actuators: dicts with kind, optimal_force, coordinate (u index), body, body_b (body indices, -1 none), point, direction, point_is_global, force_is_global.
+        """
+    def solve(self, times: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], u: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], qdd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], external_loads: typing.Any = None) -> dict:
+        """
+        Solves every frame (rows of q [F x nq], u, qdd [F x nu] at times [F]). Returns a dict: x and forces [F x n], status (0 optimal, 1 infeasible, 2 iteration limit), iterations, torque_residual, kkt_error [F], failed {frame: (A, tau)} and seconds (C++ wall time of the frame loop, external loads included).
         """
 def _bench_multibody(model: typing.Any, q_matrix: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], u_matrix: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], repeats: typing.SupportsInt | typing.SupportsIndex, qdd_matrix: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"] | None = None, station_body: str = 'calcn_r', keep_samples: bool = False) -> dict:
     """

@@ -56,9 +56,9 @@ BoundedQPResult BoundedQP::solve(const Eigen::Ref<const Eigen::MatrixXd>& A,
         rhs_.noalias() = b - A * x;  // dual gradient
         if (rhs_.cwiseAbs().maxCoeff() <= tol) break;
         // Semismooth Newton step on the dual: (A_F W_F^-1 A_F^T) d = b - A x.
-        S_.setZero();
+        S_.setZero();  // lower triangle only: LDLT reads the lower triangle
         for (int i = 0; i < n_; ++i)
-            if (state_[i] == 0) S_.noalias() += winv_[i] * A.col(i) * A.col(i).transpose();
+            if (state_[i] == 0) S_.selfadjointView<Eigen::Lower>().rankUpdate(A.col(i), winv_[i]);
         const double ridge = 1e-12 * (1.0 + S_.diagonal().cwiseAbs().maxCoeff());
         for (int k = 0; k < m_; ++k) S_(k, k) += ridge;
         ldlt_.compute(S_);

@@ -192,6 +192,25 @@ def _kkt_error(A, x, lam, lo, hi, tol=1e-9):
     return max(err, np.maximum(-mu[at_hi & ~at_lo], 0.0).max(initial=0.0))
 
 
+def _actuator_spec(model: _core.Model, a: Actuator) -> dict:
+    """The C++ StaticOptimizationTrial's description of an actuator."""
+
+    def body(name: str) -> int:
+        return -1 if name in ("", "ground") else model.body_index(name)
+
+    return dict(
+        kind=a.kind,
+        optimal_force=a.optimal_force,
+        coordinate=model.coordinate_index(a.coordinate) if a.kind == "CoordinateActuator" else -1,
+        body=body(a.body) if a.kind != "CoordinateActuator" else -1,
+        body_b=body(a.body_b) if a.kind == "TorqueActuator" else -1,
+        point=np.zeros(3) if a.point is None else np.asarray(a.point, float),
+        direction=np.zeros(3) if a.direction is None else np.asarray(a.direction, float),
+        point_is_global=a.point_is_global,
+        force_is_global=a.force_is_global,
+    )
+
+
 def _classify_failure(A, tau, lo, hi, names, status, unmet):
     """A frame the solver did not solve: the bounded least-squares problem min |A x - tau| over
     the bounds certifies infeasibility (a positive minimum) and names the coordinates whose
@@ -311,48 +330,94 @@ def run_static_optimization(
     x = np.clip(np.zeros(nm + na), lo, hi)
     acts, forces, report = [], [], []
     names = list(model.coordinate_names)
-    for tk in frames:
-        q[idx], u[idx], qdd[idx] = spline(tk, 0), spline(tk, 1), speed_spline(tk, 1)
-        bf = loads.body_forces(model, q, tk) if loads is not None else None
-        tau = model.inverse_dynamics(q, u, qdd, bf)
-        R = paths.moment_arms(model, q)[rows]  # (muscles, nu)
-        if optimal_force is not None:
-            fopt = np.asarray(
-                optimal_force(q, u, paths.lengths(model, q)[rows], paths.speeds(model, q, u)[rows]),
-                float,
-            )
-        elif physiology is not None:
-            lmt = np.full(len(mset.names), 1.0)
-            vmt = np.zeros(len(mset.names))
-            lmt[order] = paths.lengths(model, q)[rows]
-            vmt[order] = paths.speeds(model, q, u)[rows]
-            fopt = physiology.calc(lmt, vmt)[order]
-        else:
-            fopt = F0
-        A = np.empty((nu, nm + na))
-        A[:, :nm] = R.T * fopt
-        for k, a in enumerate(actuators):
-            A[:, nm + k] = a.generalized_force(model, q)
-        kkt = np.nan
-        if solver == "qp":
-            x, res = qp.solve(A, tau, w, lo, hi)
-            status = str(res.status).split(".")[-1]
-            unmet = [names[i] for i in res.unmet_rows]
-            if status == "optimal":
-                kkt = _kkt_error(A, x, qp.multipliers, lo, hi)
-        else:
-            x, res = qp.solve(A, tau, w, lo, hi, x)
-            status = str(res.status).split(".")[-1]
-            r = np.abs(A @ x - tau)
-            unmet = [] if status == "optimal" else [names[i] for i in np.argsort(-r) if r[i] > 1e-6]
-        if status != "optimal":
-            status, unmet = _classify_failure(A, tau, lo, hi, names, status, unmet)
-        resid = A @ x - tau
-        acts.append(x)
-        forces.append(
-            np.concatenate([x[:nm] * fopt, x[nm:] * [a.optimal_force for a in actuators]])
+    seconds = np.nan
+    if solver == "qp" and optimal_force is None:
+        # The whole trial in C++ (StaticOptimizationTrial), allocation-free per frame.
+        nf = len(frames)
+        Q = np.tile(q, (nf, 1))
+        U = np.zeros((nf, nu))
+        QDD = np.zeros((nf, nu))
+        for k, tk in enumerate(frames):
+            Q[k, idx], U[k, idx], QDD[k, idx] = spline(tk, 0), spline(tk, 1), speed_spline(tk, 1)
+        trial = _core.StaticOptimizationTrial(
+            model,
+            paths,
+            rows,
+            F0,
+            mset if physiology is not None else None,
+            order if physiology is not None else [],
+            [_actuator_spec(model, a) for a in actuators],
+            lo,
+            hi,
         )
-        report.append((status, res.iterations, float(np.abs(resid).max()), kkt, ", ".join(unmet)))
+        out = trial.solve(np.asarray(frames, float), Q, U, QDD, loads)
+        seconds = out["seconds"]
+        labels = np.array(["optimal", "infeasible", "iteration_limit"])[out["status"]]
+        for k in range(nf):
+            status, unmet = str(labels[k]), []
+            if status != "optimal":
+                A, tau = out["failed"][k]
+                status, unmet = _classify_failure(A, tau, lo, hi, names, status, unmet)
+            kkt = out["kkt_error"][k] if status == "optimal" else np.nan
+            report.append(
+                (
+                    status,
+                    int(out["iterations"][k]),
+                    float(out["torque_residual"][k]),
+                    kkt,
+                    ", ".join(unmet),
+                )
+            )
+        acts, forces = list(out["x"]), list(out["forces"])
+    else:
+        for tk in frames:
+            q[idx], u[idx], qdd[idx] = spline(tk, 0), spline(tk, 1), speed_spline(tk, 1)
+            bf = loads.body_forces(model, q, tk) if loads is not None else None
+            tau = model.inverse_dynamics(q, u, qdd, bf)
+            R = paths.moment_arms(model, q)[rows]  # (muscles, nu)
+            if optimal_force is not None:
+                fopt = np.asarray(
+                    optimal_force(
+                        q, u, paths.lengths(model, q)[rows], paths.speeds(model, q, u)[rows]
+                    ),
+                    float,
+                )
+            elif physiology is not None:
+                lmt = np.full(len(mset.names), 1.0)
+                vmt = np.zeros(len(mset.names))
+                lmt[order] = paths.lengths(model, q)[rows]
+                vmt[order] = paths.speeds(model, q, u)[rows]
+                fopt = physiology.calc(lmt, vmt)[order]
+            else:
+                fopt = F0
+            A = np.empty((nu, nm + na))
+            A[:, :nm] = R.T * fopt
+            for k, a in enumerate(actuators):
+                A[:, nm + k] = a.generalized_force(model, q)
+            kkt = np.nan
+            if solver == "qp":
+                x, res = qp.solve(A, tau, w, lo, hi)
+                status = str(res.status).split(".")[-1]
+                unmet = [names[i] for i in res.unmet_rows]
+                if status == "optimal":
+                    kkt = _kkt_error(A, x, qp.multipliers, lo, hi)
+            else:
+                x, res = qp.solve(A, tau, w, lo, hi, x)
+                status = str(res.status).split(".")[-1]
+                r = np.abs(A @ x - tau)
+                unmet = (
+                    [] if status == "optimal" else [names[i] for i in np.argsort(-r) if r[i] > 1e-6]
+                )
+            if status != "optimal":
+                status, unmet = _classify_failure(A, tau, lo, hi, names, status, unmet)
+            resid = A @ x - tau
+            acts.append(x)
+            forces.append(
+                np.concatenate([x[:nm] * fopt, x[nm:] * [a.optimal_force for a in actuators]])
+            )
+            report.append(
+                (status, res.iterations, float(np.abs(resid).max()), kkt, ", ".join(unmet))
+            )
     cols = muscles + [a.name for a in actuators]
     index = pd.Index(frames, name="time")
     act = pd.DataFrame(np.array(acts).reshape(len(frames), nm + na), columns=cols, index=index)
@@ -362,6 +427,7 @@ def run_static_optimization(
         columns=["status", "iterations", "torque_residual", "kkt_error", "unmet_coordinates"],
         index=index,
     )
+    rep.attrs["solve_seconds"] = seconds
     bad = rep.index[rep["status"] != "optimal"]
     for df in (act, frc, rep):
         df.attrs.update(

@@ -1,0 +1,90 @@
+#pragma once
+/// @file static_optimization_trial.hpp
+/// Static optimization of whole trials in C++ (Crowninshield & Brand 1981; OpenSim's
+/// StaticOptimization with activation_exponent 2): per frame, inverse dynamics with external
+/// loads gives tau; the paths' moment arms R(q) and each muscle's force per unit activation f
+/// (maximum isometric force, or with muscle physiology OpenSim's rigid-tendon active force,
+/// InextensibleTendonForce) and the reserve/residual actuators' generalized forces G(q) make
+/// A = [R^T diag(f), G]; BoundedQP solves min 1/2 |x|^2, A x = tau, lo <= x <= hi exactly, warm
+/// started from the previous frame. Sized once; solveFrame allocates nothing.
+// Crowninshield RD, Brand RA (1981) J Biomech 14:793-801.
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "neuromech/multibody/data.hpp"
+#include "neuromech/multibody/model.hpp"
+#include "neuromech/muscle/geometry_path.hpp"
+#include "neuromech/muscle/inextensible_tendon_force.hpp"
+#include "neuromech/optim/bounded_qp.hpp"
+
+namespace neuromech {
+
+/// A reserve or residual actuator (OpenSim CoordinateActuator, PointActuator, TorqueActuator):
+/// its generalized force per unit control at pose q.
+struct SOActuatorSpec {
+    enum class Kind { Coordinate, Point, Torque };
+    Kind kind = Kind::Coordinate;
+    double optimalForce = 1.0;  ///< [N m], [N] or [N m] per unit control
+    int coordinate = -1;        ///< Coordinate: u index
+    int body = -1;              ///< Point: the body; Torque: body A (model body indices)
+    int bodyB = -1;             ///< Torque: body B (-1 or 0 = ground: none)
+    Eigen::Vector3d point = Eigen::Vector3d::Zero();      ///< Point: application point [m]
+    Eigen::Vector3d direction = Eigen::Vector3d::Zero();  ///< Point: force; Torque: axis
+    bool pointIsGlobal = false;                           ///< point in ground (else in the body)
+    bool forceIsGlobal = true;  ///< direction/axis in ground (else in the body / body A)
+};
+
+/// What one frame did.
+struct SOFrameReport {
+    BoundedQPResult::Status status = BoundedQPResult::Status::Optimal;
+    int iterations = 0;
+    double torqueResidual = 0.0;  ///< max |A x - tau| [N m or N]
+    double kktError = 0.0;        ///< largest KKT violation (stationarity, multiplier signs)
+};
+
+/// Static optimization of a model's muscles and actuators, one frame at a time.
+class StaticOptimizationTrial {
+  public:
+    /// pathRows[j]: the PathSet index of muscle j; maxIsometricForce [muscles]; physiology:
+    /// force per unit activation of the muscles in the same order (none: the maximum isometric
+    /// force); lo/hi: bounds of (a, c) [muscles + actuators]. Keeps references to model and paths.
+    StaticOptimizationTrial(const Model& model, const PathSet& paths, std::vector<int> pathRows,
+                            Eigen::VectorXd maxIsometricForce,
+                            std::optional<InextensibleTendonForce> physiology,
+                            std::vector<SOActuatorSpec> actuators, Eigen::VectorXd lo,
+                            Eigen::VectorXd hi);
+
+    int numMuscles() const { return nm_; }
+    int numActuators() const { return na_; }
+    /// One frame at (q, u, qdd) with external body forces (may be null): x = (a, c) out [n] (the
+    /// previous frame's multipliers are the warm start); force = (a f, c F_opt) out [n].
+    /// Allocation-free.
+    SOFrameReport solveFrame(Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
+                             const Eigen::Ref<const Eigen::VectorXd>& u,
+                             const Eigen::Ref<const Eigen::VectorXd>& qdd,
+                             const BodyForces* external, Eigen::Ref<Eigen::VectorXd> x,
+                             Eigen::Ref<Eigen::VectorXd> force);
+    /// The last frame's constraint matrix A [nu x n], right-hand side tau [nu] and bounds.
+    const Eigen::MatrixXd& A() const { return A_; }
+    const Eigen::VectorXd& tau() const { return tau_; }
+    const Eigen::VectorXd& lower() const { return lo_; }
+    const Eigen::VectorXd& upper() const { return hi_; }
+    const BoundedQP& qp() const { return qp_; }
+
+  private:
+    const Model& model_;
+    const PathSet& paths_;
+    std::vector<int> rows_;
+    Eigen::VectorXd fmax_;
+    std::optional<InextensibleTendonForce> physiology_;
+    std::vector<SOActuatorSpec> actuators_;
+    Eigen::VectorXd lo_, hi_;
+    int nu_, nm_, na_;
+    BoundedQP qp_;
+    Eigen::MatrixXd R_, A_;
+    Eigen::VectorXd lengths_, speeds_, lm_, vm_, fopt_, tau_, w_, r_, mu_;
+};
+
+}  // namespace neuromech

@@ -1,0 +1,140 @@
+#include "neuromech/optim/static_optimization_trial.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "neuromech/core/error.hpp"
+#include "neuromech/multibody/dynamics.hpp"
+#include "neuromech/multibody/kinematics.hpp"
+
+namespace neuromech {
+
+StaticOptimizationTrial::StaticOptimizationTrial(const Model& model, const PathSet& paths,
+                                                 std::vector<int> pathRows,
+                                                 Eigen::VectorXd maxIsometricForce,
+                                                 std::optional<InextensibleTendonForce> physiology,
+                                                 std::vector<SOActuatorSpec> actuators,
+                                                 Eigen::VectorXd lo, Eigen::VectorXd hi)
+    : model_(model),
+      paths_(paths),
+      rows_(std::move(pathRows)),
+      fmax_(std::move(maxIsometricForce)),
+      physiology_(std::move(physiology)),
+      actuators_(std::move(actuators)),
+      lo_(std::move(lo)),
+      hi_(std::move(hi)),
+      nu_(model.nu()),
+      nm_(static_cast<int>(rows_.size())),
+      na_(static_cast<int>(actuators_.size())),
+      qp_(model.nu(), nm_ + na_) {
+    const int n = nm_ + na_;
+    if (n == 0) fail("static optimization: no muscles and no actuators");
+    checkSize("maximum isometric forces", fmax_.size(), nm_);
+    checkSize("lower bounds", lo_.size(), n);
+    checkSize("upper bounds", hi_.size(), n);
+    for (int r : rows_)
+        if (r < 0 || r >= paths.size())
+            failIndex("path row ", r, " out of range [0, ", paths.size(), ")");
+    if (physiology_ && physiology_->size() != nm_)
+        fail("static optimization: physiology has ", physiology_->size(), " muscles, expected ",
+             nm_);
+    for (const SOActuatorSpec& a : actuators_) {
+        if (a.kind == SOActuatorSpec::Kind::Coordinate && (a.coordinate < 0 || a.coordinate >= nu_))
+            failIndex("actuator coordinate ", a.coordinate, " out of range [0, ", nu_, ")");
+        if (a.kind != SOActuatorSpec::Kind::Coordinate &&
+            (a.body < 0 || a.body >= model.numBodies()))
+            failIndex("actuator body ", a.body, " out of range [0, ", model.numBodies(), ")");
+    }
+    R_.setZero(paths.size(), nu_);
+    A_.setZero(nu_, n);
+    lengths_.setZero(paths.size());
+    speeds_.setZero(paths.size());
+    lm_.setZero(nm_);
+    vm_.setZero(nm_);
+    fopt_ = fmax_;
+    tau_.setZero(nu_);
+    w_.setOnes(n);
+    r_.setZero(nu_);
+    mu_.setZero(n);
+}
+
+SOFrameReport StaticOptimizationTrial::solveFrame(
+    Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
+    const Eigen::Ref<const Eigen::VectorXd>& u, const Eigen::Ref<const Eigen::VectorXd>& qdd,
+    const BodyForces* external, Eigen::Ref<Eigen::VectorXd> x, Eigen::Ref<Eigen::VectorXd> force) {
+    const int n = nm_ + na_;
+    checkSize("x", x.size(), n);
+    checkSize("force", force.size(), n);
+    setState(model_, data, q, u);
+    computeInverseDynamics(model_, data, qdd, external);
+    tau_ = data.tau;
+    paths_.computeMomentArms(model_, data, R_);
+    if (physiology_) {
+        paths_.computeLengths(model_, data, lengths_);
+        // v = dl/dt = -R u (R = -dl/du); the path geometry is not walked again.
+        if (model_.nq() == nu_)
+            speeds_.noalias() = -R_ * u;
+        else
+            paths_.computeSpeeds(model_, data, speeds_);
+        for (int j = 0; j < nm_; ++j) {
+            lm_[j] = lengths_[rows_[j]];
+            vm_[j] = speeds_[rows_[j]];
+        }
+        physiology_->calc(lm_, vm_, fopt_);
+    }
+    for (int j = 0; j < nm_; ++j) A_.col(j) = R_.row(rows_[j]).transpose() * fopt_[j];
+    for (int k = 0; k < na_; ++k) {
+        const SOActuatorSpec& a = actuators_[k];
+        auto col = A_.col(nm_ + k);
+        if (a.kind == SOActuatorSpec::Kind::Coordinate) {
+            col.setZero();
+            col[a.coordinate] = a.optimalForce;
+            continue;
+        }
+        BodyForces& F = data.bodyForces;
+        F.setZero();
+        const Eigen::Isometry3d X = calcBodyTransform(model_, data, a.body);
+        const Eigen::Vector3d dir =
+            a.forceIsGlobal ? a.direction : Eigen::Vector3d(X.linear() * a.direction);
+        if (a.kind == SOActuatorSpec::Kind::Point) {
+            const Eigen::Vector3d p =
+                a.pointIsGlobal
+                    ? Eigen::Vector3d(X.linear().transpose() * (a.point - X.translation()))
+                    : a.point;
+            addPointForce(model_, data, F, a.body, p, a.optimalForce * dir);
+        } else {
+            addPointForce(model_, data, F, a.body, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+                          a.optimalForce * dir);
+            if (a.bodyB > 0)
+                addPointForce(model_, data, F, a.bodyB, Eigen::Vector3d::Zero(),
+                              Eigen::Vector3d::Zero(), -a.optimalForce * dir);
+        }
+        multiplyBySystemJacobianTranspose(model_, data, F, data.generalizedForces);
+        col = data.generalizedForces;
+    }
+    SOFrameReport rep;
+    const BoundedQPResult res = qp_.solve(A_, tau_, w_, lo_, hi_, x);
+    rep.status = res.status;
+    rep.iterations = res.iterations;
+    r_.noalias() = A_ * x - tau_;
+    rep.torqueResidual = r_.cwiseAbs().maxCoeff();
+    // KKT of min 1/2 |x|^2: mu = A^T lambda - x is 0 on the free set, <= 0 at a lower bound,
+    // >= 0 at an upper bound.
+    mu_.noalias() = A_.transpose() * qp_.lambda();
+    mu_ -= x;
+    double kkt = 0.0;
+    constexpr double tol = 1e-9;
+    for (int i = 0; i < n; ++i) {
+        const bool atLo = x[i] <= lo_[i] + tol, atHi = x[i] >= hi_[i] - tol;
+        if (atLo && atHi) continue;
+        kkt = std::max(kkt, atLo   ? std::max(mu_[i], 0.0)
+                            : atHi ? std::max(-mu_[i], 0.0)
+                                   : std::abs(mu_[i]));
+    }
+    rep.kktError = kkt;
+    force.head(nm_) = x.head(nm_).cwiseProduct(fopt_);
+    for (int k = 0; k < na_; ++k) force[nm_ + k] = x[nm_ + k] * actuators_[k].optimalForce;
+    return rep;
+}
+
+}  // namespace neuromech
