@@ -168,6 +168,12 @@ def main() -> int:
         o = 1e3 * float(np.median(ours)) / frames
         t = 1e3 * theirs / frames
         print(f"{name:28s}{frames:8d}{o:22.4f}{t:20.3f}{t / o:8.0f}")
+    loop_us = 1e6 * np.array(ours_loop) / n_so
+    print(
+        f"SO C++ frame loop per frame: median {np.median(loop_us):.1f} us, min {loop_us.min():.1f} us "
+        f"over {args.repeats} runs (goal <= 50 us); OpenSim/neuromech at the min: "
+        f"{1e6 * os_times['so_s'] / n_so / loop_us.min():.0f}x"
+    )
     print(
         f"\nneuromech: median of {args.repeats} runs of the whole tool call (file reading, filtering, splines, "
         "per-frame solves) divided by frames; OpenSim: one run of its tool (InverseDynamicsTool; AnalyzeTool "

@@ -175,19 +175,14 @@ neuromech.tools.run_static_optimization.)doc")
                     py::gil_scoped_release release;
                     Eigen::VectorXd x = Eigen::VectorXd::Zero(n), f(n), q(model.nq()),
                                     u(model.nu()), qdd(model.nu());
-                    BodyForces ext = BodyForces::Zero(model.numBodies(), 6);
                     const auto t0 = std::chrono::steady_clock::now();
                     for (int k = 0; k < F; ++k) {
                         q = Q.row(k).transpose();
                         u = U.row(k).transpose();
                         qdd = QDD.row(k).transpose();
-                        if (el) {
-                            setPosition(model, *p.data, q);
-                            ext.setZero();
-                            el->addBodyForces(model, *p.data, times[k], ext);
-                        }
                         SOFrameReport r =
-                            p.trial->solveFrame(*p.data, q, u, qdd, el ? &ext : nullptr, x, f);
+                            el ? p.trial->solveFrame(*p.data, times[k], q, u, qdd, *el, x, f)
+                               : p.trial->solveFrame(*p.data, q, u, qdd, nullptr, x, f);
                         X.row(k) = x.transpose();
                         Fo.row(k) = f.transpose();
                         status[k] = static_cast<int>(r.status);

@@ -210,12 +210,25 @@ void PathSet::computeSpeeds(const Model& model, const Data& data,
 
 void PathSet::computeMomentArms(const Model& model, Data& data,
                                 Eigen::Ref<Eigen::MatrixXd> R) const {
+    momentArms(model, data, R, nullptr);
+}
+
+void PathSet::computeLengthsAndMomentArms(const Model& model, Data& data,
+                                          Eigen::Ref<Eigen::VectorXd> lengths,
+                                          Eigen::Ref<Eigen::MatrixXd> R) const {
+    checkSize("lengths", lengths.size(), size());
+    momentArms(model, data, R, &lengths);
+}
+
+void PathSet::momentArms(const Model& model, Data& data, Eigen::Ref<Eigen::MatrixXd> R,
+                         Eigen::Ref<Eigen::VectorXd>* lengths) const {
     if (R.rows() != size() || R.cols() != model.nu())
         fail("moment-arm matrix has shape (", R.rows(), ", ", R.cols(), "); expected (", size(),
              ", ", model.nu(), ")");
     for (int k = 0; k < size(); ++k) {
         const Path& path = paths_[k];
         gather(model, data, path);
+        if (lengths) (*lengths)[k] = wrappedPathLength(current_);
         // A unit tension pulls the two ends of each segment between different bodies toward each
         // other; the generalized force it makes is the moment-arm row: r = -dl/du = J^T f
         // (Delp & Loan 1995; OpenSim GeometryPath::produceForces and MomentArmSolver). Tangent

@@ -56,21 +56,39 @@ StaticOptimizationTrial::StaticOptimizationTrial(const Model& model, const PathS
     w_.setOnes(n);
     r_.setZero(nu_);
     mu_.setZero(n);
+    external_.setZero(model.numBodies(), 6);
+}
+
+SOFrameReport StaticOptimizationTrial::solveFrame(
+    Data& data, double t, const Eigen::Ref<const Eigen::VectorXd>& q,
+    const Eigen::Ref<const Eigen::VectorXd>& u, const Eigen::Ref<const Eigen::VectorXd>& qdd,
+    const ExternalLoads& loads, Eigen::Ref<Eigen::VectorXd> x, Eigen::Ref<Eigen::VectorXd> force) {
+    setState(model_, data, q, u);
+    external_.setZero();
+    loads.addBodyForces(model_, data, t, external_);
+    return frame(data, &external_, qdd, x, force);
 }
 
 SOFrameReport StaticOptimizationTrial::solveFrame(
     Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
     const Eigen::Ref<const Eigen::VectorXd>& u, const Eigen::Ref<const Eigen::VectorXd>& qdd,
     const BodyForces* external, Eigen::Ref<Eigen::VectorXd> x, Eigen::Ref<Eigen::VectorXd> force) {
+    setState(model_, data, q, u);
+    return frame(data, external, qdd, x, force);
+}
+
+SOFrameReport StaticOptimizationTrial::frame(Data& data, const BodyForces* external,
+                                             const Eigen::Ref<const Eigen::VectorXd>& qdd,
+                                             Eigen::Ref<Eigen::VectorXd> x,
+                                             Eigen::Ref<Eigen::VectorXd> force) {
     const int n = nm_ + na_;
     checkSize("x", x.size(), n);
     checkSize("force", force.size(), n);
-    setState(model_, data, q, u);
+    const Eigen::VectorXd& u = data.u;
     computeInverseDynamics(model_, data, qdd, external);
     tau_ = data.tau;
-    paths_.computeMomentArms(model_, data, R_);
     if (physiology_) {
-        paths_.computeLengths(model_, data, lengths_);
+        paths_.computeLengthsAndMomentArms(model_, data, lengths_, R_);
         // v = dl/dt = -R u (R = -dl/du); the path geometry is not walked again.
         if (model_.nq() == nu_)
             speeds_.noalias() = -R_ * u;
@@ -81,6 +99,8 @@ SOFrameReport StaticOptimizationTrial::solveFrame(
             vm_[j] = speeds_[rows_[j]];
         }
         physiology_->calc(lm_, vm_, fopt_);
+    } else {
+        paths_.computeMomentArms(model_, data, R_);
     }
     for (int j = 0; j < nm_; ++j) A_.col(j) = R_.row(rows_[j]).transpose() * fopt_[j];
     for (int k = 0; k < na_; ++k) {

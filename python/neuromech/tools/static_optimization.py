@@ -7,8 +7,11 @@ maximum isometric force, or with muscle physiology (the default, as OpenSim) the
 force at full activation with a rigid tendon (OpenSim's calcInextensibleTendonActiveFiberForce);
 no passive fiber force enters, as in OpenSim, whose muscles apply exactly a * F_opt. G_k are the
 actuators' generalized forces per unit control. p != 2 (sum a^p) is solved by Ipopt.
-The exactly quadratic problem is solved in C++ (BoundedQP, warm started); every frame's status,
-KKT multipliers and unmet coordinates are reported, never hidden.
+The quadratic problem of a whole trial is solved in C++ (_core.StaticOptimizationTrial:
+inverse dynamics, moment arms, muscle forces, actuator Jacobians and the exact BoundedQP, warm
+started, allocation-free per frame); p != 2 or a custom force model runs a Python loop per frame
+(Ipopt or BoundedQP). Every frame's status, KKT error and unmet coordinates are reported; an
+infeasible frame is certified by bounded least squares and the result sealed as failed.
 """
 
 from __future__ import annotations

@@ -43,6 +43,9 @@ public:
     void computeSpeeds(const Model& model, const Data& data, Eigen::Ref<Eigen::VectorXd> speeds) const;
     /// Moment arms R [size() x nu], R(i, j) = -d l_i / d u_j [m or dimensionless], at the pose.
     void computeMomentArms(const Model& model, Data& data, Eigen::Ref<Eigen::MatrixXd> R) const;
+    /// Lengths [size()] and moment arms [size() x nu] with one walk of each path's geometry.
+    void computeLengthsAndMomentArms(const Model& model, Data& data, Eigen::Ref<Eigen::VectorXd> lengths,
+                                     Eigen::Ref<Eigen::MatrixXd> R) const;
     /// Ground positions of path `i`'s current points at the pose in data [k x 3]: the active path
     /// points and the tangent points of its wraps, in order (OpenSim's current path).
     Eigen::MatrixXd activePoints(const Model& model, const Data& data, int i) const;
@@ -53,6 +56,8 @@ public:
     bool wraps(int i) const { return !paths_.at(i).wraps.empty(); }
 
 private:
+    void momentArms(const Model& model, Data& data, Eigen::Ref<Eigen::MatrixXd> R,
+                    Eigen::Ref<Eigen::VectorXd>* lengths) const;
     struct Point {
         int body = 0;
         Eigen::Vector3d location = Eigen::Vector3d::Zero();

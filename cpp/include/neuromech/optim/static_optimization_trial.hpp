@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "neuromech/contact/external_loads.hpp"
 #include "neuromech/multibody/data.hpp"
 #include "neuromech/multibody/model.hpp"
 #include "neuromech/muscle/geometry_path.hpp"
@@ -66,6 +67,12 @@ class StaticOptimizationTrial {
                              const Eigen::Ref<const Eigen::VectorXd>& qdd,
                              const BodyForces* external, Eigen::Ref<Eigen::VectorXd> x,
                              Eigen::Ref<Eigen::VectorXd> force);
+    /// The same at time t [s] with the external loads' body forces at (t, q).
+    SOFrameReport solveFrame(Data& data, double t, const Eigen::Ref<const Eigen::VectorXd>& q,
+                             const Eigen::Ref<const Eigen::VectorXd>& u,
+                             const Eigen::Ref<const Eigen::VectorXd>& qdd,
+                             const ExternalLoads& loads, Eigen::Ref<Eigen::VectorXd> x,
+                             Eigen::Ref<Eigen::VectorXd> force);
     /// The last frame's constraint matrix A [nu x n], right-hand side tau [nu] and bounds.
     const Eigen::MatrixXd& A() const { return A_; }
     const Eigen::VectorXd& tau() const { return tau_; }
@@ -74,6 +81,9 @@ class StaticOptimizationTrial {
     const BoundedQP& qp() const { return qp_; }
 
   private:
+    SOFrameReport frame(Data& data, const BodyForces* external,
+                        const Eigen::Ref<const Eigen::VectorXd>& qdd, Eigen::Ref<Eigen::VectorXd> x,
+                        Eigen::Ref<Eigen::VectorXd> force);
     const Model& model_;
     const PathSet& paths_;
     std::vector<int> rows_;
@@ -84,6 +94,7 @@ class StaticOptimizationTrial {
     int nu_, nm_, na_;
     BoundedQP qp_;
     Eigen::MatrixXd R_, A_;
+    BodyForces external_;
     Eigen::VectorXd lengths_, speeds_, lm_, vm_, fopt_, tau_, w_, r_, mu_;
 };
 
