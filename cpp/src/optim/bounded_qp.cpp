@@ -15,6 +15,7 @@ BoundedQP::BoundedQP(int m, int n) : m_(m), n_(n), S_(m, m), ldlt_(m), state_(n,
     xnew_.setZero(std::max(n, m));
     winv_.setZero(n);
     g_.setZero(n);
+    B_.setZero(m, n);
 }
 
 BoundedQPResult BoundedQP::solve(const Eigen::Ref<const Eigen::MatrixXd>& A,
@@ -56,9 +57,14 @@ BoundedQPResult BoundedQP::solve(const Eigen::Ref<const Eigen::MatrixXd>& A,
         rhs_.noalias() = b - A * x;  // dual gradient
         if (rhs_.cwiseAbs().maxCoeff() <= tol) break;
         // Semismooth Newton step on the dual: (A_F W_F^-1 A_F^T) d = b - A x.
-        S_.setZero();  // lower triangle only: LDLT reads the lower triangle
+        // S = B B^T with B the free columns scaled by W^-1/2 (one blocked product, no heap).
+        int nf = 0;
         for (int i = 0; i < n_; ++i)
-            if (state_[i] == 0) S_.selfadjointView<Eigen::Lower>().rankUpdate(A.col(i), winv_[i]);
+            if (state_[i] == 0) B_.col(nf++) = std::sqrt(winv_[i]) * A.col(i);
+        if (nf > 0)
+            S_.noalias() = B_.leftCols(nf) * B_.leftCols(nf).transpose();
+        else
+            S_.setZero();
         const double ridge = 1e-12 * (1.0 + S_.diagonal().cwiseAbs().maxCoeff());
         for (int k = 0; k < m_; ++k) S_(k, k) += ridge;
         ldlt_.compute(S_);

@@ -41,6 +41,7 @@ public:
 private:
     int m_, n_;
     Eigen::MatrixXd S_;   // A_F W_F^-1 A_F^T
+    Eigen::MatrixXd B_;   // A_F W_F^-1/2, gathered free columns [m x n]
     Eigen::LDLT<Eigen::MatrixXd> ldlt_;
     Eigen::VectorXd lambda_, mu_, rhs_, xnew_, winv_, g_;
     std::vector<int> state_;  // -1 at lower bound, +1 at upper, 0 free
