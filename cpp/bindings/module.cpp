@@ -11,6 +11,7 @@ void bindCore(py::module_& m);
 void bindMuscle(py::module_& m);
 void bindOptim(py::module_& m);
 void bindMuscleModels(py::module_& m);
+void bindControl(py::module_& m);
 
 PYBIND11_MODULE(_core, m) {
     m.doc() = "neuromech C++ core: OpenSim model import, multibody kinematics and dynamics.";
@@ -21,5 +22,6 @@ PYBIND11_MODULE(_core, m) {
     bindMuscle(m);
     bindOptim(m);
     bindMuscleModels(m);
+    bindControl(m);
     bindBench(m);
 }

@@ -14,7 +14,7 @@ Quick start::
 
 from __future__ import annotations
 
-from . import io, tools  # noqa: E402  (submodules: data files, OpenSim-style tools)
+from . import control, io, tools  # noqa: E402  (submodules: control, data files, tools)
 from ._core import (
     BodySpec,
     CoordinateSpec,
@@ -38,6 +38,7 @@ __all__ = [
     "Model",
     "ModelSpec",
     "RawElementSpec",
+    "control",
     "io",
     "load_model",
     "pose_from_dict",

@@ -7,7 +7,7 @@ import numpy
 import numpy.typing
 import typing
 muscle_curves: typing.Any  # submodule of curve functions (see neuromech._core.muscle_curves.__doc__)
-__all__: list[str] = ['BodySpec', 'BoundedQP', 'BoundedQPResult', 'CoordinateSpec', 'EQUILIBRIUM_STATUS', 'ExternalForceSpec', 'ExternalLoads', 'ExternalLoadsSpec', 'InverseKinematicsReport', 'InverseKinematicsSolver', 'JointSpec', 'MarkerSpec', 'MarkerTable', 'Model', 'ModelSpec', 'MuscleSet', 'NaturalCubicSpline', 'PathSet', 'QPStatus', 'RawElementSpec', 'SmoothingSpline', 'TimeSeriesTable', 'muscle_curves', 'read_external_loads', 'read_osim', 'read_osim_string', 'read_storage', 'read_storage_string', 'read_trc', 'read_trc_string', 'write_storage', 'write_trc']
+__all__: list[str] = ['BodySpec', 'BoundedQP', 'BoundedQPResult', 'ComTask', 'CoordinateSpec', 'EQUILIBRIUM_STATUS', 'ExternalForceSpec', 'ExternalLoads', 'ExternalLoadsSpec', 'InverseKinematicsReport', 'InverseKinematicsSolver', 'JointSpec', 'MarkerSpec', 'MarkerTable', 'Model', 'ModelSpec', 'MuscleSet', 'NaturalCubicSpline', 'OrientationTask', 'PathSet', 'PostureTask', 'PrioritizedControl', 'QPStatus', 'RawElementSpec', 'SmoothingSpline', 'StationTask', 'SupportConsistentControl', 'Task', 'TimeSeriesTable', 'floating_base_dofs', 'muscle_curves', 'operational_space', 'orientation_error', 'psd_inverse', 'read_external_loads', 'read_osim', 'read_osim_string', 'read_storage', 'read_storage_string', 'read_trc', 'read_trc_string', 'write_storage', 'write_trc']
 class NaturalCubicSpline:
     """
     Interpolating natural cubic spline of several columns.
@@ -695,9 +695,175 @@ class MuscleSet:
         """
         OpenSim class of each muscle.
         """
+class Task:
+    """
+    A control task: position x, velocity J u, Jacobian J [m x nu], bias acceleration Jdot u (Khatib 1987 operational space).
+    """
+    def update(self, model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], u: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> None:
+        """
+        Refreshes x, xdot, J and Jdot u at (q, u) [rad, m; rad/s, m/s].
+        """
+    @property
+    def dim(self) -> int:
+        ...
+    @property
+    def jacobian(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def jdot_u(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def position(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def velocity(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+class ComTask(Task):
+    """
+    Whole-body mass center in ground [m].
+    """
+    def __init__(self, model: Model) -> None:
+        ...
+class StationTask(Task):
+    """
+    A point fixed on a body (body frame [m]); position in ground [m].
+    """
+    def __init__(self, model: Model, body: typing.Any, station: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+        ...
+    @property
+    def body(self) -> int:
+        ...
+    @property
+    def station(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+class OrientationTask(Task):
+    """
+    A body frame's orientation: x = rotation vector of R_GB [rad], velocity = angular velocity in ground [rad/s].
+    """
+    def __init__(self, model: Model, body: typing.Any) -> None:
+        ...
+    @property
+    def body(self) -> int:
+        ...
+    @property
+    def rotation(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+        ...
+class PostureTask(Task):
+    """
+    A subset of the coordinates q [rad, m].
+    """
+    def __init__(self, model: Model, coordinates: collections.abc.Sequence[typing.Any]) -> None:
+        ...
+    @property
+    def coordinates(self) -> list[int]:
+        ...
+class PrioritizedControl:
+    """
+    Prioritized operational-space control with every DoF actuated (Sentis & Khatib 2005); tasks[0] is the highest priority by default.
+    """
+    def __init__(self, model: Model, tasks: collections.abc.Sequence[Task], tolerance: typing.SupportsFloat | typing.SupportsIndex = 1e-10, damping: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
+        ...
+    def compute(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], u: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], xdd: collections.abc.Sequence[typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        Generalized forces [nu] that give the desired task accelerations in priority order.
+        """
+    @property
+    def accelerations(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def priority_order(self) -> list[int]:
+        """
+        Task indices from the highest priority down.
+        """
+    @priority_order.setter
+    def priority_order(self, arg1: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex]) -> None:
+        ...
+    @property
+    def recursion(self) -> dict:
+        """
+        Per task: projected Jacobians, inertias, forces, ranks.
+        """
+    @property
+    def torque(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+class SupportConsistentControl:
+    """
+    Support-consistent prioritized whole-body control (Sentis 2007; Sentis, Park & Khatib 2010): contact points held still, unactuated floating base.
+    """
+    def __init__(self, model: Model, contacts: collections.abc.Sequence[tuple[typing.Any, typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]]], tasks: collections.abc.Sequence[Task], unactuated: collections.abc.Sequence[typing.Any] | None = None, tolerance: typing.SupportsFloat | typing.SupportsIndex = 1e-10, damping: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
+        """
+        contacts: (body, station [m, body frame]) pairs; unactuated: coordinate names or indices (default: the floating base).
+        """
+    def compute(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], u: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], xdd: collections.abc.Sequence[typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        Generalized forces [nu], zero on the unactuated DoF.
+        """
+    def set_contact_active(self, active: collections.abc.Sequence[bool]) -> None:
+        """
+        Which contact points are in contact (one flag per point).
+        """
+    def support_jacobian(self, task: typing.SupportsInt | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def accelerations(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def actuated(self) -> list[int]:
+        ...
+    @property
+    def contact_forces(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        Forces on the contact points [N, ground], 3 per point.
+        """
+    @property
+    def contact_jacobian(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def contact_nullspace(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def phi(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def priority_order(self) -> list[int]:
+        ...
+    @priority_order.setter
+    def priority_order(self, arg1: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex]) -> None:
+        ...
+    @property
+    def recursion(self) -> dict:
+        ...
+    @property
+    def torque(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
 def _bench_multibody(model: typing.Any, q_matrix: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], u_matrix: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], repeats: typing.SupportsInt | typing.SupportsIndex, qdd_matrix: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"] | None = None, station_body: str = 'calcn_r', keep_samples: bool = False) -> dict:
     """
-    Times the multibody kernels in C++ (for bench/bench_multibody.py). Each sample is one call at one pose: set q (or q, u) and realize, then compute. Poses are the rows of q_matrix [P x nq], u_matrix [P x nu] and qdd_matrix [P x nu] (zeros if None); every pose is visited `repeats` times after one warm-up sweep. Returns {'kernels': {name: {'median_ns', 'q25_ns', 'q75_ns', 'min_ns', 'count'}}, ...} for timer_overhead, set_position, set_state, mass_matrix, marker_positions, com_jacobian, station_jacobian (mass center of `station_body`) and inverse_dynamics.
+    Times the multibody kernels in C++ (for bench/bench_multibody.py). Each sample is one call at one pose: set q (or q, u) and realize, then compute. Poses are the rows of q_matrix [P x nq], u_matrix [P x nu] and qdd_matrix [P x nu] (zeros if None); every pose is visited `repeats` times after one warm-up sweep. Returns {'kernels': {name: {'median_ns', 'q25_ns', 'q75_ns', 'min_ns', 'count'}}, ...} for timer_overhead, set_position, set_state, mass_matrix, marker_positions, com_jacobian, station_jacobian (mass center of `station_body`), inverse_dynamics, forward_dynamics (tau = 0: gravity and velocity terms only), bias_and_gravity and frame_jacobian (of `station_body`).
+    """
+def _bench_prioritized(controller: PrioritizedControl, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], u: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], xdd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], repeats: typing.SupportsInt | typing.SupportsIndex) -> dict:
+    ...
+def _bench_support_consistent(controller: SupportConsistentControl, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], u: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], xdd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], repeats: typing.SupportsInt | typing.SupportsIndex) -> dict:
+    """
+    Times one support-consistent step (setState + compute) per pose in a C++ loop.
+    """
+def floating_base_dofs(model: Model) -> list[int]:
+    """
+    u indices of the joints attached to ground (the pelvis' 6 in gait2392).
+    """
+def operational_space(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], u: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], task: Task, tolerance: typing.SupportsFloat | typing.SupportsIndex = 1e-10, damping: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> dict:
+    """
+    Khatib's operational-space quantities of a task at (q, u): dict with lambda, jbar, mu, p, nullspace (N = I - Jbar J), rank, jacobian, jdot_u.
+    """
+def orientation_error(r_desired: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 3]"], r: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 3]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+    """
+    Rotation vector [rad, ground] of R_desired R^T.
+    """
+def psd_inverse(a: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], tolerance: typing.SupportsFloat | typing.SupportsIndex = 1e-10, damping: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], int]:
+    """
+    (inverse, rank) of a symmetric PSD matrix: exact inverse, Moore-Penrose pseudo-inverse when singular, or (A + damping^2 I)^-1 when singular and damping > 0.
     """
 def read_external_loads(path: str) -> ExternalLoadsSpec:
     """
