@@ -22,15 +22,49 @@ void computeControlDynamics(const Model& model, Data& data) {
 
 void solveMassMatrixColumns(const Model& model, const Data& data, Eigen::Ref<Eigen::MatrixXd> X) {
     assert(data.tree.factorValid);
-    // M = L^T D L (Featherstone 2008, sec. 6.5), applied to all columns at once.
+    // M = L^T D L (Featherstone 2008, sec. 6.5), one contiguous column at a time.
     const std::vector<int>& lambda = model.tree().dofParent();
     const Eigen::MatrixXd& L = data.tree.LD;
     const int n = model.nu();
-    for (int i = n - 1; i >= 0; --i)
-        for (int j = lambda[i]; j >= 0; j = lambda[j]) X.row(j) -= L(i, j) * X.row(i);
-    for (int i = 0; i < n; ++i) X.row(i) /= L(i, i);
-    for (int i = 0; i < n; ++i)
-        for (int j = lambda[i]; j >= 0; j = lambda[j]) X.row(i) -= L(i, j) * X.row(j);
+    for (Eigen::Index c = 0; c < X.cols(); ++c) {
+        double* x = X.col(c).data();
+        for (int i = n - 1; i >= 0; --i)
+            for (int j = lambda[i]; j >= 0; j = lambda[j]) x[j] -= L(i, j) * x[i];
+        for (int i = 0; i < n; ++i) x[i] /= L(i, i);
+        for (int i = 0; i < n; ++i)
+            for (int j = lambda[i]; j >= 0; j = lambda[j]) x[i] -= L(i, j) * x[j];
+    }
+}
+
+void solveMassMatrixRowMajor(const Model& model, const Data& data, Eigen::Ref<RowMatrixXd> X) {
+    assert(data.tree.factorValid);
+    // The same recursion on whole rows (contiguous in a row-major X: vectorized).
+    const std::vector<int>& lambda = model.tree().dofParent();
+    const Eigen::MatrixXd& L = data.tree.LD;
+    const int n = model.nu();
+    const Eigen::Index k = X.cols(), ld = X.outerStride();
+    double* x = X.data();
+    for (int i = n - 1; i >= 0; --i) {
+        const double* xi = x + i * ld;
+        for (int j = lambda[i]; j >= 0; j = lambda[j]) {
+            const double l = L(i, j);
+            double* xj = x + j * ld;
+            for (Eigen::Index c = 0; c < k; ++c) xj[c] -= l * xi[c];
+        }
+    }
+    for (int i = 0; i < n; ++i) {
+        const double inv = 1.0 / L(i, i);
+        double* xi = x + i * ld;
+        for (Eigen::Index c = 0; c < k; ++c) xi[c] *= inv;
+    }
+    for (int i = 0; i < n; ++i) {
+        double* xi = x + i * ld;
+        for (int j = lambda[i]; j >= 0; j = lambda[j]) {
+            const double l = L(i, j);
+            const double* xj = x + j * ld;
+            for (Eigen::Index c = 0; c < k; ++c) xi[c] -= l * xj[c];
+        }
+    }
 }
 
 OperationalSpaceData::OperationalSpaceData(const Model& model, int m)

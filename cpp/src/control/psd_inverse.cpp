@@ -55,6 +55,37 @@ int PsdInverse::compute(const Eigen::Ref<const Eigen::MatrixXd>& A, Eigen::Ref<E
     if (out.rows() != n || out.cols() != n)
         fail("PsdInverse: output is ", out.rows(), " x ", out.cols(), "; expected ", n, " x ", n);
     if (n == 0) return 0;
+    // Fast path: unpivoted in-place Cholesky; accepted when every pivot is clearly non-zero
+    // (then A is of full rank and out = A^-1 by two triangular solves).
+    {
+        auto Wn = W_.topLeftCorner(n, n);
+        Wn.triangularView<Eigen::Lower>() = A.triangularView<Eigen::Lower>();
+        double maxDiag = 0.0;
+        for (int i = 0; i < n; ++i) maxDiag = std::max(maxDiag, A(i, i));
+        const double tol = options.relativeTolerance * std::max(maxDiag, scale);
+        bool ok = maxDiag > 0.0;
+        for (int k = 0; k < n && ok; ++k) {
+            double d = Wn(k, k);
+            for (int m = 0; m < k; ++m) d -= Wn(k, m) * Wn(k, m);
+            if (!(d > tol)) {
+                ok = false;
+                break;
+            }
+            const double lkk = std::sqrt(d);
+            Wn(k, k) = lkk;
+            for (int i = k + 1; i < n; ++i) {
+                double s = Wn(i, k);
+                for (int m = 0; m < k; ++m) s -= Wn(i, m) * Wn(k, m);
+                Wn(i, k) = s / lkk;
+            }
+        }
+        if (ok) {
+            out.setIdentity();
+            Wn.triangularView<Eigen::Lower>().solveInPlace(out);
+            Wn.triangularView<Eigen::Lower>().transpose().solveInPlace(out);
+            return n;
+        }
+    }
     // Symmetric copy from the lower triangle.
     for (int j = 0; j < n; ++j)
         for (int i = j; i < n; ++i) W_(i, j) = W_(j, i) = A(i, j);

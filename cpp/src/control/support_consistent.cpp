@@ -59,12 +59,10 @@ SupportConsistentControl::SupportConsistentControl(const Model& model,
     using M = Eigen::MatrixXd;
     using V = Eigen::VectorXd;
     Js_ = M::Zero(ms, nu_);
-    Xs_ = M::Zero(nu_, ms);
     Ls_ = M::Zero(ms, ms);
     LsInv_ = M::Zero(ms, ms);
     XsL_ = M::Zero(nu_, ms);
     Ns_ = M::Identity(nu_, nu_);
-    Xa_ = M::Zero(nu_, na_);
     UXs_ = M::Zero(na_, ms);
     UXsL_ = M::Zero(na_, ms);
     phi_ = M::Zero(na_, na_);
@@ -75,14 +73,20 @@ SupportConsistentControl::SupportConsistentControl(const Model& model,
     fsAll_ = V::Zero(ms);
     rs_ = V::Zero(ms);
     UXsG_ = V::Zero(ms);
-    y_ = V::Zero(nu_);
     qdd0_ = V::Zero(nu_);
     qdd_ = V::Zero(nu_);
     tau_ = V::Zero(nu_);
     forces_ = V::Zero(ms);
+    offS_ = 1;
+    offA_ = 1 + ms;
+    int cols = offA_ + na_;
+    for (int m : taskDims) {
+        offT_.push_back(cols);
+        cols += m;
+    }
+    B_ = RowMatrixXd::Zero(nu_, cols);
     for (size_t t = 0; t < taskDims.size(); ++t) {
         order_.push_back(static_cast<int>(t));
-        X_.emplace_back(M::Zero(nu_, taskDims[t]));
         psiT_.emplace_back(M::Zero(na_, taskDims[t]));
         jstar_.emplace_back(M::Zero(taskDims[t], na_));
         c_.emplace_back(V::Zero(taskDims[t]));
@@ -128,17 +132,26 @@ void SupportConsistentControl::compute(const Model& model, Data& data,
     }
     ns_ = ns;
     auto Js = Js_.topRows(ns);
-    auto Xs = Xs_.leftCols(ns);
     auto Ls = Ls_.topLeftCorner(ns, ns);
     auto XsL = XsL_.leftCols(ns);
     auto UXs = UXs_.leftCols(ns);
     auto UXsL = UXsL_.leftCols(ns);
 
-    // y = M^-1 (b + g); Xs = M^-1 Js^T; Lambda_s = (Js Xs)^+; Jsbar = Xs Lambda_s.
-    y_ = data.bias + data.gravity;
-    solveMassMatrixColumns(model, data, y_);
-    Xs = Js.transpose();
-    solveMassMatrixColumns(model, data, Xs);
+    // One solve for all right-hand sides: y = M^-1 (b + g), Xs = M^-1 Js^T, Xa = M^-1 U^T and
+    // X_t = M^-1 J_t^T.
+    for (int t = 0; t < k; ++t) tasks[t]->update(model, data);
+    B_.col(0) = data.bias + data.gravity;
+    B_.middleCols(offS_, ns) = Js.transpose();
+    B_.middleCols(offA_, na_).setZero();
+    for (int i = 0; i < na_; ++i) B_(act_[i], offA_ + i) = 1.0;
+    for (int t = 0; t < k; ++t)
+        B_.middleCols(offT_[t], dims_[t]) = tasks[t]->jacobian().transpose();
+    solveMassMatrixRowMajor(model, data, B_);
+    const auto y = B_.col(0);
+    const auto Xs = B_.middleCols(offS_, ns);
+    const auto Xa = B_.middleCols(offA_, na_);
+
+    // Lambda_s = (Js Xs)^+; Jsbar = Xs Lambda_s; Ns = I - Jsbar Js.
     auto LsInv = LsInv_.topLeftCorner(ns, ns);
     LsInv.noalias() = Js * Xs;
     contactRank_ = contactInverse_.compute(LsInv, Ls, options_);
@@ -150,17 +163,14 @@ void SupportConsistentControl::compute(const Model& model, Data& data,
     auto rs = rs_.head(ns);
     auto fs0 = fs0_.head(ns);
     rs = -jsdu_.head(ns);
-    rs.noalias() += Js * y_;
+    rs.noalias() += Js * y;
     fs0.noalias() = Ls * rs;
-    qdd0_ = -y_;
+    qdd0_ = -y;
     qdd0_.noalias() += Xs * fs0;
 
     // Phi* = U Ns M^-1 U^T = U M^-1 U^T - (U Xs) Lambda_s (U Xs)^T.
-    Xa_.setZero();
-    for (int i = 0; i < na_; ++i) Xa_(act_[i], i) = 1.0;
-    solveMassMatrixColumns(model, data, Xa_);
     for (int i = 0; i < na_; ++i) {
-        phi_.row(i) = Xa_.row(act_[i]);
+        phi_.row(i) = Xa.row(act_[i]);
         UXs.row(i) = Xs.row(act_[i]);
         UXsL.row(i) = XsL.row(act_[i]);
     }
@@ -170,12 +180,9 @@ void SupportConsistentControl::compute(const Model& model, Data& data,
     // Tasks: Psi^T = U Ns M^-1 J^T = U (X - Jsbar (Js X)), X = M^-1 J^T; J* = Psi Phi*^+;
     // c = Jdot u + J qdd0.
     for (int t = 0; t < k; ++t) {
-        Task& task = *tasks[t];
-        task.update(model, data);
+        const Task& task = *tasks[t];
         const int m = dims_[t];
-        Eigen::MatrixXd& X = X_[t];
-        X = task.jacobian().transpose();
-        solveMassMatrixColumns(model, data, X);
+        auto X = B_.middleCols(offT_[t], m);
         auto JsX = JsX_.topLeftCorner(ns, m);
         JsX.noalias() = Js * X;
         X.noalias() -= XsL * JsX;  // now Ns M^-1 J^T
@@ -197,7 +204,7 @@ void SupportConsistentControl::compute(const Model& model, Data& data,
     fs = fs0;
     fs.noalias() -= Ls * g;
     qdd_ = qdd0_;
-    qdd_.noalias() += Xa_ * gamma;
+    qdd_.noalias() += B_.middleCols(offA_, na_) * gamma;
     qdd_.noalias() -= XsL * g;
     forces_.setZero();
     int r = 0;

@@ -26,6 +26,11 @@ void computeControlDynamics(const Model& model, Data& data);
 /// X has nu rows. Allocation-free.
 void solveMassMatrixColumns(const Model& model, const Data& data, Eigen::Ref<Eigen::MatrixXd> X);
 
+/// Row-major matrices (for many right-hand sides: the solves then run along contiguous rows).
+using RowMatrixXd = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+/// X <- M^-1 X for a row-major X [nu x k], all columns at once (faster for many columns).
+void solveMassMatrixRowMajor(const Model& model, const Data& data, Eigen::Ref<RowMatrixXd> X);
+
 /// Results and workspace of computeOperationalSpace for a task of dimension m on nu speeds.
 struct OperationalSpaceData {
     /// Empty (for containers); use the sized constructor.

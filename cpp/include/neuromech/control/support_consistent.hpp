@@ -94,9 +94,14 @@ class SupportConsistentControl {
     PsdInverseOptions options_;
     PsdInverse contactInverse_, phiInverseWs_;
     TaskPriorityRecursion rec_;
-    Eigen::MatrixXd Js_, Xs_, Ls_, LsInv_, XsL_, Ns_, Xa_, UXs_, UXsL_, phi_, phiInv_, JsX_;
-    Eigen::VectorXd jsdu_, y_, fs0_, qdd0_, qdd_, tau_, forces_, fsAll_, rs_, UXsG_;
-    std::vector<Eigen::MatrixXd> X_, psiT_, jstar_;
+    Eigen::MatrixXd Js_, Ls_, LsInv_, XsL_, Ns_, UXs_, UXsL_, phi_, phiInv_, JsX_;
+    Eigen::VectorXd jsdu_, fs0_, qdd0_, qdd_, tau_, forces_, fsAll_, rs_, UXsG_;
+    // All right-hand sides of M^-1, solved at once (row-major: contiguous rows): columns
+    // [b + g | Js^T (3 per point) | U^T | J_0^T | J_1^T | ...].
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> B_;
+    int offS_ = 1, offA_ = 0;
+    std::vector<int> offT_;
+    std::vector<Eigen::MatrixXd> psiT_, jstar_;
     std::vector<Eigen::VectorXd> c_;
 };
 
