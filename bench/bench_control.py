@@ -19,7 +19,10 @@ Columns (median per step over P seeded random states x N repeats):
   (b) neuromech from Python (``SupportConsistentControl.compute``),
   (c) Pinocchio's kernels (FK, Jacobians, CRBA, nonLinearEffects, computeMinverse, frame
       Jacobians/accelerations) called from Python plus the same algebra in NumPy,
-  (d) Pinocchio's kernel calls alone (a lower bound for the Pinocchio side from Python).
+  (d) Pinocchio's kernel calls alone (a lower bound for the Pinocchio side from Python),
+  (e) the same step in C++ with Pinocchio's kernels and dense Eigen algebra
+      (bench/pinocchio_step.cpp, compiled here against the ``pin`` wheel's headers and library;
+      the model is passed through Pinocchio's text serialization): the like-for-like column.
 Both implementations' torques and contact forces are compared at every state.
 Results go to ``bench/results/bench_control-<time>.json``.
 """
@@ -275,6 +278,63 @@ class PinocchioStep:
         return gamma, fs
 
 
+def pinocchio_cpp(pm, Qp, Up, XDD, act_pin, repeats):
+    """Column (e): compiles bench/pinocchio_step.cpp (once per source change) and runs it."""
+    import subprocess
+
+    import pinocchio as pin
+
+    prefix = Path(pin.__file__).resolve().parents[4]  # .../cmeel.prefix
+    build = HERE / "results" / ".build"
+    build.mkdir(parents=True, exist_ok=True)
+    src = HERE / "pinocchio_step.cpp"
+    exe = build / "pinocchio_step"
+    if not exe.exists() or exe.stat().st_mtime < src.stat().st_mtime:
+        cmd = [
+            "g++",
+            "-O3",
+            "-DNDEBUG",
+            "-std=c++17",
+            "-DBOOST_MPL_CFG_NO_PREPROCESSED_HEADERS",
+            "-DBOOST_MPL_LIMIT_LIST_SIZE=30",
+            "-DBOOST_MPL_LIMIT_VECTOR_SIZE=30",
+            "-DBOOST_FUSION_INVOKE_MAX_ARITY=12",
+            "-Wno-deprecated-declarations",
+            f"-I{prefix}/include",
+            "-isystem",
+            "/usr/include/eigen3",
+            str(src),
+            "-o",
+            str(exe),
+            f"-L{prefix}/lib",
+            f"-Wl,-rpath,{prefix}/lib",
+            "-lpinocchio_default",
+            "-lboost_serialization",
+        ]
+        print("compiling", src.name, "against Pinocchio", pin.__version__, "(takes minutes)")
+        subprocess.run(cmd, check=True)
+    model_txt = build / "model.txt"
+    pm.saveToText(str(model_txt))
+    states = build / "states.txt"
+    with states.open("w") as f:
+        f.write(f"{len(Qp)} {len(act_pin)}\n{' '.join(map(str, act_pin))}\n")
+        for q, u, x in zip(Qp, Up, XDD):
+            f.write(" ".join(repr(float(v)) for v in (*q, *u, *x)) + "\n")
+    out = subprocess.run(
+        [str(exe), str(model_txt), str(states), str(repeats)],
+        check=True,
+        capture_output=True,
+        text=True,
+    ).stdout.splitlines()
+    head = out[0].split()
+    gam = [[float(v) for v in line.split()[1:]] for line in out[1:] if line.startswith("gamma")]
+    return {
+        "pinocchio_cpp_us": float(head[1]) / 1e3,
+        "pinocchio_cpp_iqr_us": [float(head[3]) / 1e3, float(head[5]) / 1e3],
+        "pinocchio_cpp_gamma": gam,
+    }
+
+
 # --------------------------------------------------------------------------------------------
 
 
@@ -290,6 +350,7 @@ def main() -> None:
     ap.add_argument("--poses", type=int, default=20)
     ap.add_argument("--seed", type=int, default=7)
     ap.add_argument("--no-pinocchio", action="store_true")
+    ap.add_argument("--no-pinocchio-cpp", action="store_true", help="skip column (e)")
     args = ap.parse_args()
 
     path = nm.shared_data_dir() / "opensim" / "gait2392" / "gait2392_thelen2003muscle.osim"
@@ -395,6 +456,16 @@ def main() -> None:
         res["pinocchio_python_numpy_us"] = median_us(ps_samples)
         res["pinocchio_kernels_only_us"] = median_us(k_samples)
         res["pinocchio_version"] = pin.__version__
+        if not args.no_pinocchio_cpp:
+            res.update(pinocchio_cpp(pm, Q[:, perm], U[:, perm], XDD, act_pin, args.repeats))
+            gam = np.array(res.pop("pinocchio_cpp_gamma"))
+            taus = np.array([ctrl.compute(Q[i], U[i], xdd_list[i])[act] for i in range(args.poses)])
+            res["pinocchio_cpp_rel_err_torque"] = float(
+                np.abs(gam - taus).max() / np.abs(taus).max()
+            )
+            res["ratio_pinocchio_cpp_over_neuromech_cpp"] = (
+                res["pinocchio_cpp_us"] / res["neuromech_cpp_us"]
+            )
         res["ratio_pinocchio_step_over_neuromech_cpp"] = (
             res["pinocchio_python_numpy_us"] / res["neuromech_cpp_us"]
         )
@@ -422,6 +493,12 @@ def main() -> None:
             f"  (d) Pinocchio kernels only      {res['pinocchio_kernels_only_us']:8.2f} us"
             f"   ratio (d)/(a) = {res['ratio_pinocchio_kernels_over_neuromech_cpp']:.2f}"
         )
+        if "pinocchio_cpp_us" in res:
+            print(
+                f"  (e) Pinocchio C++ + Eigen       {res['pinocchio_cpp_us']:8.2f} us"
+                f"   ratio (e)/(a) = {res['ratio_pinocchio_cpp_over_neuromech_cpp']:.2f}"
+                f"   (torque rel err vs neuromech {res['pinocchio_cpp_rel_err_torque']:.1e})"
+            )
         print(
             f"  same model: M rel err {res['same_model_rel_err_M']:.1e}, CoM {res['same_model_err_com_m']:.1e} m, "
             f"contact frames {res['same_model_err_contact_frames_m']:.1e} m"
