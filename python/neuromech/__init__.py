@@ -18,7 +18,7 @@ noisy marker copies), ``tables`` (Tables I/II), ``plots`` (the paper's figures).
 
 from __future__ import annotations
 
-from . import contact, default_model, io, tools  # noqa: E402  (submodules)
+from . import contact, control, default_model, io, tools  # noqa: E402  (submodules)
 from ._core import (
     BodyLoad,
     BodySpec,
@@ -114,6 +114,7 @@ __all__ = [
     "emg",
     "fit_surrogate",
     "SimulationError",
+    "control",
     "io",
     "load_surrogate",
     "load_model",
