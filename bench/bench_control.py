@@ -32,6 +32,7 @@ from __future__ import annotations
 import argparse
 import json
 import platform
+import sys
 import time
 import xml.etree.ElementTree as ET
 from pathlib import Path
@@ -343,6 +344,12 @@ def median_us(samples_ns):
 
 
 def main() -> None:
+    try:
+        import pinocchio  # noqa: F401
+    except ImportError:
+        sys.exit(
+            "bench_control.py compares with Pinocchio: install it with `.venv/bin/pip install pin`"
+        )
     ap = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )

@@ -34,8 +34,6 @@ if [ ! -f "$stamp" ]; then
   python -m pip install -q --upgrade pip
   python -m pip install -q "scikit-build-core>=0.9" "pybind11>=2.12" cmake ninja numpy pandas \
     pytest scipy matplotlib nbclient nbformat ipykernel ruff "opensim==4.6"
-  # bench-only (not a test dependency): Pinocchio, the reference of bench/bench_control.py
-  python -m pip install -q pin
   touch "$stamp"
 fi
 echo "[setup] building neuromech (incremental; build dir build/py)"
