@@ -18,19 +18,36 @@ noisy marker copies), ``tables`` (Tables I/II), ``plots`` (the paper's figures).
 
 from __future__ import annotations
 
-from . import default_model, io, tools  # noqa: E402  (submodules: default model, data files, tools)
+from . import contact, default_model, io, tools  # noqa: E402  (submodules)
 from ._core import (
     BodySpec,
+    ContactForceSpec,
+    ContactHalfSpaceSpec,
+    ContactSet,
+    ContactSpec,
+    ContactSphereSpec,
+    Controller,
     CoordinateSpec,
+    DelayLine,
+    FootSpheresPlacement,
+    HuntCrossleyMaterial,
+    HuntCrossleyParameters,
+    JointPDController,
     JointSpec,
     MarkerSpec,
     Model,
     ModelSpec,
     RawElementSpec,
+    SmoothSphereHalfSpaceParameters,
+    SupportSurface,
+    TrapezoidalTranslation,
+    add_foot_contact_spheres,
+    read_contact_spec,
     read_osim,
     read_osim_string,
 )
 from .models import load_model, pose_from_dict, shared_data_dir
+from .simulate import SimulationResult, simulate
 
 __version__ = "0.1.0"
 
@@ -59,6 +76,25 @@ def __dir__() -> list[str]:
 
 __all__ = [
     "BodySpec",
+    "ContactForceSpec",
+    "ContactHalfSpaceSpec",
+    "ContactSet",
+    "ContactSpec",
+    "ContactSphereSpec",
+    "Controller",
+    "DelayLine",
+    "FootSpheresPlacement",
+    "HuntCrossleyMaterial",
+    "HuntCrossleyParameters",
+    "JointPDController",
+    "SimulationResult",
+    "SmoothSphereHalfSpaceParameters",
+    "SupportSurface",
+    "TrapezoidalTranslation",
+    "add_foot_contact_spheres",
+    "contact",
+    "read_contact_spec",
+    "simulate",
     "CoordinateSpec",
     "JointSpec",
     "MarkerSpec",

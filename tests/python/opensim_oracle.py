@@ -27,6 +27,12 @@ bias_gravity       (npose, n)                      b + g: residual at udot=0, gr
 tau                (npose, n)                      M udot + b + g: residual with udot
 =================  ==============================  ==========================================
 
+A request with ``"kind": "forward"`` (:func:`run_forward_oracle`) runs OpenSim's forward
+simulation instead. A request with ``"kind": "contact"`` (see :func:`run_contact_oracle`) instead keeps the model's
+forces and returns, per pose, the record values of every HuntCrossleyForce and
+SmoothSphereHalfSpaceForce (``contact_labels`` (nl,), ``contact_values`` (npose, nl)): body
+forces (force; torque about the body origin) in ground, as OpenSim's force reporter writes them.
+
 Generalized forces follow ``M udot + b + g = tau`` (OpenSim's InverseDynamicsSolver sign). All
 forces of the ForceSet (muscles, contact, actuators) are disabled so that gravity is the only
 applied force; coordinates are unlocked, unclamped and not prescribed, and values are set
@@ -95,8 +101,190 @@ def run_oracle(request: dict[str, Any], timeout: float = TIMEOUT) -> dict[str, n
             return {k: z[k] for k in z.files}
 
 
+def run_contact_oracle(
+    model: str | Path,
+    coordinates: list[str],
+    q: np.ndarray,
+    u: np.ndarray,
+    timeout: float = TIMEOUT,
+) -> dict[str, np.ndarray]:
+    """OpenSim's contact forces (HuntCrossleyForce, SmoothSphereHalfSpaceForce) at poses q, u.
+
+    Returns ``contact_labels`` (nl,) and ``contact_values`` (npose, nl), in OpenSim's record
+    order: for SmoothSphereHalfSpaceForce ``<name>.Sphere.force.X`` .. ``.torque.Z`` then
+    ``.HalfSpace.``; for HuntCrossleyForce ``<name>.<frame>.force.X`` .. per geometry.
+    """
+    return _run(
+        {"kind": "contact", "model": model, "coordinates": coordinates, "q": q, "u": u}, timeout
+    )
+
+
+def run_forward_oracle(
+    model: str | Path,
+    coordinates: list[str],
+    q0: np.ndarray,
+    u0: np.ndarray,
+    times: np.ndarray,
+    accuracy: float = 1e-9,
+    contact: dict[str, Any] | None = None,
+    timeout: float = TIMEOUT,
+) -> dict[str, np.ndarray]:
+    """OpenSim's forward simulation (Manager, Runge-Kutta-Merson at ``accuracy``) of ``model``
+    with all its forces, from (q0, u0) at t = 0 through ``times``; returns ``q`` and ``u``
+    (len(times), n) in the order of ``coordinates`` and ``com`` (len(times), 3).
+
+    ``contact`` (optional) replaces the ForceSet by spheres on a ground plane y = 0:
+    ``{"spheres": [{"name", "body", "location", "radius"}], "material": {"stiffness",
+    "dissipation", "static_friction", "dynamic_friction", "viscous_friction",
+    "transition_velocity"}, "lock": [coordinate names to lock]}``, one HuntCrossleyForce per
+    sphere with the same material on both surfaces."""
+    return _run(
+        {
+            "kind": "forward",
+            "model": model,
+            "coordinates": coordinates,
+            "q": np.atleast_2d(q0),
+            "u": np.atleast_2d(u0),
+            "times": [float(t) for t in times],
+            "accuracy": float(accuracy),
+            "contact": contact,
+        },
+        timeout,
+    )
+
+
+def _run(request: dict[str, Any], timeout: float) -> dict[str, np.ndarray]:
+    coords = [str(c) for c in request["coordinates"]]
+    q = np.atleast_2d(np.asarray(request["q"], dtype=float))
+    u = np.atleast_2d(np.asarray(request.get("u", np.zeros_like(q)), dtype=float))
+    payload = {
+        "kind": request.get("kind", "dynamics"),
+        "model": str(Path(request["model"]).resolve()),
+        "coordinates": coords,
+        "q": q.tolist(),
+        "u": u.tolist(),
+        "udot": np.zeros_like(q).tolist(),
+        "times": request.get("times", []),
+        "accuracy": request.get("accuracy", 1e-9),
+        "contact": request.get("contact"),
+    }
+    with tempfile.TemporaryDirectory(prefix="nm_oracle_") as tmp:
+        req_path = Path(tmp) / "request.json"
+        out_path = Path(tmp) / "answer.npz"
+        req_path.write_text(json.dumps(payload))
+        proc = subprocess.run(
+            [sys.executable, str(Path(__file__).resolve()), str(req_path), str(out_path)],
+            capture_output=True,
+            text=True,
+            timeout=timeout,
+            cwd=tmp,
+        )
+        if proc.returncode != 0 or not out_path.is_file():
+            raise RuntimeError(
+                f"OpenSim oracle failed (exit {proc.returncode}) on {payload['model']}:\n"
+                f"{proc.stderr[-4000:]}"
+            )
+        with np.load(out_path, allow_pickle=False) as z:
+            return {k: z[k] for k in z.files}
+
+
 # --------------------------------------------------------------------------------------------
 # The subprocess side: imports opensim, never neuromech.
+
+
+def _evaluate_forward(payload: dict[str, Any]) -> dict[str, np.ndarray]:
+    import opensim as osim
+
+    osim.Logger.setLevelString("error")
+    model = osim.Model(payload["model"])
+    cset = model.getCoordinateSet()
+    extra = payload.get("contact")
+    if extra is not None:
+        # Replace the ForceSet by spheres with one HuntCrossleyForce each on a ground plane.
+        model.updForceSet().clearAndDestroy()
+        model.updControllerSet().clearAndDestroy()
+        floor = osim.ContactHalfSpace(
+            osim.Vec3(0), osim.Vec3(0, 0, -np.pi / 2), model.getGround(), "nm_floor"
+        )
+        model.addContactGeometry(floor)
+        m = extra["material"]
+        for sph in extra["spheres"]:
+            body = model.getBodySet().get(sph["body"])
+            g = osim.ContactSphere(sph["radius"], osim.Vec3(*sph["location"]), body, sph["name"])
+            model.addContactGeometry(g)
+            f = osim.HuntCrossleyForce()
+            f.setName("hc_" + sph["name"])
+            f.addGeometry(sph["name"])
+            f.addGeometry("nm_floor")
+            f.setStiffness(m["stiffness"])
+            f.setDissipation(m["dissipation"])
+            f.setStaticFriction(m["static_friction"])
+            f.setDynamicFriction(m["dynamic_friction"])
+            f.setViscousFriction(m["viscous_friction"])
+            f.setTransitionVelocity(m["transition_velocity"])
+            model.addForce(f)
+        for name in extra.get("lock", []):
+            cset.get(name).setDefaultLocked(True)
+    state = model.initSystem()
+    names = payload["coordinates"]
+    for j, name in enumerate(names):
+        cset.get(name).setValue(state, float(payload["q"][0][j]), False)
+        cset.get(name).setSpeedValue(state, float(payload["u"][0][j]))
+    state.setTime(0.0)
+    manager = osim.Manager(model)
+    manager.setIntegratorAccuracy(payload["accuracy"])
+    manager.initialize(state)
+    times = payload["times"]
+    q = np.zeros((len(times), len(names)))
+    u = np.zeros_like(q)
+    com = np.zeros((len(times), 3))
+    for k, t in enumerate(times):
+        s = manager.integrate(t) if t > 0 else state
+        model.realizePosition(s)
+        com[k] = model.calcMassCenterPosition(s).to_numpy()
+        for j, name in enumerate(names):
+            q[k, j] = cset.get(name).getValue(s)
+            u[k, j] = cset.get(name).getSpeedValue(s)
+    return {"q": q, "u": u, "com": com}
+
+
+def _evaluate_contact(payload: dict[str, Any]) -> dict[str, np.ndarray]:
+    import opensim as osim
+
+    osim.Logger.setLevelString("error")
+    model = osim.Model(payload["model"])
+    state = model.initSystem()
+    cset = model.getCoordinateSet()
+    forces = []
+    for comp in model.getComponentsList():
+        for kind in (osim.SmoothSphereHalfSpaceForce, osim.HuntCrossleyForce):
+            f = kind.safeDownCast(comp)
+            if f is not None:
+                forces.append(f)
+    labels: list[str] = []
+    for f in forces:
+        lab = f.getRecordLabels()
+        labels += [lab.get(i) for i in range(lab.getSize())]
+    q_all = np.asarray(payload["q"], dtype=float)
+    u_all = np.asarray(payload["u"], dtype=float)
+    values = np.zeros((q_all.shape[0], len(labels)))
+    for k in range(q_all.shape[0]):
+        s = osim.State(state)
+        for i in range(cset.getSize()):
+            c = cset.get(i)
+            c.setValue(s, c.getDefaultValue(), False)
+            c.setSpeedValue(s, 0.0)
+        for j, name in enumerate(payload["coordinates"]):
+            c = cset.get(name)
+            c.setValue(s, float(q_all[k, j]), False)
+            c.setSpeedValue(s, float(u_all[k, j]))
+        model.realizeDynamics(s)
+        row: list[float] = []
+        for f in forces:
+            v = f.getRecordValues(s)
+            row += [v.get(i) for i in range(v.getSize())]
+        values[k] = row
+    return {"contact_labels": np.array(labels, dtype=str), "contact_values": values}
 
 
 def _evaluate(payload: dict[str, Any]) -> dict[str, np.ndarray]:
@@ -221,7 +409,13 @@ def _main(argv: list[str]) -> int:
         print(f"usage: {argv[0]} REQUEST.json ANSWER.npz", file=sys.stderr)
         return 2
     payload = json.loads(Path(argv[1]).read_text())
-    out = _evaluate(payload)
+    kind = payload.get("kind")
+    if kind == "contact":
+        out = _evaluate_contact(payload)
+    elif kind == "forward":
+        out = _evaluate_forward(payload)
+    else:
+        out = _evaluate(payload)
     np.savez(argv[2], **out)
     return 0
 
