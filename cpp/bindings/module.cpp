@@ -13,6 +13,7 @@ void bindOptim(py::module_& m);
 void bindMuscleModels(py::module_& m);
 void bindStaticOptimization(py::module_& m);
 void bindSimLoop(py::module_& m);
+void bindControl(py::module_& m);
 
 PYBIND11_MODULE(_core, m) {
     m.doc() = "neuromech C++ core: OpenSim model import, multibody kinematics and dynamics.";
@@ -25,5 +26,6 @@ PYBIND11_MODULE(_core, m) {
     bindMuscleModels(m);
     bindStaticOptimization(m);
     bindSimLoop(m);
+    bindControl(m);
     bindBench(m);
 }

@@ -18,7 +18,7 @@ noisy marker copies), ``tables`` (Tables I/II), ``plots`` (the paper's figures).
 
 from __future__ import annotations
 
-from . import contact, default_model, io, tools  # noqa: E402  (submodules)
+from . import contact, control, default_model, io, tools  # noqa: E402  (submodules)
 from ._core import (
     BodySpec,
     ContactForceSpec,
@@ -105,6 +105,7 @@ __all__ = [
     "default_model",
     "emg",
     "fit_surrogate",
+    "control",
     "io",
     "load_surrogate",
     "load_model",
