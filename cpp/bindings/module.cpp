@@ -14,6 +14,7 @@ void bindMuscleModels(py::module_& m);
 void bindStaticOptimization(py::module_& m);
 void bindSimLoop(py::module_& m);
 void bindControl(py::module_& m);
+void bindBalance(py::module_& m);
 
 PYBIND11_MODULE(_core, m) {
     m.doc() = "neuromech C++ core: OpenSim model import, multibody kinematics and dynamics.";
@@ -27,5 +28,6 @@ PYBIND11_MODULE(_core, m) {
     bindStaticOptimization(m);
     bindSimLoop(m);
     bindControl(m);
+    bindBalance(m);
     bindBench(m);
 }

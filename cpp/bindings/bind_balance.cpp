@@ -1,0 +1,118 @@
+// Bindings for the task-level balance controller (control/balance_controller, control/pid).
+#include <pybind11/eigen.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <limits>
+
+#include "neuromech/control/balance_controller.hpp"
+#include "neuromech/control/pid.hpp"
+#include "py_model.hpp"
+
+namespace py = pybind11;
+using namespace neuromech;
+using neuromech::py_bindings::PyModel;
+
+void bindBalance(py::module_& m) {
+    py::class_<PidGains>(m, "PidGains", "One PID gain set (control/pid.hpp).")
+        .def(py::init([](double kp, double ki, double kd, double limit) {
+                 PidGains g{kp, ki, kd, limit};
+                 checkPidGains(g);
+                 return g;
+             }),
+             py::arg("kp") = 0.0, py::arg("ki") = 0.0, py::arg("kd") = 0.0,
+             py::arg("integral_limit") = std::numeric_limits<double>::infinity())
+        .def_readwrite("kp", &PidGains::kp, "[1/s^2]")
+        .def_readwrite("ki", &PidGains::ki, "[1/s^3]")
+        .def_readwrite("kd", &PidGains::kd, "[1/s]")
+        .def_readwrite("integral_limit", &PidGains::integralLimit, "[unit s]");
+    py::class_<Pid>(
+        m, "Pid",
+        "Vector PID with derivative on the measurement: a = kp e + ki I + kd (rdot - xdot).")
+        .def(py::init<int, double, const PidGains&>(), py::arg("size"), py::arg("dt"),
+             py::arg("gains"))
+        .def(
+            "step",
+            [](Pid& p, const Eigen::VectorXd& r, const Eigen::VectorXd& rdot,
+               const Eigen::VectorXd& x, const Eigen::VectorXd& xdot) {
+                checkSize("Pid r", r.size(), p.size());
+                checkSize("Pid rdot", rdot.size(), p.size());
+                checkSize("Pid x", x.size(), p.size());
+                checkSize("Pid xdot", xdot.size(), p.size());
+                return Eigen::VectorXd(p.step(r, rdot, x, xdot));
+            },
+            py::arg("r"), py::arg("rdot"), py::arg("x"), py::arg("xdot"),
+            "Output, then integrates the error.")
+        .def("reset", &Pid::reset)
+        .def_property_readonly("integral", &Pid::integral);
+
+    py::class_<BalanceControllerSettings>(m, "BalanceControllerSettings",
+                                          "Settings of BalanceController (indices, SI units).")
+        .def(py::init<>())
+        .def_readwrite("control_rate", &BalanceControllerSettings::controlRate)
+        .def_readwrite("delay", &BalanceControllerSettings::delay)
+        .def_readwrite("gains", &BalanceControllerSettings::gains)
+        .def_readwrite("swing_body", &BalanceControllerSettings::swingBody)
+        .def_readwrite("swing_station", &BalanceControllerSettings::swingStation)
+        .def_readwrite("torso_body", &BalanceControllerSettings::torsoBody)
+        .def_readwrite("torso_station", &BalanceControllerSettings::torsoStation)
+        .def_readwrite("surrogate", &BalanceControllerSettings::surrogate,
+                       "[6 x 6]: rows swing x, y, z, torso x, y, z; columns b0..b5")
+        .def_readwrite("com_reference", &BalanceControllerSettings::comReference)
+        .def_readwrite("com_follows_support", &BalanceControllerSettings::comFollowsSupport)
+        .def_property(
+            "support_points",
+            [](const BalanceControllerSettings& s) {
+                std::vector<std::pair<int, Eigen::Vector3d>> out;
+                for (const auto& c : s.supportPoints) out.emplace_back(c.body, c.station);
+                return out;
+            },
+            [](BalanceControllerSettings& s,
+               const std::vector<std::pair<int, Eigen::Vector3d>>& pts) {
+                s.supportPoints.clear();
+                for (const auto& p : pts) s.supportPoints.push_back({p.first, p.second});
+            },
+            "(body index, station [m, body frame]) pairs")
+        .def_readwrite("unactuated", &BalanceControllerSettings::unactuated)
+        .def_readwrite("priority", &BalanceControllerSettings::priority)
+        .def_readwrite("posture_reference", &BalanceControllerSettings::postureReference)
+        .def_readwrite("posture_kp", &BalanceControllerSettings::postureKp)
+        .def_readwrite("posture_kd", &BalanceControllerSettings::postureKd)
+        .def_readwrite("torque_limit", &BalanceControllerSettings::torqueLimit);
+
+    py::class_<BalanceController, Controller, std::shared_ptr<BalanceController>>(
+        m, "BalanceController",
+        "Task-level balance controller (Mansouri et al. 2017): surrogate references, PID task "
+        "control, 60 ms delay, support-consistent prioritized operational-space torques.")
+        .def(py::init([](const PyModel& pm, const BalanceControllerSettings& s) {
+                 return std::make_shared<BalanceController>(pm.model, s);
+             }),
+             py::arg("model"), py::arg("settings"))
+        .def_property(
+            "priority", [](const BalanceController& c) { return c.settings().priority; },
+            &BalanceController::setPriorityOrder)
+        .def("reset", &BalanceController::reset)
+        .def("evaluate_surrogate",
+             [](const BalanceController& c, double X, double Y) {
+                 return Eigen::VectorXd(c.evaluateSurrogate(X, Y));
+             })
+        .def_property_readonly("control_rate",
+                               [](const BalanceController& c) { return c.settings().controlRate; })
+        .def_property_readonly("delay_samples", &BalanceController::delaySamples)
+        .def_property_readonly("references", &BalanceController::references)
+        .def_property_readonly("task_positions", &BalanceController::taskPositions)
+        .def_property_readonly("commanded_accelerations",
+                               &BalanceController::commandedAccelerations)
+        .def_property_readonly("applied_accelerations", &BalanceController::appliedAccelerations)
+        .def_property_readonly("desired_torque", &BalanceController::desiredTorque)
+        .def_property_readonly("stage_times", [](const BalanceController& c) {
+            const auto& t = c.stageTimes();
+            py::dict d;
+            d["references"] = t.references;
+            d["pid"] = t.pid;
+            d["operational_space"] = t.operationalSpace;
+            d["allocation"] = t.allocation;
+            d["calls"] = t.calls;
+            return d;
+        });
+}

@@ -1,0 +1,144 @@
+#pragma once
+/// @file balance_controller.hpp
+/// The task-level balance controller of Mansouri et al. 2017 ("Development and validation of a
+/// task-level balance controller for single-leg stance", IEEE TNSRE 25(10)): at every control
+/// tick
+///  (a) references: the whole-body CoM held at a fixed point (the standing position), the swing
+///      foot and the torso at the positions that quadratic response surfaces (seed eq. 1,
+///      python/neuromech/surrogate.py) predict from the CoM ground projection (X, Y) = (com_x,
+///      com_z): y = b0 + b1 X + b2 Y + b3 X^2 + b4 XY + b5 Y^2;
+///  (b) three PID task controllers (control/pid.hpp), one gain set for all tasks, give task
+///      accelerations (derivative term on the error rate, with the reference rates analytic);
+///  (c) those accelerations are delayed by the sensorimotor delay (60 ms) in a DelayLine;
+///  (d) prioritized support-consistent operational-space control (support_consistent.hpp;
+///      Sentis & Khatib 2005, Sentis 2007) turns them into joint torques with the support foot's
+///      contact points held still and the floating base unactuated; priority CoM > swing foot >
+///      torso by default, swappable; an optional joint-posture PD task below the three fills the
+///      remaining null space (13 actuated DoF, 9 task coordinates on the 19-DoF model);
+///  (e) optionally a TorqueAllocation stage (e.g. static optimization to muscle activations)
+///      replaces the joint torques by what the muscles produce.
+/// Everything in compute() is allocation-free.
+#include <Eigen/Core>
+#include <array>
+#include <memory>
+#include <vector>
+
+#include "neuromech/control/com_task.hpp"
+#include "neuromech/control/controller.hpp"
+#include "neuromech/control/delay_line.hpp"
+#include "neuromech/control/pid.hpp"
+#include "neuromech/control/posture_task.hpp"
+#include "neuromech/control/station_task.hpp"
+#include "neuromech/control/support_consistent.hpp"
+
+namespace neuromech {
+
+/// Task indices of the balance controller (for priority orders).
+enum BalanceTask : int { BalanceCom = 0, BalanceSwingFoot = 1, BalanceTorso = 2 };
+
+/// The last stage of the balance controller: maps the desired generalized forces tau [nu] to
+/// the forces the actuators really apply (written into out.tau) and optionally their controls
+/// (out.excitations, e.g. muscle activations for a muscle-driven simulation). Implementations
+/// must not allocate in allocate().
+class TorqueAllocation {
+  public:
+    virtual ~TorqueAllocation() = default;
+    virtual void initialize(const Model& model) {}
+    /// Number of excitations it writes (0: torques only).
+    virtual int numExcitations() const { return 0; }
+    /// tauDesired [nu] at the state in in.data; fills out.tau [nu] (and out.excitations).
+    virtual void allocate(const ControllerInput& in, const Eigen::VectorXd& tauDesired,
+                          ControllerOutput& out) = 0;
+};
+
+/// Configuration of BalanceController (filled from python/neuromech/balance.py).
+struct BalanceControllerSettings {
+    double controlRate = 1000.0;  ///< must equal the simulation's control rate [Hz]
+    double delay = 0.060;         ///< task-acceleration delay [s]; delay * rate whole
+    PidGains gains;               ///< the one gain set of the three task PIDs
+    int swingBody = -1;           ///< swing-foot body (e.g. calcn_l)
+    Eigen::Vector3d swingStation = Eigen::Vector3d::Zero();  ///< in its frame [m]
+    int torsoBody = -1;                                      ///< torso body
+    Eigen::Vector3d torsoStation = Eigen::Vector3d::Zero();  ///< in its frame [m]
+    /// Surrogate coefficients b0..b5 (columns) of swing x, y, z, torso x, y, z (rows), ground
+    /// frame [m], inputs com_x, com_z [m].
+    Eigen::Matrix<double, 6, 6> surrogate = Eigen::Matrix<double, 6, 6>::Zero();
+    Eigen::Vector3d comReference = Eigen::Vector3d::Zero();  ///< CoM target in ground [m]
+    /// When true, the horizontal (ground x, z) CoM target moves with the support: it is
+    /// comReference plus the displacement of the support points' centroid since the first tick
+    /// after reset() (the CoM kept over the same spot of the foot as the platform translates).
+    bool comFollowsSupport = true;
+    /// Support-foot points held still by the support-consistent projection (e.g. the five
+    /// sphere centres of the right foot).
+    std::vector<ContactPoint> supportPoints;
+    /// u indices left unactuated; empty: floatingBaseDofs(model).
+    std::vector<int> unactuated;
+    /// Priority order of the tasks (BalanceTask values, highest first).
+    std::vector<int> priority = {BalanceCom, BalanceSwingFoot, BalanceTorso};
+    /// Lowest-priority joint posture PD on the actuated coordinates: target [nq] (empty:
+    /// disabled), stiffness [1/s^2] and damping [1/s] (joint accelerations per rad, rad/s).
+    Eigen::VectorXd postureReference;
+    double postureKp = 0.0, postureKd = 0.0;
+    /// Symmetric bound on each generalized force [N m] (infinite: none).
+    double torqueLimit = 1e300;
+};
+
+/// Per-stage wall time accumulated over compute() calls [s] (for the benchmark).
+struct BalanceStageTimes {
+    double references = 0, pid = 0, operationalSpace = 0, allocation = 0;
+    long calls = 0;
+};
+
+/// The balance controller; see the file comment.
+class BalanceController : public Controller {
+  public:
+    /// Checks the settings against the model (bodies, sizes, priority permutation, whole number
+    /// of delay samples) and sizes every buffer; throws std::invalid_argument / out_of_range.
+    BalanceController(ModelPtr model, BalanceControllerSettings settings,
+                      std::shared_ptr<TorqueAllocation> allocation = nullptr);
+    std::string name() const override { return "balance"; }
+    void initialize(const Model& model) override;
+    void compute(const ControllerInput& in, ControllerOutput& out) override;
+
+    /// Changes the priority order (a permutation of 0, 1, 2); allocation-free.
+    void setPriorityOrder(const std::vector<int>& order);
+    /// Integrals, delay line and timers back to their start.
+    void reset();
+
+    const BalanceControllerSettings& settings() const { return s_; }
+    /// Surrogate outputs [6] at a CoM ground projection (X, Y) [m].
+    Eigen::Matrix<double, 6, 1> evaluateSurrogate(double X, double Y) const;
+    /// Of the last tick: references [9] (CoM, swing, torso; ground [m]), task positions [9],
+    /// commanded (undelayed) and applied (delayed) task accelerations [9] [m/s^2], the desired
+    /// torques [nu] before allocation.
+    const Eigen::VectorXd& references() const { return ref_; }
+    /// Reference rates [9] [m/s] (support centroid velocity; surrogate chain rule).
+    const Eigen::VectorXd& referenceRates() const { return refRate_; }
+    const Eigen::VectorXd& taskPositions() const { return pos_; }
+    const Eigen::VectorXd& commandedAccelerations() const { return cmd_; }
+    const Eigen::VectorXd& appliedAccelerations() const { return applied_; }
+    const Eigen::VectorXd& desiredTorque() const { return tauDesired_; }
+    const BalanceStageTimes& stageTimes() const { return times_; }
+    const SupportConsistentControl& operationalSpace() const { return *osc_; }
+    int delaySamples() const { return delay_.delaySamples(); }
+
+  private:
+    ModelPtr model_;
+    BalanceControllerSettings s_;
+    std::shared_ptr<TorqueAllocation> allocation_;
+    std::unique_ptr<ComTask> com_;
+    std::unique_ptr<StationTask> swing_, torso_;
+    std::unique_ptr<PostureTask> posture_;
+    std::unique_ptr<SupportConsistentControl> osc_;
+    std::vector<Task*> tasks_;
+    std::vector<Eigen::VectorXd> xdd_;
+    std::vector<int> order_;
+    std::vector<Pid> pids_;
+    DelayLine delay_;
+    Eigen::VectorXd ref_, refRate_, pos_, vel_, cmd_, applied_, tauDesired_, postureRef_;
+    Eigen::Vector3d centroid0_ = Eigen::Vector3d::Zero();
+    bool haveCentroid_ = false;
+    BalanceStageTimes times_;
+};
+
+}  // namespace neuromech

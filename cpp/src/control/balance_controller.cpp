@@ -1,0 +1,172 @@
+#include "neuromech/control/balance_controller.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "neuromech/core/error.hpp"
+#include "neuromech/multibody/kinematics.hpp"
+
+namespace neuromech {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds(Clock::time_point a, Clock::time_point b) {
+    return std::chrono::duration<double>(b - a).count();
+}
+
+void checkBody(const Model& model, int body, const char* what) {
+    if (body < 1 || body >= model.numBodies())
+        failIndex("BalanceController: ", what, " body index ", body, " is outside [1, ",
+                  model.numBodies(), ")");
+}
+
+}  // namespace
+
+BalanceController::BalanceController(ModelPtr model, BalanceControllerSettings settings,
+                                     std::shared_ptr<TorqueAllocation> allocation)
+    : model_(std::move(model)),
+      s_(std::move(settings)),
+      allocation_(std::move(allocation)),
+      delay_(DelayLine::fromDuration(9, s_.delay, s_.controlRate)) {
+    if (!model_) fail("BalanceController: null model");
+    const Model& m = *model_;
+    checkBody(m, s_.swingBody, "swing-foot");
+    checkBody(m, s_.torsoBody, "torso");
+    if (s_.supportPoints.empty()) fail("BalanceController: no support points");
+    if (!s_.surrogate.allFinite() || !s_.comReference.allFinite())
+        fail("BalanceController: surrogate coefficients and CoM reference must be finite");
+    checkPidGains(s_.gains);
+    if (!(s_.torqueLimit > 0)) fail("BalanceController: torqueLimit must be > 0");
+    checkPriorityOrder(s_.priority, 3);
+    if (s_.unactuated.empty()) s_.unactuated = floatingBaseDofs(m);
+    com_ = std::make_unique<ComTask>(m);
+    swing_ = std::make_unique<StationTask>(m, s_.swingBody, s_.swingStation);
+    torso_ = std::make_unique<StationTask>(m, s_.torsoBody, s_.torsoStation);
+    tasks_ = {com_.get(), swing_.get(), torso_.get()};
+    std::vector<int> dims = {3, 3, 3};
+    if (s_.postureReference.size() > 0) {
+        checkSize("BalanceController postureReference", s_.postureReference.size(), m.nq());
+        if (m.nq() != m.nu()) fail("BalanceController: posture task needs nq == nu");
+        if (!(s_.postureKp >= 0) || !(s_.postureKd >= 0))
+            fail("BalanceController: posture gains must be >= 0");
+        std::vector<int> coords;
+        for (int i = 0; i < m.nu(); ++i)
+            if (std::find(s_.unactuated.begin(), s_.unactuated.end(), i) == s_.unactuated.end())
+                coords.push_back(i);
+        posture_ = std::make_unique<PostureTask>(m, coords);
+        tasks_.push_back(posture_.get());
+        dims.push_back(static_cast<int>(coords.size()));
+        postureRef_.resize(coords.size());
+        for (size_t k = 0; k < coords.size(); ++k) postureRef_[k] = s_.postureReference[coords[k]];
+    }
+    osc_ = std::make_unique<SupportConsistentControl>(m, s_.supportPoints, dims, s_.unactuated);
+    for (int d : dims) xdd_.push_back(Eigen::VectorXd::Zero(d));
+    order_.resize(dims.size());
+    setPriorityOrder(s_.priority);
+    const double dt = 1.0 / s_.controlRate;
+    for (int t = 0; t < 3; ++t) pids_.emplace_back(3, dt, s_.gains);
+    ref_ = refRate_ = pos_ = vel_ = cmd_ = applied_ = Eigen::VectorXd::Zero(9);
+    tauDesired_ = Eigen::VectorXd::Zero(m.nu());
+    if (allocation_) allocation_->initialize(m);
+}
+
+void BalanceController::initialize(const Model& model) {
+    if (&model != model_.get() && (model.nq() != model_->nq() || model.nu() != model_->nu() ||
+                                   model.numBodies() != model_->numBodies()))
+        fail("BalanceController: built for a model with nq = ", model_->nq(),
+             ", simulated one has nq = ", model.nq());
+    reset();
+}
+
+void BalanceController::setPriorityOrder(const std::vector<int>& order) {
+    checkPriorityOrder(order, 3);
+    for (int k = 0; k < 3; ++k) order_[k] = order[k];
+    if (order_.size() == 4) order_[3] = 3;
+    s_.priority.assign(order.begin(), order.end());
+    osc_->setPriorityOrder(order_);
+}
+
+void BalanceController::reset() {
+    for (Pid& p : pids_) p.reset();
+    delay_.reset();
+    haveCentroid_ = false;
+    times_ = BalanceStageTimes();
+}
+
+Eigen::Matrix<double, 6, 1> BalanceController::evaluateSurrogate(double X, double Y) const {
+    Eigen::Matrix<double, 6, 1> phi;
+    phi << 1.0, X, Y, X * X, X * Y, Y * Y;
+    return s_.surrogate * phi;
+}
+
+void BalanceController::compute(const ControllerInput& in, ControllerOutput& out) {
+    const Model& m = *in.model;
+    Data& data = *in.data;
+    const auto t0 = Clock::now();
+    // (a) task positions and references.
+    for (int t = 0; t < 3; ++t) {
+        tasks_[t]->update(m, data);
+        pos_.segment<3>(3 * t) = tasks_[t]->position();
+        vel_.segment<3>(3 * t) = tasks_[t]->velocity();
+    }
+    ref_.head<3>() = s_.comReference;
+    refRate_.setZero();
+    if (s_.comFollowsSupport) {
+        Eigen::Vector3d c = Eigen::Vector3d::Zero(), cd = Eigen::Vector3d::Zero();
+        for (const ContactPoint& p : s_.supportPoints) {
+            c += calcStationPosition(m, data, p.body, p.station);
+            cd += calcStationVelocity(m, data, p.body, p.station);
+        }
+        c /= static_cast<double>(s_.supportPoints.size());
+        cd /= static_cast<double>(s_.supportPoints.size());
+        refRate_[0] = cd[0];
+        refRate_[2] = cd[2];
+        if (!haveCentroid_) {
+            centroid0_ = c;
+            haveCentroid_ = true;
+        }
+        ref_[0] += c[0] - centroid0_[0];
+        ref_[2] += c[2] - centroid0_[2];
+    }
+    // Surrogate references and their rates by the chain rule through the CoM velocity.
+    const double X = pos_[0], Y = pos_[2], Xd = vel_[0], Yd = vel_[2];
+    ref_.tail<6>() = evaluateSurrogate(X, Y);
+    const auto& b = s_.surrogate;
+    refRate_.tail<6>() = (b.col(1) + 2.0 * X * b.col(3) + Y * b.col(4)) * Xd +
+                         (b.col(2) + X * b.col(4) + 2.0 * Y * b.col(5)) * Yd;
+    const auto t1 = Clock::now();
+    // (b) PIDs, (c) the delay.
+    for (int t = 0; t < 3; ++t)
+        cmd_.segment<3>(3 * t) = pids_[t].step(ref_.segment<3>(3 * t), refRate_.segment<3>(3 * t),
+                                               pos_.segment<3>(3 * t), vel_.segment<3>(3 * t));
+    applied_ = delay_.push(cmd_);
+    for (int t = 0; t < 3; ++t) xdd_[t] = applied_.segment<3>(3 * t);
+    if (posture_) {
+        posture_->update(m, data);
+        xdd_[3].array() = s_.postureKp * (postureRef_ - posture_->position()).array() -
+                          s_.postureKd * posture_->velocity().array();
+    }
+    const auto t2 = Clock::now();
+    // (d) support-consistent prioritized operational-space torques.
+    osc_->compute(m, data, tasks_, xdd_);
+    tauDesired_ = osc_->torque();
+    const double lim = s_.torqueLimit;
+    tauDesired_ = tauDesired_.cwiseMax(-lim).cwiseMin(lim);
+    const auto t3 = Clock::now();
+    // (e) allocation to the actuators.
+    if (allocation_)
+        allocation_->allocate(in, tauDesired_, out);
+    else
+        out.tau = tauDesired_;
+    const auto t4 = Clock::now();
+    times_.references += seconds(t0, t1);
+    times_.pid += seconds(t1, t2);
+    times_.operationalSpace += seconds(t2, t3);
+    times_.allocation += seconds(t3, t4);
+    ++times_.calls;
+}
+
+}  // namespace neuromech

@@ -1,0 +1,351 @@
+"""Task-level single-leg balance (Mansouri et al. 2017, IEEE TNSRE 25(10)).
+
+The platform of the paper: the gait2392-family default model with 19 DoF (hip rotation and mtp
+locked) scaled to a subject, five Hunt-Crossley spheres per foot on a translating platform,
+standing on the right foot with the left foot lifted, controlled by
+:class:`neuromech._core.BalanceController` (C++): surrogate references for the swing foot and the
+torso over the CoM ground projection, one PID gain set for the CoM / swing-foot / torso tasks,
+a 60 ms delay on the task accelerations, prioritized support-consistent operational-space
+torques (CoM > swing foot > torso by default).
+
+Example::
+
+    import neuromech as nm
+    from neuromech import balance
+    setup = balance.single_leg_setup(balance.SUBJECT_1, translation=0.06, onset=0.3)
+    ctrl = balance.make_controller(setup, balance.BalanceConfig())
+    r = balance.run(setup, ctrl, duration=1.5)
+    print(r.status, balance.com_excursion(r, setup))
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import contact as _contact
+from ._core import (
+    BalanceController,
+    BalanceControllerSettings,
+    ContactSet,
+    Model,
+    PidGains,
+    SupportSurface,
+    TrapezoidalTranslation,
+)
+from .simulate import SimulationResult, simulate
+
+__all__ = [
+    "SUBJECT_1",
+    "SUBJECT_2",
+    "TASKS",
+    "BalanceConfig",
+    "BalanceSetup",
+    "Subject",
+    "com_excursion",
+    "make_controller",
+    "run",
+    "single_leg_pose",
+    "single_leg_setup",
+    "surrogate_matrix",
+    "tracking_surrogate",
+]
+
+#: Task names in BalanceController index order (priority lists use these or the indices).
+TASKS = ("com", "swing_foot", "torso")
+
+
+@dataclass(frozen=True)
+class Subject:
+    """Anthropometry of a subject of the paper: height [m], mass [kg], foot length [m]."""
+
+    height: float
+    mass: float
+    foot_length: float
+
+
+SUBJECT_1 = Subject(1.72, 68.0, 0.26)
+SUBJECT_2 = Subject(1.79, 84.5, 0.255)
+
+
+@dataclass
+class BalanceConfig:
+    """Configuration of the balance controller (SI units).
+
+    The one PID gain set shared by the three tasks (kp [1/s^2], ki [1/s^3], kd [1/s]) was tuned
+    once on subject 1's single-leg stance with the 60 ms delay: kp = 60, kd = 12 (a PD double
+    pole near -6 rad/s, crossover ~ 10 rad/s, so that the 60 ms delay costs ~ 35 degrees of phase
+    and leaves ~ 30 degrees of margin), ki = 20 with |integral| <= 0.05 m s. A joint posture PD
+    below the three tasks (``posture_kp``, ``posture_kd`` [1/s^2, 1/s] in joint acceleration per
+    rad) takes the 13 - 9 = 4 remaining actuated DoF.
+    """
+
+    kp: float = 60.0
+    ki: float = 20.0
+    kd: float = 12.0
+    integral_limit: float = 0.05
+    delay: float = 0.060
+    control_rate: float = 1000.0
+    priority: tuple[str, ...] = ("com", "swing_foot", "torso")
+    swing_body: str = "calcn_l"
+    swing_station: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    torso_body: str = "torso"
+    torso_station: tuple[float, float, float] = (0.0, 0.3, 0.0)
+    posture_kp: float = 100.0
+    posture_kd: float = 20.0
+    torque_limit: float = 1000.0
+    com_follows_support: bool = False
+
+    def priority_indices(self) -> list[int]:
+        """The priority order as BalanceController task indices."""
+        try:
+            return [TASKS.index(t) if isinstance(t, str) else int(t) for t in self.priority]
+        except ValueError as e:
+            raise ValueError(f"priority {self.priority!r}: tasks are {TASKS}") from e
+
+
+@dataclass
+class BalanceSetup:
+    """A model standing on one foot on a platform: everything a run needs."""
+
+    model: Model
+    contact: ContactSet
+    q0: np.ndarray
+    support_points: list[tuple[int, np.ndarray]]
+    subject: Subject
+    translation: float = 0.0
+    onset: float = 0.0
+    extra: dict = field(default_factory=dict)
+
+
+def surrogate_matrix(surrogate) -> np.ndarray:
+    """The (6, 6) coefficient matrix of BalanceController from a fitted
+    :class:`neuromech.surrogate.Surrogate` with outputs ``swing_foot_x..z``, ``torso_x..z`` and
+    inputs (com_x, com_z)."""
+    names = [f"{t}_{a}" for t in ("swing_foot", "torso") for a in "xyz"]
+    out = list(surrogate.outputs)
+    missing = [n for n in names if n not in out]
+    if missing:
+        raise ValueError(f"surrogate lacks outputs {missing}; has {out}")
+    if tuple(surrogate.inputs) != ("com_x", "com_z"):
+        raise ValueError(f"surrogate inputs must be ('com_x', 'com_z'); got {surrogate.inputs}")
+    return np.array([surrogate.coefficients[out.index(n)] for n in names], dtype=float)
+
+
+def tracking_surrogate(com: np.ndarray, swing: np.ndarray, torso: np.ndarray) -> np.ndarray:
+    """A synthetic eq. 1 surface (until a reference trial is fitted): swing foot and torso keep
+    their height and follow the CoM ground projection one to one, from their positions
+    ``swing`` and ``torso`` [m] at the CoM ``com`` [m] (ground; x anterior, y up, z right)."""
+    b = np.zeros((6, 6))
+    for r, p in enumerate((swing, torso)):
+        b[3 * r + 0, 0], b[3 * r + 0, 1] = p[0] - com[0], 1.0  # x = x0 + (X - X0)
+        b[3 * r + 1, 0] = p[1]  # y = y0
+        b[3 * r + 2, 0], b[3 * r + 2, 2] = p[2] - com[2], 1.0  # z = z0 + (Y - Y0)
+    return b
+
+
+def _support_points(model: Model, spec, side: str = "r") -> list[tuple[int, np.ndarray]]:
+    bodies = {f"calcn_{side}", f"toes_{side}"}
+    return [
+        (model.body_index(s.body), np.asarray(s.location, dtype=float))
+        for s in spec.spheres
+        if s.body in bodies
+    ]
+
+
+def single_leg_pose(
+    model: Model,
+    contact: ContactSet,
+    support_points: list[tuple[int, np.ndarray]],
+    *,
+    depth: float = 0.004,
+    lift: float = 0.10,
+    hip_flexion_l: float = 0.5,
+    knee_angle_l: float = -1.3,
+    ankle_angle_l: float = 0.4,
+    com_offset: float = 0.03,
+) -> np.ndarray:
+    """A statically consistent single-leg pose: the left leg flexed (hip ``hip_flexion_l``,
+    knee ``knee_angle_l``, ankle ``ankle_angle_l`` [rad]) so that its lowest sphere is at least ``lift`` above the
+    platform, the right foot flat with its spheres ``depth`` [m] into it, the CoM ground
+    projection over the right foot's spheres (``com_offset`` [m] anterior of their centroid,
+    near the forefoot-heel balance point), the torso upright. Solved by least squares over the
+    pelvis, right leg and lumbar coordinates with a small pull toward the default pose.
+    """
+    from scipy.optimize import least_squares
+
+    names = list(model.coordinate_names)
+    ix = {n: i for i, n in enumerate(names)}
+    q = np.array(model.default_q, dtype=float)
+    left = (
+        ("hip_flexion_l", hip_flexion_l),
+        ("knee_angle_l", knee_angle_l),
+        ("ankle_angle_l", ankle_angle_l),
+    )
+    for n, v in left:
+        q[ix[n]] = v
+    free = [
+        i
+        for i, n in enumerate(names)
+        if n.startswith("pelvis") or n.endswith("_r") or n.startswith("lumbar")
+    ]
+    nr = len(support_points)  # the right foot's spheres come first in the contact set
+    zero_u = np.zeros(model.nu)
+    q_nominal = q.copy()
+
+    def residual(x: np.ndarray) -> np.ndarray:
+        qq = q.copy()
+        qq[free] = x
+        d = np.asarray(contact.compute(model, qq, zero_u)["depth"])
+        com = np.asarray(model.center_of_mass(qq))
+        pts = np.array([model.station_position(qq, b, s) for b, s in support_points])
+        centroid = pts.mean(axis=0)
+        torso = np.asarray(model.body_transform(qq, "torso"))[:3, :3]
+        pelvis = np.asarray(model.body_transform(qq, "pelvis"))[:3, :3]
+        return np.concatenate(
+            [
+                10.0 * (d[:nr] - depth),
+                10.0 * (com[[0, 2]] - centroid[[0, 2]] - [com_offset, 0.0]),
+                [torso[0, 1], torso[2, 1], 0.3 * pelvis[2, 1]],  # torso upright, pelvis level
+                0.03 * (x - q_nominal[free]),
+            ]
+        )
+
+    sol = least_squares(residual, q[free], xtol=1e-12, ftol=1e-12, gtol=1e-12)
+    q[free] = sol.x
+    d = np.asarray(contact.compute(model, q, zero_u)["depth"])
+    if d[nr:].max() > -lift:
+        raise ValueError(
+            f"left foot only {-d[nr:].max():.3f} m above the platform (< {lift} m): flex it more"
+        )
+    return q
+
+
+def single_leg_setup(
+    subject: Subject = SUBJECT_1,
+    *,
+    translation: float = 0.0,
+    peak_speed: float = 0.4,
+    acceleration: float = 5.0,
+    onset: float = 0.5,
+    **pose_kwargs: float,
+) -> BalanceSetup:
+    """The paper's configuration for ``subject``: default model, 19 DoF, scaled; ten spheres on
+    a platform translating ``translation`` [m] along ground x (> 0 anterior, < 0 posterior) with
+    a trapezoidal speed profile (``peak_speed`` [m/s], ``acceleration`` [m/s^2]) from ``onset``
+    [s]; the single-leg pose of :func:`single_leg_pose`."""
+    from . import default_model
+
+    model = default_model.build_model(
+        subject.height,
+        subject.mass,
+        foot_length=subject.foot_length,
+        lock=default_model.LOCK_19DOF,
+    )
+    if translation != 0.0:
+        motion = TrapezoidalTranslation(
+            abs(translation),
+            peak_speed,
+            acceleration,
+            np.array([np.sign(translation), 0.0, 0.0]),
+            onset,
+        )
+        surface = SupportSurface(motion)
+    else:
+        surface = SupportSurface()
+    spec = _contact.foot_contact_spec(model, foot_length=subject.foot_length)
+    contact = ContactSet(model, spec, surface)
+    points = _support_points(model, spec)
+    q0 = single_leg_pose(model, contact, points, **pose_kwargs)
+    return BalanceSetup(
+        model=model,
+        contact=contact,
+        q0=q0,
+        support_points=points,
+        subject=subject,
+        translation=translation,
+        onset=onset,
+    )
+
+
+def make_controller(
+    setup: BalanceSetup, config: BalanceConfig, surrogate: np.ndarray | None = None
+) -> BalanceController:
+    """A BalanceController for ``setup``: CoM reference = the CoM at ``setup.q0``; ``surrogate``
+    the (6, 6) coefficients (:func:`surrogate_matrix`), default :func:`tracking_surrogate` at
+    the initial pose; the posture task pulls toward ``setup.q0``."""
+    model, q0 = setup.model, setup.q0
+    s = BalanceControllerSettings()
+    s.control_rate = config.control_rate
+    s.delay = config.delay
+    s.gains = PidGains(config.kp, config.ki, config.kd, config.integral_limit)
+    s.swing_body = model.body_index(config.swing_body)
+    s.swing_station = np.asarray(config.swing_station, dtype=float)
+    s.torso_body = model.body_index(config.torso_body)
+    s.torso_station = np.asarray(config.torso_station, dtype=float)
+    com = np.asarray(model.center_of_mass(q0))
+    if surrogate is None:
+        swing = np.asarray(model.station_position(q0, config.swing_body, s.swing_station))
+        torso = np.asarray(model.station_position(q0, config.torso_body, s.torso_station))
+        surrogate = tracking_surrogate(com, swing, torso)
+    s.surrogate = np.asarray(surrogate, dtype=float)
+    s.com_reference = com
+    s.com_follows_support = config.com_follows_support
+    s.support_points = setup.support_points
+    s.priority = config.priority_indices()
+    if config.posture_kp > 0 or config.posture_kd > 0:
+        s.posture_reference = np.asarray(q0, dtype=float)
+        s.posture_kp = config.posture_kp
+        s.posture_kd = config.posture_kd
+    s.torque_limit = config.torque_limit
+    return BalanceController(model, s)
+
+
+def run(
+    setup: BalanceSetup,
+    controller: BalanceController,
+    *,
+    duration: float,
+    record_every: int = 5,
+    fall_height: float = 0.6,
+    **kwargs,
+) -> SimulationResult:
+    """Runs the closed loop from ``setup.q0`` at rest; a fall is the pelvis origin below
+    ``fall_height`` [m]."""
+    return simulate(
+        setup.model,
+        controller,
+        duration=duration,
+        q0=setup.q0,
+        contact=setup.contact,
+        control_rate=controller_rate(controller),
+        record_every=record_every,
+        fall_body="pelvis",
+        fall_height=fall_height,
+        **kwargs,
+    )
+
+
+def controller_rate(controller: BalanceController) -> float:
+    """The control rate the controller was built for [Hz]."""
+    return float(controller.control_rate)
+
+
+def com_excursion(result: SimulationResult, setup: BalanceSetup) -> dict:
+    """CoM ground-projection excursion from its start, relative to the support foot (the
+    right calcaneus origin moves with the platform): max and RMS Euclidean distance [m], and
+    the CoM height drop [m]."""
+    d = result.data
+    model = setup.model
+    names = list(model.coordinate_names)
+    q = d[names].to_numpy()
+    foot = np.array([np.asarray(model.body_transform(qi, "calcn_r"))[:3, 3] for qi in q])
+    com = d[["com_x", "com_y", "com_z"]].to_numpy()
+    rel = com - foot
+    dist = np.linalg.norm(rel[:, [0, 2]] - rel[0, [0, 2]], axis=1)
+    return {
+        "max": float(dist.max()),
+        "rms": float(np.sqrt(np.mean(dist**2))),
+        "height_drop": float(com[0, 1] - com[:, 1].min()),
+    }

@@ -1,0 +1,97 @@
+"""Single-leg balance with the task-level controller (Mansouri et al. 2017) on the default model
+scaled to subject 1 (1.72 m, 68 kg, 19 DoF, five spheres per foot): a statically consistent
+single-leg pose, the closed loop through a 6 cm / 40 cm/s anterior and posterior platform
+translation, and the priority swap of the paper."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import neuromech as nm
+from neuromech import balance
+
+ONSET = 0.3
+DURATION = 1.8
+
+
+@pytest.fixture(scope="module")
+def still() -> balance.BalanceSetup:
+    return balance.single_leg_setup(balance.SUBJECT_1, translation=0.0)
+
+
+def test_single_leg_pose_is_statically_consistent(still: balance.BalanceSetup) -> None:
+    model, q0 = still.model, still.q0
+    assert model.nq == 19
+    assert model.total_mass == pytest.approx(68.0, rel=1e-9)
+    c = still.contact.compute(model, q0, np.zeros(model.nu))
+    depth = np.asarray(c["depth"])
+    nr = len(still.support_points)
+    assert nr == 5
+    # Right foot flat on the platform, left foot lifted >= 10 cm.
+    np.testing.assert_allclose(depth[:nr], 0.004, atol=2e-4)
+    assert -depth[nr:].max() >= 0.10
+    # CoM over the right foot's spheres: inside their ground-projected bounding box.
+    pts = np.array([model.station_position(q0, b, s) for b, s in still.support_points])
+    com = np.asarray(model.center_of_mass(q0))
+    for a in (0, 2):
+        assert pts[:, a].min() < com[a] < pts[:, a].max()
+
+
+def test_surrogate_references_follow_the_com(still: balance.BalanceSetup) -> None:
+    ctrl = balance.make_controller(still, balance.BalanceConfig())
+    assert ctrl.delay_samples == 60
+    q0, model = still.q0, still.model
+    com = np.asarray(model.center_of_mass(q0))
+    swing = np.asarray(model.station_position(q0, "calcn_l", np.zeros(3)))
+    y = np.asarray(ctrl.evaluate_surrogate(com[0] + 0.01, com[2] - 0.02))
+    np.testing.assert_allclose(y[:3], swing + [0.01, 0.0, -0.02], atol=1e-12)
+    # The eq. 1 evaluation in C++ equals the Python surrogate module's on random coefficients.
+    from neuromech.surrogate import design_matrix
+
+    b = np.random.default_rng(3).normal(size=(6, 6))
+    s = nm._core.BalanceControllerSettings()
+    s.surrogate = b
+    np.testing.assert_allclose(
+        s.surrogate @ design_matrix([0.2], [-0.1])[0], b @ [1, 0.2, -0.1, 0.04, -0.02, 0.01]
+    )
+
+
+def _run(translation: float, config: balance.BalanceConfig | None = None):
+    setup = balance.single_leg_setup(balance.SUBJECT_1, translation=translation, onset=ONSET)
+    ctrl = balance.make_controller(setup, config or balance.BalanceConfig())
+    return setup, ctrl, balance.run(setup, ctrl, duration=DURATION, record_every=10)
+
+
+@pytest.mark.parametrize("translation", [0.06, -0.06])
+def test_recovers_single_leg_balance_after_translation(translation: float) -> None:
+    setup, ctrl, r = _run(translation)
+    assert r.status == "completed", r.message
+    d = r.data
+    model = setup.model
+    # The platform moved the full 6 cm and the right foot rode it.
+    assert d.surface_position_x.iloc[-1] == pytest.approx(translation, abs=1e-12)
+    foot = np.asarray(model.body_transform(r.final_q, "calcn_r"))[0, 3]
+    foot0 = np.asarray(model.body_transform(setup.q0, "calcn_r"))[0, 3]
+    assert foot - foot0 == pytest.approx(translation, abs=0.01)
+    # Single-leg stance kept: the left foot never touches, the right carries the weight.
+    weight = model.total_mass * 9.80665
+    assert d.foot_l_force_y.abs().max() == 0.0
+    late = d[d.time > DURATION - 0.3]
+    np.testing.assert_allclose(late.foot_r_force_y.mean(), weight, rtol=0.05)
+    # Pelvis unactuated.
+    pelvis = [f"{n}_tau" for n in model.coordinate_names if n.startswith("pelvis")]
+    assert np.abs(d[pelvis].to_numpy()).max() == 0.0
+    ex = balance.com_excursion(r, setup)
+    print(f"translation {translation:+.2f} m: CoM excursion {ex}")
+    assert ex["max"] < 0.05 and ex["height_drop"] < 0.05
+
+
+def test_primary_task_away_from_com_falls() -> None:
+    """The paper: with the CoM task not first, the model falls (or loses single-leg stance)."""
+    cfg = balance.BalanceConfig(priority=("torso", "swing_foot", "com"))
+    setup, ctrl, r = _run(0.06, cfg)
+    ex = balance.com_excursion(r, setup) if len(r.data) > 1 else {"max": np.inf}
+    lost = r.status != "completed" or r.data.foot_l_force_y.abs().max() > 0 or ex["max"] > 0.05
+    print(f"torso-first: status {r.status} at {r.end_time:.3f} s, excursion {ex}")
+    assert lost
