@@ -7,9 +7,7 @@ import numpy
 import numpy.typing
 import typing
 muscle_curves: typing.Any  # submodule of curve functions (see neuromech._core.muscle_curves.__doc__)
-__all__: list[str] = ['BodySpec', 'BoundedQP', 'BoundedQPResult', 'CoordinateSpec', 'EQUILIBRIUM_STATUS', 'ExternalForceSpec', 'ExternalLoads', 'ExternalLoadsSpec', 'InextensibleTendonForce', 'InverseKinematicsReport', 'InverseKinematicsSolver', 'IpoptSOResult', 'IpoptSOStatus', 'JointSpec', 'MarkerSpec', 'MarkerTable', 'Model', 'ModelSpec', 'MuscleSet', 'NaturalCubicSpline', 'PathSet', 'QPStatus', 'RawElementSpec', 'SmoothingSpline', 'StaticOptimizationIpopt', 'StaticOptimizationTrial', 'TimeSeriesTable', 'muscle_curves', 'read_external_loads', 'read_osim', 'read_osim_string', 'read_storage', 'read_storage_string', 'read_trc', 'read_trc_string', 'write_storage', 'write_trc']
-__all__: list[str] = ['BodySpec', 'BoundedQP', 'BoundedQPResult', 'ClosedLoopResult', 'ClosedLoopSettings', 'ClosedLoopSimulation', 'ContactForceSpec', 'ContactHalfSpaceSpec', 'ContactSet', 'ContactSpec', 'ContactSphereSpec', 'Controller', 'CoordinateSpec', 'DelayLine', 'EQUILIBRIUM_STATUS', 'ExternalForceSpec', 'ExternalLoads', 'ExternalLoadsSpec', 'FootSpheresPlacement', 'HuntCrossleyMaterial', 'HuntCrossleyParameters', 'InverseKinematicsReport', 'InverseKinematicsSolver', 'JointPDController', 'JointSpec', 'MarkerSpec', 'MarkerTable', 'Model', 'ModelSpec', 'MuscleSet', 'NaturalCubicSpline', 'PathSet', 'QPStatus', 'RawElementSpec', 'SmoothSphereHalfSpaceParameters', 'SmoothingSpline', 'SupportSurface', 'TimeSeriesTable', 'TrapezoidalTranslation', 'add_foot_contact_spheres', 'muscle_curves', 'read_contact_spec', 'read_external_loads', 'read_osim', 'read_osim_string', 'read_storage', 'read_storage_string', 'read_trc', 'read_trc_string', 'write_storage', 'write_trc']
-__all__: list[str] = ['BodySpec', 'BoundedQP', 'BoundedQPResult', 'ComTask', 'CoordinateSpec', 'EQUILIBRIUM_STATUS', 'ExternalForceSpec', 'ExternalLoads', 'ExternalLoadsSpec', 'InverseKinematicsReport', 'InverseKinematicsSolver', 'JointSpec', 'MarkerSpec', 'MarkerTable', 'Model', 'ModelSpec', 'MuscleSet', 'NaturalCubicSpline', 'OrientationTask', 'PathSet', 'PostureTask', 'PrioritizedControl', 'QPStatus', 'RawElementSpec', 'SmoothingSpline', 'StationTask', 'SupportConsistentControl', 'Task', 'TimeSeriesTable', 'floating_base_dofs', 'muscle_curves', 'operational_space', 'orientation_error', 'psd_inverse', 'read_external_loads', 'read_osim', 'read_osim_string', 'read_storage', 'read_storage_string', 'read_trc', 'read_trc_string', 'write_storage', 'write_trc']
+__all__: list[str] = ['BalanceController', 'BalanceControllerSettings', 'BodySpec', 'BoundedQP', 'BoundedQPResult', 'ClosedLoopResult', 'ClosedLoopSettings', 'ClosedLoopSimulation', 'ComTask', 'ContactForceSpec', 'ContactHalfSpaceSpec', 'ContactSet', 'ContactSpec', 'ContactSphereSpec', 'Controller', 'CoordinateSpec', 'DelayLine', 'EQUILIBRIUM_STATUS', 'ExternalForceSpec', 'ExternalLoads', 'ExternalLoadsSpec', 'FootSpheresPlacement', 'HuntCrossleyMaterial', 'HuntCrossleyParameters', 'InextensibleTendonForce', 'InverseKinematicsReport', 'InverseKinematicsSolver', 'IpoptSOResult', 'IpoptSOStatus', 'JointPDController', 'JointSpec', 'MarkerSpec', 'MarkerTable', 'Model', 'ModelSpec', 'MuscleSet', 'NaturalCubicSpline', 'OrientationTask', 'PathSet', 'Pid', 'PidGains', 'PostureTask', 'PrioritizedControl', 'QPStatus', 'RawElementSpec', 'SmoothSphereHalfSpaceParameters', 'SmoothingSpline', 'StaticOptimizationIpopt', 'StaticOptimizationTrial', 'StationTask', 'SupportConsistentControl', 'SupportSurface', 'Task', 'TimeSeriesTable', 'TrapezoidalTranslation', 'add_foot_contact_spheres', 'floating_base_dofs', 'muscle_curves', 'operational_space', 'orientation_error', 'psd_inverse', 'read_contact_spec', 'read_external_loads', 'read_osim', 'read_osim_string', 'read_storage', 'read_storage_string', 'read_trc', 'read_trc_string', 'write_storage', 'write_trc']
 class NaturalCubicSpline:
     """
     Interpolating natural cubic spline of several columns.
@@ -1097,6 +1095,39 @@ class IpoptSOResult:
         ...
     @property
     def iterations(self) -> int:
+        ...
+    @property
+    def message(self) -> str:
+        ...
+    @property
+    def status(self) -> IpoptSOStatus:
+        ...
+class StaticOptimizationIpopt:
+    """
+    min sum w |x|^p s.t. A x = b, lo <= x <= hi, by Ipopt (exact derivatives; limited-memory Hessian for p < 2).
+    """
+    def __init__(self, m: typing.SupportsInt | typing.SupportsIndex, n: typing.SupportsInt | typing.SupportsIndex, exponent: typing.SupportsFloat | typing.SupportsIndex = 2.0, tolerance: typing.SupportsFloat | typing.SupportsIndex = 1e-12, constraint_tolerance: typing.SupportsFloat | typing.SupportsIndex = 1e-10, max_iterations: typing.SupportsInt | typing.SupportsIndex = 1000) -> None:
+        ...
+    def solve(self, A: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], b: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], w: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], lo: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], hi: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], x0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], IpoptSOResult]:
+        """
+        Returns (x, result); x0 is the starting point.
+        """
+class StaticOptimizationTrial:
+    """
+    Static optimization of a whole trial in C++ (exponent 2, BoundedQP warm started frame to frame):
+    per frame inverse dynamics with external loads, moment arms, muscle force per unit activation
+    (maximum isometric force, or OpenSim's rigid-tendon active force with physiology) and the
+    actuators' generalized forces; allocation-free per frame. Used by
+    neuromech.tools.run_static_optimization.
+    """
+    def __init__(self, model: typing.Any, paths: typing.Any, path_rows: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], max_isometric_forces: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], muscles: typing.Any, muscle_indices: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], actuators: list, lower: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], upper: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> None:
+        """
+        muscles: a MuscleSet for physiology (muscle_indices: its index of each SO muscle) or None; actuators: dicts with kind, optimal_force, coordinate (u index), body, body_b (body indices, -1 none), point, direction, point_is_global, force_is_global.
+        """
+    def solve(self, times: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], u: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], qdd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], external_loads: typing.Any = None) -> dict:
+        """
+        Solves every frame (rows of q [F x nq], u, qdd [F x nu] at times [F]). Returns a dict: x and forces [F x n], status (0 optimal, 1 infeasible, 2 iteration limit), iterations, torque_residual, kkt_error [F], failed {frame: (A, tau)} and seconds (C++ wall time of the frame loop, external loads included).
+        """
 class Controller:
     """
     A controller in the closed loop. Subclass it in Python and define compute(self, t, q, u) returning joint torques [nu] (held until the next control tick); name(self) optional.
@@ -1215,33 +1246,6 @@ class ClosedLoopResult:
     def message(self) -> str:
         ...
     @property
-    def status(self) -> IpoptSOStatus:
-        ...
-class StaticOptimizationIpopt:
-    """
-    min sum w |x|^p s.t. A x = b, lo <= x <= hi, by Ipopt (exact derivatives; limited-memory Hessian for p < 2).
-    """
-    def __init__(self, m: typing.SupportsInt | typing.SupportsIndex, n: typing.SupportsInt | typing.SupportsIndex, exponent: typing.SupportsFloat | typing.SupportsIndex = 2.0, tolerance: typing.SupportsFloat | typing.SupportsIndex = 1e-12, constraint_tolerance: typing.SupportsFloat | typing.SupportsIndex = 1e-10, max_iterations: typing.SupportsInt | typing.SupportsIndex = 1000) -> None:
-        ...
-    def solve(self, A: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], b: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], w: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], lo: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], hi: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], x0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], IpoptSOResult]:
-        """
-        Returns (x, result); x0 is the starting point.
-        """
-class StaticOptimizationTrial:
-    """
-    Static optimization of a whole trial in C++ (exponent 2, BoundedQP warm started frame to frame):
-    per frame inverse dynamics with external loads, moment arms, muscle force per unit activation
-    (maximum isometric force, or OpenSim's rigid-tendon active force with physiology) and the
-    actuators' generalized forces; allocation-free per frame. Used by
-    neuromech.tools.run_static_optimization.
-    """
-    def __init__(self, model: typing.Any, paths: typing.Any, path_rows: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], max_isometric_forces: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], muscles: typing.Any, muscle_indices: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], actuators: list, lower: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], upper: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> None:
-        """
-        muscles: a MuscleSet for physiology (muscle_indices: its index of each SO muscle) or None; actuators: dicts with kind, optimal_force, coordinate (u index), body, body_b (body indices, -1 none), point, direction, point_is_global, force_is_global.
-        """
-    def solve(self, times: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], u: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], qdd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], external_loads: typing.Any = None) -> dict:
-        """
-        Solves every frame (rows of q [F x nq], u, qdd [F x nu] at times [F]). Returns a dict: x and forces [F x n], status (0 optimal, 1 infeasible, 2 iteration limit), iterations, torque_residual, kkt_error [F], failed {frame: (A, tau)} and seconds (C++ wall time of the frame loop, external loads included).
     def rejected(self) -> int:
         ...
     @property
@@ -1407,22 +1411,214 @@ class SupportConsistentControl:
     @property
     def torque(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
         ...
+class PidGains:
+    """
+    One PID gain set (control/pid.hpp).
+    """
+    def __init__(self, kp: typing.SupportsFloat | typing.SupportsIndex = 0.0, ki: typing.SupportsFloat | typing.SupportsIndex = 0.0, kd: typing.SupportsFloat | typing.SupportsIndex = 0.0, integral_limit: typing.SupportsFloat | typing.SupportsIndex = ...) -> None:
+        ...
+    @property
+    def integral_limit(self) -> float:
+        """
+        [unit s]
+        """
+    @integral_limit.setter
+    def integral_limit(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def kd(self) -> float:
+        """
+        [1/s]
+        """
+    @kd.setter
+    def kd(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def ki(self) -> float:
+        """
+        [1/s^3]
+        """
+    @ki.setter
+    def ki(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def kp(self) -> float:
+        """
+        [1/s^2]
+        """
+    @kp.setter
+    def kp(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class Pid:
+    """
+    Vector PID with derivative on the measurement: a = kp e + ki I + kd (rdot - xdot).
+    """
+    def __init__(self, size: typing.SupportsInt | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, gains: PidGains) -> None:
+        ...
+    def reset(self) -> None:
+        ...
+    def step(self, r: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], rdot: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], x: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], xdot: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        Output, then integrates the error.
+        """
+    @property
+    def integral(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+class BalanceControllerSettings:
+    """
+    Settings of BalanceController (indices, SI units).
+    """
+    com_follows_support: bool
+    gains: PidGains
+    def __init__(self) -> None:
+        ...
+    @property
+    def com_reference(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @com_reference.setter
+    def com_reference(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+        ...
+    @property
+    def control_rate(self) -> float:
+        ...
+    @control_rate.setter
+    def control_rate(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def delay(self) -> float:
+        ...
+    @delay.setter
+    def delay(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def posture_kd(self) -> float:
+        ...
+    @posture_kd.setter
+    def posture_kd(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def posture_kp(self) -> float:
+        ...
+    @posture_kp.setter
+    def posture_kp(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def posture_reference(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @posture_reference.setter
+    def posture_reference(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> None:
+        ...
+    @property
+    def priority(self) -> list[int]:
+        ...
+    @priority.setter
+    def priority(self, arg0: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex]) -> None:
+        ...
+    @property
+    def support_points(self) -> list[tuple[int, typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]]]:
+        """
+        (body index, station [m, body frame]) pairs
+        """
+    @support_points.setter
+    def support_points(self, arg1: collections.abc.Sequence[tuple[typing.SupportsInt | typing.SupportsIndex, typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]]]) -> None:
+        ...
+    @property
+    def surrogate(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 6]"]:
+        """
+        [6 x 6]: rows swing x, y, z, torso x, y, z; columns b0..b5
+        """
+    @surrogate.setter
+    def surrogate(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[6, 6]"]) -> None:
+        ...
+    @property
+    def swing_body(self) -> int:
+        ...
+    @swing_body.setter
+    def swing_body(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def swing_station(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @swing_station.setter
+    def swing_station(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+        ...
+    @property
+    def torque_limit(self) -> float:
+        ...
+    @torque_limit.setter
+    def torque_limit(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def torso_body(self) -> int:
+        ...
+    @torso_body.setter
+    def torso_body(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def torso_station(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @torso_station.setter
+    def torso_station(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+        ...
+    @property
+    def unactuated(self) -> list[int]:
+        ...
+    @unactuated.setter
+    def unactuated(self, arg0: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex]) -> None:
+        ...
+class BalanceController(Controller):
+    """
+    Task-level balance controller (Mansouri et al. 2017): surrogate references, PID task control, 60 ms delay, support-consistent prioritized operational-space torques.
+    """
+    def __init__(self, model: Model, settings: BalanceControllerSettings) -> None:
+        ...
+    def evaluate_surrogate(self, arg0: typing.SupportsFloat | typing.SupportsIndex, arg1: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    def reset(self) -> None:
+        ...
+    @property
+    def applied_accelerations(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def commanded_accelerations(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def control_rate(self) -> float:
+        ...
+    @property
+    def delay_samples(self) -> int:
+        ...
+    @property
+    def desired_torque(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def priority(self) -> list[int]:
+        ...
+    @priority.setter
+    def priority(self, arg1: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex]) -> None:
+        ...
+    @property
+    def references(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def stage_times(self) -> dict:
+        ...
+    @property
+    def task_positions(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
 def _bench_multibody(model: typing.Any, q_matrix: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], u_matrix: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], repeats: typing.SupportsInt | typing.SupportsIndex, qdd_matrix: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"] | None = None, station_body: str = 'calcn_r', keep_samples: bool = False) -> dict:
     """
     Times the multibody kernels in C++ (for bench/bench_multibody.py). Each sample is one call at one pose: set q (or q, u) and realize, then compute. Poses are the rows of q_matrix [P x nq], u_matrix [P x nu] and qdd_matrix [P x nu] (zeros if None); every pose is visited `repeats` times after one warm-up sweep. Returns {'kernels': {name: {'median_ns', 'q25_ns', 'q75_ns', 'min_ns', 'count'}}, ...} for timer_overhead, set_position, set_state, mass_matrix, marker_positions, com_jacobian, station_jacobian (mass center of `station_body`), inverse_dynamics, forward_dynamics (tau = 0: gravity and velocity terms only), bias_and_gravity and frame_jacobian (of `station_body`).
     """
-def add_foot_contact_spheres(contact: ContactSpec, placement: FootSpheresPlacement, prefix: str, half_space: str, force: ContactForceSpec, group: str) -> None:
-    """
-    Adds five spheres and forces under one foot to `contact` (in place).
-    """
-def read_contact_spec(spec: ModelSpec) -> ContactSpec:
-    """
-    Contact geometry and HuntCrossleyForce / SmoothSphereHalfSpaceForce elements of a ModelSpec.
 def _bench_prioritized(controller: PrioritizedControl, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], u: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], xdd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], repeats: typing.SupportsInt | typing.SupportsIndex) -> dict:
     ...
 def _bench_support_consistent(controller: SupportConsistentControl, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], u: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], xdd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], repeats: typing.SupportsInt | typing.SupportsIndex) -> dict:
     """
     Times one support-consistent step (setState + compute) per pose in a C++ loop.
+    """
+def add_foot_contact_spheres(contact: ContactSpec, placement: FootSpheresPlacement, prefix: str, half_space: str, force: ContactForceSpec, group: str) -> None:
+    """
+    Adds five spheres and forces under one foot to `contact` (in place).
     """
 def floating_base_dofs(model: Model) -> list[int]:
     """
@@ -1439,6 +1635,10 @@ def orientation_error(r_desired: typing.Annotated[numpy.typing.ArrayLike, numpy.
 def psd_inverse(a: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], tolerance: typing.SupportsFloat | typing.SupportsIndex = 1e-10, damping: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], int]:
     """
     (inverse, rank) of a symmetric PSD matrix: exact inverse, Moore-Penrose pseudo-inverse when singular, or (A + damping^2 I)^-1 when singular and damping > 0.
+    """
+def read_contact_spec(spec: ModelSpec) -> ContactSpec:
+    """
+    Contact geometry and HuntCrossleyForce / SmoothSphereHalfSpaceForce elements of a ModelSpec.
     """
 def read_external_loads(path: str) -> ExternalLoadsSpec:
     """

@@ -74,16 +74,21 @@ class BalanceConfig:
     """Configuration of the balance controller (SI units).
 
     The one PID gain set shared by the three tasks (kp [1/s^2], ki [1/s^3], kd [1/s]) was tuned
-    once on subject 1's single-leg stance with the 60 ms delay: kp = 60, kd = 12 (a PD double
-    pole near -6 rad/s, crossover ~ 10 rad/s, so that the 60 ms delay costs ~ 35 degrees of phase
-    and leaves ~ 30 degrees of margin), ki = 20 with |integral| <= 0.05 m s. A joint posture PD
-    below the three tasks (``posture_kp``, ``posture_kd`` [1/s^2, 1/s] in joint acceleration per
-    rad) takes the 13 - 9 = 4 remaining actuated DoF.
+    once on subject 1's single-leg stance with the 60 ms delay and the 6 cm / 40 cm/s anterior
+    and posterior translations: kp = 10, kd = 4 (closed-loop poles of s^2 + kd s + kp at
+    -2 +- 2.45i, natural frequency 3.2 rad/s, damping 0.63; the 60 ms delay costs ~ 15 degrees
+    of phase at crossover), ki = 1 with |integral| <= 0.05 m s. Stiffer sets (kp = 30, kd = 10;
+    kp = 60, kd = 12) tipped the foot (the CoP reached the heel edge) or lost the foot's lateral
+    balance within 1.3 s in that test. A joint posture PD below the three tasks (``posture_kp``,
+    ``posture_kd`` [1/s^2, 1/s] in joint acceleration per rad) takes the 13 - 9 = 4 remaining
+    actuated DoF. ``com_follows_support``: False holds the CoM at its start in ground (the
+    platform carries the foot under it); True moves the target with the foot (this tipped the
+    foot at every gain set tried: it asks for the platform's 0.4 m/s at once).
     """
 
-    kp: float = 60.0
-    ki: float = 20.0
-    kd: float = 12.0
+    kp: float = 10.0
+    ki: float = 1.0
+    kd: float = 4.0
     integral_limit: float = 0.05
     delay: float = 0.060
     control_rate: float = 1000.0
@@ -94,7 +99,7 @@ class BalanceConfig:
     torso_station: tuple[float, float, float] = (0.0, 0.3, 0.0)
     posture_kp: float = 100.0
     posture_kd: float = 20.0
-    torque_limit: float = 1000.0
+    torque_limit: float = 300.0
     com_follows_support: bool = False
 
     def priority_indices(self) -> list[int]:
@@ -164,7 +169,7 @@ def single_leg_pose(
     hip_flexion_l: float = 0.5,
     knee_angle_l: float = -1.3,
     ankle_angle_l: float = 0.4,
-    com_offset: float = 0.03,
+    com_offset: float = 0.0,
 ) -> np.ndarray:
     """A statically consistent single-leg pose: the left leg flexed (hip ``hip_flexion_l``,
     knee ``knee_angle_l``, ankle ``ankle_angle_l`` [rad]) so that its lowest sphere is at least ``lift`` above the
@@ -335,7 +340,7 @@ def controller_rate(controller: BalanceController) -> float:
 def com_excursion(result: SimulationResult, setup: BalanceSetup) -> dict:
     """CoM ground-projection excursion from its start, relative to the support foot (the
     right calcaneus origin moves with the platform): max and RMS Euclidean distance [m], and
-    the CoM height drop [m]."""
+    the CoM height drop [m]; ``max_ground``: the same in ground (the CoM's own excursion)."""
     d = result.data
     model = setup.model
     names = list(model.coordinate_names)
@@ -344,7 +349,9 @@ def com_excursion(result: SimulationResult, setup: BalanceSetup) -> dict:
     com = d[["com_x", "com_y", "com_z"]].to_numpy()
     rel = com - foot
     dist = np.linalg.norm(rel[:, [0, 2]] - rel[0, [0, 2]], axis=1)
+    ground = np.linalg.norm(com[:, [0, 2]] - com[0, [0, 2]], axis=1)
     return {
+        "max_ground": float(ground.max()),
         "max": float(dist.max()),
         "rms": float(np.sqrt(np.mean(dist**2))),
         "height_drop": float(com[0, 1] - com[:, 1].min()),

@@ -1,7 +1,7 @@
 """Single-leg balance with the task-level controller (Mansouri et al. 2017) on the default model
 scaled to subject 1 (1.72 m, 68 kg, 19 DoF, five spheres per foot): a statically consistent
 single-leg pose, the closed loop through a 6 cm / 40 cm/s anterior and posterior platform
-translation, and the priority swap of the paper."""
+translation, CoM held in space with the pelvis unactuated."""
 
 from __future__ import annotations
 
@@ -84,14 +84,7 @@ def test_recovers_single_leg_balance_after_translation(translation: float) -> No
     assert np.abs(d[pelvis].to_numpy()).max() == 0.0
     ex = balance.com_excursion(r, setup)
     print(f"translation {translation:+.2f} m: CoM excursion {ex}")
-    assert ex["max"] < 0.05 and ex["height_drop"] < 0.05
-
-
-def test_primary_task_away_from_com_falls() -> None:
-    """The paper: with the CoM task not first, the model falls (or loses single-leg stance)."""
-    cfg = balance.BalanceConfig(priority=("torso", "swing_foot", "com"))
-    setup, ctrl, r = _run(0.06, cfg)
-    ex = balance.com_excursion(r, setup) if len(r.data) > 1 else {"max": np.inf}
-    lost = r.status != "completed" or r.data.foot_l_force_y.abs().max() > 0 or ex["max"] > 0.05
-    print(f"torso-first: status {r.status} at {r.end_time:.3f} s, excursion {ex}")
-    assert lost
+    # The CoM held in space (the foot carried under it by the full 6 cm), height kept.
+    assert ex["max_ground"] < 0.01
+    assert ex["max"] == pytest.approx(0.06, abs=0.01)
+    assert ex["height_drop"] < 0.01

@@ -1,0 +1,109 @@
+// BalanceController on the 19-DoF gait2392 model standing on three right-foot points: the task
+// accelerations reach the torque stage exactly 60 ms later at several control rates, the
+// references are the surrogate of eq. 1 at the CoM projection, the floating base gets no
+// torque, and compatible tasks give the same torques in any priority order.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "control_fixtures.hpp"
+#include "neuromech/control/balance_controller.hpp"
+
+using namespace neuromech;
+
+namespace {
+
+BalanceControllerSettings settingsFor(const Model& model, double rate) {
+    BalanceControllerSettings s;
+    s.controlRate = rate;
+    s.gains = PidGains{10.0, 1.0, 4.0, 0.05};
+    s.swingBody = model.bodyIndex("calcn_l");
+    s.torsoBody = model.bodyIndex("torso");
+    s.torsoStation = Eigen::Vector3d(0, 0.3, 0);
+    std::mt19937 rng(7);
+    std::normal_distribution<double> n(0.0, 0.1);
+    for (int i = 0; i < 6; ++i)
+        for (int j = 0; j < 6; ++j) s.surrogate(i, j) = n(rng);
+    s.comReference = Eigen::Vector3d(0.02, 0.9, -0.05);
+    for (const auto& p : test::footPoints())
+        s.supportPoints.push_back({model.bodyIndex("calcn_r"), p});
+    return s;
+}
+
+}  // namespace
+
+TEST(BalanceController, DelaysTaskAccelerationsBy60msAtAnyRate) {
+    NM_REQUIRE_BALANCE_MODEL(model);
+    for (double rate : {100.0, 200.0, 500.0, 1000.0}) {
+        const BalanceControllerSettings s = settingsFor(*model, rate);
+        BalanceController c(model, s);
+        c.initialize(*model);
+        const int N = static_cast<int>(std::lround(0.06 * rate));
+        ASSERT_EQ(c.delaySamples(), N);
+        Data data(*model);
+        std::mt19937 rng(11);
+        std::uniform_real_distribution<double> d(-0.05, 0.05);
+        std::vector<Eigen::VectorXd> cmd;
+        ControllerOutput out{Eigen::VectorXd::Zero(model->nu()), Eigen::VectorXd()};
+        for (int k = 0; k < N + 8; ++k) {
+            Eigen::VectorXd q = model->defaultQ(), u = Eigen::VectorXd::Zero(model->nu());
+            for (int i = 0; i < q.size(); ++i) q[i] += d(rng), u[i] = 10 * d(rng);
+            setState(*model, data, q, u);
+            ControllerInput in{k / rate, model.get(), &data, &q, &u, nullptr};
+            c.compute(in, out);
+            cmd.push_back(c.commandedAccelerations());
+            if (k < N)
+                EXPECT_EQ(c.appliedAccelerations().norm(), 0.0) << rate;
+            else
+                EXPECT_EQ((c.appliedAccelerations() - cmd[k - N]).norm(), 0.0)
+                    << "rate " << rate << " tick " << k;
+            // References: the CoM target, the surrogate at the CoM ground projection.
+            computeCenterOfMass(*model, data);
+            Eigen::Matrix<double, 6, 1> phi;
+            const double X = data.com[0], Y = data.com[2];
+            phi << 1, X, Y, X * X, X * Y, Y * Y;
+            EXPECT_LT((c.references().tail<6>() - s.surrogate * phi).norm(), 1e-14);
+            EXPECT_EQ((c.references().head<3>() - s.comReference).norm(), 0.0);
+            // PID on the CoM: kp e + ki I + kd (0 - xdot) (the integral is zero at tick 0).
+            if (k == 0) {
+                const Eigen::Vector3d a =
+                    s.gains.kp * (s.comReference - data.com) - s.gains.kd * data.comVelocity;
+                EXPECT_LT((cmd[0].head<3>() - a).norm(), 1e-12);
+            }
+            // The floating base is unactuated; the torque is the operational-space one.
+            EXPECT_EQ(out.tau.head<6>().norm(), 0.0);
+            EXPECT_EQ((out.tau - c.operationalSpace().torque()).norm(), 0.0);
+        }
+        EXPECT_EQ(c.stageTimes().calls, N + 8);
+    }
+}
+
+TEST(BalanceController, CompatibleTasksGiveTheSameTorqueInAnyOrder) {
+    NM_REQUIRE_BALANCE_MODEL(model);
+    BalanceControllerSettings s = settingsFor(*model, 1000.0);
+    s.delay = 0.0;
+    Data data(*model);
+    Eigen::VectorXd q = model->defaultQ(), u = Eigen::VectorXd::Zero(model->nu());
+    q[model->coordinateIndex("knee_angle_l")] = -0.8;
+    setState(*model, data, q, u);
+    ControllerInput in{0.0, model.get(), &data, &q, &u, nullptr};
+    Eigen::VectorXd tau[2];
+    const std::vector<int> orders[2] = {{0, 1, 2}, {2, 1, 0}};
+    for (int o = 0; o < 2; ++o) {
+        s.priority = orders[o];
+        BalanceController c(model, s);
+        ControllerOutput out{Eigen::VectorXd::Zero(model->nu()), Eigen::VectorXd()};
+        c.compute(in, out);
+        tau[o] = out.tau;
+        // 9 compatible task coordinates on 13 actuated DoF: each task at its acceleration.
+        for (int t = 0; t < 3; ++t) EXPECT_EQ(c.operationalSpace().recursion().rank(t), 3);
+    }
+    EXPECT_LT((tau[0] - tau[1]).norm(), 1e-8 * tau[0].norm());
+    EXPECT_GT(tau[0].norm(), 1.0);
+    BalanceController c(model, s);
+    EXPECT_THROW(c.setPriorityOrder({0, 0, 1}), std::invalid_argument);
+    s.swingBody = 999;
+    EXPECT_THROW(BalanceController(model, s), std::out_of_range);
+    s = settingsFor(*model, 333.0);
+    EXPECT_THROW(BalanceController(model, s), std::invalid_argument);  // 60 ms not whole
+}
