@@ -1,0 +1,105 @@
+#!/usr/bin/env python
+"""Balance closed-loop benchmark: wall time and real-time factor of a 3 s single-leg balance run
+(subject 1, default model, 19 DoF, ten Hunt-Crossley spheres, 6 cm / 40 cm/s anterior platform
+translation at 1 s) under the C++ BalanceController at 1 kHz, with the split by stage.
+
+Usage::
+
+    .venv/bin/python bench/bench_balance.py [--duration T] [--repeats N]
+
+Stages: the controller's own timers (references = task updates and surrogate evaluation;
+pid = the three PIDs, delay line and posture PD; operational_space = the support-consistent
+prioritized torques; allocation = the torque allocation stage, none yet: torque-driven)
+and the rest of the run (integration of the multibody dynamics with contact, recording).
+Medians over N runs; results go to ``bench/results/bench_balance-*.json``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import platform
+import time
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--duration", type=float, default=3.0)
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--accuracy", type=float, default=1e-6, help="integrator accuracy")
+    args = ap.parse_args()
+
+    from neuromech import balance
+
+    setup = balance.single_leg_setup(balance.SUBJECT_1, translation=0.06, onset=1.0)
+    runs = []
+    for _ in range(args.repeats):
+        ctrl = balance.make_controller(setup, balance.BalanceConfig())
+        t0 = time.perf_counter()
+        r = balance.run(
+            setup, ctrl, duration=args.duration, record_every=10, accuracy=args.accuracy
+        )
+        wall = time.perf_counter() - t0
+        st = ctrl.stage_times
+        ctl = st["references"] + st["pid"] + st["operational_space"] + st["allocation"]
+        runs.append(
+            {
+                "status": r.status,
+                "wall": wall,
+                "controller": ctl,
+                "references": st["references"],
+                "pid": st["pid"],
+                "operational_space": st["operational_space"],
+                "allocation": st["allocation"],
+                "dynamics_and_rest": wall - ctl,
+                "calls": st["calls"],
+                "steps": r.steps,
+                "evaluations": r.evaluations,
+                "com_max_ground": balance.com_excursion(r, setup)["max_ground"],
+            }
+        )
+    med = {k: float(np.median([x[k] for x in runs])) for k in runs[0] if k != "status"}
+    med["rtf"] = args.duration / med["wall"]
+    med["per_step_us"] = {
+        k: 1e6 * med[k] / med["calls"]
+        for k in ("controller", "references", "pid", "operational_space", "allocation")
+    }
+    print(
+        f"balance closed loop, {args.duration} s simulated, {args.repeats} runs, status "
+        f"{[x['status'] for x in runs]}"
+    )
+    print(f"  wall {med['wall']:.3f} s median, real-time factor {med['rtf']:.2f}")
+    print(
+        f"  controller {med['controller']:.3f} s ({1e6 * med['controller'] / med['calls']:.1f} us"
+        f"/tick): references {med['per_step_us']['references']:.1f} us, pid "
+        f"{med['per_step_us']['pid']:.1f} us, operational space "
+        f"{med['per_step_us']['operational_space']:.1f} us, allocation "
+        f"{med['per_step_us']['allocation']:.1f} us"
+    )
+    print(
+        f"  dynamics + contact + recording {med['dynamics_and_rest']:.3f} s "
+        f"({med['steps']:.0f} steps, {med['evaluations']:.0f} evaluations)"
+    )
+    print(f"  CoM ground excursion {1e3 * med['com_max_ground']:.2f} mm")
+    out = {
+        "median": med,
+        "runs": runs,
+        "duration": args.duration,
+        "accuracy": args.accuracy,
+        "machine": platform.platform(),
+    }
+    res = HERE / "results"
+    res.mkdir(exist_ok=True)
+    path = res / f"bench_balance-{time.strftime('%Y%m%d-%H%M%S')}.json"
+    path.write_text(json.dumps(out, indent=2))
+    print(f"  -> {path.relative_to(HERE.parent)}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
