@@ -12,7 +12,7 @@ Quick start::
     M = model.mass_matrix(q)
 
 Analysis modules (pure Python; imported on first use so ``import neuromech`` stays fast):
-``emg`` (EMG envelopes, onsets), ``surrogate`` (eq. 1 response surfaces), ``markers`` (synthetic and
+``balance`` (single-leg balance platform), ``reference_trials`` (synthetic trials), ``emg`` (EMG envelopes, onsets), ``surrogate`` (eq. 1 response surfaces), ``markers`` (synthetic and
 noisy marker copies), ``tables`` (Tables I/II), ``plots`` (the paper's figures).
 """
 
@@ -52,7 +52,7 @@ from .simulate import SimulationResult, simulate
 __version__ = "0.1.0"
 
 # Submodules and names loaded on first access (PEP 562): SciPy and matplotlib cost seconds to import.
-_LAZY_MODULES = ("emg", "markers", "plots", "surrogate", "tables")
+_LAZY_MODULES = ("balance", "emg", "markers", "plots", "reference_trials", "surrogate", "tables")
 _LAZY_NAMES = {
     "Surrogate": "surrogate",
     "fit_surrogate": "surrogate",

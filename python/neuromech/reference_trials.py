@@ -1,0 +1,124 @@
+"""Subject-like reference trials of single-leg balance on a translating platform (issue 8, item 2).
+
+The real CAREN trials of Mansouri et al. 2017 are not public, so the project makes its own: the
+documented balance model is :mod:`neuromech.balance` (task-level controller, 60 ms delay) with
+trial-to-trial variability from gains drawn per trial, kp, ki, kd each times U[1 - spread,
+1 + spread] (seeded), and a translation triggered at a random time in ``onset_range``. Each trial
+is written as a real OpenSim-format trial:
+
+- ``<name>.trc``: the model's markers [mm] at ``rate``;
+- ``<name>_kinematics.mot``: the coordinates (degrees for rotations, meters for translations);
+- ``<name>_grf.mot``: ground reactions per foot (``ground_force_r_vx``.., ``ground_force_r_px``..,
+  ``ground_torque_r_x``.. in OpenSim's ExternalLoads naming, N, m, N m; the point is the COP).
+
+A user's own trials in the same formats can be used in their place (:func:`read_trial`).
+Limitation: the trials come from the same controller family that the platform then fits
+surrogates to; they test the pipeline, not the controller's validity against human data.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from . import balance
+from . import io as _io
+
+__all__ = ["ReferenceTrial", "generate_trial", "read_trial"]
+
+
+@dataclass
+class ReferenceTrial:
+    """Paths and settings of a written trial."""
+
+    name: str
+    trc: Path
+    kinematics: Path
+    grf: Path
+    translation: float
+    onset: float
+    gains: tuple[float, float, float]
+    status: str
+
+
+def generate_trial(
+    out_dir: str | os.PathLike,
+    name: str,
+    *,
+    subject: balance.Subject = balance.SUBJECT_1,
+    translation: float = 0.06,
+    seed: int = 0,
+    duration: float | None = None,
+    onset_range: tuple[float, float] = (1.0, 3.0),
+    after: float = 2.0,
+    spread: float = 0.2,
+    rate: float = 100.0,
+    config: balance.BalanceConfig | None = None,
+) -> ReferenceTrial:
+    """Simulates and writes one trial; ``duration`` default: onset + ``after`` seconds."""
+    rng = np.random.default_rng(seed)
+    onset = float(rng.uniform(*onset_range))
+    base = config or balance.BalanceConfig()
+    f = rng.uniform(1 - spread, 1 + spread, size=3)
+    cfg = replace(base, kp=base.kp * f[0], ki=base.ki * f[1], kd=base.kd * f[2])
+    setup = balance.single_leg_setup(subject, translation=translation, onset=onset)
+    ctrl = balance.make_controller(setup, cfg)
+    every = int(round(cfg.control_rate / rate))
+    if abs(every * rate - cfg.control_rate) > 1e-9:
+        raise ValueError(f"rate {rate} Hz must divide the control rate {cfg.control_rate} Hz")
+    T = onset + after if duration is None else duration
+    r = balance.run(setup, ctrl, duration=T, record_every=every)
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    d = r.data
+    model = setup.model
+    names = list(model.coordinate_names)
+    time = d.time.to_numpy()
+    q = d[names].to_numpy()
+    # Kinematics in degrees (rotational coordinates).
+    kin = pd.DataFrame(q.copy(), columns=names, index=pd.Index(time, name="time"))
+    for n, rot in zip(names, model.coordinate_is_rotational):
+        if rot:
+            kin[n] = np.degrees(kin[n])
+    paths = {
+        "trc": out / f"{name}.trc",
+        "kinematics": out / f"{name}_kinematics.mot",
+        "grf": out / f"{name}_grf.mot",
+    }
+    _io.write_storage(kin, paths["kinematics"], in_degrees=True, name=f"{name}_kinematics")
+    # Markers.
+    markers = list(model.marker_names)
+    pos = np.stack([np.asarray(model.marker_positions(qi)) for qi in q])  # n x m x 3
+    cols = pd.MultiIndex.from_product([markers, ["x", "y", "z"]], names=["marker", "axis"])
+    trc = pd.DataFrame(pos.reshape(len(time), -1), columns=cols, index=time)
+    _io.write_trc(trc, paths["trc"], units="mm", data_rate=rate)
+    # Ground reactions (COP as the point, zero free torque about it: spheres carry no moment).
+    grf = pd.DataFrame(index=pd.Index(time, name="time"))
+    for side in "rl":
+        g = f"foot_{side}"
+        for a in "xyz":
+            grf[f"ground_force_{side}_v{a}"] = d[f"{g}_force_{a}"].to_numpy()
+        for a in "xyz":
+            grf[f"ground_force_{side}_p{a}"] = np.nan_to_num(d[f"{g}_cop_{a}"].to_numpy())
+        for a in "xyz":
+            grf[f"ground_torque_{side}_{a}"] = 0.0
+    _io.write_storage(grf, paths["grf"], in_degrees=False, name=f"{name}_grf")
+    return ReferenceTrial(
+        name=name,
+        translation=translation,
+        onset=onset,
+        gains=(cfg.kp, cfg.ki, cfg.kd),
+        status=r.status,
+        **paths,
+    )
+
+
+def read_trial(model, kinematics: str | os.PathLike) -> pd.DataFrame:
+    """Coordinates of a trial's ``.mot`` (ours or a user's) in model units (radians, meters),
+    time-indexed: the input of :func:`neuromech.surrogate.trial_table`."""
+    df = _io.read_storage(kinematics)
+    return _io.coordinates_to_model_units(df, model)
