@@ -7,6 +7,8 @@
 
 #include "neuromech/control/balance_controller.hpp"
 #include "neuromech/control/pid.hpp"
+#include "neuromech/muscle/muscle_equilibrium.hpp"
+#include "neuromech/optim/static_optimization_allocation.hpp"
 #include "py_model.hpp"
 
 namespace py = pybind11;
@@ -80,14 +82,54 @@ void bindBalance(py::module_& m) {
         .def_readwrite("posture_kd", &BalanceControllerSettings::postureKd)
         .def_readwrite("torque_limit", &BalanceControllerSettings::torqueLimit);
 
+    py::class_<TorqueAllocation, std::shared_ptr<TorqueAllocation>>(
+        m, "TorqueAllocation",
+        "The last stage of BalanceController (desired torques -> actuators).");
+    py::class_<StaticOptimizationAllocation, TorqueAllocation,
+               std::shared_ptr<StaticOptimizationAllocation>>(
+        m, "StaticOptimizationAllocation",
+        "Static optimization at each control step: desired torques -> muscle activations "
+        "(rigid tendon) + reserves; the muscles' torques replace the joint torques.")
+        .def(py::init([](const PyModel& pm, const PathSet& paths, std::vector<int> rows,
+                         Eigen::VectorXd fmax, py::object muscles, std::vector<int> muscleIndices,
+                         std::vector<int> reserves, double reserveForce) {
+                 std::optional<InextensibleTendonForce> phys;
+                 if (!muscles.is_none()) {
+                     const MuscleSet& ms = muscles.cast<const MuscleSet&>();
+                     std::vector<MuscleSpec> specs;
+                     for (int i : muscleIndices) specs.push_back(ms.spec(i));
+                     phys.emplace(specs);
+                 }
+                 return std::make_shared<StaticOptimizationAllocation>(
+                     pm.model, paths, std::move(rows), std::move(fmax), std::move(phys),
+                     std::move(reserves), reserveForce);
+             }),
+             py::arg("model"), py::arg("paths"), py::arg("path_rows"),
+             py::arg("max_isometric_force"), py::arg("muscles"), py::arg("muscle_indices"),
+             py::arg("reserve_coordinates"), py::arg("reserve_optimal_force") = 1.0,
+             "muscles: a MuscleSet for rigid-tendon physiology (None: maximum isometric force); "
+             "muscle_indices: its index of each path row's muscle.")
+        .def_property_readonly(
+            "activations",
+            [](const StaticOptimizationAllocation& a) { return Eigen::VectorXd(a.activations()); })
+        .def_property_readonly("reserve_torques",
+                               [](const StaticOptimizationAllocation& a) {
+                                   return Eigen::VectorXd(a.reserveTorques());
+                               })
+        .def_property_readonly("steps", &StaticOptimizationAllocation::steps)
+        .def_property_readonly("failures", &StaticOptimizationAllocation::failures)
+        .def_property_readonly("max_reserve", &StaticOptimizationAllocation::maxReserve)
+        .def_property_readonly("max_residual", &StaticOptimizationAllocation::maxResidual);
+
     py::class_<BalanceController, Controller, std::shared_ptr<BalanceController>>(
         m, "BalanceController",
         "Task-level balance controller (Mansouri et al. 2017): surrogate references, PID task "
         "control, 60 ms delay, support-consistent prioritized operational-space torques.")
-        .def(py::init([](const PyModel& pm, const BalanceControllerSettings& s) {
-                 return std::make_shared<BalanceController>(pm.model, s);
+        .def(py::init([](const PyModel& pm, const BalanceControllerSettings& s,
+                         std::shared_ptr<TorqueAllocation> allocation) {
+                 return std::make_shared<BalanceController>(pm.model, s, std::move(allocation));
              }),
-             py::arg("model"), py::arg("settings"))
+             py::arg("model"), py::arg("settings"), py::arg("allocation") = nullptr)
         .def_property(
             "priority", [](const BalanceController& c) { return c.settings().priority; },
             &BalanceController::setPriorityOrder)

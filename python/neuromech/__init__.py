@@ -12,8 +12,9 @@ Quick start::
     M = model.mass_matrix(q)
 
 Analysis modules (pure Python; imported on first use so ``import neuromech`` stays fast):
-``balance`` (single-leg balance platform), ``reference_trials`` (synthetic trials), ``emg`` (EMG envelopes, onsets), ``surrogate`` (eq. 1 response surfaces), ``markers`` (synthetic and
-noisy marker copies), ``tables`` (Tables I/II), ``plots`` (the paper's figures).
+``balance`` (single-leg balance platform), ``reference_trials`` (synthetic trials), ``emg`` (EMG
+envelopes, onsets), ``surrogate`` (eq. 1 response surfaces), ``markers`` (synthetic and noisy
+marker copies), ``tables`` (Tables I/II), ``plots`` (the paper's figures).
 """
 
 from __future__ import annotations

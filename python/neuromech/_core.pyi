@@ -7,7 +7,7 @@ import numpy
 import numpy.typing
 import typing
 muscle_curves: typing.Any  # submodule of curve functions (see neuromech._core.muscle_curves.__doc__)
-__all__: list[str] = ['BalanceController', 'BalanceControllerSettings', 'BodySpec', 'BoundedQP', 'BoundedQPResult', 'ClosedLoopResult', 'ClosedLoopSettings', 'ClosedLoopSimulation', 'ComTask', 'ContactForceSpec', 'ContactHalfSpaceSpec', 'ContactSet', 'ContactSpec', 'ContactSphereSpec', 'Controller', 'CoordinateSpec', 'DelayLine', 'EQUILIBRIUM_STATUS', 'ExternalForceSpec', 'ExternalLoads', 'ExternalLoadsSpec', 'FootSpheresPlacement', 'HuntCrossleyMaterial', 'HuntCrossleyParameters', 'InextensibleTendonForce', 'InverseKinematicsReport', 'InverseKinematicsSolver', 'IpoptSOResult', 'IpoptSOStatus', 'JointPDController', 'JointSpec', 'MarkerSpec', 'MarkerTable', 'Model', 'ModelSpec', 'MuscleSet', 'NaturalCubicSpline', 'OrientationTask', 'PathSet', 'Pid', 'PidGains', 'PostureTask', 'PrioritizedControl', 'QPStatus', 'RawElementSpec', 'SmoothSphereHalfSpaceParameters', 'SmoothingSpline', 'StaticOptimizationIpopt', 'StaticOptimizationTrial', 'StationTask', 'SupportConsistentControl', 'SupportSurface', 'Task', 'TimeSeriesTable', 'TrapezoidalTranslation', 'add_foot_contact_spheres', 'floating_base_dofs', 'muscle_curves', 'operational_space', 'orientation_error', 'psd_inverse', 'read_contact_spec', 'read_external_loads', 'read_osim', 'read_osim_string', 'read_storage', 'read_storage_string', 'read_trc', 'read_trc_string', 'write_storage', 'write_trc']
+__all__: list[str] = ['BalanceController', 'BalanceControllerSettings', 'BodySpec', 'BoundedQP', 'BoundedQPResult', 'ClosedLoopResult', 'ClosedLoopSettings', 'ClosedLoopSimulation', 'ComTask', 'ContactForceSpec', 'ContactHalfSpaceSpec', 'ContactSet', 'ContactSpec', 'ContactSphereSpec', 'Controller', 'CoordinateSpec', 'DelayLine', 'EQUILIBRIUM_STATUS', 'ExternalForceSpec', 'ExternalLoads', 'ExternalLoadsSpec', 'FootSpheresPlacement', 'HuntCrossleyMaterial', 'HuntCrossleyParameters', 'InextensibleTendonForce', 'InverseKinematicsReport', 'InverseKinematicsSolver', 'IpoptSOResult', 'IpoptSOStatus', 'JointPDController', 'JointSpec', 'MarkerSpec', 'MarkerTable', 'Model', 'ModelSpec', 'MuscleSet', 'NaturalCubicSpline', 'OrientationTask', 'PathSet', 'Pid', 'PidGains', 'PostureTask', 'PrioritizedControl', 'QPStatus', 'RawElementSpec', 'SmoothSphereHalfSpaceParameters', 'SmoothingSpline', 'StaticOptimizationAllocation', 'StaticOptimizationIpopt', 'StaticOptimizationTrial', 'StationTask', 'SupportConsistentControl', 'SupportSurface', 'Task', 'TimeSeriesTable', 'TorqueAllocation', 'TrapezoidalTranslation', 'add_foot_contact_spheres', 'floating_base_dofs', 'muscle_curves', 'operational_space', 'orientation_error', 'psd_inverse', 'read_contact_spec', 'read_external_loads', 'read_osim', 'read_osim_string', 'read_storage', 'read_storage_string', 'read_trc', 'read_trc_string', 'write_storage', 'write_trc']
 class NaturalCubicSpline:
     """
     Interpolating natural cubic spline of several columns.
@@ -1566,11 +1566,41 @@ class BalanceControllerSettings:
     @unactuated.setter
     def unactuated(self, arg0: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex]) -> None:
         ...
+class TorqueAllocation:
+    """
+    The last stage of BalanceController (desired torques -> actuators).
+    """
+class StaticOptimizationAllocation(TorqueAllocation):
+    """
+    Static optimization at each control step: desired torques -> muscle activations (rigid tendon) + reserves; the muscles' torques replace the joint torques.
+    """
+    def __init__(self, model: Model, paths: PathSet, path_rows: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], max_isometric_force: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], muscles: typing.Any, muscle_indices: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], reserve_coordinates: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], reserve_optimal_force: typing.SupportsFloat | typing.SupportsIndex = 1.0) -> None:
+        """
+        muscles: a MuscleSet for rigid-tendon physiology (None: maximum isometric force); muscle_indices: its index of each path row's muscle.
+        """
+    @property
+    def activations(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def failures(self) -> int:
+        ...
+    @property
+    def max_reserve(self) -> float:
+        ...
+    @property
+    def max_residual(self) -> float:
+        ...
+    @property
+    def reserve_torques(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def steps(self) -> int:
+        ...
 class BalanceController(Controller):
     """
     Task-level balance controller (Mansouri et al. 2017): surrogate references, PID task control, 60 ms delay, support-consistent prioritized operational-space torques.
     """
-    def __init__(self, model: Model, settings: BalanceControllerSettings) -> None:
+    def __init__(self, model: Model, settings: BalanceControllerSettings, allocation: TorqueAllocation = None) -> None:
         ...
     def evaluate_surrogate(self, arg0: typing.SupportsFloat | typing.SupportsIndex, arg1: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
         ...

@@ -30,7 +30,10 @@ from ._core import (
     BalanceControllerSettings,
     ContactSet,
     Model,
+    MuscleSet,
+    PathSet,
     PidGains,
+    StaticOptimizationAllocation,
     SupportSurface,
     TrapezoidalTranslation,
 )
@@ -45,6 +48,7 @@ __all__ = [
     "Subject",
     "com_excursion",
     "make_controller",
+    "muscle_allocation",
     "run",
     "single_leg_pose",
     "single_leg_setup",
@@ -274,12 +278,47 @@ def single_leg_setup(
     )
 
 
+def muscle_allocation(
+    model: Model, *, physiology: bool = True, reserve_optimal_force: float = 1.0
+) -> StaticOptimizationAllocation:
+    """The muscle stage: static optimization of all the model's muscles (92 on the default
+    model) at each control step, with rigid-tendon physiology (OpenSim's
+    use_muscle_physiology) or the maximum isometric forces, and an unbounded reserve
+    CoordinateActuator of ``reserve_optimal_force`` [N m] on every actuated coordinate (the
+    pelvis gets none: its desired generalized force is zero and muscles make none there)."""
+    from .control import floating_base_dofs
+    from .tools.static_optimization import max_isometric_forces
+
+    paths = PathSet(model)
+    fmax = max_isometric_forces(model)
+    names = [n for n in paths.names if n in fmax]
+    rows = [paths.names.index(n) for n in names]
+    muscles = MuscleSet(model) if physiology else None
+    index = [muscles.index(n) for n in names] if muscles is not None else []
+    base = set(floating_base_dofs(model))
+    reserves = [i for i in range(model.nu) if i not in base]
+    return StaticOptimizationAllocation(
+        model,
+        paths,
+        rows,
+        np.array([fmax[n] for n in names]),
+        muscles,
+        index,
+        reserves,
+        reserve_optimal_force,
+    )
+
+
 def make_controller(
-    setup: BalanceSetup, config: BalanceConfig, surrogate: np.ndarray | None = None
+    setup: BalanceSetup,
+    config: BalanceConfig,
+    surrogate: np.ndarray | None = None,
+    allocation: StaticOptimizationAllocation | None = None,
 ) -> BalanceController:
     """A BalanceController for ``setup``: CoM reference = the CoM at ``setup.q0``; ``surrogate``
     the (6, 6) coefficients (:func:`surrogate_matrix`), default :func:`tracking_surrogate` at
-    the initial pose; the posture task pulls toward ``setup.q0``."""
+    the initial pose; the posture task pulls toward ``setup.q0``; ``allocation``: the muscle
+    stage (:func:`muscle_allocation`), None: torque-driven."""
     model, q0 = setup.model, setup.q0
     s = BalanceControllerSettings()
     s.control_rate = config.control_rate
@@ -304,7 +343,7 @@ def make_controller(
         s.posture_kp = config.posture_kp
         s.posture_kd = config.posture_kd
     s.torque_limit = config.torque_limit
-    return BalanceController(model, s)
+    return BalanceController(model, s, allocation)
 
 
 def run(

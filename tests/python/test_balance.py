@@ -88,3 +88,22 @@ def test_recovers_single_leg_balance_after_translation(translation: float) -> No
     assert ex["max_ground"] < 0.01
     assert ex["max"] == pytest.approx(0.06, abs=0.01)
     assert ex["height_drop"] < 0.01
+
+
+def test_muscle_stage_static_optimization_every_step() -> None:
+    """Static optimization to the 92 muscles' activations at every control step (rigid-tendon
+    physiology, reserves on the actuated coordinates): feasible on every step, activations in
+    [0, 1], the muscles' torques equal the desired ones, reserves below 1 N m."""
+    setup = balance.single_leg_setup(balance.SUBJECT_1, translation=0.06, onset=ONSET)
+    alloc = balance.muscle_allocation(setup.model)
+    ctrl = balance.make_controller(setup, balance.BalanceConfig(), allocation=alloc)
+    r = balance.run(setup, ctrl, duration=1.0, record_every=10)
+    assert r.status == "completed", r.message
+    assert alloc.steps == 1001 and alloc.failures == 0
+    a = np.asarray(alloc.activations)
+    assert a.size == 92 and a.min() >= 0.0 and a.max() <= 1.0
+    assert alloc.max_residual < 1e-6
+    assert alloc.max_reserve < 1.0
+    pelvis = [f"{n}_tau" for n in setup.model.coordinate_names if n.startswith("pelvis")]
+    assert np.abs(r.data[pelvis].to_numpy()).max() < 1e-9
+    print(f"SO: max reserve {alloc.max_reserve:.3f} N m, residual {alloc.max_residual:.1e}")

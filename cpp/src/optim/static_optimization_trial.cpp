@@ -81,12 +81,26 @@ SOFrameReport StaticOptimizationTrial::frame(Data& data, const BodyForces* exter
                                              const Eigen::Ref<const Eigen::VectorXd>& qdd,
                                              Eigen::Ref<Eigen::VectorXd> x,
                                              Eigen::Ref<Eigen::VectorXd> force) {
+    computeInverseDynamics(model_, data, qdd, external);
+    tau_ = data.tau;
+    return solveForTau(data, x, force);
+}
+
+SOFrameReport StaticOptimizationTrial::solveTorque(Data& data,
+                                                   const Eigen::Ref<const Eigen::VectorXd>& tau,
+                                                   Eigen::Ref<Eigen::VectorXd> x,
+                                                   Eigen::Ref<Eigen::VectorXd> force) {
+    checkSize("tau", tau.size(), nu_);
+    tau_ = tau;
+    return solveForTau(data, x, force);
+}
+
+SOFrameReport StaticOptimizationTrial::solveForTau(Data& data, Eigen::Ref<Eigen::VectorXd> x,
+                                                   Eigen::Ref<Eigen::VectorXd> force) {
     const int n = nm_ + na_;
     checkSize("x", x.size(), n);
     checkSize("force", force.size(), n);
     const Eigen::VectorXd& u = data.u;
-    computeInverseDynamics(model_, data, qdd, external);
-    tau_ = data.tau;
     if (physiology_) {
         paths_.computeLengthsAndMomentArms(model_, data, lengths_, R_);
         // v = dl/dt = -R u (R = -dl/du); the path geometry is not walked again.

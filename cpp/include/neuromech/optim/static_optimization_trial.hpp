@@ -73,6 +73,11 @@ class StaticOptimizationTrial {
                              const Eigen::Ref<const Eigen::VectorXd>& qdd,
                              const ExternalLoads& loads, Eigen::Ref<Eigen::VectorXd> x,
                              Eigen::Ref<Eigen::VectorXd> force);
+    /// One frame with the generalized forces tau [nu] given (e.g. a controller's desired
+    /// torques) instead of inverse dynamics, at the state already in data (setState done): the
+    /// same A x = tau problem. Allocation-free.
+    SOFrameReport solveTorque(Data& data, const Eigen::Ref<const Eigen::VectorXd>& tau,
+                              Eigen::Ref<Eigen::VectorXd> x, Eigen::Ref<Eigen::VectorXd> force);
     /// The last frame's constraint matrix A [nu x n], right-hand side tau [nu] and bounds.
     const Eigen::MatrixXd& A() const { return A_; }
     const Eigen::VectorXd& tau() const { return tau_; }
@@ -84,6 +89,8 @@ class StaticOptimizationTrial {
     SOFrameReport frame(Data& data, const BodyForces* external,
                         const Eigen::Ref<const Eigen::VectorXd>& qdd, Eigen::Ref<Eigen::VectorXd> x,
                         Eigen::Ref<Eigen::VectorXd> force);
+    SOFrameReport solveForTau(Data& data, Eigen::Ref<Eigen::VectorXd> x,
+                              Eigen::Ref<Eigen::VectorXd> force);
     const Model& model_;
     const PathSet& paths_;
     std::vector<int> rows_;

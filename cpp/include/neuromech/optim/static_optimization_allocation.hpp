@@ -1,0 +1,61 @@
+#pragma once
+/// @file static_optimization_allocation.hpp
+/// The muscle stage of the balance controller (Mansouri et al. 2017, IEEE TNSRE 25(10)): at
+/// each control step, static optimization (Crowninshield & Brand 1981; the one-frame solver of
+/// static_optimization_trial.hpp, min sum a^2 + reserves^2, A x = tau) turns the controller's
+/// desired generalized forces into muscle activations in [0, 1] and reserve torques, and the
+/// muscles' rigid-tendon forces times their moment arms (plus reserves) replace the joint
+/// torques. The activations are written into ControllerOutput::excitations when the
+/// simulation is muscle-driven (numExcitations() > 0 there); a torque-driven simulation
+/// applies the muscles' generalized forces A x. Allocation-free per step.
+#include <Eigen/Core>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "neuromech/control/balance_controller.hpp"
+#include "neuromech/muscle/geometry_path.hpp"
+#include "neuromech/muscle/inextensible_tendon_force.hpp"
+#include "neuromech/optim/static_optimization_trial.hpp"
+
+namespace neuromech {
+
+/// Static optimization from desired torques to muscle activations and the torques they make.
+class StaticOptimizationAllocation : public TorqueAllocation {
+  public:
+    /// paths: the model's PathSet; pathRows[j]: its row of muscle j; maxIsometricForce
+    /// [muscles] [N]; physiology: force per unit activation (none: the maximum isometric force);
+    /// reserveCoordinates: u indices with a reserve CoordinateActuator of optimal force
+    /// reserveOptimalForce [N m] (unbounded control). Throws std::invalid_argument on sizes.
+    StaticOptimizationAllocation(ModelPtr model, PathSet paths, std::vector<int> pathRows,
+                                 Eigen::VectorXd maxIsometricForce,
+                                 std::optional<InextensibleTendonForce> physiology,
+                                 std::vector<int> reserveCoordinates,
+                                 double reserveOptimalForce = 1.0);
+    int numExcitations() const override { return nm_; }
+    void allocate(const ControllerInput& in, const Eigen::VectorXd& tauDesired,
+                  ControllerOutput& out) override;
+
+    /// Of the last step: activations [muscles], reserve torques [reserves] [N m], the report.
+    Eigen::Ref<const Eigen::VectorXd> activations() const { return x_.head(nm_); }
+    Eigen::Ref<const Eigen::VectorXd> reserveTorques() const { return force_.tail(nr_); }
+    const SOFrameReport& lastReport() const { return report_; }
+    /// Since construction: steps, steps whose QP was not optimal, max |reserve torque| [N m],
+    /// max |A x - tau| [N m].
+    long steps() const { return steps_; }
+    long failures() const { return failures_; }
+    double maxReserve() const { return maxReserve_; }
+    double maxResidual() const { return maxResidual_; }
+
+  private:
+    ModelPtr model_;
+    PathSet paths_;
+    std::unique_ptr<StaticOptimizationTrial> trial_;
+    int nm_, nr_;
+    Eigen::VectorXd x_, force_;
+    SOFrameReport report_;
+    long steps_ = 0, failures_ = 0;
+    double maxReserve_ = 0, maxResidual_ = 0;
+};
+
+}  // namespace neuromech
