@@ -9,7 +9,8 @@ Usage::
 
 Stages: the controller's own timers (references = task updates and surrogate evaluation;
 pid = the three PIDs, delay line and posture PD; operational_space = the support-consistent
-prioritized torques; allocation = the torque allocation stage, none yet: torque-driven)
+prioritized torques; allocation = static optimization of the 92 muscles with ``--muscles``, else
+nothing: torque-driven)
 and the rest of the run (integration of the multibody dynamics with contact, recording).
 Medians over N runs; results go to ``bench/results/bench_balance-*.json``.
 """
@@ -32,6 +33,7 @@ def main() -> int:
     ap.add_argument("--duration", type=float, default=3.0)
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--accuracy", type=float, default=1e-6, help="integrator accuracy")
+    ap.add_argument("--muscles", action="store_true", help="static optimization every step")
     args = ap.parse_args()
 
     from neuromech import balance
@@ -39,7 +41,8 @@ def main() -> int:
     setup = balance.single_leg_setup(balance.SUBJECT_1, translation=0.06, onset=1.0)
     runs = []
     for _ in range(args.repeats):
-        ctrl = balance.make_controller(setup, balance.BalanceConfig())
+        alloc = balance.muscle_allocation(setup.model) if args.muscles else None
+        ctrl = balance.make_controller(setup, balance.BalanceConfig(), allocation=alloc)
         t0 = time.perf_counter()
         r = balance.run(
             setup, ctrl, duration=args.duration, record_every=10, accuracy=args.accuracy
@@ -70,7 +73,8 @@ def main() -> int:
         for k in ("controller", "references", "pid", "operational_space", "allocation")
     }
     print(
-        f"balance closed loop, {args.duration} s simulated, {args.repeats} runs, status "
+        f"balance closed loop{' + SO of 92 muscles' if args.muscles else ''}, {args.duration} s "
+        f"simulated, accuracy {args.accuracy:g}, {args.repeats} runs, status "
         f"{[x['status'] for x in runs]}"
     )
     print(f"  wall {med['wall']:.3f} s median, real-time factor {med['rtf']:.2f}")

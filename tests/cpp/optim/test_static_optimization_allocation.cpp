@@ -1,0 +1,65 @@
+// StaticOptimizationAllocation on gait10dof18musc (18 muscles with physiology, a reserve on
+// every coordinate): given desired torques, the applied generalized forces meet them, the
+// activations equal whole-trial SO's on the inverse-dynamics torques of the same motion, and
+// they are written as excitations for a muscle-driven simulation.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "../test_support.hpp"
+#include "neuromech/multibody/dynamics.hpp"
+#include "neuromech/multibody/kinematics.hpp"
+#include "neuromech/muscle/muscle_reader.hpp"
+#include "neuromech/optim/static_optimization_allocation.hpp"
+
+using namespace neuromech;
+
+TEST(StaticOptimizationAllocation, MeetsDesiredTorquesAsWholeTrialSO) {
+    NM_REQUIRE_MODEL(model, test::kGait10dof);
+    const std::vector<MuscleSpec> specs = readMuscles(model->spec());
+    std::vector<PathSpec> paths;
+    std::vector<std::string> names;
+    for (const MuscleSpec& s : specs) paths.push_back(s.path), names.push_back(s.name);
+    const PathSet ps(*model, paths, names);
+    const int nm = static_cast<int>(specs.size()), nu = model->nu();
+    std::vector<int> rows(nm), coords(nu);
+    Eigen::VectorXd fmax(nm);
+    for (int j = 0; j < nm; ++j) rows[j] = j, fmax[j] = specs[j].maxIsometricForce;
+    for (int c = 0; c < nu; ++c) coords[c] = c;
+    StaticOptimizationAllocation alloc(model, ps, rows, fmax, InextensibleTendonForce(specs),
+                                       coords, 100.0);
+    // The reference: StaticOptimizationTrial's own frame from (q, u, qdd).
+    std::vector<SOActuatorSpec> reserves(nu);
+    for (int c = 0; c < nu; ++c) reserves[c].coordinate = c, reserves[c].optimalForce = 100;
+    Eigen::VectorXd lo(nm + nu), hi(nm + nu);
+    lo << Eigen::VectorXd::Zero(nm), Eigen::VectorXd::Constant(nu, -1e9);
+    hi << Eigen::VectorXd::Ones(nm), Eigen::VectorXd::Constant(nu, 1e9);
+    StaticOptimizationTrial ref(*model, ps, rows, fmax, InextensibleTendonForce(specs), reserves,
+                                lo, hi);
+    ASSERT_EQ(alloc.numExcitations(), nm);
+    Data data(*model), rd(*model);
+    std::mt19937 rng(5);
+    Eigen::VectorXd xr = Eigen::VectorXd::Zero(nm + nu), fr(nm + nu);
+    ControllerOutput out{Eigen::VectorXd::Zero(nu), Eigen::VectorXd::Zero(nm)};
+    for (int frame = 0; frame < 4; ++frame) {
+        const Eigen::VectorXd q = test::randomPose(*model, rng),
+                              u = test::randomVector(nu, rng, 0.5),
+                              qdd = test::randomVector(nu, rng, 2.0);
+        ref.solveFrame(rd, q, u, qdd, nullptr, xr, fr);
+        setState(*model, data, q, u);
+        computeInverseDynamics(*model, data, qdd);
+        const Eigen::VectorXd tau = data.tau;
+        setState(*model, data, q, u);
+        ControllerInput in{0.0, model.get(), &data, &q, &u, nullptr};
+        alloc.allocate(in, tau, out);
+        ASSERT_EQ(alloc.lastReport().status, BoundedQPResult::Status::Optimal);
+        EXPECT_LT((out.tau - tau).cwiseAbs().maxCoeff(), 1e-8);
+        EXPECT_LT((alloc.activations() - xr.head(nm)).cwiseAbs().maxCoeff(), 1e-9);
+        EXPECT_EQ((out.excitations - alloc.activations()).norm(), 0.0);
+        EXPECT_LT((alloc.reserveTorques() - fr.tail(nu)).cwiseAbs().maxCoeff(), 1e-6);
+    }
+    EXPECT_EQ(alloc.steps(), 4);
+    EXPECT_EQ(alloc.failures(), 0);
+    EXPECT_THROW(StaticOptimizationAllocation(model, ps, rows, fmax, std::nullopt, {nu}, 1.0),
+                 std::out_of_range);
+}
