@@ -58,7 +58,7 @@ TEST(BalanceController, DelaysTaskAccelerationsBy60msAtAnyRate) {
                 EXPECT_EQ((c.appliedAccelerations() - cmd[k - N]).norm(), 0.0)
                     << "rate " << rate << " tick " << k;
             // References: the CoM target, the surrogate at the CoM ground projection.
-            computeCenterOfMass(*model, data);
+            computeCenterOfMass(*model, data, true);
             Eigen::Matrix<double, 6, 1> phi;
             const double X = data.com[0], Y = data.com[2];
             phi << 1, X, Y, X * X, X * Y, Y * Y;
@@ -102,6 +102,32 @@ TEST(BalanceController, CompatibleTasksGiveTheSameTorqueInAnyOrder) {
     EXPECT_GT(tau[0].norm(), 1.0);
     BalanceController c(model, s);
     EXPECT_THROW(c.setPriorityOrder({0, 0, 1}), std::invalid_argument);
+    // A CoM target that follows the support: comReference + the support centroid's
+    // displacement since the first tick, horizontal components only.
+    s.comFollowsSupport = true;
+    BalanceController f(model, s);
+    ControllerOutput out{Eigen::VectorXd::Zero(model->nu()), Eigen::VectorXd()};
+    f.compute(in, out);
+    EXPECT_EQ((f.references().head<3>() - s.comReference).norm(), 0.0);
+    auto centroid = [&](const Data& d) {
+        Eigen::Vector3d c = Eigen::Vector3d::Zero();
+        for (const auto& p : s.supportPoints)
+            c += calcStationPosition(*model, d, p.body, p.station);
+        return Eigen::Vector3d(c / static_cast<double>(s.supportPoints.size()));
+    };
+    const Eigen::Vector3d c0 = centroid(data);
+    Eigen::VectorXd q2 = q;
+    q2[model->coordinateIndex("pelvis_tx")] += 0.05;
+    q2[model->coordinateIndex("pelvis_tz")] -= 0.02;
+    q2[model->coordinateIndex("pelvis_ty")] += 0.01;
+    setState(*model, data, q2, u);
+    ControllerInput in2{0.001, model.get(), &data, &q2, &u, nullptr};
+    f.compute(in2, out);
+    const Eigen::Vector3d dc = centroid(data) - c0;
+    EXPECT_NEAR(f.references()[0], s.comReference[0] + dc[0], 1e-14);
+    EXPECT_NEAR(f.references()[1], s.comReference[1], 0.0);
+    EXPECT_NEAR(f.references()[2], s.comReference[2] + dc[2], 1e-14);
+    EXPECT_NEAR(dc[0], 0.05, 1e-12);
     s.swingBody = 999;
     EXPECT_THROW(BalanceController(model, s), std::out_of_range);
     s = settingsFor(*model, 333.0);

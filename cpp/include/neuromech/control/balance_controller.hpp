@@ -67,7 +67,7 @@ struct BalanceControllerSettings {
     /// When true, the horizontal (ground x, z) CoM target moves with the support: it is
     /// comReference plus the displacement of the support points' centroid since the first tick
     /// after reset() (the CoM kept over the same spot of the foot as the platform translates).
-    bool comFollowsSupport = true;
+    bool comFollowsSupport = false;
     /// Support-foot points held still by the support-consistent projection (e.g. the five
     /// sphere centres of the right foot).
     std::vector<ContactPoint> supportPoints;
