@@ -12,7 +12,11 @@ pid = the three PIDs, delay line and posture PD; operational_space = the support
 prioritized torques; allocation = static optimization of the 92 muscles with ``--muscles``, else
 nothing: torque-driven)
 and the rest of the run (integration of the multibody dynamics with contact, recording).
-Medians over N runs; results go to ``bench/results/bench_balance-*.json``.
+Medians over N runs; results go to ``bench/results/bench_balance-*.json``. Measured on the shared
+2-core box (load ~3): real-time factor 1.01 torque-driven (controller 51 us/tick, of which the
+operational-space stage 48 us), 0.92 with SO of the 92 muscles every step (controller 107 us/tick,
+SO 56 us); the stiff single-foot contact costs ~29 integrator steps per ms (2.8 s of the 3.0 s
+wall). Under heavier load (~7) the same runs gave 0.30 / 0.38.
 """
 
 from __future__ import annotations
