@@ -15,6 +15,7 @@ void bindSim(py::module_& m);
 void bindSimLoop(py::module_& m);
 void bindStaticOptimization(py::module_& m);
 void bindControl(py::module_& m);
+void bindBalance(py::module_& m);
 
 PYBIND11_MODULE(_core, m) {
     m.doc() = "neuromech C++ core: OpenSim model import, multibody kinematics and dynamics.";
@@ -29,5 +30,6 @@ PYBIND11_MODULE(_core, m) {
     bindSimLoop(m);
     bindStaticOptimization(m);
     bindControl(m);
+    bindBalance(m);
     bindBench(m);
 }
