@@ -7,11 +7,7 @@ import numpy
 import numpy.typing
 import typing
 muscle_curves: typing.Any  # submodule of curve functions (see neuromech._core.muscle_curves.__doc__)
-__all__: list[str] = ['BodySpec', 'BoundedQP', 'BoundedQPResult', 'ControlLinear', 'ControlSet', 'CoordinateSpec', 'EQUILIBRIUM_STATUS', 'ExternalForceSpec', 'ExternalLoads', 'ExternalLoadsSpec', 'IntegratorSettings', 'InverseKinematicsReport', 'InverseKinematicsSolver', 'JointSpec', 'MarkerSpec', 'MarkerTable', 'Model', 'ModelSpec', 'MuscleDrivenModel', 'MuscleSet', 'NaturalCubicSpline', 'PathSet', 'QPStatus', 'RawElementSpec', 'SimulationError', 'SmoothingSpline', 'TimeSeriesTable', 'muscle_curves', 'read_controls', 'read_controls_string', 'read_external_loads', 'read_osim', 'read_osim_string', 'read_storage', 'read_storage_string', 'read_trc', 'read_trc_string', 'uniform_report_times', 'write_storage', 'write_trc']
-__all__: list[str] = ['BodyLoad', 'BodySpec', 'BoundedQP', 'BoundedQPResult', 'ClosedLoopResult', 'ClosedLoopSettings', 'ClosedLoopSimulation', 'ContactForceSpec', 'ContactHalfSpaceSpec', 'ContactSet', 'ContactSpec', 'ContactSphereSpec', 'Controller', 'CoordinateSpec', 'DelayLine', 'EQUILIBRIUM_STATUS', 'ExternalForceSpec', 'ExternalLoads', 'ExternalLoadsSpec', 'FootSpheresPlacement', 'HuntCrossleyMaterial', 'HuntCrossleyParameters', 'InverseKinematicsReport', 'InverseKinematicsSolver', 'JointPDController', 'JointSpec', 'MarkerSpec', 'MarkerTable', 'Model', 'ModelSpec', 'MuscleSet', 'NaturalCubicSpline', 'PathSet', 'PointTrackingSpringDamper', 'QPStatus', 'RawElementSpec', 'SmoothSphereHalfSpaceParameters', 'SmoothingSpline', 'SupportSurface', 'TimeSeriesTable', 'TrapezoidalTranslation', 'add_foot_contact_spheres', 'muscle_curves', 'read_contact_spec', 'read_external_loads', 'read_osim', 'read_osim_string', 'read_storage', 'read_storage_string', 'read_trc', 'read_trc_string', 'write_storage', 'write_trc']
-__all__: list[str] = ['BodySpec', 'BoundedQP', 'BoundedQPResult', 'CoordinateSpec', 'EQUILIBRIUM_STATUS', 'ExternalForceSpec', 'ExternalLoads', 'ExternalLoadsSpec', 'InextensibleTendonForce', 'InverseKinematicsReport', 'InverseKinematicsSolver', 'IpoptSOResult', 'IpoptSOStatus', 'JointSpec', 'MarkerSpec', 'MarkerTable', 'Model', 'ModelSpec', 'MuscleSet', 'NaturalCubicSpline', 'PathSet', 'QPStatus', 'RawElementSpec', 'SmoothingSpline', 'StaticOptimizationIpopt', 'StaticOptimizationTrial', 'TimeSeriesTable', 'muscle_curves', 'read_external_loads', 'read_osim', 'read_osim_string', 'read_storage', 'read_storage_string', 'read_trc', 'read_trc_string', 'write_storage', 'write_trc']
-__all__: list[str] = ['BodySpec', 'BoundedQP', 'BoundedQPResult', 'ComTask', 'CoordinateSpec', 'EQUILIBRIUM_STATUS', 'ExternalForceSpec', 'ExternalLoads', 'ExternalLoadsSpec', 'InverseKinematicsReport', 'InverseKinematicsSolver', 'JointSpec', 'MarkerSpec', 'MarkerTable', 'Model', 'ModelSpec', 'MuscleSet', 'NaturalCubicSpline', 'OrientationTask', 'PathSet', 'PostureTask', 'PrioritizedControl', 'QPStatus', 'RawElementSpec', 'SmoothingSpline', 'StationTask', 'SupportConsistentControl', 'Task', 'TimeSeriesTable', 'floating_base_dofs', 'muscle_curves', 'operational_space', 'orientation_error', 'psd_inverse', 'read_external_loads', 'read_osim', 'read_osim_string', 'read_storage', 'read_storage_string', 'read_trc', 'read_trc_string', 'write_storage', 'write_trc']
-__all__: list[str] = ['BalanceController', 'BalanceControllerSettings', 'BodySpec', 'BoundedQP', 'BoundedQPResult', 'ClosedLoopResult', 'ClosedLoopSettings', 'ClosedLoopSimulation', 'ComTask', 'ContactForceSpec', 'ContactHalfSpaceSpec', 'ContactSet', 'ContactSpec', 'ContactSphereSpec', 'Controller', 'CoordinateSpec', 'DelayLine', 'EQUILIBRIUM_STATUS', 'ExternalForceSpec', 'ExternalLoads', 'ExternalLoadsSpec', 'FootSpheresPlacement', 'HuntCrossleyMaterial', 'HuntCrossleyParameters', 'InextensibleTendonForce', 'InverseKinematicsReport', 'InverseKinematicsSolver', 'IpoptSOResult', 'IpoptSOStatus', 'JointPDController', 'JointSpec', 'MarkerSpec', 'MarkerTable', 'Model', 'ModelSpec', 'MuscleSet', 'NaturalCubicSpline', 'OrientationTask', 'PathSet', 'Pid', 'PidGains', 'PostureTask', 'PrioritizedControl', 'QPStatus', 'RawElementSpec', 'SmoothSphereHalfSpaceParameters', 'SmoothingSpline', 'StaticOptimizationAllocation', 'StaticOptimizationIpopt', 'StaticOptimizationTrial', 'StationTask', 'SupportConsistentControl', 'SupportSurface', 'Task', 'TimeSeriesTable', 'TorqueAllocation', 'TrapezoidalTranslation', 'add_foot_contact_spheres', 'floating_base_dofs', 'muscle_curves', 'operational_space', 'orientation_error', 'psd_inverse', 'read_contact_spec', 'read_external_loads', 'read_osim', 'read_osim_string', 'read_storage', 'read_storage_string', 'read_trc', 'read_trc_string', 'write_storage', 'write_trc']
+__all__: list[str] = ['BalanceController', 'BalanceControllerSettings', 'BodyLoad', 'BodySpec', 'BoundedQP', 'BoundedQPResult', 'ClosedLoopResult', 'ClosedLoopSettings', 'ClosedLoopSimulation', 'ComTask', 'ContactForceSpec', 'ContactHalfSpaceSpec', 'ContactSet', 'ContactSpec', 'ContactSphereSpec', 'ControlLinear', 'ControlSet', 'Controller', 'CoordinateSpec', 'DelayLine', 'EQUILIBRIUM_STATUS', 'ExternalForceSpec', 'ExternalLoads', 'ExternalLoadsSpec', 'FootSpheresPlacement', 'HuntCrossleyMaterial', 'HuntCrossleyParameters', 'InextensibleTendonForce', 'IntegratorSettings', 'InverseKinematicsReport', 'InverseKinematicsSolver', 'IpoptSOResult', 'IpoptSOStatus', 'JointPDController', 'JointSpec', 'MarkerSpec', 'MarkerTable', 'Model', 'ModelSpec', 'MuscleDrivenModel', 'MuscleSet', 'NaturalCubicSpline', 'OrientationTask', 'PathSet', 'Pid', 'PidGains', 'PointTrackingSpringDamper', 'PostureTask', 'PrioritizedControl', 'QPStatus', 'RawElementSpec', 'SimulationError', 'SmoothSphereHalfSpaceParameters', 'SmoothingSpline', 'StaticOptimizationAllocation', 'StaticOptimizationIpopt', 'StaticOptimizationTrial', 'StationTask', 'SupportConsistentControl', 'SupportSurface', 'Task', 'TimeSeriesTable', 'TorqueAllocation', 'TrapezoidalTranslation', 'add_foot_contact_spheres', 'floating_base_dofs', 'muscle_curves', 'operational_space', 'orientation_error', 'psd_inverse', 'read_contact_spec', 'read_controls', 'read_controls_string', 'read_external_loads', 'read_osim', 'read_osim_string', 'read_storage', 'read_storage_string', 'read_trc', 'read_trc_string', 'uniform_report_times', 'write_storage', 'write_trc']
 class NaturalCubicSpline:
     """
     Interpolating natural cubic spline of several columns.
@@ -1228,120 +1224,6 @@ class MuscleDrivenModel:
     def state_names(self) -> list[str]:
         """
         OpenSim 4.x state names in x order.
-class InextensibleTendonForce:
-    """
-    Muscle force per unit activation [N] as OpenSim 4.6's StaticOptimization computes it with
-    use_muscle_physiology = true (calcInextensibleTendonActiveFiberForce(s, 1)): the active fiber
-    force at full activation with a rigid tendon, from the MTU length and lengthening speed (force-
-    length and force-velocity; Thelen2003Muscle and Millard2012EquilibriumMuscle along the tendon,
-    DeGrooteFregly2016Muscle along the fiber, as OpenSim). No passive fiber force enters (OpenSim
-    overrides the muscles' actuation with a * this force).
-    """
-    def __init__(self, muscles: MuscleSet) -> None:
-        """
-        Compiles the muscles of a MuscleSet (same order).
-        """
-    def __len__(self) -> int:
-        ...
-    def calc(self, lengths: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], speeds: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
-        """
-        Force per unit activation [N] per muscle at MTU lengths [m] and lengthening speeds [m/s].
-        """
-class IpoptSOStatus:
-    """
-    Members:
-    
-      optimal
-    
-      infeasible
-    
-      failed
-    """
-    __members__: typing.ClassVar[dict[str, IpoptSOStatus]]
-    failed: typing.ClassVar[IpoptSOStatus]
-    infeasible: typing.ClassVar[IpoptSOStatus]
-    optimal: typing.ClassVar[IpoptSOStatus]
-    @typing.overload
-    def __eq__(self, other: IpoptSOStatus) -> bool:
-        ...
-    @typing.overload
-    def __eq__(self, other: typing.Any) -> bool:
-        ...
-    def __getstate__(self) -> int:
-        ...
-    def __hash__(self) -> int:
-        ...
-    def __index__(self) -> int:
-        ...
-    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    def __int__(self) -> int:
-        ...
-    @typing.overload
-    def __ne__(self, other: IpoptSOStatus) -> bool:
-        ...
-    @typing.overload
-    def __ne__(self, other: typing.Any) -> bool:
-        ...
-    def __repr__(self) -> str:
-        ...
-    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    def __str__(self) -> str:
-        ...
-    @property
-    def name(self) -> str:
-        ...
-    @property
-    def value(self) -> int:
-        ...
-class IpoptSOResult:
-    """
-    Outcome of a StaticOptimizationIpopt solve.
-    """
-    @property
-    def cost(self) -> float:
-        ...
-    @property
-    def equality_residual(self) -> float:
-        ...
-    @property
-    def ipopt_status(self) -> int:
-        ...
-    @property
-    def iterations(self) -> int:
-        ...
-    @property
-    def message(self) -> str:
-        ...
-    @property
-    def status(self) -> IpoptSOStatus:
-        ...
-class StaticOptimizationIpopt:
-    """
-    min sum w |x|^p s.t. A x = b, lo <= x <= hi, by Ipopt (exact derivatives; limited-memory Hessian for p < 2).
-    """
-    def __init__(self, m: typing.SupportsInt | typing.SupportsIndex, n: typing.SupportsInt | typing.SupportsIndex, exponent: typing.SupportsFloat | typing.SupportsIndex = 2.0, tolerance: typing.SupportsFloat | typing.SupportsIndex = 1e-12, constraint_tolerance: typing.SupportsFloat | typing.SupportsIndex = 1e-10, max_iterations: typing.SupportsInt | typing.SupportsIndex = 1000) -> None:
-        ...
-    def solve(self, A: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], b: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], w: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], lo: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], hi: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], x0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], IpoptSOResult]:
-        """
-        Returns (x, result); x0 is the starting point.
-        """
-class StaticOptimizationTrial:
-    """
-    Static optimization of a whole trial in C++ (exponent 2, BoundedQP warm started frame to frame):
-    per frame inverse dynamics with external loads, moment arms, muscle force per unit activation
-    (maximum isometric force, or OpenSim's rigid-tendon active force with physiology) and the
-    actuators' generalized forces; allocation-free per frame. Used by
-    neuromech.tools.run_static_optimization.
-    """
-    def __init__(self, model: typing.Any, paths: typing.Any, path_rows: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], max_isometric_forces: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], muscles: typing.Any, muscle_indices: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], actuators: list, lower: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], upper: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> None:
-        """
-        muscles: a MuscleSet for physiology (muscle_indices: its index of each SO muscle) or None; actuators: dicts with kind, optimal_force, coordinate (u index), body, body_b (body indices, -1 none), point, direction, point_is_global, force_is_global.
-        """
-    def solve(self, times: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], u: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], qdd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], external_loads: typing.Any = None) -> dict:
-        """
-        Solves every frame (rows of q [F x nq], u, qdd [F x nu] at times [F]). Returns a dict: x and forces [F x n], status (0 optimal, 1 infeasible, 2 iteration limit), iterations, torque_residual, kkt_error [F], failed {frame: (A, tau)} and seconds (C++ wall time of the frame loop, external loads included).
         """
 class Controller:
     """
@@ -1456,6 +1338,56 @@ class ClosedLoopResult:
         ...
     @property
     def final_u(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def message(self) -> str:
+        ...
+    @property
+    def rejected(self) -> int:
+        ...
+    @property
+    def status(self) -> str:
+        ...
+    @property
+    def steps(self) -> int:
+        ...
+    @property
+    def values(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+class BodyLoad:
+    """
+    A load applied to bodies during simulation.
+    """
+    def name(self) -> str:
+        ...
+class PointTrackingSpringDamper(BodyLoad):
+    """
+    F = k (r(t) - p) + c (r'(t) - v_p) on a body point p, r(t) a cubic spline through samples.
+    """
+    def __init__(self, model: Model, name: str, body: str, point: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], stiffness: typing.SupportsFloat | typing.SupportsIndex, damping: typing.SupportsFloat | typing.SupportsIndex, times: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], positions: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"]) -> None:
+        ...
+    def reference(self, t: typing.SupportsFloat | typing.SupportsIndex) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]]:
+        """
+        (position, velocity) of the reference at time t.
+        """
+class ClosedLoopSimulation:
+    """
+    Forward simulation with contact and a controller at a fixed rate.
+    """
+    def __init__(self, model: Model, contact: ContactSet = None, controller: Controller = None) -> None:
+        ...
+    def add_external_loads(self, spec: ExternalLoadsSpec, data: TimeSeriesTable) -> None:
+        """
+        Applies measured ExternalLoads (force plates) during the run.
+        """
+    def add_load(self, load: BodyLoad) -> None:
+        """
+        Adds a BodyLoad applied at every evaluation.
+        """
+    def run(self, q0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], u0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], settings: ClosedLoopSettings) -> ClosedLoopResult:
+        """
+        Runs from (q0, u0) at t = 0; returns a ClosedLoopResult (status, columns, values).
+        """
 class InextensibleTendonForce:
     """
     Muscle force per unit activation [N] as OpenSim 4.6's StaticOptimization computes it with
@@ -1543,50 +1475,6 @@ class IpoptSOResult:
     def message(self) -> str:
         ...
     @property
-    def rejected(self) -> int:
-        ...
-    @property
-    def status(self) -> str:
-        ...
-    @property
-    def steps(self) -> int:
-        ...
-    @property
-    def values(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
-        ...
-class BodyLoad:
-    """
-    A load applied to bodies during simulation.
-    """
-    def name(self) -> str:
-        ...
-class PointTrackingSpringDamper(BodyLoad):
-    """
-    F = k (r(t) - p) + c (r'(t) - v_p) on a body point p, r(t) a cubic spline through samples.
-    """
-    def __init__(self, model: Model, name: str, body: str, point: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], stiffness: typing.SupportsFloat | typing.SupportsIndex, damping: typing.SupportsFloat | typing.SupportsIndex, times: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], positions: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"]) -> None:
-        ...
-    def reference(self, t: typing.SupportsFloat | typing.SupportsIndex) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]]:
-        """
-        (position, velocity) of the reference at time t.
-        """
-class ClosedLoopSimulation:
-    """
-    Forward simulation with contact and a controller at a fixed rate.
-    """
-    def __init__(self, model: Model, contact: ContactSet = None, controller: Controller = None) -> None:
-        ...
-    def add_external_loads(self, spec: ExternalLoadsSpec, data: TimeSeriesTable) -> None:
-        """
-        Applies measured ExternalLoads (force plates) during the run.
-        """
-    def add_load(self, load: BodyLoad) -> None:
-        """
-        Adds a BodyLoad applied at every evaluation.
-        """
-    def run(self, q0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], u0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], settings: ClosedLoopSettings) -> ClosedLoopResult:
-        """
-        Runs from (q0, u0) at t = 0; returns a ClosedLoopResult (status, columns, values).
     def status(self) -> IpoptSOStatus:
         ...
 class StaticOptimizationIpopt:
@@ -1759,12 +1647,10 @@ class SupportConsistentControl:
     @property
     def torque(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
         ...
-def _bench_multibody(model: typing.Any, q_matrix: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], u_matrix: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], repeats: typing.SupportsInt | typing.SupportsIndex, qdd_matrix: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"] | None = None, station_body: str = 'calcn_r', keep_samples: bool = False) -> dict:
 class PidGains:
     """
     One PID gain set (control/pid.hpp).
     """
-def read_controls(path: str) -> ControlSet:
     def __init__(self, kp: typing.SupportsFloat | typing.SupportsIndex = 0.0, ki: typing.SupportsFloat | typing.SupportsIndex = 0.0, kd: typing.SupportsFloat | typing.SupportsIndex = 0.0, integral_limit: typing.SupportsFloat | typing.SupportsIndex = ...) -> None:
         ...
     @property
@@ -2016,14 +1902,13 @@ def psd_inverse(a: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 
     """
     (inverse, rank) of a symmetric PSD matrix: exact inverse, Moore-Penrose pseudo-inverse when singular, or (A + damping^2 I)^-1 when singular and damping > 0.
     """
-    Reads an OpenSim ControlSet .xml (ControlLinear value nodes). Raises ValueError naming the file, line and control.
-def add_foot_contact_spheres(contact: ContactSpec, placement: FootSpheresPlacement, prefix: str, half_space: str, force: ContactForceSpec, group: str) -> None:
-    """
-    Adds five spheres and forces under one foot to `contact` (in place).
-    """
 def read_contact_spec(spec: ModelSpec) -> ContactSpec:
     """
     Contact geometry and HuntCrossleyForce / SmoothSphereHalfSpaceForce elements of a ModelSpec.
+    """
+def read_controls(path: str) -> ControlSet:
+    """
+    Reads an OpenSim ControlSet .xml (ControlLinear value nodes). Raises ValueError naming the file, line and control.
     """
 def read_controls_string(xml: str, source_name: str = '<string>') -> ControlSet:
     ...
