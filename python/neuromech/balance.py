@@ -47,6 +47,7 @@ __all__ = [
     "BalanceSetup",
     "Subject",
     "com_excursion",
+    "double_stance_pose",
     "make_controller",
     "muscle_allocation",
     "run",
@@ -229,6 +230,67 @@ def single_leg_pose(
             f"left foot only {-d[nr:].max():.3f} m above the platform (< {lift} m): flex it more"
         )
     return q
+
+
+def double_stance_pose(
+    model: Model,
+    contact: ContactSet,
+    spec,
+    *,
+    depth: float = 0.002,
+    com_offset: float = 0.0,
+    stance_width: float | None = None,
+) -> np.ndarray:
+    """A statically consistent quiet-standing pose on both feet: every contact sphere of both
+    feet ``depth`` [m] into the platform (feet flat), the CoM ground projection over the
+    midpoint of the two feet's sphere centroids (``com_offset`` [m] anterior of it), torso
+    upright, pelvis level and not rotated, both legs with the same joint angles (``*_r`` =
+    ``*_l``), the calcaneus origins ``stance_width`` [m] apart along ground z (None: as in the
+    default pose). ``spec``: the :class:`ContactSpec` of ``contact``
+    (:func:`neuromech.contact.foot_contact_spec`). Solved by least squares over all
+    coordinates with a small pull toward the default pose (as :func:`single_leg_pose`).
+    """
+    from scipy.optimize import least_squares
+
+    names = list(model.coordinate_names)
+    zero_u = np.zeros(model.nu)
+    q_nominal = np.array(model.default_q, dtype=float)
+
+    def heel_z(q: np.ndarray, side: str) -> float:
+        return float(np.asarray(model.body_transform(q, f"calcn_{side}"))[2, 3])
+
+    if stance_width is None:
+        stance_width = heel_z(q_nominal, "r") - heel_z(q_nominal, "l")
+    feet = [_support_points(model, spec, side) for side in "rl"]
+    pairs = [
+        (i, names.index(n[:-2] + "_l"))
+        for i, n in enumerate(names)
+        if n.endswith("_r") and n[:-2] + "_l" in names
+    ]
+    level = [names.index(n) for n in ("pelvis_list", "pelvis_rotation") if n in names]
+
+    def residual(x: np.ndarray) -> np.ndarray:
+        d = np.asarray(contact.compute(model, x, zero_u)["depth"])
+        com = np.asarray(model.center_of_mass(x))
+        mid = np.mean(
+            [np.mean([model.station_position(x, b, s) for b, s in f], axis=0) for f in feet],
+            axis=0,
+        )
+        torso = np.asarray(model.body_transform(x, "torso"))[:3, :3]
+        return np.concatenate(
+            [
+                10.0 * (d - depth),
+                10.0 * (com[[0, 2]] - mid[[0, 2]] - [com_offset, 0.0]),
+                [10.0 * (heel_z(x, "r") - heel_z(x, "l") - stance_width)],
+                [torso[0, 1], torso[2, 1]],  # torso upright
+                x[level],  # pelvis level, facing +x
+                [x[i] - x[j] for i, j in pairs],
+                0.03 * (x - q_nominal),
+            ]
+        )
+
+    sol = least_squares(residual, q_nominal, xtol=1e-12, ftol=1e-12, gtol=1e-12)
+    return np.asarray(sol.x)
 
 
 def single_leg_setup(
