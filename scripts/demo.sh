@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
-# The main job: sets everything up on a fresh machine, then runs the neuromech demo (on the
-# project's own default model when no model is given).
-# Usage: scripts/demo.sh [MODEL.osim] [--poses N] [--height M --mass KG]
+# The main job: sets everything up on a fresh machine, then runs `neuromech demo`: with no model,
+# the single-leg balance experiment on the project's default model (tables and figures in
+# neuromech-out/); with MODEL.osim, a model summary and a kinematics/dynamics demo.
+# Usage: scripts/demo.sh [--out DIR] [--duration S] [--trials N] [--no-muscles] | [MODEL.osim]
+# (scripts/demo.sh --help lists everything).
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 source "$ROOT/scripts/setup-env.sh"

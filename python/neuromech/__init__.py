@@ -14,7 +14,8 @@ Quick start::
 Analysis modules (pure Python; imported on first use so ``import neuromech`` stays fast):
 ``balance`` (single-leg balance platform), ``reference_trials`` (synthetic trials), ``emg`` (EMG
 envelopes, onsets), ``surrogate`` (eq. 1 response surfaces), ``markers`` (synthetic and noisy
-marker copies), ``tables`` (Tables I/II), ``plots`` (the paper's figures).
+marker copies), ``tables`` (Tables I/II), ``plots`` (the paper's figures), ``experiment`` (the
+balance experiment end to end: ``neuromech demo``).
 """
 
 from __future__ import annotations
@@ -57,7 +58,16 @@ from .simulate import SimulationResult, simulate
 __version__ = "0.1.0"
 
 # Submodules and names loaded on first access (PEP 562): SciPy and matplotlib cost seconds to import.
-_LAZY_MODULES = ("balance", "emg", "markers", "plots", "reference_trials", "surrogate", "tables")
+_LAZY_MODULES = (
+    "balance",
+    "emg",
+    "experiment",
+    "markers",
+    "plots",
+    "reference_trials",
+    "surrogate",
+    "tables",
+)
 _LAZY_NAMES = {
     "Surrogate": "surrogate",
     "fit_surrogate": "surrogate",
@@ -112,6 +122,7 @@ __all__ = [
     "Surrogate",
     "default_model",
     "emg",
+    "experiment",
     "fit_surrogate",
     "SimulationError",
     "control",

@@ -1,5 +1,12 @@
-"""Command line: ``neuromech demo [MODEL]``, ``neuromech info MODEL`` and
-``neuromech default-model OUT.osim``."""
+"""neuromech command line.
+
+  neuromech demo                 the balance experiment of Mansouri et al. 2017 on the default model
+                                 (reference trials, surrogates, closed loop, tables and figures)
+  neuromech demo MODEL.osim      model summary and a kinematics/dynamics demo on MODEL
+  neuromech info MODEL.osim      model summary
+  neuromech default-model OUT    write the default model as an OpenSim .osim file
+
+Run ``neuromech <command> --help`` for the options of each command."""
 
 from __future__ import annotations
 
@@ -10,21 +17,42 @@ import time
 import numpy as np
 
 
+def _experiment(args: argparse.Namespace) -> int:
+    from .experiment import run_balance_experiment
+
+    def say(line: str) -> None:
+        print(line, flush=True)
+
+    res = run_balance_experiment(
+        args.out,
+        directions=args.directions,
+        n_trials=args.trials,
+        duration=args.duration,
+        onset=args.onset,
+        muscles=not args.no_muscles,
+        seed=args.seed,
+        figures=not args.no_figures,
+        progress=say,
+    )
+    for name in ("status", "com_displacement", "task_position_rms"):
+        if name in res.tables:
+            from .tables import to_markdown
+
+            print(f"\n{name} ({res.tables[name].attrs.get('units', '')}):")
+            print(to_markdown(res.tables[name], ".4g"), end="")
+    print(f"\nwrote {len(res.tables)} tables (.md, .csv) and {len(res.figures)} figures (.png)")
+    print(f"to {args.out}/ in {res.timings['total']:.1f} s")
+    return 0 if res.ok else 1
+
+
 def _demo(args: argparse.Namespace) -> int:
     from .models import load_model
 
     path = args.model
     if path is None:
-        from .default_model import build_model
-
-        print(
-            f"[1/3] building neuromech's default model ({args.height:g} m, {args.mass:g} kg)",
-            flush=True,
-        )
-        model = build_model(args.height, args.mass)
-    else:
-        print(f"[1/3] loading {path}", flush=True)
-        model = load_model(path, strict=False)
+        return _experiment(args)
+    print(f"[1/3] loading {path}", flush=True)
+    model = load_model(path, strict=False)
     print(model.summary())
     rng = np.random.default_rng(args.seed)
     lo = np.maximum(model.range_min, -np.pi)
@@ -65,16 +93,90 @@ def _default_model(args: argparse.Namespace) -> int:
     return 0
 
 
+_DEMO_HELP = """\
+Without MODEL: the single-leg balance experiment of Mansouri et al. 2017 on neuromech's default
+model scaled to subject 1 (1.72 m, 68 kg, 19 DoF, five contact spheres per foot), standing on the
+right foot on a platform that translates 6 cm (0.4 m/s) anterior and posterior. Per direction:
+--trials reference trials (randomized gains and onset; .trc and .mot files in OUT/trials), eq. 1
+surrogates fitted from the first, the task-level closed loop (60 ms delay, prioritized
+operational-space torques, optionally static optimization of the 92 muscles at every step),
+compared with the other trials' mean +- SD. Writes to OUT (Markdown + CSV tables, PNG figures):
+  status               closed-loop status and wall time per direction
+  com_displacement     CoM displacement relative to the base of support: RMS / max distance [m],
+                       simulated and trials (mean, SD); figure com_displacement.png
+  task_position_rms    CoM, swing-foot and torso displacement vs the trial mean (RMS 3-D, m);
+                       figures task_displacement_<direction>.png
+  joint_angle_rms      joint angles vs the trial mean (RMS, deg)
+  surrogate_<dir>      surrogate coefficients, R^2, RMS (+ .json, surrogate_<dir>.png surfaces)
+  activations          mean and peak activation of the 8 measured muscles (with muscles;
+                       time series activations_<dir>.csv, figures activations_<dir>.png)
+The default configuration takes about 1.5 minutes on 2 cores (torque-driven slightly less).
+Exit status: 0 if every closed loop completed, 1 if one failed (partial results are written),
+2 for bad arguments.
+
+With MODEL: a model summary and kinematics/dynamics at random poses."""
+
+
+def _positive(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    if not v > 0:
+        raise argparse.ArgumentTypeError(f"must be > 0, got {text}")
+    return v
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``neuromech`` command."""
-    p = argparse.ArgumentParser(prog="neuromech", description=__doc__)
+    p = argparse.ArgumentParser(
+        prog="neuromech", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     sub = p.add_subparsers(dest="cmd", required=True)
-    d = sub.add_parser("demo", help="model summary and a kinematics/dynamics demo")
-    d.add_argument("model", nargs="?", help=".osim file (default: the project's default model)")
-    d.add_argument("--poses", type=int, default=50)
-    d.add_argument("--seed", type=int, default=0)
-    d.add_argument("--height", type=float, default=1.80, help="default model: stature [m]")
-    d.add_argument("--mass", type=float, default=75.0, help="default model: body mass [kg]")
+    d = sub.add_parser(
+        "demo",
+        help="the balance experiment (no MODEL), or a model summary and dynamics demo (MODEL)",
+        description=_DEMO_HELP,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    d.add_argument(
+        "model", nargs="?", help=".osim file: summary + dynamics demo instead of the experiment"
+    )
+    e = d.add_argument_group("balance experiment (no MODEL)")
+    e.add_argument("--out", default="neuromech-out", help="output folder (default: %(default)s)")
+    e.add_argument(
+        "--duration",
+        type=_positive,
+        default=2.5,
+        help="seconds simulated per run, perturbation at --onset (default: %(default)s)",
+    )
+    e.add_argument(
+        "--onset", type=_positive, default=0.5, help="perturbation onset [s] (default: %(default)s)"
+    )
+    e.add_argument(
+        "--trials",
+        type=int,
+        default=4,
+        help="reference trials per direction, >= 2: the first fits the surrogates, the others "
+        "give mean +- SD (default: %(default)s)",
+    )
+    e.add_argument(
+        "--directions",
+        nargs="+",
+        choices=["anterior", "posterior"],
+        default=["anterior", "posterior"],
+        help="platform translation directions (default: both)",
+    )
+    e.add_argument(
+        "--no-muscles",
+        action="store_true",
+        help="torque-driven closed loop (default: static optimization of the 92 muscles at "
+        "every control step, activations of the 8 measured muscles reported)",
+    )
+    e.add_argument("--no-figures", action="store_true", help="tables only")
+    m = d.add_argument_group("model demo (with MODEL)")
+    m.add_argument("--poses", type=int, default=50, help="random poses (default: %(default)s)")
+    d.add_argument("--seed", type=int, default=0, help="random seed (default: %(default)s)")
     d.set_defaults(func=_demo)
     w = sub.add_parser("default-model", help="write the default model as an OpenSim .osim file")
     w.add_argument("out", help="output .osim path")

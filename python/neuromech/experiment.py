@@ -1,0 +1,432 @@
+"""The balance experiment of Mansouri et al. 2017 end to end (issue 9, items 4 and 5).
+
+:func:`run_balance_experiment` does, per perturbation direction (anterior: the platform moves
+6 cm forward, posterior: 6 cm back; trapezoidal, 0.4 m/s):
+
+1. generates ``n_trials`` reference trials (:func:`neuromech.reference_trials.generate_trial`:
+   randomized gains and onset, written as ``.trc`` / ``.mot``) under ``out_dir/trials``;
+2. fits the eq. 1 surrogates of the swing foot and torso from the first trial (read back from
+   its ``.mot``);
+3. runs the task-level closed loop (:mod:`neuromech.balance`) with those surrogates, torque-driven
+   or with static optimization of the 92 muscles at every control step (``muscles=True``);
+4. compares it with the other trials (mean +- SD, aligned at the perturbation onset): CoM
+   displacement relative to the base of support (the right calcaneus origin, which rides the
+   platform) with the RMS and maximum of its ground-plane Euclidean distance from the start; the
+   swing-foot (left calcaneus) and torso displacements relative to the base of support (RMS of the
+   3-D distance to the trial mean); joint angles (RMS difference to the trial mean, degrees);
+5. writes tables (Markdown + CSV, :mod:`neuromech.tables`) and figures (PNG, :mod:`neuromech.plots`).
+
+Activations: the closed loop records torques, not the allocation's activations, so the activation
+time series of the eight measured muscles are recomputed after the run by the same static
+optimization (rigid tendon, sum of squared activations and reserve controls, reserves on the
+actuated coordinates) on the recorded states and torques at each recorded tick (strictly convex:
+the same optimum as in the loop; the last tick is checked against the loop's own activations, the
+difference is ``activation_check``). The reference trials have no activations (no EMG exists for
+them), so activations are plotted without a trial band.
+
+A failed step (a trial or the closed loop raising, falling or blowing up) is reported in the status
+table and the progress lines; everything computed until then is still written.
+"""
+
+from __future__ import annotations
+
+import time
+import traceback
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from . import balance, plots, reference_trials, tables
+from .emg import PAPER_MUSCLES
+from .surrogate import fit_surrogate, trial_table
+
+__all__ = [
+    "DIRECTIONS",
+    "ExperimentResult",
+    "displacements",
+    "posthoc_activations",
+    "run_balance_experiment",
+]
+
+#: Platform translation [m] per direction name (ground x is anterior).
+DIRECTIONS = {"anterior": 0.06, "posterior": -0.06}
+
+#: Task points compared with the trials: name -> (body, station [m]) as the controller's tasks.
+TASK_POINTS = {"swing foot": ("calcn_l", (0.0, 0.0, 0.0)), "torso": ("torso", (0.0, 0.3, 0.0))}
+
+
+@dataclass
+class ExperimentResult:
+    """What :func:`run_balance_experiment` computed and wrote.
+
+    ``status[direction]``: ``"completed"``, a closed-loop status (``"fell"``...) or ``"failed: ..."``.
+    ``com[direction]``: simulated CoM displacement relative to the base of support (time from
+    onset x ``x``, ``z``, ``distance`` [m]); ``com_trials[direction]``: the same per comparison
+    trial. ``tasks[direction][task]`` / ``tasks_trials[direction][task]``: swing foot and torso
+    displacements (``x``, ``y``, ``z`` [m]). ``q`` / ``q_trials``: coordinates (model units).
+    ``activations[direction]``: time x model muscles of the eight measured muscles.
+    ``tables``: name -> DataFrame (each also written as ``name.md`` / ``name.csv``);
+    ``figures``: name -> PNG path (``figure_objects``: name -> the matplotlib Figure); ``timings``: step -> wall seconds.
+    """
+
+    out_dir: Path
+    status: dict[str, str] = field(default_factory=dict)
+    com: dict[str, pd.DataFrame] = field(default_factory=dict)
+    com_trials: dict[str, list[pd.DataFrame]] = field(default_factory=dict)
+    tasks: dict[str, dict[str, pd.DataFrame]] = field(default_factory=dict)
+    tasks_trials: dict[str, dict[str, list[pd.DataFrame]]] = field(default_factory=dict)
+    q: dict[str, pd.DataFrame] = field(default_factory=dict)
+    q_trials: dict[str, list[pd.DataFrame]] = field(default_factory=dict)
+    activations: dict[str, pd.DataFrame] = field(default_factory=dict)
+    activation_check: dict[str, float] = field(default_factory=dict)
+    surrogates: dict = field(default_factory=dict)
+    tables: dict[str, pd.DataFrame] = field(default_factory=dict)
+    figures: dict[str, Path] = field(default_factory=dict)
+    figure_objects: dict = field(default_factory=dict)
+    timings: dict[str, float] = field(default_factory=dict)
+
+    @property
+    def ok(self) -> bool:
+        """True when every direction's closed loop completed."""
+        return bool(self.status) and all(s == "completed" for s in self.status.values())
+
+
+def displacements(model, q: pd.DataFrame, onset: float) -> tuple[pd.DataFrame, dict]:
+    """CoM and task-point displacements relative to the base of support along ``q`` (time x
+    coordinates, model units, index time [s]), from their values at the first sample, indexed by
+    time from the perturbation ``onset`` [s]. Returns (CoM: ``x``, ``z``, ``distance`` = ground-
+    plane Euclidean norm [m]; {task: ``x``, ``y``, ``z`` [m]})."""
+    names = list(model.coordinate_names)
+    Q = q[names].to_numpy(float)
+    base = np.stack([np.asarray(model.body_transform(r, "calcn_r"))[:3, 3] for r in Q])
+    t = pd.Index(np.asarray(q.index, float) - onset, name="time")
+    com = np.stack([np.asarray(model.center_of_mass(r)).ravel() for r in Q]) - base
+    com -= com[0]
+    c = pd.DataFrame({"x": com[:, 0], "z": com[:, 2]}, index=t)
+    c["distance"] = np.hypot(c.x, c.z)
+    out = {}
+    for task, (body, station) in TASK_POINTS.items():
+        s = np.asarray(station, float)
+        p = np.stack([np.asarray(model.station_position(r, body, s)).ravel() for r in Q]) - base
+        out[task] = pd.DataFrame(p - p[0], index=t, columns=["x", "y", "z"])
+    return c, out
+
+
+def posthoc_activations(model, data: pd.DataFrame, *, reserve_optimal_force: float = 1.0):
+    """Activations of all muscles at each row of a closed-loop record (``balance.run(...).data``
+    with a :func:`neuromech.balance.muscle_allocation` stage): the allocation's static
+    optimization (rigid tendon, min sum a^2 + reserve controls^2, muscles' torques + reserves =
+    recorded ``<coord>_tau`` on the actuated coordinates) re-solved from the recorded state.
+    Returns (time x muscles DataFrame, max torque residual [N m])."""
+    from ._core import BoundedQP, InextensibleTendonForce, MuscleSet, PathSet, floating_base_dofs
+    from .tools.static_optimization import max_isometric_forces
+
+    paths, muscles = PathSet(model), MuscleSet(model)
+    fmax = max_isometric_forces(model)
+    names = [n for n in paths.names if n in fmax]
+    rows = [paths.names.index(n) for n in names]
+    order = [list(muscles.names).index(n) for n in names]  # muscle-set index of each row
+    force = InextensibleTendonForce(muscles)
+    base = set(floating_base_dofs(model))
+    act = [i for i in range(model.nu) if i not in base]
+    coords = list(model.coordinate_names)
+    q = data[coords].to_numpy(float)
+    u = data[[f"{c}_u" for c in coords]].to_numpy(float)
+    tau = data[[f"{c}_tau" for c in coords]].to_numpy(float)
+    nm, nr = len(names), len(act)
+    qp = BoundedQP(nr, nm + nr)
+    w = np.ones(nm + nr)
+    lo = np.concatenate([np.zeros(nm), np.full(nr, -1e9)])
+    hi = np.concatenate([np.ones(nm), np.full(nr, 1e9)])
+    out = np.empty((len(data), nm))
+    resid = 0.0
+    for k in range(len(data)):
+        R = np.asarray(paths.moment_arms(model, q[k]))[rows]  # (nm, nu), R = -dl/du
+        L = np.asarray(paths.lengths(model, q[k]))
+        V = np.asarray(paths.speeds(model, q[k], u[k]))
+        Lm = np.zeros(len(muscles))
+        Vm = np.zeros(len(muscles))
+        Lm[order], Vm[order] = L[rows], V[rows]
+        F = np.asarray(force.calc(Lm, Vm))[order]
+        A = np.hstack([(R * F[:, None]).T[act], reserve_optimal_force * np.eye(nr)])
+        x, _ = qp.solve(A, tau[k, act], w, lo, hi)
+        x = np.asarray(x)
+        resid = max(resid, float(np.abs(A @ x - tau[k, act]).max()))
+        out[k] = x[:nm]
+    return pd.DataFrame(
+        out, index=pd.Index(data.time.to_numpy(), name="time"), columns=names
+    ), resid
+
+
+def _paper_columns() -> list[str]:
+    return [m for ms in PAPER_MUSCLES.values() for m in ms]
+
+
+def run_balance_experiment(
+    out_dir: str | Path = "neuromech-out",
+    *,
+    subject: balance.Subject = balance.SUBJECT_1,
+    directions: Sequence[str] = ("anterior", "posterior"),
+    n_trials: int = 4,
+    duration: float = 2.5,
+    onset: float = 0.5,
+    muscles: bool = True,
+    seed: int = 0,
+    figures: bool = True,
+    progress: Callable[[str], object] | None = print,
+) -> ExperimentResult:
+    """Runs the experiment (module documentation) and writes it to ``out_dir``.
+
+    ``n_trials`` (>= 2) reference trials per direction: the first fits the surrogates, the others
+    give the mean +- SD (SD needs >= 3 trials); ``duration`` [s] of every run, the closed loop's
+    perturbation at ``onset`` [s], the trials' at onset + U[0, 0.2] s (all compared over
+    [-onset, duration - onset] s from their onsets); ``muscles``: static optimization of the 92
+    muscles at every control step; ``seed``: trial seeds seed + 100 d + k. ``progress``: called
+    with one line per step (``None``: silent). Returns an :class:`ExperimentResult`; raises
+    ValueError for bad arguments (nothing run).
+    """
+    unknown = [d for d in directions if d not in DIRECTIONS]
+    if unknown or not directions:
+        raise ValueError(f"directions {list(directions)}: choose from {list(DIRECTIONS)}")
+    if int(n_trials) < 2:
+        raise ValueError(f"n_trials = {n_trials}: need >= 2 (one to fit, one to compare)")
+    if not duration > onset > 0:
+        raise ValueError(f"need duration > onset > 0 s; got duration {duration}, onset {onset}")
+    out = Path(out_dir)
+    (out / "trials").mkdir(parents=True, exist_ok=True)
+    res = ExperimentResult(out_dir=out)
+    t_start = time.perf_counter()
+
+    def say(msg: str) -> None:
+        if progress is not None:
+            progress(f"[{time.perf_counter() - t_start:6.1f} s] {msg}")
+
+    def timed(key: str, t0: float) -> None:
+        res.timings[key] = time.perf_counter() - t0
+
+    after = duration - onset
+    say(
+        f"balance experiment: subject {subject.height:g} m / {subject.mass:g} kg, "
+        f"{list(directions)}, {n_trials} trials each, {duration:g} s runs, "
+        f"{'static optimization of the muscles' if muscles else 'torque-driven'} -> {out}"
+    )
+    model = balance.single_leg_setup(subject).model  # same model for every run of this subject
+    cfg = balance.BalanceConfig()
+    failures: dict[str, str] = {}
+    try:
+        for di, d in enumerate(directions):
+            tr_q, tr_onset = [], []
+            try:
+                # 1. Reference trials.
+                for k in range(n_trials):
+                    t0 = time.perf_counter()
+                    name = f"s1_{d[:3]}_{k + 1:02d}"
+                    tr = reference_trials.generate_trial(
+                        out / "trials",
+                        name,
+                        subject=subject,
+                        translation=DIRECTIONS[d],
+                        seed=seed + 100 * di + k,
+                        onset_range=(onset, onset + 0.2),
+                        after=after,
+                    )
+                    timed(f"{d} trial {k + 1}", t0)
+                    say(
+                        f"{d}: trial {k + 1}/{n_trials} {name} ({tr.status}, onset {tr.onset:.2f} s)"
+                    )
+                    if tr.status != "completed":
+                        raise RuntimeError(f"reference trial {name} ended '{tr.status}'")
+                    tr_q.append(reference_trials.read_trial(model, tr.kinematics))
+                    tr_onset.append(tr.onset)
+                # 2. Surrogates from the first trial.
+                t0 = time.perf_counter()
+                table = trial_table(
+                    model, tr_q[0], swing_foot=TASK_POINTS["swing foot"], torso=TASK_POINTS["torso"]
+                )
+                s = fit_surrogate(table, metadata={"trial": f"s1_{d[:3]}_01", "direction": d})
+                s.save(out / f"surrogate_{d}.json")
+                res.surrogates[d] = s
+                res.tables[f"surrogate_{d}"] = s.report()
+                timed(f"{d} surrogate", t0)
+                say(f"{d}: surrogates fitted (R² {s.r2.min():.3f}-{s.r2.max():.3f})")
+                if figures:
+                    fig = plots.surrogate_surface_figure(s, table)
+                    _save(res, f"surrogate_{d}", fig, out / f"surrogate_{d}.png")
+                # Comparison trials (all but the fitted one).
+                cmp = list(zip(tr_q[1:], tr_onset[1:]))
+                res.com_trials[d] = []
+                res.tasks_trials[d] = {t: [] for t in TASK_POINTS}
+                res.q_trials[d] = []
+                for q, o in cmp:
+                    c, tk = displacements(model, q, o)
+                    res.com_trials[d].append(c)
+                    for t in TASK_POINTS:
+                        res.tasks_trials[d][t].append(tk[t])
+                    res.q_trials[d].append(q.set_axis(np.asarray(q.index, float) - o, axis=0))
+                # 3. Closed loop.
+                t0 = time.perf_counter()
+                setup = balance.single_leg_setup(subject, translation=DIRECTIONS[d], onset=onset)
+                alloc = balance.muscle_allocation(setup.model) if muscles else None
+                ctrl = balance.make_controller(
+                    setup, cfg, surrogate=balance.surrogate_matrix(s), allocation=alloc
+                )
+                r = balance.run(setup, ctrl, duration=duration, record_every=10)
+                timed(f"{d} closed loop", t0)
+                res.status[d] = r.status
+                msg = f" ({r.message})" if r.message else ""
+                say(f"{d}: closed loop {r.status} at {r.end_time:.2f} s{msg}")
+                qdf = r.data.set_index("time")[list(model.coordinate_names)]
+                c, tk = displacements(setup.model, qdf, onset)
+                res.com[d], res.tasks[d] = c, tk
+                res.q[d] = qdf.set_axis(np.asarray(qdf.index, float) - onset, axis=0)
+                if alloc is not None:
+                    t0 = time.perf_counter()
+                    a, _ = posthoc_activations(setup.model, r.data)
+                    inloop = np.asarray(alloc.activations)
+                    # The allocation's order is muscle_allocation's (path order, as `a`).
+                    res.activation_check[d] = float(np.abs(inloop - a.iloc[-1].to_numpy()).max())
+                    a.index = a.index - onset
+                    res.activations[d] = a[_paper_columns()]
+                    timed(f"{d} activations", t0)
+                    say(
+                        f"{d}: activations of the 8 measured muscles "
+                        f"(SO failures in the loop: {alloc.failures}/{alloc.steps}, "
+                        f"|post-hoc - loop| at the last tick {res.activation_check[d]:.1e})"
+                    )
+            except Exception as e:  # keep what exists, report the failure
+                failures[d] = f"{type(e).__name__}: {e}"
+                res.status[d] = f"failed: {failures[d]}"
+                say(f"{d}: FAILED {failures[d]}")
+                if progress is not None:
+                    progress(traceback.format_exc().rstrip())
+    finally:
+        t0 = time.perf_counter()
+        _write_outputs(res, model, out, figures, say)
+        timed("outputs", t0)
+        res.timings["total"] = time.perf_counter() - t_start
+        say(f"done: {len(res.tables)} tables, {len(res.figures)} figures in {out}")
+    return res
+
+
+def _save(res: ExperimentResult, name: str, fig, path: Path) -> None:
+    fig.savefig(path, dpi=110)
+    res.figures[name] = path
+    res.figure_objects[name] = fig
+
+
+def _write_outputs(res: ExperimentResult, model, out: Path, figures: bool, say) -> None:
+    dirs = [d for d in res.com if res.com_trials.get(d)]
+    # Status.
+    st = pd.DataFrame(
+        {
+            "status": pd.Series(res.status, dtype=object),
+            "closed_loop_s": pd.Series(
+                {d: res.timings.get(f"{d} closed loop", np.nan) for d in res.status}, dtype=float
+            ),
+        }
+    )
+    st.index.name = "direction"
+    res.tables["status"] = st
+    # CoM displacement relative to the base of support: RMS and max of the distance.
+    rows = {}
+    for d in dirs:
+        sim = res.com[d].distance.to_numpy()
+        t = np.asarray(res.com[d].index, float)
+        tr_rms, tr_max = [], []
+        for c in res.com_trials[d]:
+            tc = np.asarray(c.index, float)
+            m = (tc >= t[0] - 1e-9) & (tc <= t[-1] + 1e-9)  # the simulated window
+            v = c.distance.to_numpy()[m]
+            tr_rms.append(tables.rms(v))
+            tr_max.append(v.max())
+        rows[d] = {
+            "simulated RMS": float(tables.rms(sim)),
+            "simulated max": float(sim.max()),
+            "trials RMS mean": float(np.mean(tr_rms)),
+            "trials RMS SD": _sd(tr_rms),
+            "trials max mean": float(np.mean(tr_max)),
+            "trials max SD": _sd(tr_max),
+            "trials": len(tr_rms),
+        }
+    if rows:
+        com = pd.DataFrame(rows).T
+        com.index.name = "direction"
+        com.attrs["units"] = "m"
+        res.tables["com_displacement"] = com
+        # Task positions vs the trial mean: RMS of the 3-D distance [m].
+        pos = {}
+        ang = {}
+        for d in dirs:
+            t = np.asarray(res.com[d].index, float)
+            sim = {"CoM": _xyz(res.com[d])} | res.tasks[d]
+            mean = {"CoM": _mean_frame([_xyz(c) for c in res.com_trials[d]], t)}
+            for task in TASK_POINTS:
+                mean[task] = _mean_frame(res.tasks_trials[d][task], t)
+            pt = tables.position_rms_table(sim, {d: mean})
+            pos[d] = pt[d]
+            coords = [
+                n for n, rot in zip(model.coordinate_names, model.coordinate_is_rotational) if rot
+            ]
+            qm = _mean_frame(res.q_trials[d], t, columns=list(res.q[d].columns))
+            ang[d] = tables.joint_angle_rms_table(res.q[d], {d: qm}, coordinates=coords)[d]
+        tp = pd.DataFrame(pos)
+        tp.index.name = "task"
+        tp.attrs["units"] = "m"
+        res.tables["task_position_rms"] = tp
+        ja = pd.DataFrame(ang)
+        ja.index.name = "coordinate"
+        ja.attrs["units"] = "deg"
+        res.tables["joint_angle_rms"] = ja
+    if res.activations:
+        summ = {}
+        for d, a in res.activations.items():
+            for label, ms in PAPER_MUSCLES.items():
+                v = a[list(ms)].mean(axis=1)
+                summ[(d, "mean")] = summ.get((d, "mean"), {}) | {label: float(v.mean())}
+                summ[(d, "peak")] = summ.get((d, "peak"), {}) | {label: float(v.max())}
+            a.to_csv(out / f"activations_{d}.csv", float_format="%.17g")
+        act = pd.DataFrame(summ)
+        act.index.name = "muscle"
+        res.tables["activations"] = act
+    for name, df in res.tables.items():
+        tables.write_table(df, out / name, formats=("md", "csv"), floatfmt=".4g")
+    for d in dirs:
+        res.com[d].to_csv(out / f"com_displacement_{d}.csv", float_format="%.17g")
+    if not figures:
+        return
+    try:
+        if dirs:
+            fig = plots.com_displacement_figure(
+                {d: res.com[d] for d in dirs},
+                {d: res.com_trials[d] for d in dirs},
+                components=["x", "z", "distance"],
+            )
+            _save(res, "com_displacement", fig, out / "com_displacement.png")
+        for d in dirs:
+            fig = plots.task_displacement_figure(res.tasks[d], res.tasks_trials[d])
+            fig.suptitle(f"Task displacements relative to the base of support ({d})")
+            _save(res, f"task_displacement_{d}", fig, out / f"task_displacement_{d}.png")
+        for d, a in res.activations.items():
+            fig = plots.activation_emg_figure(a)
+            fig.suptitle(f"Simulated activations, {d} translation (time from onset)")
+            _save(res, f"activations_{d}", fig, out / f"activations_{d}.png")
+    except Exception as e:
+        say(f"figures: FAILED {type(e).__name__}: {e}")
+
+
+def _sd(x: list[float]) -> float:
+    return float(np.std(x, ddof=1)) if len(x) > 1 else float("nan")
+
+
+def _xyz(c: pd.DataFrame) -> pd.DataFrame:
+    return pd.DataFrame({"x": c.x, "y": 0.0, "z": c.z}, index=c.index)
+
+
+def _mean_frame(frames: list[pd.DataFrame], t, columns: list[str] | None = None) -> pd.DataFrame:
+    cols = list(columns or frames[0].columns)
+    mean, _ = plots.trial_mean_sd(frames, t, cols)
+    # Ends a trial misses by rounding (< one sample) take its nearest value.
+    return pd.DataFrame(mean, index=pd.Index(t, name="time"), columns=cols).ffill().bfill()

@@ -1,0 +1,199 @@
+"""The balance experiment end to end (issue 9 items 4-5) in a very short configuration: the files
+it writes hold the returned series and tables, the figures plot them, the activations it
+recomputes equal the loop's own, and the command line explains itself and rejects bad options."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+from matplotlib.image import imread
+
+from neuromech import cli, experiment, io
+from neuromech.plots import trial_mean_sd
+
+ONSET, DURATION = 0.3, 0.8
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("experiment")
+    lines: list[str] = []
+    res = experiment.run_balance_experiment(
+        out, n_trials=2, duration=DURATION, onset=ONSET, muscles=True, progress=lines.append
+    )
+    return res, out, lines
+
+
+def test_runs_and_reports_progress(run) -> None:
+    res, out, lines = run
+    assert res.ok, res.status
+    assert set(res.status) == {"anterior", "posterior"}
+    # Progress lines carry the elapsed time and name each step.
+    assert lines[0].startswith("[") and " s] balance experiment" in lines[0]
+    assert any("anterior: closed loop completed" in s for s in lines)
+    assert lines[-1].split("] ")[1].startswith("done:")
+    for d, tag in (("anterior", "ant"), ("posterior", "pos")):
+        for k in (1, 2):
+            for suffix in (".trc", "_kinematics.mot", "_grf.mot"):
+                assert (out / "trials" / f"s1_{tag}_0{k}{suffix}").is_file()
+        assert (out / f"surrogate_{d}.json").is_file()
+
+
+def test_com_displacement_is_relative_to_the_support_foot(run) -> None:
+    res, out, _ = run
+    from neuromech import balance
+
+    model = balance.single_leg_setup(balance.SUBJECT_1).model
+    for d, sign in (("anterior", 1.0), ("posterior", -1.0)):
+        c = res.com[d]
+        q = res.q[d]
+        assert np.allclose(c.index, q.index)
+        # Independent: CoM minus the right calcaneus origin (4x4 transform), from the start.
+        com = np.stack([model.center_of_mass(r) for r in q.to_numpy()])
+        foot = np.stack(
+            [np.asarray(model.body_transform(r, "calcn_r"))[:3, 3] for r in q.to_numpy()]
+        )
+        rel = com - foot
+        np.testing.assert_allclose(c.x, rel[:, 0] - rel[0, 0], atol=1e-12)
+        np.testing.assert_allclose(c.distance, np.hypot(c.x, c.z), atol=1e-15)
+        # The platform carried the foot under the CoM held in space: relative motion opposite to
+        # the translation, ~6 cm 0.25 s after a 6 cm / 0.4 m/s onset (the fitted surrogates later
+        # drive the posterior run off laterally: a finding, not asserted).
+        x = np.interp(0.25, c.index, c.x)
+        assert -sign * x == pytest.approx(0.06, abs=0.005)
+        # The table (returned and in the CSV) holds the RMS and max of that distance.
+        tab = res.tables["com_displacement"]
+        assert tab.loc[d, "simulated RMS"] == pytest.approx(np.sqrt(np.mean(c.distance**2)))
+        assert tab.loc[d, "simulated max"] == pytest.approx(c.distance.max())
+        assert tab.loc[d, "trials"] == 1
+    csv = pd.read_csv(out / "com_displacement.csv", index_col=0)
+    pd.testing.assert_frame_equal(
+        csv, res.tables["com_displacement"].astype(float), check_dtype=False, check_names=False
+    )
+    md = (out / "com_displacement.md").read_text()
+    assert f"{res.tables['com_displacement'].loc['anterior', 'simulated max']:.4g}" in md
+    series = pd.read_csv(out / "com_displacement_anterior.csv", index_col=0)
+    np.testing.assert_allclose(series.to_numpy(), res.com["anterior"].to_numpy(), rtol=1e-15)
+
+
+def test_every_table_csv_equals_the_returned_frame(run) -> None:
+    res, out, _ = run
+    for name in ("status", "task_position_rms", "joint_angle_rms", "activations"):
+        assert name in res.tables, name
+    for name, df in res.tables.items():
+        assert (out / f"{name}.md").is_file()
+        header = [0, 1] if isinstance(df.columns, pd.MultiIndex) else 0
+        csv = pd.read_csv(out / f"{name}.csv", index_col=0, header=header)
+        num = df.select_dtypes("number")
+        np.testing.assert_allclose(
+            csv[num.columns].to_numpy(float), num.to_numpy(float), rtol=1e-15, err_msg=name
+        )
+    # Joint angles vs the trial mean: finite, degrees, small against the 6 cm perturbation.
+    ja = res.tables["joint_angle_rms"]
+    assert ja.shape[0] == 16 and np.all(np.isfinite(ja.to_numpy()))
+    assert ja["anterior"].max() < 20.0  # posterior: see the CoM test
+    # Task positions: RMS of the 3-D distance between simulated and the one comparison trial.
+    d = "anterior"
+    sw = res.tasks[d]["swing foot"]
+    tr = res.tasks_trials[d]["swing foot"][0]
+    t = np.asarray(sw.index, float)
+    ref = np.column_stack([np.interp(t, tr.index, tr[a]) for a in "xyz"])
+    want = np.sqrt(np.mean(np.sum((sw.to_numpy() - ref) ** 2, axis=1)))
+    assert res.tables["task_position_rms"].loc["swing foot", d] == pytest.approx(want, rel=1e-9)
+
+
+def test_figures_plot_the_results(run) -> None:
+    res, out, _ = run
+    for name, path in res.figures.items():
+        img = imread(path)
+        fig = res.figure_objects[name]
+        w, h = fig.get_size_inches() * 110
+        assert img.shape[:2] == (round(h), round(w)), name
+        assert img[..., :3].std() > 0.05, name  # not blank
+    fig = res.figure_objects["com_displacement"]
+    axes = np.array(fig.axes).reshape(3, 2)
+    for j, d in enumerate(("anterior", "posterior")):
+        trial = res.com_trials[d][0]
+        for i, comp in enumerate(("x", "z", "distance")):
+            lines = {ln.get_label(): ln for ln in axes[i, j].lines}
+            t, y = lines["simulated"].get_data()
+            np.testing.assert_allclose(t, res.com[d].index)
+            np.testing.assert_allclose(y, 100 * res.com[d][comp].to_numpy())
+            tm, ym = lines["trial mean"].get_data()
+            want = np.interp(tm, trial.index, trial[comp])  # one comparison trial: its own series
+            ok = np.isfinite(ym)  # NaN only where the trial ends a rounding error early
+            assert ok.sum() >= len(ym) - 1
+            np.testing.assert_allclose(ym[ok], 100 * want[ok], atol=1e-9)
+    tfig = res.figure_objects["task_displacement_posterior"]
+    ax = np.array(tfig.axes).reshape(3, 2)[1, 0]  # swing foot, y
+    y = {ln.get_label(): ln for ln in ax.lines}["simulated"].get_ydata()
+    np.testing.assert_allclose(y, 100 * res.tasks["posterior"]["swing foot"].y.to_numpy())
+    mean, _ = trial_mean_sd(
+        res.tasks_trials["posterior"]["torso"], res.tasks["posterior"]["torso"].index, ["z"]
+    )
+    ax = np.array(tfig.axes).reshape(3, 2)[2, 1]  # torso, z
+    ym = {ln.get_label(): ln for ln in ax.lines}["trial mean"].get_ydata()
+    np.testing.assert_allclose(ym, 100 * mean[:, 0], equal_nan=True)
+    assert np.isfinite(ym).sum() >= len(ym) - 1
+    # Activations figure: gluteus maximus panel = mean of its three model muscles.
+    afig = res.figure_objects["activations_anterior"]
+    a = res.activations["anterior"]
+    y = afig.axes[0].lines[0].get_ydata()
+    np.testing.assert_allclose(y, a[["glut_max1_r", "glut_max2_r", "glut_max3_r"]].mean(axis=1))
+    # The surrogate surface panel's points are the fitted trial's samples.
+    sfig = res.figure_objects["surrogate_anterior"]
+    q = io.read_storage(out / "trials" / "s1_ant_01_kinematics.mot")
+    assert len(sfig.axes[0].lines[0].get_data_3d()[0]) == len(q)
+
+
+def test_posthoc_activations_equal_the_loops(run) -> None:
+    res, out, _ = run
+    for d in ("anterior", "posterior"):
+        # The same static optimization re-solved from the recorded state: the loop's
+        # activations at the last tick (unique optimum of a strictly convex QP).
+        # Measured: <= 7e-4 (the loop's warm-started QP vs a fresh solve of the same problem).
+        assert res.activation_check[d] < 2e-3, res.activation_check
+        a = res.activations[d]
+        assert a.shape[1] == 12 and a.to_numpy().min() >= 0 and a.to_numpy().max() <= 1
+        csv = pd.read_csv(out / f"activations_{d}.csv", index_col=0)
+        np.testing.assert_allclose(csv[a.columns].to_numpy(), a.to_numpy(), rtol=1e-15)
+
+
+def test_a_failed_run_keeps_partial_results(tmp_path, monkeypatch) -> None:
+    def boom(*args, **kwargs):
+        raise RuntimeError("integrator exploded (test)")
+
+    monkeypatch.setattr(experiment.balance, "surrogate_matrix", boom)  # in the closed loop only
+    lines: list[str] = []
+    res = experiment.run_balance_experiment(
+        tmp_path, directions=("anterior",), n_trials=2, duration=0.4, onset=0.2,
+        muscles=False, progress=lines.append,
+    )  # fmt: skip
+    assert not res.ok
+    assert res.status["anterior"].startswith("failed: RuntimeError: integrator exploded")
+    assert any("anterior: FAILED" in s for s in lines)
+    # Trials, surrogate and status were still written.
+    assert (tmp_path / "trials" / "s1_ant_02.trc").is_file()
+    assert (tmp_path / "surrogate_anterior.json").is_file()
+    st = pd.read_csv(tmp_path / "status.csv", index_col=0)
+    assert st.loc["anterior", "status"].startswith("failed")
+
+
+def test_cli_help_and_errors(capsys, tmp_path) -> None:
+    with pytest.raises(SystemExit) as e:
+        cli.main(["demo", "--help"])
+    assert e.value.code == 0
+    text = capsys.readouterr().out
+    for opt in ("--out", "--duration", "--trials", "--no-muscles", "com_displacement", "MODEL"):
+        assert opt in text
+    with pytest.raises(SystemExit) as e:
+        cli.main(["demo", "--bogus"])
+    assert e.value.code == 2
+    assert "unrecognized arguments: --bogus" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as e:
+        cli.main(["demo", "--duration", "-1"])
+    assert e.value.code == 2
+    assert "--duration: must be > 0, got -1" in capsys.readouterr().err
+    assert cli.main(["demo", "--trials", "1", "--out", str(tmp_path)]) == 2
+    assert "n_trials = 1: need >= 2" in capsys.readouterr().err
