@@ -38,7 +38,8 @@ def _experiment(args: argparse.Namespace) -> int:
         if name in res.tables:
             from .tables import to_markdown
 
-            print(f"\n{name} ({res.tables[name].attrs.get('units', '')}):")
+            units = res.tables[name].attrs.get("units")
+            print(f"\n{name}" + (f" [{units}]:" if units else ":"))
             print(to_markdown(res.tables[name], ".4g"), end="")
     print(f"\nwrote {len(res.tables)} tables (.md, .csv) and {len(res.figures)} figures (.png)")
     print(f"to {args.out}/ in {res.timings['total']:.1f} s")
@@ -110,7 +111,7 @@ compared with the other trials' mean +- SD. Writes to OUT (Markdown + CSV tables
   surrogate_<dir>      surrogate coefficients, R^2, RMS (+ .json, surrogate_<dir>.png surfaces)
   activations          mean and peak activation of the 8 measured muscles (with muscles;
                        time series activations_<dir>.csv, figures activations_<dir>.png)
-The default configuration takes about 1.5 minutes on 2 cores (torque-driven slightly less).
+The default configuration takes about 40 s on 2 cores (measured 38 s; torque-driven slightly less).
 Exit status: 0 if every closed loop completed, 1 if one failed (partial results are written),
 2 for bad arguments.
 
