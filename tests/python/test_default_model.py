@@ -490,45 +490,27 @@ MIN_ARMS_SAME_SIGN = 88
 MIN_ISOMETRIC_WITHIN_30 = 12
 
 
-def test_cli_demo_and_export_use_the_default_model(tmp_path: Path) -> None:
+def test_cli_export_and_model_demo_use_the_default_model(tmp_path: Path) -> None:
+    """`neuromech default-model OUT` writes the default model (format 40600) at the given height
+    and mass; `neuromech demo OUT` loads it and runs the model demo (without a model, `demo` runs
+    the balance experiment: tests/python/test_experiment.py)."""
     import subprocess
     import sys
 
-    out = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "neuromech",
-            "demo",
-            "--poses",
-            "3",
-            "--height",
-            "1.72",
-            "--mass",
-            "68",
-        ],
-        capture_output=True,
-        text=True,
-    )
+    def cli(*args: str) -> subprocess.CompletedProcess:
+        return subprocess.run(
+            [sys.executable, "-m", "neuromech", *args], capture_output=True, text=True
+        )
+
+    small = tmp_path / "s1.osim"
+    out = cli("default-model", str(small), "--height", "1.72", "--mass", "68")
     assert out.returncode == 0, out.stderr
-    assert "default model (1.72 m, 68 kg)" in out.stdout and "total mass 68 kg" in out.stdout
-    assert "[3/3] done: 3 poses" in out.stdout
+    assert "1.72 m, 68 kg" in out.stdout
+    out = cli("demo", str(small), "--poses", "3")
+    assert out.returncode == 0, out.stderr
+    assert "total mass 68 kg" in out.stdout and "[3/3] done: 3 poses" in out.stdout
     path = tmp_path / "subject.osim"
-    out = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "neuromech",
-            "default-model",
-            str(path),
-            "--height",
-            "1.79",
-            "--mass",
-            "84.5",
-        ],
-        capture_output=True,
-        text=True,
-    )
+    out = cli("default-model", str(path), "--height", "1.79", "--mass", "84.5")
     assert out.returncode == 0, out.stderr
     model = nm.load_model(path)
     assert model.total_mass == pytest.approx(84.5, rel=1e-12) and model.nq == 23
