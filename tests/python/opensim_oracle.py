@@ -63,6 +63,38 @@ import numpy as np
 TIMEOUT = 300.0
 
 
+def call_script(
+    script: Path,
+    payload: dict[str, Any],
+    what: str,
+    timeout: float,
+    prefix: str = "nm_oracle_",
+    env: dict[str, str] | None = None,
+) -> dict[str, np.ndarray]:
+    """Runs ``script REQUEST.json ANSWER.npz`` with ``sys.executable`` in a temporary folder
+    (the request is ``payload`` as JSON) and returns the arrays of the answer. Raises
+    RuntimeError naming ``what`` and the model, with the child's stderr, when it fails."""
+    with tempfile.TemporaryDirectory(prefix=prefix) as tmp:
+        req_path = Path(tmp) / "request.json"
+        out_path = Path(tmp) / "answer.npz"
+        req_path.write_text(json.dumps(payload))
+        proc = subprocess.run(
+            [sys.executable, str(Path(script).resolve()), str(req_path), str(out_path)],
+            capture_output=True,
+            text=True,
+            timeout=timeout,
+            env=env,
+            cwd=tmp,
+        )
+        if proc.returncode != 0 or not out_path.is_file():
+            raise RuntimeError(
+                f"{what} failed (exit {proc.returncode}) on {payload.get('model')}:\n"
+                f"{proc.stderr[-4000:]}"
+            )
+        with np.load(out_path, allow_pickle=False) as z:
+            return {k: z[k] for k in z.files}
+
+
 def run_oracle(request: dict[str, Any], timeout: float = TIMEOUT) -> dict[str, np.ndarray]:
     """Evaluates a request (see the module doc) with OpenSim in a subprocess.
 
@@ -90,24 +122,7 @@ def run_oracle(request: dict[str, Any], timeout: float = TIMEOUT) -> dict[str, n
         "u": u.tolist(),
         "udot": udot.tolist(),
     }
-    with tempfile.TemporaryDirectory(prefix="nm_oracle_") as tmp:
-        req_path = Path(tmp) / "request.json"
-        out_path = Path(tmp) / "answer.npz"
-        req_path.write_text(json.dumps(payload))
-        proc = subprocess.run(
-            [sys.executable, str(Path(__file__).resolve()), str(req_path), str(out_path)],
-            capture_output=True,
-            text=True,
-            timeout=timeout,
-            cwd=tmp,
-        )
-        if proc.returncode != 0 or not out_path.is_file():
-            raise RuntimeError(
-                f"OpenSim oracle failed (exit {proc.returncode}) on {payload['model']}:\n"
-                f"{proc.stderr[-4000:]}"
-            )
-        with np.load(out_path, allow_pickle=False) as z:
-            return {k: z[k] for k in z.files}
+    return call_script(Path(__file__), payload, "OpenSim oracle", timeout, prefix="nm_oracle_")
 
 
 def run_forward_oracle(request: dict[str, Any], timeout: float = TIMEOUT) -> dict[str, np.ndarray]:
@@ -129,24 +144,9 @@ def run_forward_oracle(request: dict[str, Any], timeout: float = TIMEOUT) -> dic
     for key in ("model", "controls", "initial_states"):
         if payload.get(key):
             payload[key] = str(Path(payload[key]).resolve())
-    with tempfile.TemporaryDirectory(prefix="nm_oracle_fwd_") as tmp:
-        req_path = Path(tmp) / "request.json"
-        out_path = Path(tmp) / "answer.npz"
-        req_path.write_text(json.dumps(payload))
-        proc = subprocess.run(
-            [sys.executable, str(Path(__file__).resolve()), str(req_path), str(out_path)],
-            capture_output=True,
-            text=True,
-            timeout=timeout,
-            cwd=tmp,
-        )
-        if proc.returncode != 0 or not out_path.is_file():
-            raise RuntimeError(
-                f"OpenSim forward oracle failed (exit {proc.returncode}) on {payload['model']}:\n"
-                f"{proc.stderr[-4000:]}"
-            )
-        with np.load(out_path, allow_pickle=False) as z:
-            return {k: z[k] for k in z.files}
+    return call_script(
+        Path(__file__), payload, "OpenSim forward oracle", timeout, prefix="nm_oracle_fwd_"
+    )
 
 
 def run_muscle_timing_oracle(
@@ -168,23 +168,9 @@ def run_muscle_timing_oracle(
     payload = dict(request)
     payload["kind"] = "muscle_timing"
     payload["model"] = str(Path(payload["model"]).resolve())
-    with tempfile.TemporaryDirectory(prefix="nm_oracle_mt_") as tmp:
-        req_path = Path(tmp) / "request.json"
-        out_path = Path(tmp) / "answer.npz"
-        req_path.write_text(json.dumps(payload))
-        proc = subprocess.run(
-            [sys.executable, str(Path(__file__).resolve()), str(req_path), str(out_path)],
-            capture_output=True,
-            text=True,
-            timeout=timeout,
-            cwd=tmp,
-        )
-        if proc.returncode != 0 or not out_path.is_file():
-            raise RuntimeError(
-                f"OpenSim muscle timing failed (exit {proc.returncode}):\n{proc.stderr[-4000:]}"
-            )
-        with np.load(out_path, allow_pickle=False) as z:
-            return {k: z[k] for k in z.files}
+    return call_script(
+        Path(__file__), payload, "OpenSim muscle timing", timeout, prefix="nm_oracle_mt_"
+    )
 
 
 def run_contact_oracle(
@@ -254,24 +240,7 @@ def _run(request: dict[str, Any], timeout: float) -> dict[str, np.ndarray]:
         "accuracy": request.get("accuracy", 1e-9),
         "contact": request.get("contact"),
     }
-    with tempfile.TemporaryDirectory(prefix="nm_oracle_") as tmp:
-        req_path = Path(tmp) / "request.json"
-        out_path = Path(tmp) / "answer.npz"
-        req_path.write_text(json.dumps(payload))
-        proc = subprocess.run(
-            [sys.executable, str(Path(__file__).resolve()), str(req_path), str(out_path)],
-            capture_output=True,
-            text=True,
-            timeout=timeout,
-            cwd=tmp,
-        )
-        if proc.returncode != 0 or not out_path.is_file():
-            raise RuntimeError(
-                f"OpenSim oracle failed (exit {proc.returncode}) on {payload['model']}:\n"
-                f"{proc.stderr[-4000:]}"
-            )
-        with np.load(out_path, allow_pickle=False) as z:
-            return {k: z[k] for k in z.files}
+    return call_script(Path(__file__), payload, "OpenSim oracle", timeout, prefix="nm_oracle_")
 
 
 # --------------------------------------------------------------------------------------------

@@ -26,13 +26,12 @@ from __future__ import annotations
 
 import json
 import os
-import subprocess
 import sys
-import tempfile
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+from opensim_oracle import call_script
 
 #: Per-call wall-clock limit of the subprocess [s].
 TIMEOUT = 900.0
@@ -64,27 +63,11 @@ def run_path_oracle(request: dict[str, Any], timeout: float = TIMEOUT) -> dict[s
         "u": u.tolist(),
         "moment_arms": bool(request.get("moment_arms", True)),
     }
-    with tempfile.TemporaryDirectory(prefix="nm_path_oracle_") as tmp:
-        req_path = Path(tmp) / "request.json"
-        out_path = Path(tmp) / "answer.npz"
-        req_path.write_text(json.dumps(payload))
-        env = dict(os.environ)
-        env.pop("PYTHONPATH", None)  # the child must not see neuromech's build tree
-        proc = subprocess.run(
-            [sys.executable, str(Path(__file__).resolve()), str(req_path), str(out_path)],
-            capture_output=True,
-            text=True,
-            timeout=timeout,
-            env=env,
-            cwd=tmp,
-        )
-        if proc.returncode != 0 or not out_path.is_file():
-            raise RuntimeError(
-                f"OpenSim path oracle failed (exit {proc.returncode}) on {payload['model']}:\n"
-                f"{proc.stderr[-4000:]}"
-            )
-        with np.load(out_path, allow_pickle=False) as z:
-            return {k: z[k] for k in z.files}
+    env = dict(os.environ)
+    env.pop("PYTHONPATH", None)  # the child must not see neuromech's build tree
+    return call_script(
+        Path(__file__), payload, "OpenSim path oracle", timeout, prefix="nm_path_oracle_", env=env
+    )
 
 
 # --------------------------------------------------------------------------------------------
