@@ -42,6 +42,14 @@ every HuntCrossleyForce and SmoothSphereHalfSpaceForce (``contact_labels`` (nl,)
 ``contact_values`` (npose, nl)): body forces (force; torque about the body origin) in ground, as
 OpenSim's force reporter writes them.
 
+Three kinds run OpenSim's tools on files and write their usual outputs where told
+(:func:`run_inverse_kinematics_tool`, :func:`run_inverse_dynamics_tool`,
+:func:`run_static_optimization_tool`; ``"kind"`` ``ik_tool``, ``id_tool``, ``so_tool``); they
+return the wall time of ``tool.run()`` (``wall_s``) and fail when it returns false.
+
+Other scripts (tests/python/path_oracle.py, test_muscle_models_opensim.py, bench/) run their own
+subprocess side through :func:`call_script`, the one runner.
+
 Generalized forces follow ``M udot + b + g = tau`` (OpenSim's InverseDynamicsSolver sign). All
 forces of the ForceSet (muscles, contact, actuators) are disabled so that gravity is the only
 applied force; coordinates are unlocked, unclamped and not prescribed, and values are set
@@ -241,6 +249,97 @@ def _run(request: dict[str, Any], timeout: float) -> dict[str, np.ndarray]:
         "contact": request.get("contact"),
     }
     return call_script(Path(__file__), payload, "OpenSim oracle", timeout, prefix="nm_oracle_")
+
+
+def run_inverse_kinematics_tool(
+    model: str | Path,
+    setup: str | Path,
+    trc: str | Path,
+    t0: float,
+    t1: float,
+    out_mot: str | Path,
+    timeout: float = 600.0,
+) -> dict[str, np.ndarray]:
+    """OpenSim's InverseKinematicsTool on ``setup`` (its tasks and coordinate file) with the
+    given model, marker file and time range; writes the motion to ``out_mot`` (errors not
+    reported). Returns ``wall_s`` (1,): the wall time of ``tool.run()``."""
+    payload = {
+        "kind": "ik_tool",
+        "model": str(Path(model).resolve()),
+        "setup": str(Path(setup).resolve()),
+        "trc": str(Path(trc).resolve()),
+        "t0": float(t0),
+        "t1": float(t1),
+        "out": str(Path(out_mot).resolve()),
+    }
+    return call_script(Path(__file__), payload, "OpenSim IK tool", timeout, prefix="nm_oracle_ik_")
+
+
+def run_inverse_dynamics_tool(
+    model: str | Path,
+    coordinates: str | Path,
+    loads: str | Path,
+    lowpass: float,
+    t0: float,
+    t1: float,
+    out_dir: str | Path,
+    timeout: float = 300.0,
+) -> dict[str, np.ndarray]:
+    """OpenSim's InverseDynamicsTool (muscles excluded) on a coordinates file with external
+    loads and OpenSim's low-pass cutoff ``lowpass`` [Hz] (-1: none); writes ``out_dir/id.sto``.
+    Returns ``wall_s`` (1,): the wall time of ``tool.run()`` (model loading excluded)."""
+    payload = {
+        "kind": "id_tool",
+        "model": str(Path(model).resolve()),
+        "coordinates": str(Path(coordinates).resolve()),
+        "loads": str(Path(loads).resolve()),
+        "lowpass": float(lowpass),
+        "t0": float(t0),
+        "t1": float(t1),
+        "out_dir": str(Path(out_dir).resolve()),
+    }
+    return call_script(Path(__file__), payload, "OpenSim ID tool", timeout, prefix="nm_oracle_id_")
+
+
+def run_static_optimization_tool(
+    model: str | Path,
+    coordinates: str | Path,
+    out_dir: str | Path,
+    *,
+    t0: float,
+    t1: float,
+    actuators: str | Path | None = None,
+    loads: str | Path | None = None,
+    lowpass: float = -1.0,
+    physiology: bool = True,
+    step_interval: int = 1,
+    in_degrees: bool | None = None,
+    tolerance: float | None = None,
+    max_iterations: int | None = None,
+    timeout: float = 900.0,
+) -> dict[str, np.ndarray]:
+    """OpenSim's StaticOptimization (AnalyzeTool ``so``, activation exponent 2, the model's force
+    set plus ``actuators``) on a coordinates file; writes ``out_dir/so_StaticOptimization_*.sto``.
+    ``in_degrees``, ``tolerance`` (optimizer_convergence_criterion) and ``max_iterations`` are
+    written only when given (else OpenSim's defaults). Returns ``wall_s`` (1,): the wall time of
+    ``tool.run()`` (the AnalyzeTool constructor, which loads the model, excluded)."""
+    payload = {
+        "kind": "so_tool",
+        "model": str(Path(model).resolve()),
+        "coordinates": str(Path(coordinates).resolve()),
+        "out_dir": str(Path(out_dir).resolve()),
+        "t0": float(t0),
+        "t1": float(t1),
+        "actuators": str(actuators or ""),
+        "loads": str(loads or ""),
+        "lowpass": float(lowpass),
+        "physiology": bool(physiology),
+        "step_interval": int(step_interval),
+        "in_degrees": in_degrees,
+        "tolerance": tolerance,
+        "max_iterations": max_iterations,
+    }
+    return call_script(Path(__file__), payload, "OpenSim SO tool", timeout, prefix="nm_oracle_so_")
 
 
 # --------------------------------------------------------------------------------------------
@@ -619,6 +718,100 @@ def _evaluate(payload: dict[str, Any]) -> dict[str, np.ndarray]:
     }
 
 
+def _ik_tool(payload: dict[str, Any]) -> dict[str, np.ndarray]:
+    import time
+
+    import opensim as osim
+
+    osim.Logger.setLevelString("error")
+    model = osim.Model(payload["model"])
+    tool = osim.InverseKinematicsTool(payload["setup"])
+    tool.setModel(model)
+    tool.setMarkerDataFileName(payload["trc"])
+    tool.setStartTime(payload["t0"])
+    tool.setEndTime(payload["t1"])
+    tool.setResultsDir(str(Path(payload["out"]).parent))
+    tool.setOutputMotionFileName(payload["out"])
+    tool.set_report_errors(False)
+    t = time.perf_counter()
+    if not tool.run():
+        raise RuntimeError("InverseKinematicsTool.run() returned false")
+    return {"wall_s": np.array([time.perf_counter() - t])}
+
+
+def _id_tool(payload: dict[str, Any]) -> dict[str, np.ndarray]:
+    import time
+
+    import opensim as osim
+
+    osim.Logger.setLevelString("error")
+    model = osim.Model(payload["model"])
+    model.initSystem()
+    tool = osim.InverseDynamicsTool()
+    tool.setModel(model)
+    tool.setCoordinatesFileName(payload["coordinates"])
+    tool.setExternalLoadsFileName(payload["loads"])
+    tool.setLowpassCutoffFrequency(payload["lowpass"])
+    tool.setStartTime(payload["t0"])
+    tool.setEndTime(payload["t1"])
+    excluded = osim.ArrayStr()
+    excluded.append("Muscles")
+    tool.setExcludedForces(excluded)
+    tool.setResultsDir(payload["out_dir"])
+    tool.setOutputGenForceFileName("id.sto")
+    t = time.perf_counter()
+    if not tool.run():
+        raise RuntimeError("InverseDynamicsTool.run() returned false")
+    return {"wall_s": np.array([time.perf_counter() - t])}
+
+
+def _so_tool(payload: dict[str, Any]) -> dict[str, np.ndarray]:
+    import time
+
+    import opensim as osim
+
+    osim.Logger.setLevelString("error")
+    a = payload
+    t0, t1 = a["t0"], a["t1"]
+    options = ""
+    if a.get("in_degrees") is not None:
+        options += f"<in_degrees>{'true' if a['in_degrees'] else 'false'}</in_degrees>"
+    if a.get("tolerance") is not None:
+        options += (
+            f"<optimizer_convergence_criterion>{a['tolerance']}</optimizer_convergence_criterion>"
+        )
+    if a.get("max_iterations") is not None:
+        options += f"<optimizer_max_iterations>{a['max_iterations']}</optimizer_max_iterations>"
+    setup = f"""<?xml version="1.0" encoding="UTF-8" ?>
+<OpenSimDocument Version="40000"><AnalyzeTool name="so">
+ <model_file>{a["model"]}</model_file>
+ <replace_force_set>false</replace_force_set>
+ <force_set_files>{a["actuators"]}</force_set_files>
+ <results_directory>{a["out_dir"]}</results_directory>
+ <initial_time>{t0}</initial_time><final_time>{t1}</final_time>
+ <AnalysisSet name="Analyses"><objects>
+  <StaticOptimization name="StaticOptimization">
+   <on>true</on><start_time>{t0}</start_time><end_time>{t1}</end_time>
+   <step_interval>{a["step_interval"]}</step_interval>{options}
+   <use_model_force_set>true</use_model_force_set>
+   <activation_exponent>2</activation_exponent>
+   <use_muscle_physiology>{"true" if a["physiology"] else "false"}</use_muscle_physiology>
+  </StaticOptimization>
+ </objects></AnalysisSet>
+ <external_loads_file>{a["loads"]}</external_loads_file>
+ <coordinates_file>{a["coordinates"]}</coordinates_file>
+ <lowpass_cutoff_frequency_for_coordinates>{a["lowpass"]}</lowpass_cutoff_frequency_for_coordinates>
+</AnalyzeTool></OpenSimDocument>
+"""
+    path = Path(a["out_dir"]) / "setup_so.xml"
+    path.write_text(setup)
+    tool = osim.AnalyzeTool(str(path))
+    t = time.perf_counter()
+    if not tool.run():
+        raise RuntimeError("AnalyzeTool.run() returned false")
+    return {"wall_s": np.array([time.perf_counter() - t])}
+
+
 def _main(argv: list[str]) -> int:
     if len(argv) != 3:
         print(f"usage: {argv[0]} REQUEST.json ANSWER.npz", file=sys.stderr)
@@ -629,6 +822,9 @@ def _main(argv: list[str]) -> int:
         "muscle_timing": _muscle_timing,
         "manager": _evaluate_manager,
         "contact": _evaluate_contact,
+        "ik_tool": _ik_tool,
+        "id_tool": _id_tool,
+        "so_tool": _so_tool,
     }
     out = kinds.get(payload.get("kind"), _evaluate)(payload)
     np.savez(argv[2], **out)

@@ -3,37 +3,16 @@ subprocess on the same files) and against OpenSim's stored reference output."""
 
 from __future__ import annotations
 
-import json
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pytest
+from opensim_oracle import run_inverse_dynamics_tool
 
 import neuromech as nm
 from neuromech import io
 from neuromech.tools import lowpass_iir, pad_signal, run_inverse_dynamics
-
-OPENSIM_ID = r"""
-import json, sys
-import opensim as osim
-osim.Logger.setLevelString("error")
-a = json.loads(sys.argv[1])
-model = osim.Model(a["model"])
-model.initSystem()
-tool = osim.InverseDynamicsTool()
-tool.setModel(model)
-tool.setCoordinatesFileName(a["coordinates"])
-tool.setExternalLoadsFileName(a["loads"])
-tool.setLowpassCutoffFrequency(a["lowpass"])
-tool.setStartTime(a["t0"]); tool.setEndTime(a["t1"])
-ex = osim.ArrayStr(); ex.append("Muscles"); tool.setExcludedForces(ex)
-tool.setResultsDir(a["out_dir"]); tool.setOutputGenForceFileName("id.sto")
-ok = tool.run()
-print("OK" if ok else "FAILED")
-"""
 
 TRIALS = {
     "gait10dof18musc": (
@@ -55,23 +34,9 @@ TRIALS = {
 
 def _opensim_id(folder: Path, trial: str, lowpass: float, tmp: Path) -> pd.DataFrame:
     model, coords, loads, t0, t1 = TRIALS[trial]
-    args = dict(
-        model=str(folder / model),
-        coordinates=str(folder / coords),
-        loads=str(folder / loads),
-        lowpass=lowpass,
-        t0=t0,
-        t1=t1,
-        out_dir=str(tmp),
+    run_inverse_dynamics_tool(
+        folder / model, folder / coords, folder / loads, lowpass, t0, t1, out_dir=tmp
     )
-    r = subprocess.run(
-        [sys.executable, "-c", OPENSIM_ID, json.dumps(args)],
-        capture_output=True,
-        text=True,
-        cwd=tmp,
-        timeout=300,
-    )
-    assert r.returncode == 0 and "OK" in r.stdout, r.stdout + r.stderr
     return io.read_storage(tmp / "id.sto")
 
 

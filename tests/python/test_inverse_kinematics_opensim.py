@@ -3,33 +3,15 @@ subprocess with the shared setup's tasks on the same files."""
 
 from __future__ import annotations
 
-import json
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
+from opensim_oracle import run_inverse_kinematics_tool
 
 import neuromech as nm
 from neuromech import io
 from neuromech.tools import IKTasks, run_inverse_kinematics
-
-OPENSIM_IK = r"""
-import json, sys
-import opensim as osim
-osim.Logger.setLevelString("error")
-a = json.loads(sys.argv[1])
-model = osim.Model(a["model"])
-tool = osim.InverseKinematicsTool(a["setup"])
-tool.setModel(model)
-tool.setMarkerDataFileName(a["trc"])
-tool.setStartTime(a["t0"]); tool.setEndTime(a["t1"])
-tool.setResultsDir(a["out_dir"]); tool.setOutputMotionFileName(a["out"])
-tool.set_report_errors(False)
-ok = tool.run()
-print("OK" if ok else "FAILED")
-"""
 
 TRIALS = {
     "gait10dof18musc": ("subject01.osim", "subject01_walk.trc", "walk_Setup_IK.xml", 0.0, 2.5),
@@ -50,23 +32,9 @@ def test_inverse_kinematics_matches_opensim_tool(
 ) -> None:
     folder = opensim_data / trial
     model_file, trc, setup, t0, t1 = TRIALS[trial]
-    args = dict(
-        model=str(folder / model_file),
-        setup=str(folder / setup),
-        trc=str(folder / trc),
-        t0=t0,
-        t1=t1,
-        out_dir=str(tmp_path),
-        out=str(tmp_path / "ik.mot"),
+    run_inverse_kinematics_tool(
+        folder / model_file, folder / setup, folder / trc, t0, t1, tmp_path / "ik.mot"
     )
-    r = subprocess.run(
-        [sys.executable, "-c", OPENSIM_IK, json.dumps(args)],
-        capture_output=True,
-        text=True,
-        cwd=tmp_path,
-        timeout=600,
-    )
-    assert r.returncode == 0 and "OK" in r.stdout, r.stdout + r.stderr
     ref = io.coordinates_to_model_units(
         io.read_storage(tmp_path / "ik.mot"), nm.load_model(folder / model_file)
     )

@@ -24,15 +24,14 @@ import importlib.util
 import json
 import os
 import re
-import subprocess
 import sys
-import tempfile
 import zlib
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pytest
+from opensim_oracle import call_script
 
 pytestmark = pytest.mark.opensim
 
@@ -160,26 +159,18 @@ def _oracle_main(req_path: str, out_path: str) -> None:
 
 
 def run_muscle_oracle(request: dict[str, Any]) -> dict[str, np.ndarray]:
-    """Runs :func:`_oracle_main` in a subprocess with ``sys.executable``."""
-    with tempfile.TemporaryDirectory(prefix="nm_muscle_oracle_") as tmp:
-        req_path, out_path = Path(tmp) / "request.json", Path(tmp) / "answer.npz"
-        req_path.write_text(json.dumps(request))
-        env = dict(os.environ)
-        env.pop("PYTHONPATH", None)
-        proc = subprocess.run(
-            [sys.executable, str(Path(__file__).resolve()), str(req_path), str(out_path)],
-            capture_output=True,
-            text=True,
-            timeout=TIMEOUT,
-            env=env,
-            cwd=tmp,
-        )
-        if proc.returncode != 0 or not out_path.is_file():
-            raise RuntimeError(
-                f"OpenSim muscle oracle failed (exit {proc.returncode}):\n{proc.stderr[-4000:]}"
-            )
-        with np.load(out_path, allow_pickle=False) as z:
-            return {k: z[k] for k in z.files}
+    """Runs :func:`_oracle_main` (this file as a script, without PYTHONPATH) through
+    :func:`opensim_oracle.call_script`."""
+    env = dict(os.environ)
+    env.pop("PYTHONPATH", None)
+    return call_script(
+        Path(__file__),
+        request,
+        "OpenSim muscle oracle",
+        TIMEOUT,
+        prefix="nm_muscle_oracle_",
+        env=env,
+    )
 
 
 if __name__ == "__main__":

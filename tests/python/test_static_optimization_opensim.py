@@ -6,52 +6,15 @@ Ipopt equals the dedicated QP; an infeasible frame is reported and the result se
 
 from __future__ import annotations
 
-import json
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pytest
+from opensim_oracle import run_static_optimization_tool
 
 from neuromech import io
 from neuromech.tools import read_actuators, run_static_optimization
-
-OPENSIM_SO = r"""
-import json, sys
-import opensim as osim
-osim.Logger.setLevelString("error")
-a = json.loads(sys.argv[1])
-setup = f'''<?xml version="1.0" encoding="UTF-8" ?>
-<OpenSimDocument Version="40000"><AnalyzeTool name="so">
- <model_file>{a["model"]}</model_file>
- <replace_force_set>false</replace_force_set>
- <force_set_files>{a["actuators"]}</force_set_files>
- <results_directory>{a["out_dir"]}</results_directory>
- <initial_time>{a["t0"]}</initial_time><final_time>{a["t1"]}</final_time>
- <AnalysisSet name="Analyses"><objects>
-  <StaticOptimization name="StaticOptimization">
-   <on>true</on><start_time>{a["t0"]}</start_time><end_time>{a["t1"]}</end_time>
-   <step_interval>{a["step_interval"]}</step_interval><in_degrees>true</in_degrees>
-   <use_model_force_set>true</use_model_force_set>
-   <activation_exponent>2</activation_exponent>
-   <use_muscle_physiology>{"true" if a["physiology"] else "false"}</use_muscle_physiology>
-   <optimizer_convergence_criterion>{a["tolerance"]}</optimizer_convergence_criterion>
-   <optimizer_max_iterations>2000</optimizer_max_iterations>
-  </StaticOptimization>
- </objects></AnalysisSet>
- <external_loads_file>{a["loads"]}</external_loads_file>
- <coordinates_file>{a["coordinates"]}</coordinates_file>
- <lowpass_cutoff_frequency_for_coordinates>{a["lowpass"]}</lowpass_cutoff_frequency_for_coordinates>
-</AnalyzeTool></OpenSimDocument>
-'''
-path = a["out_dir"] + "/setup_so.xml"
-open(path, "w").write(setup)
-tool = osim.AnalyzeTool(path)
-ok = tool.run()
-print("OK" if ok else "FAILED")
-"""
 
 
 def opensim_static_optimization(
@@ -68,27 +31,21 @@ def opensim_static_optimization(
     step_interval: int = 1,
 ) -> pd.DataFrame:
     """OpenSim's StaticOptimization activations (AnalyzeTool in a subprocess)."""
-    args = dict(
-        model=str(model),
-        actuators=str(actuators or ""),
-        coordinates=str(coordinates),
-        loads=str(loads or ""),
-        lowpass=lowpass,
+    run_static_optimization_tool(
+        model,
+        coordinates,
+        tmp_path,
         t0=t0,
         t1=t1,
+        actuators=actuators,
+        loads=loads,
+        lowpass=lowpass,
         physiology=physiology,
         step_interval=step_interval,
-        out_dir=str(tmp_path),
+        in_degrees=True,
         tolerance=1e-6,
+        max_iterations=2000,
     )
-    r = subprocess.run(
-        [sys.executable, "-c", OPENSIM_SO, json.dumps(args)],
-        capture_output=True,
-        text=True,
-        cwd=tmp_path,
-        timeout=900,
-    )
-    assert r.returncode == 0 and "OK" in r.stdout, r.stdout[-2000:] + r.stderr[-2000:]
     return io.read_storage(tmp_path / "so_StaticOptimization_activation.sto")
 
 
