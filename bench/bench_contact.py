@@ -23,9 +23,7 @@ import argparse
 import json
 import os
 import platform
-import subprocess
 import sys
-import tempfile
 import time
 from pathlib import Path
 
@@ -33,6 +31,9 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
+sys.path.insert(0, str(ROOT / "tests" / "python"))
+from opensim_oracle import add_contact_spheres, call_script  # noqa: E402
+
 LOCK = ["hip_rotation_r", "hip_rotation_l", "mtp_angle_r", "mtp_angle_l"]
 GAINS = {  # as tests/python/test_closed_loop.py
     "hip": (1500.0, 15.0),
@@ -99,25 +100,19 @@ def opensim_worker(request: dict) -> dict:
     model = osim.Model(str(model_path()))
     model.updForceSet().clearAndDestroy()
     model.updControllerSet().clearAndDestroy()
-    floor = osim.ContactHalfSpace(
-        osim.Vec3(0), osim.Vec3(0, 0, -np.pi / 2), model.getGround(), "floor"
+    add_contact_spheres(
+        model,
+        request["spheres"],
+        {
+            "stiffness": HC["stiffness"],
+            "dissipation": HC["dissipation"],
+            "static_friction": HC["us"],
+            "dynamic_friction": HC["ud"],
+            "viscous_friction": HC["uv"],
+            "transition_velocity": HC["vt"],
+        },
+        floor="floor",
     )
-    model.addContactGeometry(floor)
-    for s in request["spheres"]:
-        body = model.getBodySet().get(s["body"])
-        sph = osim.ContactSphere(s["radius"], osim.Vec3(*s["location"]), body, s["name"])
-        model.addContactGeometry(sph)
-        f = osim.HuntCrossleyForce()
-        f.setName("hc_" + s["name"])
-        f.addGeometry(s["name"])
-        f.addGeometry("floor")
-        f.setStiffness(HC["stiffness"])
-        f.setDissipation(HC["dissipation"])
-        f.setStaticFriction(HC["us"])
-        f.setDynamicFriction(HC["ud"])
-        f.setViscousFriction(HC["uv"])
-        f.setTransitionVelocity(HC["vt"])
-        model.addForce(f)
     for name, kp in request["kp"].items():
         if kp == 0.0:
             continue
@@ -144,10 +139,10 @@ def opensim_worker(request: dict) -> dict:
         times.append(time.perf_counter() - t0)
     model.realizePosition(s)
     return {
-        "wall": times,
-        "steps": -1,  # not exposed by the Python Manager
-        "final_pelvis_ty": cset.get("pelvis_ty").getValue(s),
-        "final_com": model.calcMassCenterPosition(s).to_numpy().tolist(),
+        "wall": np.array(times),
+        "steps": np.array(-1),  # not exposed by the Python Manager
+        "final_pelvis_ty": np.array(cset.get("pelvis_ty").getValue(s)),
+        "final_com": model.calcMassCenterPosition(s).to_numpy(),
     }
 
 
@@ -156,30 +151,38 @@ def main() -> int:
     ap.add_argument("--duration", type=float, default=1.0)
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--no-opensim", action="store_true")
-    ap.add_argument("--opensim-worker", help=argparse.SUPPRESS)
+    ap.add_argument("--opensim-worker", nargs=2, help=argparse.SUPPRESS)
     args = ap.parse_args()
-    if args.opensim_worker:
-        req = json.loads(Path(args.opensim_worker).read_text())
-        print(json.dumps(opensim_worker(req)))
+    if args.opensim_worker:  # REQUEST.json ANSWER.npz, from call_script
+        req = json.loads(Path(args.opensim_worker[0]).read_text())
+        np.savez(args.opensim_worker[1], **opensim_worker(req))
         return 0
     nm_res = run_neuromech(args.duration, args.repeats)
     os_res = None
     if not args.no_opensim:
-        with tempfile.TemporaryDirectory() as tmp:
-            req = Path(tmp) / "req.json"
-            req.write_text(
-                json.dumps({**nm_res, "duration": args.duration, "repeats": args.repeats})
+        try:
+            ans = call_script(
+                Path(__file__),
+                {
+                    **nm_res,
+                    "model": str(model_path()),
+                    "duration": args.duration,
+                    "repeats": args.repeats,
+                },
+                "OpenSim standing worker",
+                None,
+                prefix="nm_bench_contact_",
+                args=("--opensim-worker",),
             )
-            proc = subprocess.run(
-                [sys.executable, __file__, "--opensim-worker", str(req)],
-                capture_output=True,
-                text=True,
-                cwd=tmp,
-            )
-            if proc.returncode != 0:
-                print(proc.stderr[-3000:], file=sys.stderr)
-                return 1
-            os_res = json.loads(proc.stdout.strip().splitlines()[-1])
+        except RuntimeError as e:
+            print(e, file=sys.stderr)
+            return 1
+        os_res = {
+            "wall": ans["wall"].tolist(),
+            "steps": int(ans["steps"]),
+            "final_pelvis_ty": float(ans["final_pelvis_ty"]),
+            "final_com": ans["final_com"].tolist(),
+        }
     T = args.duration
     nm_med = float(np.median(nm_res["wall"]))
     print(f"standing, gait2392 19 DoF, 10 Hunt-Crossley spheres, PD at 1 kHz, {T} s simulated")

@@ -13,10 +13,8 @@ actuator Jacobians, the QP, KKT check), which is the per-frame cost a controller
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import platform
-import subprocess
 import sys
 import tempfile
 import time
@@ -25,6 +23,9 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "tests" / "python"))
+from opensim_oracle import run_inverse_dynamics_tool, run_static_optimization_tool  # noqa: E402
+
 DATA = Path(os.environ.get("NEUROMECH_SHARED_DATA", ROOT.parent / "shared" / "data")) / "opensim"
 
 TRIALS = {
@@ -45,40 +46,6 @@ TRIALS = {
         t1=1.0,
     ),
 }
-
-OPENSIM = r"""
-import json, sys, time
-import opensim as osim
-osim.Logger.setLevelString("error")
-a = json.loads(sys.argv[1])
-out = {}
-# Inverse dynamics tool.
-model = osim.Model(a["model"]); model.initSystem()
-tool = osim.InverseDynamicsTool(); tool.setModel(model)
-tool.setCoordinatesFileName(a["coords"]); tool.setExternalLoadsFileName(a["loads"])
-tool.setLowpassCutoffFrequency(6.0); tool.setStartTime(a["t0"]); tool.setEndTime(a["t1"])
-ex = osim.ArrayStr(); ex.append("Muscles"); tool.setExcludedForces(ex)
-tool.setResultsDir(a["out"]); tool.setOutputGenForceFileName("id.sto")
-t = time.perf_counter(); tool.run(); out["id_s"] = time.perf_counter() - t
-# Static optimization (AnalyzeTool).
-setup = f'''<?xml version="1.0" encoding="UTF-8" ?>
-<OpenSimDocument Version="40000"><AnalyzeTool name="so">
- <model_file>{a["model"]}</model_file><replace_force_set>false</replace_force_set>
- <force_set_files>{a["actuators"]}</force_set_files><results_directory>{a["out"]}</results_directory>
- <initial_time>{a["t0"]}</initial_time><final_time>{a["t1"]}</final_time>
- <AnalysisSet name="Analyses"><objects><StaticOptimization name="StaticOptimization">
-  <on>true</on><start_time>{a["t0"]}</start_time><end_time>{a["t1"]}</end_time><step_interval>1</step_interval>
-  <use_model_force_set>true</use_model_force_set><activation_exponent>2</activation_exponent>
-  <use_muscle_physiology>{a["physiology"]}</use_muscle_physiology>
- </StaticOptimization></objects></AnalysisSet>
- <external_loads_file>{a["loads"]}</external_loads_file><coordinates_file>{a["coords"]}</coordinates_file>
- <lowpass_cutoff_frequency_for_coordinates>6</lowpass_cutoff_frequency_for_coordinates>
-</AnalyzeTool></OpenSimDocument>'''
-open(a["out"] + "/so.xml", "w").write(setup)
-so = osim.AnalyzeTool(a["out"] + "/so.xml")
-t = time.perf_counter(); so.run(); out["so_s"] = time.perf_counter() - t
-print(json.dumps(out))
-"""
 
 
 def main() -> int:
@@ -129,30 +96,38 @@ def main() -> int:
         ours_so.append(time.perf_counter() - t)
         ours_loop.append(rep.attrs["solve_seconds"])
     n_id, n_so = len(tau), len(act)
-    r = subprocess.run(
-        [
-            sys.executable,
-            "-c",
-            OPENSIM,
-            json.dumps(
-                {
-                    **files,
-                    "t0": tr["t0"],
-                    "t1": tr["t1"],
-                    "out": str(tmp),
-                    "physiology": "true" if physiology else "false",
-                }
+    try:
+        os_times = {
+            "id_s": float(
+                run_inverse_dynamics_tool(
+                    files["model"],
+                    files["coords"],
+                    files["loads"],
+                    6.0,
+                    tr["t0"],
+                    tr["t1"],
+                    out_dir=tmp,
+                    timeout=1800,
+                )["wall_s"][0]
             ),
-        ],
-        capture_output=True,
-        text=True,
-        cwd=tmp,
-        timeout=1800,
-    )
-    if r.returncode != 0:
-        print(r.stdout[-2000:], r.stderr[-2000:])
+            "so_s": float(
+                run_static_optimization_tool(
+                    files["model"],
+                    files["coords"],
+                    tmp,
+                    t0=tr["t0"],
+                    t1=tr["t1"],
+                    actuators=files["actuators"],
+                    loads=files["loads"],
+                    lowpass=6.0,
+                    physiology=physiology,
+                    timeout=1800,
+                )["wall_s"][0]
+            ),
+        }
+    except RuntimeError as e:
+        print(e)
         return 1
-    os_times = json.loads(r.stdout.strip().splitlines()[-1])
     ref = io.read_storage(tmp / "so_StaticOptimization_activation.sto")
     common = [c for c in act.columns if c in ref.columns]
     n = min(len(ref), len(act))

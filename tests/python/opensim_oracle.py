@@ -75,19 +75,21 @@ def call_script(
     script: Path,
     payload: dict[str, Any],
     what: str,
-    timeout: float,
+    timeout: float | None,
     prefix: str = "nm_oracle_",
     env: dict[str, str] | None = None,
+    args: tuple[str, ...] = (),
 ) -> dict[str, np.ndarray]:
-    """Runs ``script REQUEST.json ANSWER.npz`` with ``sys.executable`` in a temporary folder
-    (the request is ``payload`` as JSON) and returns the arrays of the answer. Raises
-    RuntimeError naming ``what`` and the model, with the child's stderr, when it fails."""
+    """Runs ``script *args REQUEST.json ANSWER.npz`` with ``sys.executable`` in a temporary
+    folder (the request is ``payload`` as JSON) and returns the arrays of the answer
+    (``timeout`` [s], None: no limit; ``env``: the child's environment, None: this one's).
+    Raises RuntimeError naming ``what`` and the model, with the child's stderr, when it fails."""
     with tempfile.TemporaryDirectory(prefix=prefix) as tmp:
         req_path = Path(tmp) / "request.json"
         out_path = Path(tmp) / "answer.npz"
         req_path.write_text(json.dumps(payload))
         proc = subprocess.run(
-            [sys.executable, str(Path(script).resolve()), str(req_path), str(out_path)],
+            [sys.executable, str(Path(script).resolve()), *args, str(req_path), str(out_path)],
             capture_output=True,
             text=True,
             timeout=timeout,
@@ -322,7 +324,7 @@ def run_static_optimization_tool(
     set plus ``actuators``) on a coordinates file; writes ``out_dir/so_StaticOptimization_*.sto``.
     ``in_degrees``, ``tolerance`` (optimizer_convergence_criterion) and ``max_iterations`` are
     written only when given (else OpenSim's defaults). Returns ``wall_s`` (1,): the wall time of
-    ``tool.run()`` (the AnalyzeTool constructor, which loads the model, excluded)."""
+    ``tool.run()`` (timed after the AnalyzeTool constructor)."""
     payload = {
         "kind": "so_tool",
         "model": str(Path(model).resolve()),
@@ -506,6 +508,37 @@ def _forward(payload: dict[str, Any]) -> dict[str, np.ndarray]:
     }
 
 
+def add_contact_spheres(
+    model, spheres: list[dict[str, Any]], material: dict[str, float], floor: str = "nm_floor"
+) -> None:
+    """Adds to an OpenSim ``model`` (subprocess side) a ContactHalfSpace ``floor`` on ground (the
+    plane y = 0, normal +y) and, per sphere ``{"name", "body", "location", "radius"}``, a
+    ContactSphere and a HuntCrossleyForce ``hc_<name>`` between it and the floor with the same
+    ``material`` (``stiffness``, ``dissipation``, ``static_friction``, ``dynamic_friction``,
+    ``viscous_friction``, ``transition_velocity``) on both surfaces."""
+    import opensim as osim
+
+    model.addContactGeometry(
+        osim.ContactHalfSpace(osim.Vec3(0), osim.Vec3(0, 0, -np.pi / 2), model.getGround(), floor)
+    )
+    m = material
+    for sph in spheres:
+        body = model.getBodySet().get(sph["body"])
+        g = osim.ContactSphere(sph["radius"], osim.Vec3(*sph["location"]), body, sph["name"])
+        model.addContactGeometry(g)
+        f = osim.HuntCrossleyForce()
+        f.setName("hc_" + sph["name"])
+        f.addGeometry(sph["name"])
+        f.addGeometry(floor)
+        f.setStiffness(m["stiffness"])
+        f.setDissipation(m["dissipation"])
+        f.setStaticFriction(m["static_friction"])
+        f.setDynamicFriction(m["dynamic_friction"])
+        f.setViscousFriction(m["viscous_friction"])
+        f.setTransitionVelocity(m["transition_velocity"])
+        model.addForce(f)
+
+
 def _evaluate_manager(payload: dict[str, Any]) -> dict[str, np.ndarray]:
     import opensim as osim
 
@@ -517,26 +550,7 @@ def _evaluate_manager(payload: dict[str, Any]) -> dict[str, np.ndarray]:
         # Replace the ForceSet by spheres with one HuntCrossleyForce each on a ground plane.
         model.updForceSet().clearAndDestroy()
         model.updControllerSet().clearAndDestroy()
-        floor = osim.ContactHalfSpace(
-            osim.Vec3(0), osim.Vec3(0, 0, -np.pi / 2), model.getGround(), "nm_floor"
-        )
-        model.addContactGeometry(floor)
-        m = extra["material"]
-        for sph in extra["spheres"]:
-            body = model.getBodySet().get(sph["body"])
-            g = osim.ContactSphere(sph["radius"], osim.Vec3(*sph["location"]), body, sph["name"])
-            model.addContactGeometry(g)
-            f = osim.HuntCrossleyForce()
-            f.setName("hc_" + sph["name"])
-            f.addGeometry(sph["name"])
-            f.addGeometry("nm_floor")
-            f.setStiffness(m["stiffness"])
-            f.setDissipation(m["dissipation"])
-            f.setStaticFriction(m["static_friction"])
-            f.setDynamicFriction(m["dynamic_friction"])
-            f.setViscousFriction(m["viscous_friction"])
-            f.setTransitionVelocity(m["transition_velocity"])
-            model.addForce(f)
+        add_contact_spheres(model, extra["spheres"], extra["material"])
         for name in extra.get("lock", []):
             cset.get(name).setDefaultLocked(True)
     state = model.initSystem()
