@@ -18,8 +18,10 @@ import pandas as pd
 from . import _core
 
 __all__ = [
+    "IK_ERROR_COLUMNS",
     "coordinate_columns",
     "coordinates_to_model_units",
+    "ignored_columns",
     "read_storage",
     "read_trc",
     "table_in_degrees",
@@ -121,19 +123,53 @@ def table_in_degrees(df: pd.DataFrame, in_degrees: bool | None = None) -> bool:
     return bool(deg)
 
 
-def coordinate_columns(df: pd.DataFrame, model: _core.Model) -> dict:
-    """Maps each column to a coordinate name; plain names and OpenSim 4 paths
-    (``/jointset/hip_r/hip_flexion_r/value``) are accepted. Raises ValueError for other columns."""
+#: Columns of OpenSim's inverse-kinematics error report (``<trial>_ik_marker_errors.sto``) that
+#: a motion table may carry beside the coordinates; :func:`coordinate_columns` ignores them.
+IK_ERROR_COLUMNS = ("total_squared_error", "marker_error_RMS", "marker_error_max")
+
+
+def ignored_columns(df: pd.DataFrame, model: _core.Model) -> list:
+    """The columns of a motion table that are inverse-kinematics reports, not coordinates.
+
+    OpenSim's InverseKinematicsTool with ``report_marker_locations`` writes each model marker's
+    location in ground as ``<marker>_tx``, ``<marker>_ty``, ``<marker>_tz`` beside the
+    coordinates (e.g. ``r_acromion_tx`` in arm26_InverseKinematics.mot), and its error report
+    holds :data:`IK_ERROR_COLUMNS`. A column is ignored when it is no coordinate name (plain or
+    ``/jointset/<joint>/<coordinate>/value``) and is one of those error columns or
+    ``<marker>_t[xyz]`` for a marker of ``model``; any other unknown column stays an error.
+    """
     names = set(model.coordinate_names)
+    markers = set(model.marker_names)
+    out = []
+    for c in df.columns:
+        key = str(c)
+        if key in names or (key.startswith("/") and key.endswith("/value")):
+            continue
+        if key in IK_ERROR_COLUMNS or (key[-3:] in ("_tx", "_ty", "_tz") and key[:-3] in markers):
+            out.append(c)
+    return out
+
+
+def coordinate_columns(df: pd.DataFrame, model: _core.Model) -> dict:
+    """Maps each coordinate column to a coordinate name; plain names and OpenSim 4 paths
+    (``/jointset/hip_r/hip_flexion_r/value``) are accepted. Inverse-kinematics report columns
+    (marker locations ``<marker>_tx``/``_ty``/``_tz`` of the model's markers and marker errors,
+    see :func:`ignored_columns`) are left out of the map. Raises ValueError for any other
+    column, naming it."""
+    names = set(model.coordinate_names)
+    skip = set(ignored_columns(df, model))
     out = {}
     for c in df.columns:
+        if c in skip:
+            continue
         key = str(c)
         if key.startswith("/") and key.endswith("/value"):
             key = key.split("/")[-2]
         if key not in names:
             raise ValueError(
                 f"{df.attrs.get('source', 'table')}: column '{c}' matches no coordinate of "
-                f"model '{model.name}'"
+                f"model '{model.name}' (nor a marker location <marker>_tx/_ty/_tz or an IK "
+                "error column)"
             )
         out[c] = key
     return out
@@ -144,8 +180,9 @@ def coordinates_to_model_units(
 ) -> pd.DataFrame:
     """Returns coordinates in model units (radians, meters) with columns in the model's q order.
 
-    Column names may be plain coordinate names or OpenSim 4 paths (``/jointset/hip_r/hip_flexion_r/value``).
-    Raises ValueError when the file does not say whether it is in degrees and ``in_degrees`` is not
+    Column names may be plain coordinate names or OpenSim 4 paths (``/jointset/hip_r/hip_flexion_r/value``);
+    inverse-kinematics report columns (marker locations, marker errors: :func:`ignored_columns`)
+    are dropped and listed in ``attrs["ignored_columns"]``. Raises ValueError when the file does not say whether it is in degrees and ``in_degrees`` is not
     given, when a column matches no coordinate, and when a model coordinate is missing.
     """
     deg = table_in_degrees(df, in_degrees)
@@ -165,5 +202,7 @@ def coordinates_to_model_units(
     if deg:
         rot = [n for n, r in zip(model.coordinate_names, model.coordinate_is_rotational) if r]
         out[rot] = np.deg2rad(out[rot])
-    out.attrs = dict(df.attrs, in_degrees=False)
+    out.attrs = dict(
+        df.attrs, in_degrees=False, ignored_columns=[str(c) for c in ignored_columns(df, model)]
+    )
     return out

@@ -47,6 +47,38 @@ def test_coordinates_to_model_units(opensim_data: Path) -> None:
     assert q2.shape[1] == model2d.nq
 
 
+def test_ik_report_columns_are_ignored(opensim_data: Path, tmp_path: Path) -> None:
+    """arm26_InverseKinematics.mot holds the two coordinates and OpenSim's marker locations
+    (<marker>_tx/_ty/_tz): the coordinates are read, the marker columns ignored and listed."""
+    f = opensim_data / "arm26"
+    model = nm.load_model(f / "arm26.osim")  # the file's model (arm26_v40000 lifts it 0.8 m)
+    mot = io.read_storage(f / "arm26_InverseKinematics.mot")
+    markers = [f"{m}_t{a}" for m in model.marker_names for a in "xyz"]
+    assert io.ignored_columns(mot, model) == markers
+    assert io.coordinate_columns(mot, model) == {c: c for c in model.coordinate_names}
+    q = io.coordinates_to_model_units(mot, model)
+    assert q.attrs["ignored_columns"] == markers
+    # No version/inDegrees line: degrees (old files' convention, as OpenSim reads them).
+    raw = np.loadtxt(f / "arm26_InverseKinematics.mot", skiprows=12)  # 11 header lines, then labels
+    assert raw.shape == (121, 12)
+    np.testing.assert_array_equal(q.index.to_numpy(), raw[:, 0])
+    np.testing.assert_allclose(q.to_numpy(), np.deg2rad(raw[:, 1:3]), rtol=0, atol=1e-15)
+    # The ignored columns are what they claim: the model's marker locations at those poses (the
+    # max measured 1.8 mm, the file being older than the model; as radians: 0.48 m off).
+    err = max(
+        np.abs(model.marker_positions(q.to_numpy()[k]) - raw[k, 3:].reshape(-1, 3)).max()
+        for k in range(len(q))
+    )
+    assert err <= 3e-3, err
+    # Marker errors of OpenSim's IK report are ignored too; any other unknown column still fails.
+    mot["marker_error_RMS"] = 0.01
+    assert io.ignored_columns(mot, model)[-1] == "marker_error_RMS"
+    assert io.coordinates_to_model_units(mot, model).shape == (121, 2)
+    mot["r_wrist_tx"] = 0.0  # no marker r_wrist
+    with pytest.raises(ValueError, match=r"column 'r_wrist_tx' matches no coordinate"):
+        io.coordinates_to_model_units(mot, model)
+
+
 def test_storage_round_trip(tmp_path: Path) -> None:
     rng = np.random.default_rng(1)
     df = pd.DataFrame(
