@@ -95,6 +95,31 @@ def test_inverse_dynamics_matches_opensim_reference_output(opensim_data: Path) -
     print(f"max RMS vs reference_subject01_walk_ID.sto: {rms.max():.3g} N m")
 
 
+def test_default_time_range_is_the_files_frames(opensim_data: Path) -> None:
+    """time_range=None: one row per frame of the file, never the padding added for the filter."""
+    folder = opensim_data / "gait10dof18musc"
+    model = nm.load_model(folder / "subject01.osim")
+    df = io.read_storage(folder / "subject01_walk_IK.mot")
+    t = df.index.to_numpy()
+    for lowpass in (6.0, -1.0):  # the file's times are not uniform to 1e-8 s: resampled axis
+        tau = run_inverse_dynamics(model, df, lowpass_hz=lowpass)
+        np.testing.assert_array_equal(tau.index.to_numpy(), t)
+    # Uniform times (1/64 s, exact): the padded axis holds the file's frames; None gives the
+    # same rows as the file's own range under OpenSim's selection, and an infinite range (an
+    # OpenSim setup's default) also the padded frames, as OpenSim's tools report them.
+    u = df.set_axis(pd.Index(np.arange(len(df)) / 64.0, name="time"))
+    u.attrs = df.attrs
+    tu = u.index.to_numpy()
+    none = run_inverse_dynamics(model, u, lowpass_hz=6.0)
+    own = run_inverse_dynamics(model, u, lowpass_hz=6.0, time_range=(tu[0], tu[-1]))
+    wide = run_inverse_dynamics(model, u, lowpass_hz=6.0, time_range=(-np.inf, np.inf))
+    np.testing.assert_array_equal(none.index.to_numpy(), tu)
+    pd.testing.assert_frame_equal(none, own)
+    assert len(wide) == len(tu) + 2 * (len(tu) // 2)
+    assert wide.index[0] < tu[0] and wide.index[-1] > tu[-1]
+    pd.testing.assert_frame_equal(wide.loc[tu[0] : tu[-1]], own)
+
+
 def test_filter_and_pad_match_their_definitions() -> None:
     # Odd reflection keeps the end values and slopes.
     x = np.array([1.0, 2.0, 4.0, 7.0, 11.0])

@@ -182,6 +182,22 @@ def test_arm26_matches_opensim(opensim_data: Path, tmp_path: Path) -> None:
 
 
 @pytest.mark.opensim
+def test_default_time_range_and_ik_report_columns(opensim_data: Path) -> None:
+    """The arm26 IK file as it is (marker-location columns ignored) with time_range=None: one
+    frame per file frame, none of the filter's padding; the same activations as the coordinate
+    columns alone."""
+    f = opensim_data / "arm26"
+    mot = f / "arm26_InverseKinematics.mot"
+    act, _, rep = run_static_optimization(f / "arm26_v40000.osim", mot, lowpass_hz=6.0)
+    check_frames(act, rep)
+    np.testing.assert_array_equal(act.index.to_numpy(), io.read_storage(mot).index.to_numpy())
+    ref, _, _ = run_static_optimization(
+        f / "arm26_v40000.osim", arm26_coordinates(opensim_data), lowpass_hz=6.0
+    )
+    pd.testing.assert_frame_equal(act, ref)
+
+
+@pytest.mark.opensim
 def test_arm26_matches_reference_files(opensim_data: Path) -> None:
     """Against reference_arm26_StaticOptimization_{activation,force}.sto. They were made by an
     older OpenSim from arm26.osim, whose minimum_activation is 0 (bounds [0, 1]; OpenSim 4.6

@@ -186,8 +186,13 @@ def coordinate_splines(
 ) -> tuple[_core.SmoothingSpline, np.ndarray, np.ndarray, str]:
     """Coordinates of a trial as OpenSim's tools prepare them: (quintic splines of the columns in
     radians/meters, their q indices, the frame times in ``time_range``, the source name), plus
-    the spline knots when ``return_knots``.
-    Filtering: OpenSim's pad + 3rd-order Butterworth (see the module docstring)."""
+    the spline knots (the processed time axis, padding included when filtering) when
+    ``return_knots``.
+    Filtering: OpenSim's pad + 3rd-order Butterworth (see the module docstring).
+    ``time_range=None``: the file's own frame times (the splines span them). A given range follows
+    OpenSim's tools: frames of the processed axis from the last one at or before its start to
+    the last one at or before its end, so with filtering a range reaching beyond the file
+    (e.g. an OpenSim setup's default, infinite, range) includes padded frames, as OpenSim's do."""
     df = read_storage(coordinates) if not isinstance(coordinates, pd.DataFrame) else coordinates
     src = df.attrs.get("source", "coordinates")
     deg = table_in_degrees(df, in_degrees)
@@ -229,13 +234,19 @@ def coordinate_splines(
                 data[:, j] = np.deg2rad(data[:, j])
     spline = _core.SmoothingSpline(5, ts, data, 0.0)
     idx = np.array([model.coordinate_index(n) for n in cols], dtype=int)
-    # Frames: OpenSim's findIndex (last frame at or before a time) on the processed time axis;
-    # with filtering that axis includes the padding, so padded frames inside the range count too.
-    lo, hi = time_range if time_range is not None else (-np.inf, np.inf)
-    start_t, final_t = max(ts[0], lo), min(ts[-1], hi)
-    i0 = max(int(np.searchsorted(ts, start_t, side="right")) - 1, 0)
-    i1 = max(int(np.searchsorted(ts, final_t, side="right")) - 1, 0)
-    frames = ts[i0 : i1 + 1]
+    if time_range is None:
+        # The file's own frames, never the padding added for the filter (nor, when the padded
+        # axis was resampled, grid times shifted off the file's first and last time).
+        frames = t.copy()
+    else:
+        # OpenSim's findIndex (last frame at or before a time) on the processed time axis; with
+        # filtering that axis includes the padding, so padded frames inside the range count too
+        # (as InverseDynamicsTool and AnalyzeTool with that range report them).
+        lo, hi = time_range
+        start_t, final_t = max(ts[0], lo), min(ts[-1], hi)
+        i0 = max(int(np.searchsorted(ts, start_t, side="right")) - 1, 0)
+        i1 = max(int(np.searchsorted(ts, final_t, side="right")) - 1, 0)
+        frames = ts[i0 : i1 + 1]
     if return_knots:
         return spline, idx, frames, src, ts
     return spline, idx, frames, src
@@ -260,6 +271,8 @@ def run_inverse_dynamics(
             columns are coordinate names (missing coordinates stay at their default value).
         external_loads: an OpenSim ExternalLoads .xml whose <datafile> holds the loads.
         lowpass_hz: cutoff of OpenSim's coordinate filter; None or negative: no filtering.
+        time_range: (start, end) [s] as OpenSim's tools select frames; None: the file's frames
+            (see :func:`coordinate_splines`).
         in_degrees: overrides the file's inDegrees header.
 
     Raises:
