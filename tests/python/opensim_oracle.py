@@ -253,6 +253,15 @@ def _run(request: dict[str, Any], timeout: float) -> dict[str, np.ndarray]:
     return call_script(Path(__file__), payload, "OpenSim oracle", timeout, prefix="nm_oracle_")
 
 
+def _run_tool(
+    kind: str, what: str, timeout: float, paths: dict[str, Any], values: dict[str, Any]
+) -> dict[str, np.ndarray]:
+    """One tool request: ``paths`` made absolute (empty or None: ``""``), ``values`` as given."""
+    payload = {"kind": kind, **values}
+    payload.update({k: str(Path(v).resolve()) if v else "" for k, v in paths.items()})
+    return call_script(Path(__file__), payload, what, timeout, prefix=f"nm_oracle_{kind}_")
+
+
 def run_inverse_kinematics_tool(
     model: str | Path,
     setup: str | Path,
@@ -265,16 +274,10 @@ def run_inverse_kinematics_tool(
     """OpenSim's InverseKinematicsTool on ``setup`` (its tasks and coordinate file) with the
     given model, marker file and time range; writes the motion to ``out_mot`` (errors not
     reported). Returns ``wall_s`` (1,): the wall time of ``tool.run()``."""
-    payload = {
-        "kind": "ik_tool",
-        "model": str(Path(model).resolve()),
-        "setup": str(Path(setup).resolve()),
-        "trc": str(Path(trc).resolve()),
-        "t0": float(t0),
-        "t1": float(t1),
-        "out": str(Path(out_mot).resolve()),
-    }
-    return call_script(Path(__file__), payload, "OpenSim IK tool", timeout, prefix="nm_oracle_ik_")
+    paths = {"model": model, "setup": setup, "trc": trc, "out": out_mot}
+    return _run_tool(
+        "ik_tool", "OpenSim IK tool", timeout, paths, {"t0": float(t0), "t1": float(t1)}
+    )
 
 
 def run_inverse_dynamics_tool(
@@ -290,17 +293,9 @@ def run_inverse_dynamics_tool(
     """OpenSim's InverseDynamicsTool (muscles excluded) on a coordinates file with external
     loads and OpenSim's low-pass cutoff ``lowpass`` [Hz] (-1: none); writes ``out_dir/id.sto``.
     Returns ``wall_s`` (1,): the wall time of ``tool.run()`` (model loading excluded)."""
-    payload = {
-        "kind": "id_tool",
-        "model": str(Path(model).resolve()),
-        "coordinates": str(Path(coordinates).resolve()),
-        "loads": str(Path(loads).resolve()),
-        "lowpass": float(lowpass),
-        "t0": float(t0),
-        "t1": float(t1),
-        "out_dir": str(Path(out_dir).resolve()),
-    }
-    return call_script(Path(__file__), payload, "OpenSim ID tool", timeout, prefix="nm_oracle_id_")
+    paths = {"model": model, "coordinates": coordinates, "loads": loads, "out_dir": out_dir}
+    values = {"lowpass": float(lowpass), "t0": float(t0), "t1": float(t1)}
+    return _run_tool("id_tool", "OpenSim ID tool", timeout, paths, values)
 
 
 def run_static_optimization_tool(
@@ -325,15 +320,16 @@ def run_static_optimization_tool(
     ``in_degrees``, ``tolerance`` (optimizer_convergence_criterion) and ``max_iterations`` are
     written only when given (else OpenSim's defaults). Returns ``wall_s`` (1,): the wall time of
     ``tool.run()`` (timed after the AnalyzeTool constructor)."""
-    payload = {
-        "kind": "so_tool",
-        "model": str(Path(model).resolve()),
-        "coordinates": str(Path(coordinates).resolve()),
-        "out_dir": str(Path(out_dir).resolve()),
+    paths = {
+        "model": model,
+        "coordinates": coordinates,
+        "out_dir": out_dir,
+        "actuators": actuators,
+        "loads": loads,
+    }
+    values = {
         "t0": float(t0),
         "t1": float(t1),
-        "actuators": str(actuators or ""),
-        "loads": str(loads or ""),
         "lowpass": float(lowpass),
         "physiology": bool(physiology),
         "step_interval": int(step_interval),
@@ -341,7 +337,7 @@ def run_static_optimization_tool(
         "tolerance": tolerance,
         "max_iterations": max_iterations,
     }
-    return call_script(Path(__file__), payload, "OpenSim SO tool", timeout, prefix="nm_oracle_so_")
+    return _run_tool("so_tool", "OpenSim SO tool", timeout, paths, values)
 
 
 # --------------------------------------------------------------------------------------------
@@ -732,9 +728,18 @@ def _evaluate(payload: dict[str, Any]) -> dict[str, np.ndarray]:
     }
 
 
-def _ik_tool(payload: dict[str, Any]) -> dict[str, np.ndarray]:
+def _timed_run(tool, what: str) -> dict[str, np.ndarray]:
+    """Runs an OpenSim tool: ``wall_s`` (1,), the wall time of ``tool.run()``; raises
+    RuntimeError when it returns false."""
     import time
 
+    t = time.perf_counter()
+    if not tool.run():
+        raise RuntimeError(f"{what}.run() returned false")
+    return {"wall_s": np.array([time.perf_counter() - t])}
+
+
+def _ik_tool(payload: dict[str, Any]) -> dict[str, np.ndarray]:
     import opensim as osim
 
     osim.Logger.setLevelString("error")
@@ -747,15 +752,10 @@ def _ik_tool(payload: dict[str, Any]) -> dict[str, np.ndarray]:
     tool.setResultsDir(str(Path(payload["out"]).parent))
     tool.setOutputMotionFileName(payload["out"])
     tool.set_report_errors(False)
-    t = time.perf_counter()
-    if not tool.run():
-        raise RuntimeError("InverseKinematicsTool.run() returned false")
-    return {"wall_s": np.array([time.perf_counter() - t])}
+    return _timed_run(tool, "InverseKinematicsTool")
 
 
 def _id_tool(payload: dict[str, Any]) -> dict[str, np.ndarray]:
-    import time
-
     import opensim as osim
 
     osim.Logger.setLevelString("error")
@@ -773,15 +773,10 @@ def _id_tool(payload: dict[str, Any]) -> dict[str, np.ndarray]:
     tool.setExcludedForces(excluded)
     tool.setResultsDir(payload["out_dir"])
     tool.setOutputGenForceFileName("id.sto")
-    t = time.perf_counter()
-    if not tool.run():
-        raise RuntimeError("InverseDynamicsTool.run() returned false")
-    return {"wall_s": np.array([time.perf_counter() - t])}
+    return _timed_run(tool, "InverseDynamicsTool")
 
 
 def _so_tool(payload: dict[str, Any]) -> dict[str, np.ndarray]:
-    import time
-
     import opensim as osim
 
     osim.Logger.setLevelString("error")
@@ -820,10 +815,7 @@ def _so_tool(payload: dict[str, Any]) -> dict[str, np.ndarray]:
     path = Path(a["out_dir"]) / "setup_so.xml"
     path.write_text(setup)
     tool = osim.AnalyzeTool(str(path))
-    t = time.perf_counter()
-    if not tool.run():
-        raise RuntimeError("AnalyzeTool.run() returned false")
-    return {"wall_s": np.array([time.perf_counter() - t])}
+    return _timed_run(tool, "AnalyzeTool")
 
 
 def _main(argv: list[str]) -> int:
