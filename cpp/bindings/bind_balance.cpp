@@ -62,6 +62,8 @@ void bindBalance(py::module_& m) {
                        "[6 x 6]: rows swing x, y, z, torso x, y, z; columns b0..b5")
         .def_readwrite("com_reference", &BalanceControllerSettings::comReference)
         .def_readwrite("com_follows_support", &BalanceControllerSettings::comFollowsSupport)
+        .def_readwrite("com_follow_time", &BalanceControllerSettings::comFollowTime,
+                       "[s] time constant of the CoM target following the support (0: at once)")
         .def_property(
             "support_points",
             [](const BalanceControllerSettings& s) {

@@ -1709,6 +1709,14 @@ class BalanceControllerSettings:
     def __init__(self) -> None:
         ...
     @property
+    def com_follow_time(self) -> float:
+        """
+        [s] time constant of the CoM target following the support (0: at once)
+        """
+    @com_follow_time.setter
+    def com_follow_time(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def com_reference(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
         ...
     @com_reference.setter

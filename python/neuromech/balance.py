@@ -88,7 +88,10 @@ class BalanceConfig:
     ``posture_kd`` [1/s^2, 1/s] in joint acceleration per rad) takes the 13 - 9 = 4 remaining
     actuated DoF. ``com_follows_support``: False holds the CoM at its start in ground (the
     platform carries the foot under it); True moves the target with the foot (this tipped the
-    foot at every gain set tried: it asks for the platform's 0.4 m/s at once).
+    foot at every gain set tried: it asks for the platform's 0.4 m/s at once). ``com_follow_time``
+    [s] > 0 with ``com_follows_support``: the target follows the support through a critically
+    damped second-order filter of that time constant instead (the experiment uses 1 s, see
+    :data:`neuromech.experiment.EXPERIMENT_CONFIG`).
     """
 
     kp: float = 10.0
@@ -106,6 +109,7 @@ class BalanceConfig:
     posture_kd: float = 20.0
     torque_limit: float = 300.0
     com_follows_support: bool = False
+    com_follow_time: float = 0.0
 
     def priority_indices(self) -> list[int]:
         """The priority order as BalanceController task indices."""
@@ -398,6 +402,7 @@ def make_controller(
     s.surrogate = np.asarray(surrogate, dtype=float)
     s.com_reference = com
     s.com_follows_support = config.com_follows_support
+    s.com_follow_time = config.com_follow_time
     s.support_points = setup.support_points
     s.priority = config.priority_indices()
     if config.posture_kp > 0 or config.posture_kd > 0:

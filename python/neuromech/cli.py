@@ -111,7 +111,7 @@ compared with the other trials' mean +- SD. Writes to OUT (Markdown + CSV tables
   surrogate_<dir>      surrogate coefficients, R^2, RMS (+ .json, surrogate_<dir>.png surfaces)
   activations          mean and peak activation of the 8 measured muscles (with muscles;
                        time series activations_<dir>.csv, figures activations_<dir>.png)
-The default configuration takes about 40 s on 2 cores (measured 38 s; torque-driven slightly less).
+The default configuration takes about 1 min on 2 cores (measured 52 s; torque-driven less).
 Exit status: 0 if every closed loop completed, 1 if one failed (partial results are written),
 2 for bad arguments.
 

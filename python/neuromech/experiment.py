@@ -45,6 +45,7 @@ from .surrogate import fit_surrogate, trial_table
 
 __all__ = [
     "DIRECTIONS",
+    "EXPERIMENT_CONFIG",
     "ExperimentResult",
     "displacements",
     "posthoc_activations",
@@ -53,6 +54,15 @@ __all__ = [
 
 #: Platform translation [m] per direction name (ground x is anterior).
 DIRECTIONS = {"anterior": 0.06, "posterior": -0.06}
+
+#: The controller of the trials and the closed loop: the paper's gains and delay, with the CoM
+#: target re-centring over the support foot through a critically damped follower of time constant
+#: 1 s (standing humans bring the CoM back over a translated foot within a few seconds). The CoM
+#: then moves ~5 cm in ground during a trial, the span the eq. 1 surrogates are fitted over. With
+#: the CoM held in space it moved ~1.6 mm, the fitted surfaces were extrapolations, and the
+#: posterior closed loop fell at 1.3 s. T = 0.5 s and 0.7 s also completed (seed 0), T = 0.3 s fell
+#: in the trials; T = 1 s completed both directions for seeds 0-3 and tracked the trial mean best.
+EXPERIMENT_CONFIG = balance.BalanceConfig(com_follows_support=True, com_follow_time=1.0)
 
 #: Task points compared with the trials: name -> (body, station [m]) as the controller's tasks.
 TASK_POINTS = {"swing foot": ("calcn_l", (0.0, 0.0, 0.0)), "torso": ("torso", (0.0, 0.3, 0.0))}
@@ -177,6 +187,7 @@ def run_balance_experiment(
     seed: int = 0,
     figures: bool = True,
     progress: Callable[[str], object] | None = print,
+    config: balance.BalanceConfig | None = None,
 ) -> ExperimentResult:
     """Runs the experiment (module documentation) and writes it to ``out_dir``.
 
@@ -185,7 +196,8 @@ def run_balance_experiment(
     perturbation at ``onset`` [s], the trials' at onset + U[0, 0.2] s (all compared over
     [-onset, duration - onset] s from their onsets); ``muscles``: static optimization of the 92
     muscles at every control step; ``seed``: trial seeds seed + 100 d + k. ``progress``: called
-    with one line per step (``None``: silent). Returns an :class:`ExperimentResult`; raises
+    with one line per step (``None``: silent). ``config``: the controller of the trials and the
+    closed loop, default :data:`EXPERIMENT_CONFIG`. Returns an :class:`ExperimentResult`; raises
     ValueError for bad arguments (nothing run).
     """
     unknown = [d for d in directions if d not in DIRECTIONS]
@@ -214,7 +226,7 @@ def run_balance_experiment(
         f"{'static optimization of the muscles' if muscles else 'torque-driven'} -> {out}"
     )
     model = balance.single_leg_setup(subject).model  # same model for every run of this subject
-    cfg = balance.BalanceConfig()
+    cfg = EXPERIMENT_CONFIG if config is None else config
     failures: dict[str, str] = {}
     try:
         for di, d in enumerate(directions):
@@ -232,6 +244,7 @@ def run_balance_experiment(
                         seed=seed + 100 * di + k,
                         onset_range=(onset, onset + 0.2),
                         after=after,
+                        config=cfg,
                     )
                     timed(f"{d} trial {k + 1}", t0)
                     say(
@@ -251,7 +264,12 @@ def run_balance_experiment(
                 res.surrogates[d] = s
                 res.tables[f"surrogate_{d}"] = s.report()
                 timed(f"{d} surrogate", t0)
-                say(f"{d}: surrogates fitted (R² {s.r2.min():.3f}-{s.r2.max():.3f})")
+                dropped = (
+                    f"; not fitted (input span < 5 mm): {', '.join(s.dropped_terms)}"
+                    if s.dropped_terms
+                    else ""
+                )
+                say(f"{d}: surrogates fitted (R² {s.r2.min():.3f}-{s.r2.max():.3f}{dropped})")
                 if figures:
                     fig = plots.surrogate_surface_figure(s, table)
                     _save(res, f"surrogate_{d}", fig, out / f"surrogate_{d}.png")

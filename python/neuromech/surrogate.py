@@ -9,6 +9,14 @@ ground x and z, since y is up). The coefficients are fitted by linear least squa
 of one trial. The fit is computed on centred and scaled inputs (for conditioning: the CoM moves a
 few centimetres around a mean far from the origin) and converted exactly back to the raw basis of
 eq. 1, which is what :meth:`Surrogate.evaluate` and the JSON file hold.
+
+An input that hardly moves in the trial carries no information about the surfaces' slope or
+curvature along it; a quadratic fitted over a millimetre extrapolates to metres a few millimetres
+away (seen: the lateral CoM of an anterior-posterior perturbation spans 1-3 mm and gave |b5| ~ 7e4
+1/m, which made the closed loop fall). So the terms of an input whose sample span is below
+``min_span`` (default 5 mm) are not fitted: their coefficients are zero, the surface is constant
+along that input, and :attr:`Surrogate.dropped_terms` names them. When neither input spans
+``min_span`` (a trial too short for the CoM to move), only b0 is fitted: each output is its mean.
 """
 
 from __future__ import annotations
@@ -46,7 +54,9 @@ class Surrogate:
 
     ``r2`` and ``rms`` (residual root mean square, output units) per output; ``n_samples`` used in
     the fit; ``condition`` the condition number of the (scaled) design matrix; ``x_range`` /
-    ``y_range`` the span of the fitted inputs (surfaces extrapolate outside it).
+    ``y_range`` the span of the fitted inputs (surfaces extrapolate outside it);
+    ``dropped_terms`` the terms of eq. 1 not fitted (coefficient 0) because their input spanned
+    less than ``min_span`` (see the module docstring).
     """
 
     inputs: tuple[str, str]
@@ -59,6 +69,7 @@ class Surrogate:
     x_range: tuple[float, float]
     y_range: tuple[float, float]
     metadata: dict = field(default_factory=dict)
+    dropped_terms: tuple[str, ...] = ()
 
     def evaluate(self, X, Y) -> np.ndarray:
         """Outputs at CoM projections (X, Y) [m], broadcast together: shape ``X.shape + (n_outputs,)``."""
@@ -97,6 +108,7 @@ class Surrogate:
             "condition": float(self.condition),
             "x_range": list(map(float, self.x_range)),
             "y_range": list(map(float, self.y_range)),
+            "dropped_terms": list(self.dropped_terms),
             "metadata": self.metadata,
             "outputs": {
                 name: {"coefficients": [float(v) for v in c], "r2": float(r2), "rms": float(rms)}
@@ -135,6 +147,7 @@ class Surrogate:
                 x_range=tuple(d["x_range"]),
                 y_range=tuple(d["y_range"]),
                 metadata=dict(d.get("metadata", {})),
+                dropped_terms=tuple(d.get("dropped_terms", ())),
             )
         except KeyError as err:
             raise ValueError(f"{source}: missing entry {err}") from None
@@ -163,14 +176,18 @@ def fit_surrogate(
     outputs: Sequence[str] | None = None,
     time_window: tuple[float, float] | None = None,
     metadata: dict | None = None,
+    min_span: float = 0.005,
 ) -> Surrogate:
     """Least-squares fit of eq. 1 for each output column of one trial.
 
     ``trial``: time series (rows = samples) with the two input columns (CoM ground projection,
     default ``com_x``, ``com_z``) and the outputs (default: those of ``swing_foot_{x,y,z}``,
     ``torso_{x,y,z}`` present). ``time_window`` restricts the rows by index (seconds).
-    Raises ValueError for missing columns, NaN/inf values (naming column and row), fewer than
-    7 samples, or a rank-deficient design (inputs not spanning a 2-D region).
+    ``min_span`` [input units, m]: the terms of an input spanning less than this are not fitted
+    (see the module docstring); 0 fits all six unless an input is constant.
+    Raises ValueError for missing columns, NaN/inf values (naming column and row), too few
+    samples for the fitted terms, or a rank-deficient design
+    (inputs not spanning a 2-D region).
     """
     inputs = tuple(inputs)
     if len(inputs) != 2:
@@ -195,20 +212,27 @@ def fit_surrogate(
             f"fit_surrogate: column '{(inputs + outputs)[c]}' is not finite at row {r} "
             f"(index {df.index[r]}); {int(bad.sum())} non-finite values"
         )
-    n, p = data.shape[0], len(TERMS)
+    X, Y, Z = data[:, 0], data[:, 1], data[:, 2:]
+    if not (min_span >= 0):
+        raise ValueError(f"fit_surrogate: min_span must be >= 0, got {min_span}")
+    span = (float(np.ptp(X)) if len(X) else 0.0, float(np.ptp(Y)) if len(Y) else 0.0)
+    flat = [span[k] < min_span or span[k] == 0 for k in range(2)]
+    # Terms of eq. 1 that involve X (1, 3, 4) or Y (2, 4, 5).
+    drop = set()
+    if flat[0]:
+        drop |= {1, 3, 4}
+    if flat[1]:
+        drop |= {2, 4, 5}
+    keep = [k for k in range(len(TERMS)) if k not in drop]
+    n, p = data.shape[0], len(keep)
     if n <= p:
         raise ValueError(
             f"fit_surrogate: {n} samples; at least {p + 1} are needed for {p} coefficients"
         )
-    X, Y, Z = data[:, 0], data[:, 1], data[:, 2:]
-    # Centre and scale the inputs: u = (X - mx) / sx, v = (Y - my) / sy.
-    mx, my = X.mean(), Y.mean()
-    sx, sy = X.std(), Y.std()
-    if sx == 0 or sy == 0:
-        raise ValueError(
-            f"fit_surrogate: rank-deficient design: input '{inputs[0 if sx == 0 else 1]}' is constant"
-        )
-    A = design_matrix((X - mx) / sx, (Y - my) / sy)
+    # Centre and scale the inputs: u = (X - mx) / sx, v = (Y - my) / sy (a flat input: none).
+    mx, sx = (0.0, 1.0) if flat[0] else (X.mean(), X.std())
+    my, sy = (0.0, 1.0) if flat[1] else (Y.mean(), Y.std())
+    A = design_matrix((X - mx) / sx, (Y - my) / sy)[:, keep]
     s = np.linalg.svd(A, compute_uv=False)
     tol = s[0] * max(A.shape) * np.finfo(float).eps
     rank = int((s > tol).sum())
@@ -217,7 +241,9 @@ def fit_surrogate(
             f"fit_surrogate: rank-deficient design (rank {rank} < {p}): the CoM projection samples "
             f"do not span a 2-D region (e.g. they lie on a line or a conic); {n} samples"
         )
-    c, *_ = np.linalg.lstsq(A, Z, rcond=None)  # (6, m) in the scaled basis
+    ck, *_ = np.linalg.lstsq(A, Z, rcond=None)  # (p, m) in the scaled basis
+    c = np.zeros((len(TERMS), Z.shape[1]))
+    c[keep] = ck
     # Back to eq. 1: u = a X + d with a = 1/sx, d = -mx/sx (and v = e Y + g likewise).
     a, d, e, g = 1 / sx, -mx / sx, 1 / sy, -my / sy
     c0, c1, c2, c3, c4, c5 = c
@@ -228,7 +254,7 @@ def fit_surrogate(
     b[3] = c3 * a * a
     b[4] = c4 * a * e
     b[5] = c5 * e * e
-    resid = Z - A @ c
+    resid = Z - A @ ck
     ss_res = (resid**2).sum(axis=0)
     ss_tot = ((Z - Z.mean(axis=0)) ** 2).sum(axis=0)
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -244,6 +270,7 @@ def fit_surrogate(
         x_range=(float(X.min()), float(X.max())),
         y_range=(float(Y.min()), float(Y.max())),
         metadata=dict(metadata or {}),
+        dropped_terms=tuple(TERMS[k] for k in sorted(drop)),
     )
 
 

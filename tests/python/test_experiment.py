@@ -58,8 +58,8 @@ def test_com_displacement_is_relative_to_the_support_foot(run) -> None:
         np.testing.assert_allclose(c.x, rel[:, 0] - rel[0, 0], atol=1e-12)
         np.testing.assert_allclose(c.distance, np.hypot(c.x, c.z), atol=1e-15)
         # The platform carried the foot under the CoM held in space: relative motion opposite to
-        # the translation, ~6 cm 0.25 s after a 6 cm / 0.4 m/s onset (the fitted surrogates later
-        # drive the posterior run off laterally: a finding, not asserted).
+        # the translation, ~6 cm 0.25 s after a 6 cm / 0.4 m/s onset (the CoM target's 1 s
+        # follower has moved 1.6 mm by then).
         x = np.interp(0.25, c.index, c.x)
         assert -sign * x == pytest.approx(0.06, abs=0.005)
         # The table (returned and in the CSV) holds the RMS and max of that distance.

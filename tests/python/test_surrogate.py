@@ -125,12 +125,17 @@ def test_reexported_from_package() -> None:
 def test_errors() -> None:
     trial = with_outputs(trial_like())
     with pytest.raises(ValueError, match="at least 7"):
-        sg.fit_surrogate(trial.iloc[:6])
+        sg.fit_surrogate(trial.iloc[:6], min_span=0.0)
     line = trial.assign(com_z=2.0 * trial["com_x"] - 0.1)  # samples on a line
     with pytest.raises(ValueError, match="rank-deficient"):
         sg.fit_surrogate(line)
-    with pytest.raises(ValueError, match="rank-deficient"):
-        sg.fit_surrogate(trial.assign(com_z=0.0))
+    # Neither input moves: each output is its mean (b0 only).
+    still = sg.fit_surrogate(trial.assign(com_x=0.08, com_z=0.0))
+    assert still.dropped_terms == sg.TERMS[1:]
+    np.testing.assert_allclose(still.coefficients[:, 0], trial[list(OUTS)].mean(), rtol=1e-12)
+    np.testing.assert_array_equal(still.coefficients[:, 1:], 0.0)
+    with pytest.raises(ValueError, match="min_span must be >= 0"):
+        sg.fit_surrogate(trial, min_span=-1.0)
     nan = trial.copy()
     nan.iloc[10, nan.columns.get_loc("torso_y")] = np.nan
     with pytest.raises(ValueError, match="'torso_y' is not finite at row 10"):
@@ -139,3 +144,33 @@ def test_errors() -> None:
         sg.fit_surrogate(trial, outputs=["pelvis_x"])
     s = sg.fit_surrogate(trial, time_window=(0.0, 1.0))
     assert s.n_samples == int((trial.index <= 1.0).sum())
+
+
+def test_terms_of_an_input_that_hardly_moves_are_not_fitted(tmp_path: Path) -> None:
+    """The lateral CoM of an anterior-posterior trial spans ~1 mm: its terms (Y, XY, Y^2) are
+    dropped and the X-only surfaces are recovered; fitting all six on that span instead yields
+    coefficients orders of magnitude off, which the closed loop then extrapolates."""
+    rng = np.random.default_rng(7)
+    df = trial_like()
+    df["com_z"] = -0.02 + 0.0005 * rng.standard_normal(len(df))  # 4 mm span at most
+    assert np.ptp(df["com_z"]) < 0.005 < np.ptp(df["com_x"])
+    # Outputs that depend on X only, plus 0.2 mm of measurement noise.
+    truth = TRUE.copy()
+    truth[:, [2, 4, 5]] = 0.0
+    A = sg.design_matrix(df["com_x"], df["com_z"])
+    Z = A @ truth.T + 2e-4 * rng.standard_normal((len(df), len(OUTS)))
+    trial = df.assign(**{name: Z[:, i] for i, name in enumerate(OUTS)})
+    s = sg.fit_surrogate(trial)
+    assert s.dropped_terms == ("Y", "XY", "Y^2")
+    np.testing.assert_array_equal(s.coefficients[:, [2, 4, 5]], 0.0)
+    # X-only least squares on [1, X, X^2] is the independent reference.
+    B = np.column_stack([np.ones(len(df)), df["com_x"], df["com_x"] ** 2])
+    ref, *_ = np.linalg.lstsq(B, Z, rcond=None)
+    np.testing.assert_allclose(s.coefficients[:, [0, 1, 3]], ref.T, rtol=1e-8, atol=1e-10)
+    # All six on the 1 mm span: the Y^2 coefficients blow up (the failure the rule prevents).
+    full = sg.fit_surrogate(trial, min_span=0.0)
+    assert full.dropped_terms == ()
+    assert np.abs(full.coefficients[:, 5]).max() > 100 * np.abs(truth[:, 5]).max() + 10
+    # The dropped terms survive the JSON round trip.
+    s.save(tmp_path / "s.json")
+    assert sg.load_surrogate(tmp_path / "s.json").dropped_terms == ("Y", "XY", "Y^2")

@@ -40,6 +40,8 @@ BalanceController::BalanceController(ModelPtr model, BalanceControllerSettings s
         fail("BalanceController: surrogate coefficients and CoM reference must be finite");
     checkPidGains(s_.gains);
     if (!(s_.torqueLimit > 0)) fail("BalanceController: torqueLimit must be > 0");
+    if (!(s_.comFollowTime >= 0) || !std::isfinite(s_.comFollowTime))
+        fail("BalanceController: comFollowTime must be finite and >= 0 s, got ", s_.comFollowTime);
     checkPriorityOrder(s_.priority, 3);
     if (s_.unactuated.empty()) s_.unactuated = floatingBaseDofs(m);
     com_ = std::make_unique<ComTask>(m);
@@ -93,6 +95,8 @@ void BalanceController::reset() {
     for (Pid& p : pids_) p.reset();
     delay_.reset();
     haveCentroid_ = false;
+    follow_.setZero();
+    followRate_.setZero();
     times_ = BalanceStageTimes();
 }
 
@@ -122,14 +126,24 @@ void BalanceController::compute(const ControllerInput& in, ControllerOutput& out
         }
         c /= static_cast<double>(s_.supportPoints.size());
         cd /= static_cast<double>(s_.supportPoints.size());
-        refRate_[0] = cd[0];
-        refRate_[2] = cd[2];
         if (!haveCentroid_) {
             centroid0_ = c;
             haveCentroid_ = true;
         }
-        ref_[0] += c[0] - centroid0_[0];
-        ref_[2] += c[2] - centroid0_[2];
+        const Eigen::Vector2d disp(c[0] - centroid0_[0], c[2] - centroid0_[2]);
+        if (s_.comFollowTime > 0) {
+            // Critically damped follower f'' = w^2 (d - f) - 2 w f' (semi-implicit Euler, 1 tick).
+            const double w = 1.0 / s_.comFollowTime, dt = 1.0 / s_.controlRate;
+            followRate_ += dt * (w * w * (disp - follow_) - 2.0 * w * followRate_);
+            follow_ += dt * followRate_;
+        } else {
+            follow_ = disp;
+            followRate_ << cd[0], cd[2];
+        }
+        ref_[0] += follow_[0];
+        ref_[2] += follow_[1];
+        refRate_[0] = followRate_[0];
+        refRate_[2] = followRate_[1];
     }
     // Surrogate references and their rates by the chain rule through the CoM velocity.
     const double X = pos_[0], Y = pos_[2], Xd = vel_[0], Yd = vel_[2];

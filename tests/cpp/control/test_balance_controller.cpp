@@ -133,3 +133,47 @@ TEST(BalanceController, CompatibleTasksGiveTheSameTorqueInAnyOrder) {
     s = settingsFor(*model, 333.0);
     EXPECT_THROW(BalanceController(model, s), std::invalid_argument);  // 60 ms not whole
 }
+
+TEST(BalanceController, CoMTargetFollowsASupportStepAsACriticallyDampedSystem) {
+    // A 5 cm step of the support (the whole model shifted along ground x at rest) with
+    // comFollowTime T: the target offset is the discrete critically damped follower, within
+    // O(dt) of the continuous step response d (1 - (1 + w t) e^(-w t)), w = 1/T, and its rate
+    // within O(dt) of d w^2 t e^(-w t); reset() starts it again.
+    NM_REQUIRE_BALANCE_MODEL(model);
+    BalanceControllerSettings s = settingsFor(*model, 1000.0);
+    s.delay = 0.0;
+    s.comFollowsSupport = true;
+    s.comFollowTime = 0.5;
+    Data data(*model);
+    Eigen::VectorXd q = model->defaultQ(), u = Eigen::VectorXd::Zero(model->nu());
+    setState(*model, data, q, u);
+    BalanceController c(model, s);
+    ControllerOutput out{Eigen::VectorXd::Zero(model->nu()), Eigen::VectorXd()};
+    ControllerInput in{0.0, model.get(), &data, &q, &u, nullptr};
+    c.compute(in, out);  // first tick: the support centroid's start
+    EXPECT_EQ(c.references()[0], s.comReference[0]);
+    const double d = 0.05, w = 1.0 / s.comFollowTime, dt = 1e-3;
+    Eigen::VectorXd q2 = q;
+    q2[model->coordinateIndex("pelvis_tx")] += d;
+    setState(*model, data, q2, u);
+    double worst = 0, worstRate = 0;
+    for (int k = 1; k <= 3000; ++k) {
+        ControllerInput ink{k * dt, model.get(), &data, &q2, &u, nullptr};
+        c.compute(ink, out);
+        const double t = k * dt;
+        const double f = d * (1.0 - (1.0 + w * t) * std::exp(-w * t));
+        const double fd = d * w * w * t * std::exp(-w * t);
+        worst = std::max(worst, std::abs(c.references()[0] - s.comReference[0] - f));
+        worstRate = std::max(worstRate, std::abs(c.referenceRates()[0] - fd));
+        EXPECT_NEAR(c.references()[2], s.comReference[2], 1e-12);
+    }
+    EXPECT_LT(worst, 2.0 * w * dt * d);                          // 2e-4 m
+    EXPECT_LT(worstRate, 2.0 * w * dt * d * w);                  // 4e-4 m/s
+    EXPECT_GT(c.references()[0] - s.comReference[0], 0.98 * d);  // 98.3% at t = 6 T
+    // reset(): the next tick is a new start.
+    c.reset();
+    c.compute(in, out);
+    EXPECT_EQ(c.references()[0], s.comReference[0]);
+    s.comFollowTime = -0.1;
+    EXPECT_THROW(BalanceController(model, s), std::invalid_argument);
+}

@@ -68,6 +68,11 @@ struct BalanceControllerSettings {
     /// comReference plus the displacement of the support points' centroid since the first tick
     /// after reset() (the CoM kept over the same spot of the foot as the platform translates).
     bool comFollowsSupport = false;
+    /// With comFollowsSupport: the target follows the support displacement through a critically
+    /// damped second-order filter of this time constant T [s] (natural frequency 1/T; the CoM
+    /// re-centres over the foot within about 5 T after a translation, as standing humans do,
+    /// e.g. Horak & Nashner 1986); 0: it follows at once.
+    double comFollowTime = 0.0;
     /// Support-foot points held still by the support-consistent projection (e.g. the five
     /// sphere centres of the right foot).
     std::vector<ContactPoint> supportPoints;
@@ -137,6 +142,7 @@ class BalanceController : public Controller {
     DelayLine delay_;
     Eigen::VectorXd ref_, refRate_, pos_, vel_, cmd_, applied_, tauDesired_, postureRef_;
     Eigen::Vector3d centroid0_ = Eigen::Vector3d::Zero();
+    Eigen::Vector2d follow_ = Eigen::Vector2d::Zero(), followRate_ = Eigen::Vector2d::Zero();
     bool haveCentroid_ = false;
     BalanceStageTimes times_;
 };
