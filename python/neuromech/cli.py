@@ -111,6 +111,9 @@ compared with the other trials' mean +- SD. Writes to OUT (Markdown + CSV tables
   surrogate_<dir>      surrogate coefficients, R^2, RMS (+ .json, surrogate_<dir>.png surfaces)
   activations          mean and peak activation of the 8 measured muscles (with muscles;
                        time series activations_<dir>.csv, figures activations_<dir>.png)
+  table_I_joint_angles the paper's Table I on the closed loop: virtual markers -> synthetic and
+                       noisy .trc (OUT/markers) -> IK -> joint-angle RMS [deg]
+  table_II_positions   Table II: CoM, torso, left-calcaneus position RMS [m] of the same IK
 The default configuration takes about 1 min on 2 cores (measured 52 s; torque-driven less).
 Exit status: 0 if every closed loop completed, 1 if one failed (partial results are written),
 2 for bad arguments.

@@ -14,7 +14,12 @@
    platform) with the RMS and maximum of its ground-plane Euclidean distance from the start; the
    swing-foot (left calcaneus) and torso displacements relative to the base of support (RMS of the
    3-D distance to the trial mean); joint angles (RMS difference to the trial mean, degrees);
-5. writes tables (Markdown + CSV, :mod:`neuromech.tables`) and figures (PNG, :mod:`neuromech.plots`).
+5. validates the marker pipeline on the closed loop (``validate=True``; the paper's Tables I and
+   II): the simulated coordinates give the model's virtual markers, written as a synthetic and a
+   noisy copy (:mod:`neuromech.markers`, seeded skin-artefact model) to ``out_dir/markers``,
+   inverse kinematics on each, and the RMS of the joint angles (Table I, deg) and of the CoM,
+   torso and left-calcaneus positions (Table II, m) against the simulation;
+6. writes tables (Markdown + CSV, :mod:`neuromech.tables`) and figures (PNG, :mod:`neuromech.plots`).
 
 Activations: the closed loop records torques, not the allocation's activations, so the activation
 time series of the eight measured muscles are recomputed after the run by the same static
@@ -40,6 +45,7 @@ import numpy as np
 import pandas as pd
 
 from . import balance, plots, reference_trials, tables
+from . import markers as _markers
 from .emg import PAPER_MUSCLES
 from .surrogate import fit_surrogate, trial_table
 
@@ -48,6 +54,7 @@ __all__ = [
     "EXPERIMENT_CONFIG",
     "ExperimentResult",
     "displacements",
+    "marker_validation",
     "posthoc_activations",
     "run_balance_experiment",
 ]
@@ -67,6 +74,12 @@ EXPERIMENT_CONFIG = balance.BalanceConfig(com_follows_support=True, com_follow_t
 #: Task points compared with the trials: name -> (body, station [m]) as the controller's tasks.
 TASK_POINTS = {"swing foot": ("calcn_l", (0.0, 0.0, 0.0)), "torso": ("torso", (0.0, 0.3, 0.0))}
 
+#: Task positions of Table II (the paper's): whole-body CoM, torso and left calcaneus mass centres.
+TABLE_II_POINTS = {"CoM": None, "torso": ("torso", None), "left calcaneus": ("calcn_l", None)}
+
+#: Comparison labels of Tables I and II.
+VALIDATION_COPIES = ("simulated-to-synthetic", "simulated-to-noisy")
+
 
 @dataclass
 class ExperimentResult:
@@ -78,6 +91,7 @@ class ExperimentResult:
     trial. ``tasks[direction][task]`` / ``tasks_trials[direction][task]``: swing foot and torso
     displacements (``x``, ``y``, ``z`` [m]). ``q`` / ``q_trials``: coordinates (model units).
     ``activations[direction]``: time x model muscles of the eight measured muscles.
+    ``validation[direction]``: (Table I, Table II) of :func:`marker_validation` on the closed loop.
     ``tables``: name -> DataFrame (each also written as ``name.md`` / ``name.csv``);
     ``figures``: name -> PNG path (``figure_objects``: name -> the matplotlib Figure); ``timings``: step -> wall seconds.
     """
@@ -92,6 +106,7 @@ class ExperimentResult:
     q_trials: dict[str, list[pd.DataFrame]] = field(default_factory=dict)
     activations: dict[str, pd.DataFrame] = field(default_factory=dict)
     activation_check: dict[str, float] = field(default_factory=dict)
+    validation: dict[str, tuple[pd.DataFrame, pd.DataFrame]] = field(default_factory=dict)
     surrogates: dict = field(default_factory=dict)
     tables: dict[str, pd.DataFrame] = field(default_factory=dict)
     figures: dict[str, Path] = field(default_factory=dict)
@@ -188,6 +203,7 @@ def run_balance_experiment(
     figures: bool = True,
     progress: Callable[[str], object] | None = print,
     config: balance.BalanceConfig | None = None,
+    validate: bool = True,
 ) -> ExperimentResult:
     """Runs the experiment (module documentation) and writes it to ``out_dir``.
 
@@ -197,7 +213,8 @@ def run_balance_experiment(
     [-onset, duration - onset] s from their onsets); ``muscles``: static optimization of the 92
     muscles at every control step; ``seed``: trial seeds seed + 100 d + k. ``progress``: called
     with one line per step (``None``: silent). ``config``: the controller of the trials and the
-    closed loop, default :data:`EXPERIMENT_CONFIG`. Returns an :class:`ExperimentResult`; raises
+    closed loop, default :data:`EXPERIMENT_CONFIG`; ``validate``: Tables I and II on the closed loop
+    (:func:`marker_validation`, noise seed ``seed + d``). Returns an :class:`ExperimentResult`; raises
     ValueError for bad arguments (nothing run).
     """
     unknown = [d for d in directions if d not in DIRECTIONS]
@@ -314,6 +331,20 @@ def run_balance_experiment(
                         f"(SO failures in the loop: {alloc.failures}/{alloc.steps}, "
                         f"|post-hoc - loop| at the last tick {res.activation_check[d]:.1e})"
                     )
+                if validate:
+                    t0 = time.perf_counter()
+                    t1, t2 = marker_validation(
+                        setup.model, qdf, out / "markers", stem=f"closed_loop_{d}", seed=seed + di
+                    )
+                    res.validation[d] = (t1, t2)
+                    timed(f"{d} validation", t0)
+                    say(
+                        f"{d}: markers -> IK: joint angles synthetic <= "
+                        f"{t1[VALIDATION_COPIES[0]].max():.1e} deg, noisy "
+                        f"{t1[VALIDATION_COPIES[1]].min():.2f}-{t1[VALIDATION_COPIES[1]].max():.2f} "
+                        f"deg; positions synthetic <= {t2[VALIDATION_COPIES[0]].max():.1e} m, noisy "
+                        f"{t2[VALIDATION_COPIES[1]].min():.1e}-{t2[VALIDATION_COPIES[1]].max():.1e} m"
+                    )
             except Exception as e:  # keep what exists, report the failure
                 failures[d] = f"{type(e).__name__}: {e}"
                 res.status[d] = f"failed: {failures[d]}"
@@ -327,6 +358,40 @@ def run_balance_experiment(
         res.timings["total"] = time.perf_counter() - t_start
         say(f"done: {len(res.tables)} tables, {len(res.figures)} figures in {out}")
     return res
+
+
+def marker_validation(
+    model,
+    q: pd.DataFrame,
+    folder: str | Path,
+    *,
+    stem: str = "markers",
+    seed: int = 0,
+    noise: _markers.SkinArtifactModel | None = None,
+) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """The validation of the paper's Tables I and II on a simulated motion ``q`` (time x
+    coordinates, model units, index time [s]): the model's virtual markers, a synthetic and a
+    noisy copy (``noise``, default :class:`neuromech.markers.SkinArtifactModel`, seeded) written
+    to ``folder/{stem}_synthetic.trc`` / ``_noisy.trc``, inverse kinematics on each file, and
+    Table I: RMS [deg] per rotational coordinate, Table II: RMS [m] of the 3-D distance of the CoM,
+    torso and left-calcaneus positions (:data:`TABLE_II_POINTS`), columns
+    :data:`VALIDATION_COPIES`."""
+    from . import tools
+
+    files = _markers.write_marker_copies(
+        _markers.virtual_markers(model, q), folder, model=noise, seed=seed, stem=stem
+    )
+    ik = {
+        c: tools.run_inverse_kinematics(model, files[c.split("-")[-1]])[0]
+        for c in VALIDATION_COPIES
+    }
+    rot = [n for n, r in zip(model.coordinate_names, model.coordinate_is_rotational) if r]
+    t1 = tables.joint_angle_rms_table(q, ik, coordinates=rot)
+    ref = tables.task_positions(model, q, TABLE_II_POINTS)
+    t2 = tables.position_rms_table(
+        ref, {c: tables.task_positions(model, v, TABLE_II_POINTS) for c, v in ik.items()}
+    )
+    return t1, t2
 
 
 def _save(res: ExperimentResult, name: str, fig, path: Path) -> None:
@@ -409,6 +474,19 @@ def _write_outputs(res: ExperimentResult, model, out: Path, figures: bool, say) 
         act = pd.DataFrame(summ)
         act.index.name = "muscle"
         res.tables["activations"] = act
+    if res.validation:
+        for k, (name, units) in enumerate(
+            (("table_I_joint_angles", "deg"), ("table_II_positions", "m"))
+        ):
+            t = pd.concat(
+                {d: v[k] for d, v in res.validation.items()},
+                axis=1,
+                names=["direction", "comparison"],
+            )
+            t.columns = [f"{d} {c}" for d, c in t.columns]
+            t.index.name = "coordinate" if k == 0 else "task"
+            t.attrs["units"] = units
+            res.tables[name] = t
     for name, df in res.tables.items():
         tables.write_table(df, out / name, formats=("md", "csv"), floatfmt=".4g")
     for d in dirs:

@@ -79,7 +79,14 @@ def test_com_displacement_is_relative_to_the_support_foot(run) -> None:
 
 def test_every_table_csv_equals_the_returned_frame(run) -> None:
     res, out, _ = run
-    for name in ("status", "task_position_rms", "joint_angle_rms", "activations"):
+    for name in (
+        "status",
+        "task_position_rms",
+        "joint_angle_rms",
+        "activations",
+        "table_I_joint_angles",
+        "table_II_positions",
+    ):
         assert name in res.tables, name
     for name, df in res.tables.items():
         assert (out / f"{name}.md").is_file()
@@ -197,3 +204,37 @@ def test_cli_help_and_errors(capsys, tmp_path) -> None:
     assert "--duration: must be > 0, got -1" in capsys.readouterr().err
     assert cli.main(["demo", "--trials", "1", "--out", str(tmp_path)]) == 2
     assert "n_trials = 1: need >= 2" in capsys.readouterr().err
+
+
+def test_tables_I_and_II_on_the_closed_loop(run) -> None:
+    """Markers of the simulated closed loop -> synthetic / noisy .trc -> IK -> RMS against the
+    simulation: the synthetic copy at numerical-noise level (the issue: <= 1e-4 deg, <= 1e-6 m),
+    the noisy copy in the paper's joint-angle range for the documented noise model."""
+    res, out, _ = run
+    from neuromech import balance, io
+
+    model = balance.single_leg_setup(balance.SUBJECT_1).model
+    for d in ("anterior", "posterior"):
+        t1, t2 = res.validation[d]
+        assert list(t1.index) == [
+            n for n, r in zip(model.coordinate_names, model.coordinate_is_rotational) if r
+        ]
+        assert list(t2.index) == ["CoM", "torso", "left calcaneus"]
+        syn, noisy = experiment.VALIDATION_COPIES
+        assert t1[syn].max() <= 1e-4 and t2[syn].max() <= 1e-6
+        assert 0.3 <= t1[noisy].min() and t1[noisy].median() >= 0.7 and t1[noisy].max() <= 3.0
+        assert (1e-4 < t2[noisy]).all() and (t2[noisy] < 1e-2).all()
+        # The files IK read: the synthetic copy holds the model's markers at the simulated
+        # coordinates (file precision), the noisy one differs by millimetres.
+        for kind, lo, hi in (("synthetic", 0.0, 1e-6), ("noisy", 1e-4, 0.05)):
+            trc = io.read_trc(out / "markers" / f"closed_loop_{d}_{kind}.trc")
+            k = len(trc) // 2
+            qk = res.q[d].iloc[k].to_numpy()
+            want = np.asarray(model.marker_positions(qk))
+            err = np.abs(trc.iloc[k].to_numpy().reshape(-1, 3) - want).max()
+            assert lo <= err <= hi, (kind, err)
+    # The written tables put the directions side by side.
+    tab = res.tables["table_I_joint_angles"]
+    assert list(tab.columns) == [
+        f"{d} {c}" for d in ("anterior", "posterior") for c in experiment.VALIDATION_COPIES
+    ]
