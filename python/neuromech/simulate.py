@@ -5,7 +5,10 @@ error-controlled Dormand-Prince integrator advances the model with its contact f
 come back as a :class:`SimulationResult` whose ``data`` is a pandas DataFrame with one row per
 recorded control tick (columns: ``time``, coordinates, ``<coord>_u``, ``<coord>_tau``, per
 contact group ``<group>_force_x``.. ``_moment_`` .. ``_cop_``, ``surface_position_*``,
-``surface_velocity_*``, ``com_x``, ``com_y``, ``com_z``).
+``surface_velocity_*``, ``surface_acceleration_*``, ``com_x``, ``com_y``, ``com_z``, then the
+controller's own signals: for :class:`neuromech.BalanceController` the task positions
+``task_<t>_x..z``, references ``ref_<t>_x..z`` [m] and applied (delayed) task accelerations
+``acc_<t>_x..z`` [m/s^2] of t = ``com``, ``swing_foot``, ``torso``).
 
 Example::
 

@@ -82,6 +82,29 @@ def test_recovers_single_leg_balance_after_translation(translation: float) -> No
     # Pelvis unactuated.
     pelvis = [f"{n}_tau" for n in model.coordinate_names if n.startswith("pelvis")]
     assert np.abs(d[pelvis].to_numpy()).max() == 0.0
+    # Recorded controller signals: task positions are the model's kinematics at the recorded
+    # state, the swing-foot / torso references the surrogate at the recorded CoM projection.
+    for k in (0, len(d) // 2, len(d) - 1):
+        row = d.iloc[k]
+        qk = row[list(model.coordinate_names)].to_numpy(float)
+        com = np.asarray(model.center_of_mass(qk))
+        np.testing.assert_allclose(row[["task_com_x", "task_com_y", "task_com_z"]], com, atol=1e-12)
+        swing = np.asarray(model.station_position(qk, "calcn_l", np.zeros(3)))
+        np.testing.assert_allclose(
+            row[["task_swing_foot_x", "task_swing_foot_y", "task_swing_foot_z"]], swing, atol=1e-12
+        )
+        ref = np.asarray(ctrl.evaluate_surrogate(com[0], com[2]))
+        names = [f"ref_{t}_{a}" for t in ("swing_foot", "torso") for a in "xyz"]
+        np.testing.assert_allclose(row[names], ref, atol=1e-12)
+    # Platform acceleration: the trapezoid's +-5 m/s^2 phases, and its integral is the velocity.
+    acc, vel, t = d.surface_acceleration_x, d.surface_velocity_x, d.time
+    assert set(np.round(acc.unique(), 9)) <= {0.0, 5.0, -5.0}
+    first = acc[acc != 0].iloc[0]  # the speed-up phase points along the translation
+    assert first == pytest.approx(5.0 * np.sign(translation), rel=1e-12)
+    dv = np.diff(vel.to_numpy())
+    mean_acc = np.diff(t.to_numpy()) * 0.5 * (acc.to_numpy()[1:] + acc.to_numpy()[:-1])
+    steady = acc.to_numpy()[1:] == acc.to_numpy()[:-1]  # both ends of a row pair in one phase
+    np.testing.assert_allclose(dv[steady], mean_acc[steady], atol=1e-12)
     ex = balance.com_excursion(r, setup)
     print(f"translation {translation:+.2f} m: CoM excursion {ex}")
     # The CoM held in space (the foot carried under it by the full 6 cm), height kept.

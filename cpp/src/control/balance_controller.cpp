@@ -100,6 +100,21 @@ void BalanceController::reset() {
     times_ = BalanceStageTimes();
 }
 
+std::vector<std::string> BalanceController::signalNames() const {
+    std::vector<std::string> names;
+    for (const char* kind : {"task", "ref", "acc"})
+        for (const char* t : {"com", "swing_foot", "torso"})
+            for (const char* a : {"x", "y", "z"})
+                names.push_back(std::string(kind) + "_" + t + "_" + a);
+    return names;
+}
+
+void BalanceController::signals(Eigen::Ref<Eigen::VectorXd> out) const {
+    out.segment<9>(0) = pos_;
+    out.segment<9>(9) = ref_;
+    out.segment<9>(18) = applied_;
+}
+
 Eigen::Matrix<double, 6, 1> BalanceController::evaluateSurrogate(double X, double Y) const {
     Eigen::Matrix<double, 6, 1> phi;
     phi << 1.0, X, Y, X * X, X * Y, Y * Y;

@@ -111,10 +111,16 @@ ClosedLoopResult ClosedLoopSimulation::run(const Eigen::VectorXd& q0, const Eige
             for (const char* what : {"_force", "_moment", "_cop"})
                 for (const char* a : xyz) cols.push_back(g + what + a);
         }
-        for (const char* what : {"surface_position", "surface_velocity"})
+        for (const char* what : {"surface_position", "surface_velocity", "surface_acceleration"})
             for (const char* a : xyz) cols.push_back(std::string(what) + a);
     }
     for (const char* a : xyz) cols.push_back(std::string("com") + a);
+    // The controller's own signals (e.g. task positions and references).
+    const std::vector<std::string> signalNames =
+        controller_ ? controller_->signalNames() : std::vector<std::string>();
+    for (const auto& nm : signalNames) cols.push_back(nm);
+    const int nsig = static_cast<int>(signalNames.size());
+    Eigen::VectorXd sig = Eigen::VectorXd::Zero(nsig);
     const int ncol = static_cast<int>(cols.size());
 
     const double dt = 1.0 / s.controlRate;
@@ -157,10 +163,16 @@ ClosedLoopResult ClosedLoopSimulation::run(const Eigen::VectorXd& q0, const Eige
             }
             row.segment<3>(c) = contactData_.surface.position.transpose();
             row.segment<3>(c + 3) = contactData_.surface.velocity.transpose();
-            c += 6;
+            row.segment<3>(c + 6) = contactData_.surface.acceleration.transpose();
+            c += 9;
         }
         computeCenterOfMass(m, data_, false);
         row.segment<3>(c) = data_.com.transpose();
+        c += 3;
+        if (nsig > 0) {
+            controller_->signals(sig);
+            row.segment(c, nsig) = sig.transpose();
+        }
         ++nrec;
     };
     auto finish = [&](SimulationStatus st, std::string msg, double t) {

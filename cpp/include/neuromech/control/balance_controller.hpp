@@ -104,6 +104,10 @@ class BalanceController : public Controller {
     std::string name() const override { return "balance"; }
     void initialize(const Model& model) override;
     void compute(const ControllerInput& in, ControllerOutput& out) override;
+    /// task_<t>_x..z (positions), ref_<t>_x..z (references) for t = com, swing_foot, torso
+    /// (ground [m]), and acc_<t>_x..z (the applied, delayed task accelerations [m/s^2]).
+    std::vector<std::string> signalNames() const override;
+    void signals(Eigen::Ref<Eigen::VectorXd> out) const override;
 
     /// Changes the priority order (a permutation of 0, 1, 2); allocation-free.
     void setPriorityOrder(const std::vector<int>& order);

@@ -7,6 +7,7 @@
 /// neuromech.Controller go through a pybind11 trampoline.
 #include <Eigen/Core>
 #include <string>
+#include <vector>
 
 #include "neuromech/multibody/kinematics.hpp"
 
@@ -44,6 +45,12 @@ class Controller {
     virtual void initialize(const Model& model) {}
     /// Computes the controls at one tick; must not keep references to `in` past the call.
     virtual void compute(const ControllerInput& in, ControllerOutput& out) = 0;
+    /// Names of the internal signals the controller reports after each compute() (e.g. task
+    /// positions and references); the closed loop records them as columns of these names.
+    virtual std::vector<std::string> signalNames() const { return {}; }
+    /// Writes those signals' values at the last compute() into out [signalNames().size()];
+    /// must not allocate.
+    virtual void signals(Eigen::Ref<Eigen::VectorXd> out) const {}
 };
 
 }  // namespace neuromech
