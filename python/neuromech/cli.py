@@ -34,7 +34,7 @@ def _experiment(args: argparse.Namespace) -> int:
         figures=not args.no_figures,
         progress=say,
     )
-    for name in ("status", "com_displacement", "task_position_rms"):
+    for name in ("status", "com_displacement", "task_position_rms", "paper_comparison"):
         if name in res.tables:
             from .tables import to_markdown
 
@@ -107,6 +107,9 @@ compared with the other trials' mean +- SD. Writes to OUT (Markdown + CSV tables
                        simulated and trials (mean, SD); figure com_displacement.png
   task_position_rms    CoM, swing-foot and torso displacement vs the trial mean (RMS 3-D, m);
                        figures task_displacement_<direction>.png
+  paper_comparison     the paper's headline figures beside ours [mm]: CoM mean distance to the
+                       trial mean (paper: 7 anterior, 13 posterior), swing foot / torso RMS
+                       (paper: within 20)
   joint_angle_rms      joint angles vs the trial mean (RMS, deg)
   surrogate_<dir>      surrogate coefficients, R^2, RMS (+ .json, surrogate_<dir>.png surfaces)
   activations          mean and peak activation of the 8 measured muscles (with muscles;

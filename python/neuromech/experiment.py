@@ -52,6 +52,7 @@ from .surrogate import fit_surrogate, trial_table
 __all__ = [
     "DIRECTIONS",
     "EXPERIMENT_CONFIG",
+    "PAPER_RESULTS",
     "ExperimentResult",
     "displacements",
     "marker_validation",
@@ -73,6 +74,11 @@ EXPERIMENT_CONFIG = balance.BalanceConfig(com_follows_support=True, com_follow_t
 
 #: Task points compared with the trials: name -> (body, station [m]) as the controller's tasks.
 TASK_POINTS = {"swing foot": ("calcn_l", (0.0, 0.0, 0.0)), "torso": ("torso", (0.0, 0.3, 0.0))}
+
+#: The paper's headline result [mm] (Mansouri et al. 2017, abstract and Results): simulated CoM
+#: within 7 mm (anterior) and 13 mm (posterior) average Euclidean distance of the trial mean; the
+#: subtasks (swing foot, torso) within 2 cm RMS.
+PAPER_RESULTS = {"anterior": 7.0, "posterior": 13.0, "subtask RMS": 20.0}
 
 #: Task positions of Table II (the paper's): whole-body CoM, torso and left calcaneus mass centres.
 TABLE_II_POINTS = {"CoM": None, "torso": ("torso", None), "left calcaneus": ("calcn_l", None)}
@@ -442,6 +448,7 @@ def _write_outputs(res: ExperimentResult, model, out: Path, figures: bool, say) 
         # Task positions vs the trial mean: RMS of the 3-D distance [m].
         pos = {}
         ang = {}
+        paper = {}
         for d in dirs:
             t = np.asarray(res.com[d].index, float)
             sim = {"CoM": _xyz(res.com[d])} | res.tasks[d]
@@ -450,6 +457,17 @@ def _write_outputs(res: ExperimentResult, model, out: Path, figures: bool, say) 
                 mean[task] = _mean_frame(res.tasks_trials[d][task], t)
             pt = tables.position_rms_table(sim, {d: mean})
             pos[d] = pt[d]
+            # The paper's headline figures beside ours [mm]: CoM mean Euclidean distance to the
+            # trial mean, subtask RMS.
+            dist = np.linalg.norm(
+                sim["CoM"][["x", "z"]].to_numpy() - mean["CoM"][["x", "z"]].to_numpy(), axis=1
+            )
+            paper[d] = {"CoM mean distance": 1e3 * float(dist.mean())} | {
+                f"{task} RMS": 1e3 * float(pt.loc[task, d]) for task in TASK_POINTS
+            }
+            paper[f"{d} (paper)"] = {"CoM mean distance": PAPER_RESULTS[d]} | {
+                f"{task} RMS": PAPER_RESULTS["subtask RMS"] for task in TASK_POINTS
+            }
             coords = [
                 n for n, rot in zip(model.coordinate_names, model.coordinate_is_rotational) if rot
             ]
@@ -459,6 +477,14 @@ def _write_outputs(res: ExperimentResult, model, out: Path, figures: bool, say) 
         tp.index.name = "task"
         tp.attrs["units"] = "m"
         res.tables["task_position_rms"] = tp
+        pc = pd.DataFrame(paper)
+        pc.index.name = "quantity [mm]"
+        pc.attrs["units"] = "mm"
+        pc.attrs["note"] = (
+            "paper: Mansouri et al. 2017, CoM within 7 mm (anterior) / 13 mm (posterior) of the "
+            "trial mean on average, subtasks within 2 cm RMS (upper bounds)"
+        )
+        res.tables["paper_comparison"] = pc
         ja = pd.DataFrame(ang)
         ja.index.name = "coordinate"
         ja.attrs["units"] = "deg"

@@ -238,3 +238,25 @@ def test_tables_I_and_II_on_the_closed_loop(run) -> None:
     assert list(tab.columns) == [
         f"{d} {c}" for d in ("anterior", "posterior") for c in experiment.VALIDATION_COPIES
     ]
+
+
+def test_paper_comparison_table(run) -> None:
+    """Our headline figures beside the paper's: CoM mean ground-plane distance to the trial mean
+    (here the one comparison trial), subtask RMS = the task table's, in mm."""
+    res, _, _ = run
+    pc = res.tables["paper_comparison"]
+    for d in ("anterior", "posterior"):
+        c, tr = res.com[d], res.com_trials[d][0]
+        t = np.asarray(c.index, float)
+        dx = c.x.to_numpy() - np.interp(t, np.asarray(tr.index, float), tr.x.to_numpy())
+        dz = c.z.to_numpy() - np.interp(t, np.asarray(tr.index, float), tr.z.to_numpy())
+        assert pc.loc["CoM mean distance", d] == pytest.approx(
+            1e3 * np.hypot(dx, dz).mean(), rel=1e-6
+        )
+        for task in experiment.TASK_POINTS:
+            assert pc.loc[f"{task} RMS", d] == pytest.approx(
+                1e3 * res.tables["task_position_rms"].loc[task, d], rel=1e-12
+            )
+            assert pc.loc[f"{task} RMS", f"{d} (paper)"] == 20.0
+    assert pc.loc["CoM mean distance", "anterior (paper)"] == 7.0
+    assert pc.loc["CoM mean distance", "posterior (paper)"] == 13.0
