@@ -312,12 +312,57 @@ def test_overrides_and_bad_input() -> None:
         dm.make_parameters(-1.0, 68.0)
     with pytest.raises(ValueError, match="tendon_slack"):
         dm.make_parameters(1.72, 68.0, tendon_slack="guess")
+    with pytest.raises(ValueError, match="segment_table"):
+        dm.make_parameters(1.72, 68.0, segment_table="winter2009")
+
+
+def test_dumas_segment_table() -> None:
+    """segment_table="dumas2007": the masses are Dumas et al. 2007's male fractions (Table 2,
+    normalised from their sum 100.2% to 100%), the thigh's mass centre and radii of gyration are
+    the table's fractions of the model's hip-knee length."""
+    mass = 75.0
+    p = dm.make_parameters(1.80, mass, segment_table="dumas2007", tendon_slack="delp1990")
+    assert p.segment_table == "dumas2007"
+    assert p.total_mass == pytest.approx(mass, rel=1e-12)
+    f = mass / 100.2
+    assert p.body_mass["pelvis"] == pytest.approx(14.2 * f, rel=1e-12)
+    assert p.body_mass["torso"] == pytest.approx(
+        (33.3 + 6.7 + 2 * (2.4 + 1.7 + 0.6)) * f, rel=1e-12
+    )
+    for s in "rl":
+        assert p.body_mass[f"femur_{s}"] == pytest.approx(12.3 * f, rel=1e-12)
+        assert p.body_mass[f"tibia_{s}"] == pytest.approx(4.8 * f, rel=1e-12)
+        foot = sum(p.body_mass[f"{b}_{s}"] for b in ("talus", "calcn", "toes"))
+        assert foot == pytest.approx(1.2 * f, rel=1e-12)
+    length = p.ref["thigh_length"]
+    np.testing.assert_allclose(
+        p.body_com["femur_r"], np.array([-4.1, -42.9, 3.3]) / 100 * length, rtol=1e-12
+    )
+    np.testing.assert_allclose(
+        p.body_com["femur_l"], np.array([-4.1, -42.9, -3.3]) / 100 * length, rtol=1e-12
+    )
+    # Subject inertia: m (r L_subject)^2 about the segment axes (x: 29%, y: 15%, z: 30%).
+    ls = length * p.scale["femur_r"][1]
+    m = p.body_mass["femur_r"]
+    np.testing.assert_allclose(
+        p.inertia("femur_r"), m * (np.array([0.29, 0.15, 0.30]) * ls) ** 2, rtol=1e-12
+    )
+    female = dm.make_parameters(
+        1.80, mass, segment_table="dumas2007_female", tendon_slack="delp1990"
+    )
+    assert female.body_mass["femur_r"] == pytest.approx(14.6 / 100.0 * mass, rel=1e-12)
+    assert female.total_mass == pytest.approx(mass, rel=1e-12)
+    # The geometry does not depend on the table.
+    d = dm.make_parameters(1.80, mass, segment_table="deleva1996", tendon_slack="delp1990")
+    assert d.ref["knee"] == pytest.approx(p.ref["knee"]) and d.ref["hip_r"] == pytest.approx(
+        p.ref["hip_r"]
+    )
 
 
 # ---------------------------------------------------------------------------------------------
 # Plausibility against gait2392.
 
-SEGMENTS = {
+SEGMENT_BODIES = {
     "pelvis": ["pelvis"],
     "torso": ["torso"],
     "thigh": ["femur_r"],
@@ -376,14 +421,26 @@ def plausibility(opensim_data: Path, tmp_path_factory: pytest.TempPathFactory) -
     ref = nm.load_model(opensim_data / GAIT2392)
     ours = dm.build_model(GAIT2392_HEIGHT, ref.total_mass)
     lines = [f"# Default model vs gait2392 at {GAIT2392_HEIGHT} m, {ref.total_mass:.4g} kg", ""]
-    # Segment masses.
-    lines += ["| segment | gait2392 [kg] | default [kg] | difference |", "|---|---|---|---|"]
-    seg = {}
-    for s, bodies in SEGMENTS.items():
+    # Segment masses: the default table and the others (only the masses, mass centres and inertias
+    # depend on the table; the paths, hence moment arms and isometric moments, do not).
+    others = [t for t in dm.SEGMENT_TABLES if t != dm.DEFAULT_SEGMENT_TABLE]
+    models = {dm.DEFAULT_SEGMENT_TABLE: ours}
+    models.update(
+        (t, dm.build_model(GAIT2392_HEIGHT, ref.total_mass, segment_table=t)) for t in others
+    )
+    head = " | ".join(f"{t} [kg] | difference" for t in models)
+    lines += [f"| segment | gait2392 [kg] | {head} |", "|---" * (2 + 2 * len(models)) + "|"]
+    seg, seg_all = {}, {t: {} for t in models}
+    for s, bodies in SEGMENT_BODIES.items():
         g = sum(ref.body_mass(b) for b in bodies)
-        d = sum(ours.body_mass(b) for b in bodies)
-        seg[s] = d / g - 1.0
-        lines.append(f"| {s} | {g:.3f} | {d:.3f} | {seg[s]:+.1%} |")
+        cells = []
+        for t, m in models.items():
+            d = sum(m.body_mass(b) for b in bodies)
+            seg_all[t][s] = d / g - 1.0
+            cells.append(f"{d:.3f} | {seg_all[t][s]:+.1%}")
+        seg[s] = seg_all[dm.DEFAULT_SEGMENT_TABLE][s]
+        lines.append(f"| {s} | {g:.3f} | {' | '.join(cells)} |")
+    lines.append(f"(default segment table: {dm.DEFAULT_SEGMENT_TABLE})")
     # Moment arms about the main coordinate.
     main = {
         r["muscle"]: r["main_coordinate"] for r in dm.parameters.read_table("muscles_delp1990.csv")
@@ -447,6 +504,7 @@ def plausibility(opensim_data: Path, tmp_path_factory: pytest.TempPathFactory) -
         "ref": ref,
         "ours": ours,
         "segments": seg,
+        "segments_by_table": seg_all,
         "arms": arms,
         "iso": iso,
         "n_ok": n_ok,
@@ -459,12 +517,20 @@ def test_plausibility_total_and_segment_masses(plausibility) -> None:
     assert plausibility["ours"].total_mass == pytest.approx(
         plausibility["ref"].total_mass, rel=1e-12
     )
-    seg = plausibility["segments"]
-    # de Leva 1996 against gait2392's distribution (measured): torso within 10%; pelvis, thigh,
-    # shank and foot are not (pelvis -29%, thigh +14%, shank -12%, foot -34%: see the README).
-    assert abs(seg["torso"]) <= 0.10
-    for s in ("pelvis", "thigh", "shank", "foot"):
-        assert abs(seg[s]) <= 0.40, s
+    by_table = plausibility["segments_by_table"]
+    for table, (n_min, within) in MIN_SEGMENTS_WITHIN_10.items():
+        seg = by_table[table]
+        assert sum(abs(v) <= 0.10 for v in seg.values()) >= n_min, table
+        for s in within:
+            assert abs(seg[s]) <= 0.10, (table, s)
+        assert all(abs(v) <= 0.55 for v in seg.values()), table
+    # Dumas et al. 2007 (males) is closer to gait2392 than de Leva 1996 on every segment but the
+    # foot (measured, 1.80 m / 75.16 kg: Dumas pelvis -9.6%, torso +8.2%, thigh -0.8%, shank -2.9%,
+    # foot -42.5%; de Leva -28.7%, +7.8%, +14.4%, -12.2%, -34.3%). No cited table reaches
+    # gait2392's foot (2.1% of body mass; Dumas 1.2%, de Leva 1.37%).
+    dumas, deleva = by_table["dumas2007"], by_table["deleva1996"]
+    for s in ("pelvis", "thigh", "shank"):
+        assert abs(dumas[s]) < abs(deleva[s]), s
 
 
 def test_plausibility_moment_arms(plausibility) -> None:
@@ -485,6 +551,12 @@ def test_plausibility_isometric_moments(plausibility) -> None:
 
 # Figures measured when the model was built (README, "The default model"); lower bounds so that a
 # change that makes the model less like gait2392 fails here.
+#: Per segment table: (segments within 10% of gait2392, the segments that must be among them).
+MIN_SEGMENTS_WITHIN_10 = {
+    "dumas2007": (4, ("pelvis", "torso", "thigh", "shank")),
+    "deleva1996": (1, ("torso",)),
+    "dumas2007_female": (3, ("pelvis", "torso", "shank")),
+}
 MIN_ARMS_WITHIN_30 = 66
 MIN_ARMS_SAME_SIGN = 88
 MIN_ISOMETRIC_WITHIN_30 = 12

@@ -33,7 +33,13 @@ from .osim_writer import (
     patella_location,
     standing_pelvis_height,
 )
-from .parameters import BODIES, DefaultModelParameters, data_dir, default_parameters
+from .parameters import (
+    BODIES,
+    SEGMENT_TABLES,
+    DefaultModelParameters,
+    data_dir,
+    default_parameters,
+)
 from .variations import (
     VARIATIONS,
     redistribute_right_to_left,
@@ -44,6 +50,9 @@ from .variations import (
     vary_pelvis_width,
     vary_thigh_shank,
 )
+
+#: The segment table of the default model (``SEGMENT_TABLES``).
+DEFAULT_SEGMENT_TABLE = "deleva1996"
 
 #: Coordinates locked for the 19-DoF (balance) configuration.
 LOCK_19DOF = ["hip_rotation_r", "hip_rotation_l", "mtp_angle_r", "mtp_angle_l"]
@@ -56,6 +65,7 @@ def make_parameters(
     foot_length: float | None = None,
     overrides: Mapping[str, Any] | None = None,
     tendon_slack: str = "mid_range",
+    segment_table: str = DEFAULT_SEGMENT_TABLE,
 ) -> DefaultModelParameters:
     """The parameters of a default model scaled to a subject.
 
@@ -74,11 +84,14 @@ def make_parameters(
             (the rationale of Manal & Buchanan 2004, J Appl Biomech 20:195: tendon slack lengths
             belong to a path geometry, and Delp's belong to Delp's). ``"delp1990"``: Delp et al.
             1990's published values scaled with stature.
+        segment_table: the segment inertia parameters (masses, mass centres, radii of gyration):
+            ``"dumas2007"`` (Dumas, Cheze & Verriest 2007, males), ``"dumas2007_female"`` (their
+            females) or ``"deleva1996"`` (de Leva 1996, males); see ``SEGMENT_TABLES``.
 
     Raises:
         ValueError: bad sizes, unknown bodies, muscles, override keys or variations.
     """
-    p = default_parameters(height, mass, foot_length)
+    p = default_parameters(height, mass, foot_length, segment_table)
     overrides = dict(overrides or {})
     known = {"body_mass", "body_inertia", "body_scale", "muscles", "variations"}
     bad = set(overrides) - known
@@ -168,6 +181,7 @@ def write_model(
     foot_length: float | None = None,
     overrides: Mapping[str, Any] | None = None,
     tendon_slack: str = "mid_range",
+    segment_table: str = DEFAULT_SEGMENT_TABLE,
 ) -> Path:
     """Writes the default model as an OpenSim 4.x ``.osim`` file (format 40600); returns the path.
 
@@ -178,7 +192,12 @@ def write_model(
         height
         if isinstance(height, DefaultModelParameters)
         else make_parameters(
-            height, mass, foot_length=foot_length, overrides=overrides, tendon_slack=tendon_slack
+            height,
+            mass,
+            foot_length=foot_length,
+            overrides=overrides,
+            tendon_slack=tendon_slack,
+            segment_table=segment_table,
         )
     )
     path = Path(path)
@@ -193,6 +212,7 @@ def build_model(
     foot_length: float | None = None,
     overrides: Mapping[str, Any] | None = None,
     tendon_slack: str = "mid_range",
+    segment_table: str = DEFAULT_SEGMENT_TABLE,
     lock: Sequence[str] = (),
 ):
     """Builds the default model for a subject and loads it with neuromech's ``.osim`` reader.
@@ -209,13 +229,17 @@ def build_model(
             mass,
             foot_length=foot_length,
             overrides=overrides,
+            tendon_slack=tendon_slack,
+            segment_table=segment_table,
         )
         return load_model(path, lock=lock)
 
 
 __all__ = [
     "BODIES",
+    "DEFAULT_SEGMENT_TABLE",
     "LOCK_19DOF",
+    "SEGMENT_TABLES",
     "VARIATIONS",
     "DefaultModelParameters",
     "build_model",

@@ -458,9 +458,14 @@ def _contact(p: DefaultModelParameters) -> tuple[str, str]:
 def osim_text(p: DefaultModelParameters, name: str = "neuromech_default") -> str:
     """The model as an OpenSim 4.x document (format 40600)."""
     geom, contact_forces = _contact(p)
+    table = {
+        "deleva1996": "de Leva 1996",
+        "dumas2007": "Dumas et al. 2007 males",
+        "dumas2007_female": "Dumas et al. 2007 females",
+    }.get(p.segment_table, p.segment_table)
     note = (
         f"neuromech default model for stature {p.height:g} m, mass {p.mass:g} kg; built from "
-        "data/default_model (de Leva 1996, Delp et al. 1990, Winter 2009, Bell et al. 1990, Inman 1976)"
+        f"data/default_model ({table}, Delp et al. 1990, Winter 2009, Bell et al. 1990, Inman 1976)"
     )
     return (
         '<?xml version="1.0" encoding="UTF-8" ?>\n<OpenSimDocument Version="40600">\n'

@@ -1,7 +1,8 @@
 """Parameters of the default model: segment masses, mass centres, inertias and geometry scales.
 
 Everything is computed from the cited tables in ``data/default_model`` (see the header of each CSV):
-segment inertia parameters of de Leva 1996 (J Biomech 29:1223, Table 4, males), whole-body ratios of
+segment inertia parameters of de Leva 1996 (J Biomech 29:1223, Table 4, males) or of Dumas, Cheze &
+Verriest 2007 (J Biomech 40:543, Table 2, males and females), whole-body ratios of
 Winter 2009, the hip joint centre of Bell et al. 1990, the ankle and subtalar axes of Inman 1976, the
 MTP axis of Isman & Inman 1969, and the project's own anatomical construction where a CSV says so.
 
@@ -62,6 +63,11 @@ def _dimensions() -> dict[str, float]:
     return {r["name"]: float(r["value"]) for r in read_table("dimensions.csv")}
 
 
+#: Segment inertia tables of ``make_parameters(segment_table=...)``: de Leva 1996 (males) and
+#: Dumas, Cheze & Verriest 2007 (males, females).
+SEGMENT_TABLES = ("deleva1996", "dumas2007", "dumas2007_female")
+
+
 def _segments() -> dict[str, dict[str, float]]:
     out = {}
     for r in read_table("segments_deleva1996.csv"):
@@ -70,6 +76,16 @@ def _segments() -> dict[str, dict[str, float]]:
             for k in ("length_mm", "mass_pct", "com_pct", "r_sag_pct", "r_trans_pct", "r_long_pct")
         }
     return out
+
+
+def _dumas_segments(sex: str) -> dict[str, dict[str, float]]:
+    keys = ("length_mm", "mass_pct", "com_x_pct", "com_y_pct", "com_z_pct")
+    keys += ("r_xx_pct", "r_yy_pct", "r_zz_pct")
+    return {
+        r["segment"]: {k: float(r[k]) for k in keys}
+        for r in read_table("segments_dumas2007.csv")
+        if r["sex"] == sex
+    }
 
 
 @dataclass
@@ -88,6 +104,8 @@ class DefaultModelParameters:
         patella_radius, patella_angle0, patella_rate: the patella's path about the knee axis in the
             femur frame (reference radius [m], angle at full extension [rad], d(angle)/d(knee_angle)).
         muscle_overrides: muscle name -> {OpenSim property: value} applied when writing.
+        segment_table: the segment inertia table the masses, mass centres and inertias came from
+            (``SEGMENT_TABLES``).
     """
 
     height: float
@@ -101,6 +119,7 @@ class DefaultModelParameters:
     patella_angle0: float = math.radians(25.0)
     patella_rate: float = 0.7
     muscle_overrides: dict[str, dict[str, float]] = field(default_factory=dict)
+    segment_table: str = "deleva1996"
 
     def copy(self) -> DefaultModelParameters:
         """A deep copy (the variation functions return modified copies)."""
@@ -132,11 +151,14 @@ def _moments_from_radii(m: float, length: float, r_sag: float, r_trans: float, r
     return 0.5 * np.array([iyy + izz - ixx, ixx + izz - iyy, ixx + iyy - izz])
 
 
-def _reference() -> tuple[
-    dict[str, object], dict[str, float], dict[str, np.ndarray], dict[str, np.ndarray]
-]:
+def _reference(
+    segment_table: str = "deleva1996",
+) -> tuple[dict[str, object], dict[str, float], dict[str, np.ndarray], dict[str, np.ndarray]]:
     """Reference-subject geometry, body masses (fractions of body mass), mass centres and second
-    moments per unit body mass."""
+    moments per unit body mass. The geometry (joint centres, lengths) is the same for every
+    segment table; the table sets the masses, mass centres and inertias."""
+    if segment_table not in SEGMENT_TABLES:
+        raise ValueError(f"segment_table must be one of {SEGMENT_TABLES}; got {segment_table!r}")
     dim = _dimensions()
     seg = _segments()
     H = dim["reference_stature"]
@@ -271,6 +293,21 @@ def _reference() -> tuple[
     c_f = np.array(
         [g["com_pct"] / 100 * foot_len, dim["foot_com_height"] * ankle_h, 0.0]
     )  # calcn frame
+
+    if segment_table.startswith("dumas2007"):
+        geom = {
+            "stature": H,
+            "ankle_height": ankle_h,
+            "lumbar": lumbar,
+            "sjc": (x_axis, sjc_y, sjc_z),
+            "thigh": thigh,
+            "shank": shank,
+            "ankle_c": ankle_c,
+            "mtp_c": mtp_c,
+        }
+        sex = "female" if segment_table.endswith("female") else "male"
+        frac, com, S, m_f, c_f, s_f, parts_names = _dumas_inertials(geom, sex)
+        ref["torso_parts"] = parts_names
     m_ta, m_to = dim["talus_mass_fraction"] * m_f, dim["toes_mass_fraction"] * m_f
     m_c = m_f - m_ta - m_to
     toe_len = foot_len - mtp_c[0]
@@ -299,20 +336,105 @@ def _reference() -> tuple[
     return ref, fr, cm, sm
 
 
+def _dumas_inertials(geom: dict, sex: str):
+    """Masses (fractions of body mass), mass centres and per-axis second moments of the pelvis,
+    torso, femur and tibia, and the whole foot (fraction, mass centre in the calcn frame, second
+    moments), from Dumas, Cheze & Verriest 2007 (J Biomech 40:543, Table 2).
+
+    Segment lengths: the thigh and leg are the model's own joint-centre distances, the foot the
+    ankle-centre to MTP-centre distance; the trunk segments (pelvis LJC-HJC, torso CJC-LJC, head
+    CJC-vertex) and the arms are Dumas's mean lengths scaled so that head + torso + pelvis + thigh
+    + leg + ankle height equal the stature (construction, as for de Leva). Construction: the
+    segment axes are the model's body axes (x anterior, y up, z right), the trunk segments' origins
+    (LJC, CJC) lie on the vertical through the hip joint centres, the pelvis, torso and head
+    mass centres are put in the mid-sagittal plane (z = 0), the arms hang from the model's
+    shoulder centres, and only the principal (diagonal) radii of gyration are used (the products
+    of inertia of the table are not).
+    """
+    seg = _dumas_segments(sex)
+    total = sum(
+        seg[s]["mass_pct"] * (1 if s in ("head_neck", "torso", "pelvis") else 2) for s in seg
+    )
+
+    def pct(s: str) -> float:  # normalised so that the fractions sum to 1
+        return seg[s]["mass_pct"] / total
+
+    def c(s: str, length: float, side: float = 1.0) -> np.ndarray:
+        g = seg[s]
+        return np.array([g["com_x_pct"], g["com_y_pct"], side * g["com_z_pct"]]) / 100 * length
+
+    def moments(s: str, m: float, length: float) -> np.ndarray:
+        g = seg[s]
+        ixx, iyy, izz = (
+            m * (g[k] / 100 * length) ** 2 for k in ("r_xx_pct", "r_yy_pct", "r_zz_pct")
+        )
+        return 0.5 * np.array([iyy + izz - ixx, ixx + izz - iyy, ixx + iyy - izz])
+
+    stack = sum(seg[s]["length_mm"] for s in ("head_neck", "torso", "pelvis", "thigh", "leg"))
+    k = (geom["stature"] - geom["ankle_height"]) / (stack / 1000.0)
+
+    def L(s: str) -> float:
+        return seg[s]["length_mm"] / 1000.0 * k
+
+    frac: dict[str, float] = {}
+    com: dict[str, np.ndarray] = {}
+    S: dict[str, np.ndarray] = {}
+    # Pelvis (pelvis frame, origin at the hip joint centres): origin LJC at the pelvis length above.
+    ljc = np.array([0.0, L("pelvis"), 0.0])
+    frac["pelvis"] = pct("pelvis")
+    com["pelvis"] = ljc + c("pelvis", L("pelvis")) * np.array([1.0, 1.0, 0.0])
+    S["pelvis"] = moments("pelvis", pct("pelvis"), L("pelvis"))
+    # Torso = torso + head and neck + both arms (torso frame, origin at the model's lumbar joint).
+    cjc = ljc + np.array([0.0, L("torso"), 0.0]) - geom["lumbar"]
+    mid = np.array([1.0, 1.0, 0.0])
+    parts = [
+        ("torso", cjc + c("torso", L("torso")) * mid, L("torso")),
+        ("head_neck", cjc + c("head_neck", L("head_neck")) * mid, L("head_neck")),
+    ]
+    x_axis, sjc_y, sjc_z = geom["sjc"]
+    for side in (1.0, -1.0):
+        o = np.array([x_axis, sjc_y, side * sjc_z])
+        for s in ("arm", "forearm", "hand"):
+            parts.append((s, o + c(s, L(s), side), L(s)))
+            o = o - np.array([0.0, L(s), 0.0])
+    m_t = sum(pct(s) for s, _, _ in parts)
+    c_t = sum(pct(s) * cc for s, cc, _ in parts) / m_t
+    s_t = np.zeros(3)
+    for s, cc, ln in parts:
+        s_t += moments(s, pct(s), ln) + pct(s) * (cc - c_t) ** 2
+    frac["torso"], com["torso"], S["torso"] = m_t, c_t, s_t
+    # Thigh and leg (right side; the left is mirrored by the caller).
+    for body, s, ln in (("femur", "thigh", geom["thigh"]), ("tibia", "leg", geom["shank"])):
+        frac[body] = pct(s)
+        com[body] = c(s, ln)
+        S[body] = moments(s, pct(s), ln)
+    # Foot (calcn frame): origin at the ankle centre, length to the MTP centre.
+    lf = float(np.linalg.norm(geom["mtp_c"] - geom["ankle_c"]))
+    m_f = pct("foot")
+    c_f = geom["ankle_c"] + c("foot", lf)
+    s_f = moments("foot", m_f, lf)
+    return frac, com, S, m_f, c_f, s_f, [s for s, _, _ in parts]
+
+
 def default_parameters(
-    height: float, mass: float, foot_length: float | None = None
+    height: float,
+    mass: float,
+    foot_length: float | None = None,
+    segment_table: str = "deleva1996",
 ) -> DefaultModelParameters:
     """The default model's parameters for a subject of given stature [m] and mass [kg].
 
-    Masses scale with body mass (de Leva's fractions), lengths with stature (the foot's length with
-    ``foot_length`` when given, its height and width with stature), inertias as mass x length^2.
+    Masses scale with body mass (the fractions of ``segment_table``: ``"deleva1996"``, de Leva 1996
+    males; ``"dumas2007"`` / ``"dumas2007_female"``, Dumas et al. 2007 males / females), lengths with
+    stature (the foot's length with ``foot_length`` when given, its height and width with stature),
+    inertias as mass x length^2.
 
     Raises:
-        ValueError: a non-positive height, mass or foot length.
+        ValueError: a non-positive height, mass or foot length, or an unknown segment table.
     """
     if not (height > 0 and mass > 0):
         raise ValueError(f"height and mass must be positive; got {height} m, {mass} kg")
-    ref, frac, com, s_unit = _reference()
+    ref, frac, com, s_unit = _reference(segment_table)
     s = height / float(ref["stature"])
     fl = float(ref["foot_length"]) * s if foot_length is None else float(foot_length)
     if not fl > 0:
@@ -339,4 +461,5 @@ def default_parameters(
         body_second_moments=sm,
         scale=scale,
         ref=ref,
+        segment_table=segment_table,
     )
