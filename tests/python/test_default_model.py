@@ -51,6 +51,15 @@ def subject(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, nm.Model]:
     return path, nm.load_model(path)
 
 
+@pytest.fixture(scope="module")
+def fourbar_subject(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, nm.Model]:
+    """The same subject with the four-bar knee (tibia translation splines in the knee joint)."""
+    path = dm.write_model(
+        tmp_path_factory.mktemp("default_model") / "fourbar.osim", 1.72, 68.0, knee="fourbar"
+    )
+    return path, nm.load_model(path)
+
+
 # ---------------------------------------------------------------------------------------------
 # Structure.
 
@@ -90,9 +99,10 @@ def test_contact_spheres_and_sole_touch_the_floor(subject) -> None:
 # OpenSim on the exported file.
 
 
-def test_opensim_equality_multibody(subject) -> None:
+@pytest.mark.parametrize("variant", ["subject", "fourbar_subject"])
+def test_opensim_equality_multibody(variant: str, request: pytest.FixtureRequest) -> None:
     _opensim_or_skip()
-    path, model = subject
+    path, model = request.getfixturevalue(variant)
     q, u, udot = _sample(model, "default model", NPOSE)
     ours = _neuromech(model, q, u, udot)
     ref = run_oracle(
@@ -120,9 +130,10 @@ def test_opensim_equality_multibody(subject) -> None:
     assert err_tau <= 1e-10
 
 
-def test_opensim_equality_paths(subject) -> None:
+@pytest.mark.parametrize("variant", ["subject", "fourbar_subject"])
+def test_opensim_equality_paths(variant: str, request: pytest.FixtureRequest) -> None:
     _opensim_or_skip()
-    path, model = subject
+    path, model = request.getfixturevalue(variant)
     paths = _core.PathSet(model)
     q, u, _ = _sample(model, "default model paths", NPOSE)
     length = np.array([paths.lengths(model, qq) for qq in q])
@@ -141,6 +152,43 @@ def test_opensim_equality_paths(subject) -> None:
         f"default model paths vs OpenSim: length {e_l:.1e} m, speed {e_s:.1e} m/s, moment arm {e_r:.1e} m"
     )
     assert e_l < LENGTH_TOL and e_s < LENGTH_TOL and e_r < MOMENT_ARM_TOL
+
+
+def test_fourbar_knee_keeps_the_cruciate_lengths(fourbar_subject) -> None:
+    """Four-bar knee: over the knee's range the distance between each cruciate ligament's femoral
+    and tibial attachment, from the loaded model's body transforms (the exported translation
+    splines), stays at its length at full extension (the linkage's constraint; spline error
+    < 1 um); the tibia translates (the femoral roll-back), and not at full extension."""
+    _, model = fourbar_subject
+    p = dm.make_parameters(1.72, 68.0, knee="fourbar", tendon_slack="delp1990")
+    pts = dm.knee.fourbar_points()
+    j = model.coordinate_index("knee_angle_r")
+    q0 = np.array(model.default_q)
+    sc = p.scale["femur_r"]
+    knee = p.ref["knee"] * sc
+
+    def lengths(angle: float) -> tuple[np.ndarray, np.ndarray]:
+        q = q0.copy()
+        q[j] = angle
+        X = np.linalg.inv(model.body_transform(q, "femur_r")) @ model.body_transform(q, "tibia_r")
+        out = []
+        for lig in ("acl", "pcl"):
+            a_t = np.r_[pts[f"{lig}_tibia"] * sc[:2], 0.0]
+            a_f = np.r_[pts[f"{lig}_femur"] * sc[:2], 0.0] + knee
+            out.append(np.linalg.norm(X[:3, :3] @ a_t + X[:3, 3] - a_f))
+        return np.array(out), X[:3, 3] - knee
+
+    L0, t0 = lengths(0.0)
+    np.testing.assert_allclose(t0, 0.0, atol=1e-15)
+    rng = np.random.default_rng(4)
+    lo, hi = model.range_min[j], model.range_max[j]
+    for angle in rng.uniform(lo, hi, 12):
+        L, _ = lengths(angle)
+        np.testing.assert_allclose(L, L0, atol=1e-6)
+    _, t90 = lengths(np.radians(-90.0))
+    assert np.linalg.norm(t90) > 5e-3
+    with pytest.raises(ValueError, match="knee"):
+        dm.make_parameters(1.72, 68.0, knee="ball")
 
 
 # ---------------------------------------------------------------------------------------------
@@ -416,6 +464,44 @@ def _common_grid(a, b, coord: str, n: int) -> np.ndarray:
     return np.linspace(lo, hi, n)
 
 
+def _path_plausibility(ref, ours, main: dict[str, str]) -> dict[str, tuple]:
+    """Per muscle: (max |r_ours - r_gait2392| / peak |r_gait2392|, same sign where |r| > 10% of the
+    peak, coordinate, gait2392 mean, our mean) of the moment arm about its main coordinate over the
+    common range."""
+    pr, pd = _core.PathSet(ref), _core.PathSet(ours)
+    out = {}
+    for m, c in main.items():
+        for side in "rl":
+            name = f"{m}_{side}"
+            coord = c if c.startswith("lumbar") else f"{c}_{side}"
+            grid = _common_grid(ref, ours, coord, 15)
+            rg = _moment_arm_curve(
+                ref, pr, list(pr.names).index(name), ref.coordinate_index(coord), grid
+            )
+            rd = _moment_arm_curve(
+                ours, pd, list(pd.names).index(name), ours.coordinate_index(coord), grid
+            )
+            peak = np.abs(rg).max()
+            err = float(np.abs(rd - rg).max() / peak)
+            big = np.abs(rg) > 0.1 * peak
+            same = bool(np.all(np.sign(rd[big]) == np.sign(rg[big])))
+            out[name] = (err, same, coord, rg.mean(), rd.mean())
+    return out
+
+
+def _isometric_plausibility(ref, ours) -> dict[tuple[str, str], tuple[float, float, float]]:
+    """Per (coordinate, direction): (relative difference, gait2392 peak, our peak) of the maximal
+    isometric moment over the common range."""
+    out = {}
+    for c in ISOMETRIC_DOFS:
+        grid = _common_grid(ref, ours, c, 9)
+        pg, ng = _isometric(ref, ref.coordinate_index(c), grid)
+        p_d, n_d = _isometric(ours, ours.coordinate_index(c), grid)
+        for sign, g, d in (("+", pg.max(), p_d.max()), ("-", -ng.min(), -n_d.min())):
+            out[(c, sign)] = (d / g - 1.0, g, d)
+    return out
+
+
 @pytest.fixture(scope="module")
 def plausibility(opensim_data: Path, tmp_path_factory: pytest.TempPathFactory) -> dict:
     ref = nm.load_model(opensim_data / GAIT2392)
@@ -445,54 +531,47 @@ def plausibility(opensim_data: Path, tmp_path_factory: pytest.TempPathFactory) -
     main = {
         r["muscle"]: r["main_coordinate"] for r in dm.parameters.read_table("muscles_delp1990.csv")
     }
-    pr, pd = _core.PathSet(ref), _core.PathSet(ours)
+    fourbar = dm.build_model(GAIT2392_HEIGHT, ref.total_mass, knee="fourbar")
+    arms, iso = _path_plausibility(ref, ours, main), _isometric_plausibility(ref, ours)
+    arms4, iso4 = _path_plausibility(ref, fourbar, main), _isometric_plausibility(ref, fourbar)
     lines += [
         "",
-        "| muscle | coordinate | gait2392 mean [cm] | default mean [cm] | max error / peak | same sign | within 30% |",
+        "| muscle | coordinate | gait2392 mean [cm] | default mean [cm] | max error / peak | same sign "
+        "| within 30% | four-bar knee: max error / peak | within 30% |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for name, (err, same, coord, mg, md) in arms.items():
+        err4, same4 = arms4[name][:2]
+        lines.append(
+            f"| {name} | {coord} | {100 * mg:+.2f} | {100 * md:+.2f} | {err:.2f} | "
+            f"{'yes' if same else 'NO'} | {'yes' if err <= 0.3 and same else 'no'} | {err4:.2f} | "
+            f"{'yes' if err4 <= 0.3 and same4 else 'no'} |"
+        )
+    lines += [
+        "",
+        "| coordinate | direction | gait2392 peak [N m] | default peak [N m] | difference "
+        "| four-bar knee peak [N m] | difference |",
         "|---|---|---|---|---|---|---|",
     ]
-    arms = {}
-    for m, c in main.items():
-        for side in "rl":
-            name = f"{m}_{side}"
-            coord = c if c.startswith("lumbar") else f"{c}_{side}"
-            grid = _common_grid(ref, ours, coord, 15)
-            rg = _moment_arm_curve(
-                ref, pr, list(pr.names).index(name), ref.coordinate_index(coord), grid
-            )
-            rd = _moment_arm_curve(
-                ours, pd, list(pd.names).index(name), ours.coordinate_index(coord), grid
-            )
-            peak = np.abs(rg).max()
-            err = float(np.abs(rd - rg).max() / peak)
-            big = np.abs(rg) > 0.1 * peak
-            same = bool(np.all(np.sign(rd[big]) == np.sign(rg[big])))
-            arms[name] = (err, same)
-            lines.append(
-                f"| {name} | {coord} | {100 * rg.mean():+.2f} | {100 * rd.mean():+.2f} | {err:.2f} | "
-                f"{'yes' if same else 'NO'} | {'yes' if err <= 0.3 and same else 'no'} |"
-            )
-    # Maximal isometric joint moments.
-    lines += [
-        "",
-        "| coordinate | direction | gait2392 peak [N m] | default peak [N m] | difference |",
-        "|---|---|---|---|---|",
-    ]
-    iso = {}
-    for c in ISOMETRIC_DOFS:
-        grid = _common_grid(ref, ours, c, 9)
-        pg, ng = _isometric(ref, ref.coordinate_index(c), grid)
-        p_d, n_d = _isometric(ours, ours.coordinate_index(c), grid)
-        for sign, g, d in (("+", pg.max(), p_d.max()), ("-", -ng.min(), -n_d.min())):
-            iso[(c, sign)] = d / g - 1.0
-            lines.append(f"| {c} | {sign} | {g:.1f} | {d:.1f} | {iso[(c, sign)]:+.0%} |")
-    n_ok = sum(e <= 0.3 and s for e, s in arms.values())
-    n_sign = sum(s for _, s in arms.values())
-    n_iso = sum(abs(v) <= 0.3 for v in iso.values())
+    for (c, sign), (v, g, d) in iso.items():
+        v4, _, d4 = iso4[(c, sign)]
+        lines.append(f"| {c} | {sign} | {g:.1f} | {d:.1f} | {v:+.0%} | {d4:.1f} | {v4:+.0%} |")
+
+    def counts(arms, iso):
+        return (
+            sum(e <= 0.3 and s for e, s, *_ in arms.values()),
+            sum(s for _, s, *_ in arms.values()),
+            sum(abs(v) <= 0.3 for v, *_ in iso.values()),
+        )
+
+    n_ok, n_sign, n_iso = counts(arms, iso)
+    n_ok4, n_sign4, n_iso4 = counts(arms4, iso4)
     lines += [
         "",
         f"moment arms within 30% and same sign: {n_ok}/{len(arms)}; same sign: {n_sign}/{len(arms)}; "
         f"isometric moments within 30%: {n_iso}/{len(iso)}",
+        f"four-bar knee: moment arms within 30% and same sign: {n_ok4}/{len(arms)}; same sign: "
+        f"{n_sign4}/{len(arms)}; isometric moments within 30%: {n_iso4}/{len(iso)}",
     ]
     text = "\n".join(lines) + "\n"
     out = tmp_path_factory.mktemp("plausibility") / "default_model_vs_gait2392.md"
@@ -505,11 +584,12 @@ def plausibility(opensim_data: Path, tmp_path_factory: pytest.TempPathFactory) -
         "ours": ours,
         "segments": seg,
         "segments_by_table": seg_all,
-        "arms": arms,
-        "iso": iso,
+        "arms": {n: v[:2] for n, v in arms.items()},
+        "iso": {k: v[0] for k, v in iso.items()},
         "n_ok": n_ok,
         "n_sign": n_sign,
         "n_iso": n_iso,
+        "fourbar": {"n_ok": n_ok4, "n_sign": n_sign4, "n_iso": n_iso4},
     }
 
 
@@ -543,6 +623,18 @@ def test_plausibility_moment_arms(plausibility) -> None:
     assert plausibility["n_sign"] >= MIN_ARMS_SAME_SIGN
 
 
+def test_plausibility_fourbar_knee(plausibility) -> None:
+    """The four-bar knee (measured at 1.80 m): fewer knee moment arms like gait2392's than the hinge
+    (semimem 0.18 -> 0.51 of the peak, biceps femoris 0.70 -> 1.1; the quadriceps follow the femur's
+    patella path and do not change). Its instantaneous flexion centre moves 10 mm posterior and 9 mm
+    proximal by 90 deg of flexion, gait2392's 5 mm posterior and 6 mm distal; so the four-bar is not
+    the default. Lower bounds as for the hinge."""
+    f = plausibility["fourbar"]
+    assert f["n_ok"] >= MIN_FOURBAR_ARMS_WITHIN_30
+    assert f["n_sign"] >= MIN_ARMS_SAME_SIGN
+    assert f["n_iso"] >= MIN_FOURBAR_ISOMETRIC_WITHIN_30
+
+
 def test_plausibility_isometric_moments(plausibility) -> None:
     assert plausibility["n_iso"] >= MIN_ISOMETRIC_WITHIN_30
     for v in plausibility["iso"].values():
@@ -560,6 +652,8 @@ MIN_SEGMENTS_WITHIN_10 = {
 MIN_ARMS_WITHIN_30 = 66
 MIN_ARMS_SAME_SIGN = 88
 MIN_ISOMETRIC_WITHIN_30 = 12
+MIN_FOURBAR_ARMS_WITHIN_30 = 64
+MIN_FOURBAR_ISOMETRIC_WITHIN_30 = 11
 
 
 def test_cli_export_and_model_demo_use_the_default_model(tmp_path: Path) -> None:

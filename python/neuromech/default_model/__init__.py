@@ -26,6 +26,7 @@ from typing import Any
 
 import numpy as np
 
+from .knee import knee_translation
 from .osim_writer import (
     contact_spheres,
     muscle_table,
@@ -35,6 +36,7 @@ from .osim_writer import (
 )
 from .parameters import (
     BODIES,
+    KNEE_MODELS,
     SEGMENT_TABLES,
     DefaultModelParameters,
     data_dir,
@@ -66,6 +68,7 @@ def make_parameters(
     overrides: Mapping[str, Any] | None = None,
     tendon_slack: str = "mid_range",
     segment_table: str = DEFAULT_SEGMENT_TABLE,
+    knee: str = "hinge",
 ) -> DefaultModelParameters:
     """The parameters of a default model scaled to a subject.
 
@@ -87,11 +90,18 @@ def make_parameters(
         segment_table: the segment inertia parameters (masses, mass centres, radii of gyration):
             ``"dumas2007"`` (Dumas, Cheze & Verriest 2007, males), ``"dumas2007_female"`` (their
             females) or ``"deleva1996"`` (de Leva 1996, males); see ``SEGMENT_TABLES``.
+        knee: ``"hinge"`` (default; a fixed flexion axis) or ``"fourbar"``: the tibia also
+            translates in the femur frame as the crossed four-bar linkage of the cruciate ligaments
+            (O'Connor et al. 1989) makes it (``neuromech.default_model.knee``), exported as two
+            SimmSplines of the knee angle in the knee's CustomJoint.
 
     Raises:
         ValueError: bad sizes, unknown bodies, muscles, override keys or variations.
     """
     p = default_parameters(height, mass, foot_length, segment_table)
+    if knee not in KNEE_MODELS:
+        raise ValueError(f"knee must be one of {KNEE_MODELS}; got {knee!r}")
+    p.knee = knee
     overrides = dict(overrides or {})
     known = {"body_mass", "body_inertia", "body_scale", "muscles", "variations"}
     bad = set(overrides) - known
@@ -182,6 +192,7 @@ def write_model(
     overrides: Mapping[str, Any] | None = None,
     tendon_slack: str = "mid_range",
     segment_table: str = DEFAULT_SEGMENT_TABLE,
+    knee: str = "hinge",
 ) -> Path:
     """Writes the default model as an OpenSim 4.x ``.osim`` file (format 40600); returns the path.
 
@@ -198,6 +209,7 @@ def write_model(
             overrides=overrides,
             tendon_slack=tendon_slack,
             segment_table=segment_table,
+            knee=knee,
         )
     )
     path = Path(path)
@@ -213,6 +225,7 @@ def build_model(
     overrides: Mapping[str, Any] | None = None,
     tendon_slack: str = "mid_range",
     segment_table: str = DEFAULT_SEGMENT_TABLE,
+    knee: str = "hinge",
     lock: Sequence[str] = (),
 ):
     """Builds the default model for a subject and loads it with neuromech's ``.osim`` reader.
@@ -231,6 +244,7 @@ def build_model(
             overrides=overrides,
             tendon_slack=tendon_slack,
             segment_table=segment_table,
+            knee=knee,
         )
         return load_model(path, lock=lock)
 
@@ -238,6 +252,7 @@ def build_model(
 __all__ = [
     "BODIES",
     "DEFAULT_SEGMENT_TABLE",
+    "KNEE_MODELS",
     "LOCK_19DOF",
     "SEGMENT_TABLES",
     "VARIATIONS",
@@ -246,6 +261,7 @@ __all__ = [
     "calibrate_tendon_slack",
     "contact_spheres",
     "data_dir",
+    "knee_translation",
     "make_parameters",
     "muscle_table",
     "osim_text",

@@ -14,6 +14,8 @@ from xml.sax.saxutils import escape
 
 import numpy as np
 
+from .knee import KNOTS as KNEE_KNOTS
+from .knee import knee_translation
 from .parameters import BODIES, DefaultModelParameters, read_table
 
 #: Coordinate ranges [deg or m] (construction: typical adult ranges of motion; the lumbar joint stands
@@ -105,8 +107,10 @@ def _coordinate(name: str, default: float = 0.0) -> str:
     )
 
 
-def _axis(name: str, coord: str | None, axis) -> str:
-    fn = (
+def _axis(name: str, coord: str | None, axis, function: str | None = None) -> str:
+    """A TransformAxis: identity of ``coord`` (or ``function``, an OpenSim function element named
+    "function"), or the constant 0 without a coordinate."""
+    fn = function or (
         '<LinearFunction name="function"><coefficients>1 0</coefficients></LinearFunction>'
         if coord
         else '<Constant name="function"><value>0</value></Constant>'
@@ -124,13 +128,22 @@ def _frame(name: str, parent: str, t) -> str:
     )
 
 
-def _custom_joint(name, parent, child, t_parent, t_child, rotations, translations, defaults=None):
-    """rotations/translations: lists of (coordinate or None, axis), three each."""
-    defaults = defaults or {}
-    coords = [c for c, _ in rotations + translations if c]
+def _custom_joint(
+    name, parent, child, t_parent, t_child, rotations, translations, defaults=None, functions=None
+):
+    """rotations/translations: lists of (coordinate or None, axis), three each; ``functions``:
+    {axis name (e.g. "translation1"): OpenSim function element} replacing the identity."""
+    defaults, functions = defaults or {}, functions or {}
+    coords = list(dict.fromkeys(c for c, _ in rotations + translations if c))
     pf = "/ground" if parent == "ground" else f"/bodyset/{parent}"
-    axes = "".join(_axis(f"rotation{i + 1}", c, a) for i, (c, a) in enumerate(rotations))
-    axes += "".join(_axis(f"translation{i + 1}", c, a) for i, (c, a) in enumerate(translations))
+    axes = "".join(
+        _axis(f"rotation{i + 1}", c, a, functions.get(f"rotation{i + 1}"))
+        for i, (c, a) in enumerate(rotations)
+    )
+    axes += "".join(
+        _axis(f"translation{i + 1}", c, a, functions.get(f"translation{i + 1}"))
+        for i, (c, a) in enumerate(translations)
+    )
     return (
         f'<CustomJoint name="{name}"><socket_parent_frame>{parent}_offset</socket_parent_frame>'
         f"<socket_child_frame>{child}_offset</socket_child_frame>"
@@ -162,6 +175,40 @@ def standing_pelvis_height(p: DefaultModelParameters) -> float:
         -r["knee"][1] * p.scale["femur_r"][1]
         - r["ankle"][1] * p.scale["tibia_r"][1]
         + r["ankle_height"] * p.scale["calcn_r"][1]
+    )
+
+
+def _knee_joint(p: DefaultModelParameters, side: str) -> str:
+    """The knee: rotation about the femur's z axis; with ``p.knee == "fourbar"`` plus the four-bar
+    tibia translation in the femur frame (``knee.knee_translation``) as SimmSplines of the knee
+    angle along x and y."""
+    e = np.eye(3)
+    coord = f"knee_angle_{side}"
+    sc = p.scale[f"femur_{side}"]
+    if p.knee == "hinge":
+        return _rotation_joint(
+            f"knee_{side}",
+            f"femur_{side}",
+            f"tibia_{side}",
+            p.ref["knee"] * sc,
+            np.zeros(3),
+            coord,
+            e[2],
+        )
+    t = knee_translation(KNEE_KNOTS, sc[:2])
+    b, c = _complement(e[2])
+    return _custom_joint(
+        f"knee_{side}",
+        f"femur_{side}",
+        f"tibia_{side}",
+        p.ref["knee"] * sc,
+        np.zeros(3),
+        [(coord, e[2]), (None, b), (None, c)],
+        [(coord, e[0]), (coord, e[1]), (None, e[2])],
+        functions={
+            "translation1": _spline(KNEE_KNOTS, t[0], 'name="function"'),
+            "translation2": _spline(KNEE_KNOTS, t[1], 'name="function"'),
+        },
     )
 
 
@@ -198,17 +245,7 @@ def _joints(p: DefaultModelParameters) -> str:
                 [(None, e[0]), (None, e[1]), (None, e[2])],
             )
         )
-        out.append(
-            _rotation_joint(
-                f"knee_{side}",
-                f"femur_{side}",
-                f"tibia_{side}",
-                r["knee"] * s[f"femur_{side}"],
-                np.zeros(3),
-                f"knee_angle_{side}",
-                e[2],
-            )
-        )
+        out.append(_knee_joint(p, side))
         out.append(
             _rotation_joint(
                 f"ankle_{side}",
@@ -310,16 +347,27 @@ def _markers(p: DefaultModelParameters) -> str:
 
 
 def patella_location(p: DefaultModelParameters, side: str, knee_angle: np.ndarray) -> np.ndarray:
-    """The patella point in the tibia frame [m] at knee angles [rad] (rows x, y, z)."""
-    r = p.patella_radius * p.scale[f"femur_{side}"][0]
+    """The patella point in the tibia frame [m] at knee angles [rad] (rows x, y, z): on its path
+    about the knee centre in the femur frame, moved into the tibia frame through the knee's rotation
+    and (four-bar knee) translation."""
+    knee_angle = np.asarray(knee_angle, dtype=float)
+    sc = p.scale[f"femur_{side}"]
+    r = p.patella_radius * sc[0]
     phi = p.patella_angle0 + p.patella_rate * knee_angle
-    x_f, y_f = r * np.cos(phi), r * np.sin(phi)  # femur frame, relative to the knee centre
+    t = (
+        knee_translation(knee_angle, sc[:2])
+        if p.knee == "fourbar"
+        else np.zeros((2, knee_angle.size))
+    )
+    # Femur frame, relative to the knee centre, minus the tibia's translation.
+    x_f, y_f = r * np.cos(phi) - t[0], r * np.sin(phi) - t[1]
     c, s = np.cos(knee_angle), np.sin(knee_angle)
     return np.vstack([c * x_f + s * y_f, -s * x_f + c * y_f, np.zeros_like(knee_angle)])
 
 
-def _spline(x, y) -> str:
-    return f"<SimmSpline><x>{_v(x)}</x><y>{_v(y)}</y></SimmSpline>"
+def _spline(x, y, attrs: str = "") -> str:
+    head = f"<SimmSpline {attrs}>" if attrs else "<SimmSpline>"
+    return f"{head}<x>{_v(x)}</x><y>{_v(y)}</y></SimmSpline>"
 
 
 def _path_points(p: DefaultModelParameters, muscle: str, rows: list[dict], side: str) -> str:

@@ -67,6 +67,9 @@ def _dimensions() -> dict[str, float]:
 #: Dumas, Cheze & Verriest 2007 (males, females).
 SEGMENT_TABLES = ("deleva1996", "dumas2007", "dumas2007_female")
 
+#: Knee models of ``make_parameters(knee=...)``.
+KNEE_MODELS = ("hinge", "fourbar")
+
 
 def _segments() -> dict[str, dict[str, float]]:
     out = {}
@@ -106,6 +109,8 @@ class DefaultModelParameters:
         muscle_overrides: muscle name -> {OpenSim property: value} applied when writing.
         segment_table: the segment inertia table the masses, mass centres and inertias came from
             (``SEGMENT_TABLES``).
+        knee: ``"hinge"`` (rotation about a fixed axis) or ``"fourbar"`` (plus the tibia translation
+            of the cruciate four-bar linkage, ``knee.knee_translation``); see ``KNEE_MODELS``.
     """
 
     height: float
@@ -120,6 +125,7 @@ class DefaultModelParameters:
     patella_rate: float = 0.7
     muscle_overrides: dict[str, dict[str, float]] = field(default_factory=dict)
     segment_table: str = "deleva1996"
+    knee: str = "hinge"
 
     def copy(self) -> DefaultModelParameters:
         """A deep copy (the variation functions return modified copies)."""
