@@ -81,6 +81,27 @@ def test_structure_follows_gait2392(subject, opensim_data: Path) -> None:
     assert sum(f.type == "HuntCrossleyForce" for f in model.spec.forces) == 2
 
 
+def test_built_model_names_its_source_and_equals_the_file(subject) -> None:
+    """build_model reads the document from memory: its source is "<neuromech default model ...>"
+    (not a deleted temporary file), and it is the model load_model reads from write_model's file
+    (same coordinates, masses, mass matrix and markers at seeded random poses)."""
+    path, from_file = subject
+    built = dm.build_model(1.72, 68.0)
+    src = built.spec.source_file
+    assert src == "<neuromech default model 1.72 m, 68 kg; deleva1996 segments, hinge knee>"
+    assert not Path(src).exists() and src in str(built)
+    assert from_file.spec.source_file == str(path)
+    assert list(built.coordinate_names) == list(from_file.coordinate_names)
+    rng = np.random.default_rng(7)
+    lo, hi = np.asarray(built.range_min), np.asarray(built.range_max)
+    for _ in range(3):
+        q = rng.uniform(np.maximum(lo, -1.0), np.minimum(hi, 1.0))
+        np.testing.assert_array_equal(built.mass_matrix(q), from_file.mass_matrix(q))
+        np.testing.assert_array_equal(built.marker_positions(q), from_file.marker_positions(q))
+    locked = dm.build_model(1.72, 68.0, lock=dm.LOCK_19DOF, knee="fourbar")
+    assert locked.nq == 19 and "fourbar knee" in locked.spec.source_file
+
+
 def test_contact_spheres_and_sole_touch_the_floor(subject) -> None:
     """In the default pose (pelvis at the standing height) every sphere touches y = 0."""
     _, model = subject

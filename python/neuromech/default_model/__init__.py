@@ -19,7 +19,6 @@ reader, so export and re-import hold by construction::
 from __future__ import annotations
 
 import os
-import tempfile
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -228,16 +227,19 @@ def build_model(
     knee: str = "hinge",
     lock: Sequence[str] = (),
 ):
-    """Builds the default model for a subject and loads it with neuromech's ``.osim`` reader.
+    """Builds the default model for a subject and reads it with neuromech's ``.osim`` reader from
+    the document text (no file): ``model.spec.source_file`` is ``"<neuromech default model ...>"``
+    (stature, mass, segment table and knee model).
 
     Arguments as :func:`write_model`; ``lock``: coordinates to freeze (e.g. ``LOCK_19DOF``).
-    Returns a :class:`neuromech.Model`.
+    Returns a :class:`neuromech.Model`, the same as ``load_model`` of the file ``write_model`` writes.
     """
-    from ..models import load_model
+    from .._core import Model, read_osim_string
 
-    with tempfile.TemporaryDirectory(prefix="nm_default_model_") as tmp:
-        path = write_model(
-            Path(tmp) / "default_model.osim",
+    p = (
+        height
+        if isinstance(height, DefaultModelParameters)
+        else make_parameters(
             height,
             mass,
             foot_length=foot_length,
@@ -246,7 +248,20 @@ def build_model(
             segment_table=segment_table,
             knee=knee,
         )
-        return load_model(path, lock=lock)
+    )
+    spec = read_osim_string(osim_text(p), source_name(p))
+    if lock:
+        spec = spec.lock_coordinates(list(lock), [])
+    return Model(spec)
+
+
+def source_name(p: DefaultModelParameters) -> str:
+    """The source name of a model built in memory from p (in ``model.spec.source_file`` and in
+    reader messages)."""
+    return (
+        f"<neuromech default model {p.height:g} m, {p.mass:g} kg; {p.segment_table} segments, "
+        f"{p.knee} knee>"
+    )
 
 
 __all__ = [
@@ -268,6 +283,7 @@ __all__ = [
     "patella_location",
     "redistribute_right_to_left",
     "redistribute_upper_to_legs",
+    "source_name",
     "standing_pelvis_height",
     "vary_inertias",
     "vary_lengths",
