@@ -89,8 +89,18 @@ def _info(args: argparse.Namespace) -> int:
 def _default_model(args: argparse.Namespace) -> int:
     from .default_model import write_model
 
-    path = write_model(args.out, args.height, args.mass, foot_length=args.foot_length)
-    print(f"wrote {path} (OpenSim 4.x, format 40600): {args.height:g} m, {args.mass:g} kg")
+    path = write_model(
+        args.out,
+        args.height,
+        args.mass,
+        foot_length=args.foot_length,
+        segment_table=args.segment_table,
+        knee=args.knee,
+    )
+    print(
+        f"wrote {path} (OpenSim 4.x, format 40600): {args.height:g} m, {args.mass:g} kg, "
+        f"{args.segment_table} segments, {args.knee} knee"
+    )
     return 0
 
 
@@ -187,6 +197,17 @@ def main(argv: list[str] | None = None) -> int:
     w.add_argument("--height", type=float, default=1.80, help="stature [m]")
     w.add_argument("--mass", type=float, default=75.0, help="body mass [kg]")
     w.add_argument("--foot-length", type=float, default=None, help="heel to toe tip [m]")
+    from .default_model.parameters import DEFAULT_SEGMENT_TABLE, KNEE_MODELS, SEGMENT_TABLES
+
+    w.add_argument(
+        "--segment-table",
+        choices=SEGMENT_TABLES,
+        default=DEFAULT_SEGMENT_TABLE,
+        help="segment masses, mass centres and inertias (default: %(default)s)",
+    )
+    w.add_argument(
+        "--knee", choices=KNEE_MODELS, default="hinge", help="knee model (default: %(default)s)"
+    )
     w.set_defaults(func=_default_model)
     i = sub.add_parser("info", help="print a model summary")
     i.add_argument("model")

@@ -701,6 +701,19 @@ def test_cli_export_and_model_demo_use_the_default_model(tmp_path: Path) -> None
     assert out.returncode == 0, out.stderr
     model = nm.load_model(path)
     assert model.total_mass == pytest.approx(84.5, rel=1e-12) and model.nq == 23
+    dumas = tmp_path / "dumas.osim"
+    out = cli(
+        "default-model", str(dumas), "--height", "1.79", "--mass", "84.5",
+        "--segment-table", "dumas2007", "--knee", "fourbar",
+    )  # fmt: skip
+    assert out.returncode == 0, out.stderr
+    assert "dumas2007 segments, fourbar knee" in out.stdout
+    d = nm.load_model(dumas)
+    ref = dm.build_model(1.79, 84.5, segment_table="dumas2007", knee="fourbar")
+    assert d.body_mass("femur_r") == ref.body_mass("femur_r") != model.body_mass("femur_r")
+    q = np.array(d.default_q)
+    q[d.coordinate_index("knee_angle_r")] = -1.0
+    np.testing.assert_array_equal(d.marker_positions(q), ref.marker_positions(q))
     assert path.read_text().startswith(
         '<?xml version="1.0" encoding="UTF-8" ?>\n<OpenSimDocument Version="40600">'
     )

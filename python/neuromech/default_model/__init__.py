@@ -35,6 +35,7 @@ from .osim_writer import (
 )
 from .parameters import (
     BODIES,
+    DEFAULT_SEGMENT_TABLE,
     KNEE_MODELS,
     SEGMENT_TABLES,
     DefaultModelParameters,
@@ -51,9 +52,6 @@ from .variations import (
     vary_pelvis_width,
     vary_thigh_shank,
 )
-
-#: The segment table of the default model (``SEGMENT_TABLES``).
-DEFAULT_SEGMENT_TABLE = "deleva1996"
 
 #: Coordinates locked for the 19-DoF (balance) configuration.
 LOCK_19DOF = ["hip_rotation_r", "hip_rotation_l", "mtp_angle_r", "mtp_angle_l"]

@@ -67,6 +67,9 @@ def _dimensions() -> dict[str, float]:
 #: Dumas, Cheze & Verriest 2007 (males, females).
 SEGMENT_TABLES = ("deleva1996", "dumas2007", "dumas2007_female")
 
+#: The segment table of the default model (one of ``SEGMENT_TABLES``).
+DEFAULT_SEGMENT_TABLE = "deleva1996"
+
 #: Knee models of ``make_parameters(knee=...)``.
 KNEE_MODELS = ("hinge", "fourbar")
 
