@@ -51,6 +51,15 @@ def subject(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, nm.Model]:
     return path, nm.load_model(path)
 
 
+@pytest.fixture(scope="module")
+def fourbar_subject(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, nm.Model]:
+    """The same subject with the four-bar knee (tibia translation splines in the knee joint)."""
+    path = dm.write_model(
+        tmp_path_factory.mktemp("default_model") / "fourbar.osim", 1.72, 68.0, knee="fourbar"
+    )
+    return path, nm.load_model(path)
+
+
 # ---------------------------------------------------------------------------------------------
 # Structure.
 
@@ -72,6 +81,27 @@ def test_structure_follows_gait2392(subject, opensim_data: Path) -> None:
     assert sum(f.type == "HuntCrossleyForce" for f in model.spec.forces) == 2
 
 
+def test_built_model_names_its_source_and_equals_the_file(subject) -> None:
+    """build_model reads the document from memory: its source is "<neuromech default model ...>"
+    (not a deleted temporary file), and it is the model load_model reads from write_model's file
+    (same coordinates, masses, mass matrix and markers at seeded random poses)."""
+    path, from_file = subject
+    built = dm.build_model(1.72, 68.0)
+    src = built.spec.source_file
+    assert src == "<neuromech default model 1.72 m, 68 kg; deleva1996 segments, hinge knee>"
+    assert not Path(src).exists() and src in str(built)
+    assert from_file.spec.source_file == str(path)
+    assert list(built.coordinate_names) == list(from_file.coordinate_names)
+    rng = np.random.default_rng(7)
+    lo, hi = np.asarray(built.range_min), np.asarray(built.range_max)
+    for _ in range(3):
+        q = rng.uniform(np.maximum(lo, -1.0), np.minimum(hi, 1.0))
+        np.testing.assert_array_equal(built.mass_matrix(q), from_file.mass_matrix(q))
+        np.testing.assert_array_equal(built.marker_positions(q), from_file.marker_positions(q))
+    locked = dm.build_model(1.72, 68.0, lock=dm.LOCK_19DOF, knee="fourbar")
+    assert locked.nq == 19 and "fourbar knee" in locked.spec.source_file
+
+
 def test_contact_spheres_and_sole_touch_the_floor(subject) -> None:
     """In the default pose (pelvis at the standing height) every sphere touches y = 0."""
     _, model = subject
@@ -90,9 +120,10 @@ def test_contact_spheres_and_sole_touch_the_floor(subject) -> None:
 # OpenSim on the exported file.
 
 
-def test_opensim_equality_multibody(subject) -> None:
+@pytest.mark.parametrize("variant", ["subject", "fourbar_subject"])
+def test_opensim_equality_multibody(variant: str, request: pytest.FixtureRequest) -> None:
     _opensim_or_skip()
-    path, model = subject
+    path, model = request.getfixturevalue(variant)
     q, u, udot = _sample(model, "default model", NPOSE)
     ours = _neuromech(model, q, u, udot)
     ref = run_oracle(
@@ -120,9 +151,10 @@ def test_opensim_equality_multibody(subject) -> None:
     assert err_tau <= 1e-10
 
 
-def test_opensim_equality_paths(subject) -> None:
+@pytest.mark.parametrize("variant", ["subject", "fourbar_subject"])
+def test_opensim_equality_paths(variant: str, request: pytest.FixtureRequest) -> None:
     _opensim_or_skip()
-    path, model = subject
+    path, model = request.getfixturevalue(variant)
     paths = _core.PathSet(model)
     q, u, _ = _sample(model, "default model paths", NPOSE)
     length = np.array([paths.lengths(model, qq) for qq in q])
@@ -141,6 +173,43 @@ def test_opensim_equality_paths(subject) -> None:
         f"default model paths vs OpenSim: length {e_l:.1e} m, speed {e_s:.1e} m/s, moment arm {e_r:.1e} m"
     )
     assert e_l < LENGTH_TOL and e_s < LENGTH_TOL and e_r < MOMENT_ARM_TOL
+
+
+def test_fourbar_knee_keeps_the_cruciate_lengths(fourbar_subject) -> None:
+    """Four-bar knee: over the knee's range the distance between each cruciate ligament's femoral
+    and tibial attachment, from the loaded model's body transforms (the exported translation
+    splines), stays at its length at full extension (the linkage's constraint; spline error
+    < 1 um); the tibia translates (the femoral roll-back), and not at full extension."""
+    _, model = fourbar_subject
+    p = dm.make_parameters(1.72, 68.0, knee="fourbar", tendon_slack="delp1990")
+    pts = dm.knee.fourbar_points()
+    j = model.coordinate_index("knee_angle_r")
+    q0 = np.array(model.default_q)
+    sc = p.scale["femur_r"]
+    knee = p.ref["knee"] * sc
+
+    def lengths(angle: float) -> tuple[np.ndarray, np.ndarray]:
+        q = q0.copy()
+        q[j] = angle
+        X = np.linalg.inv(model.body_transform(q, "femur_r")) @ model.body_transform(q, "tibia_r")
+        out = []
+        for lig in ("acl", "pcl"):
+            a_t = np.r_[pts[f"{lig}_tibia"] * sc[:2], 0.0]
+            a_f = np.r_[pts[f"{lig}_femur"] * sc[:2], 0.0] + knee
+            out.append(np.linalg.norm(X[:3, :3] @ a_t + X[:3, 3] - a_f))
+        return np.array(out), X[:3, 3] - knee
+
+    L0, t0 = lengths(0.0)
+    np.testing.assert_allclose(t0, 0.0, atol=1e-15)
+    rng = np.random.default_rng(4)
+    lo, hi = model.range_min[j], model.range_max[j]
+    for angle in rng.uniform(lo, hi, 12):
+        L, _ = lengths(angle)
+        np.testing.assert_allclose(L, L0, atol=1e-6)
+    _, t90 = lengths(np.radians(-90.0))
+    assert np.linalg.norm(t90) > 5e-3
+    with pytest.raises(ValueError, match="knee"):
+        dm.make_parameters(1.72, 68.0, knee="ball")
 
 
 # ---------------------------------------------------------------------------------------------
@@ -312,12 +381,57 @@ def test_overrides_and_bad_input() -> None:
         dm.make_parameters(-1.0, 68.0)
     with pytest.raises(ValueError, match="tendon_slack"):
         dm.make_parameters(1.72, 68.0, tendon_slack="guess")
+    with pytest.raises(ValueError, match="segment_table"):
+        dm.make_parameters(1.72, 68.0, segment_table="winter2009")
+
+
+def test_dumas_segment_table() -> None:
+    """segment_table="dumas2007": the masses are Dumas et al. 2007's male fractions (Table 2,
+    normalised from their sum 100.2% to 100%), the thigh's mass centre and radii of gyration are
+    the table's fractions of the model's hip-knee length."""
+    mass = 75.0
+    p = dm.make_parameters(1.80, mass, segment_table="dumas2007", tendon_slack="delp1990")
+    assert p.segment_table == "dumas2007"
+    assert p.total_mass == pytest.approx(mass, rel=1e-12)
+    f = mass / 100.2
+    assert p.body_mass["pelvis"] == pytest.approx(14.2 * f, rel=1e-12)
+    assert p.body_mass["torso"] == pytest.approx(
+        (33.3 + 6.7 + 2 * (2.4 + 1.7 + 0.6)) * f, rel=1e-12
+    )
+    for s in "rl":
+        assert p.body_mass[f"femur_{s}"] == pytest.approx(12.3 * f, rel=1e-12)
+        assert p.body_mass[f"tibia_{s}"] == pytest.approx(4.8 * f, rel=1e-12)
+        foot = sum(p.body_mass[f"{b}_{s}"] for b in ("talus", "calcn", "toes"))
+        assert foot == pytest.approx(1.2 * f, rel=1e-12)
+    length = p.ref["thigh_length"]
+    np.testing.assert_allclose(
+        p.body_com["femur_r"], np.array([-4.1, -42.9, 3.3]) / 100 * length, rtol=1e-12
+    )
+    np.testing.assert_allclose(
+        p.body_com["femur_l"], np.array([-4.1, -42.9, -3.3]) / 100 * length, rtol=1e-12
+    )
+    # Subject inertia: m (r L_subject)^2 about the segment axes (x: 29%, y: 15%, z: 30%).
+    ls = length * p.scale["femur_r"][1]
+    m = p.body_mass["femur_r"]
+    np.testing.assert_allclose(
+        p.inertia("femur_r"), m * (np.array([0.29, 0.15, 0.30]) * ls) ** 2, rtol=1e-12
+    )
+    female = dm.make_parameters(
+        1.80, mass, segment_table="dumas2007_female", tendon_slack="delp1990"
+    )
+    assert female.body_mass["femur_r"] == pytest.approx(14.6 / 100.0 * mass, rel=1e-12)
+    assert female.total_mass == pytest.approx(mass, rel=1e-12)
+    # The geometry does not depend on the table.
+    d = dm.make_parameters(1.80, mass, segment_table="deleva1996", tendon_slack="delp1990")
+    assert d.ref["knee"] == pytest.approx(p.ref["knee"]) and d.ref["hip_r"] == pytest.approx(
+        p.ref["hip_r"]
+    )
 
 
 # ---------------------------------------------------------------------------------------------
 # Plausibility against gait2392.
 
-SEGMENTS = {
+SEGMENT_BODIES = {
     "pelvis": ["pelvis"],
     "torso": ["torso"],
     "thigh": ["femur_r"],
@@ -371,30 +485,12 @@ def _common_grid(a, b, coord: str, n: int) -> np.ndarray:
     return np.linspace(lo, hi, n)
 
 
-@pytest.fixture(scope="module")
-def plausibility(opensim_data: Path, tmp_path_factory: pytest.TempPathFactory) -> dict:
-    ref = nm.load_model(opensim_data / GAIT2392)
-    ours = dm.build_model(GAIT2392_HEIGHT, ref.total_mass)
-    lines = [f"# Default model vs gait2392 at {GAIT2392_HEIGHT} m, {ref.total_mass:.4g} kg", ""]
-    # Segment masses.
-    lines += ["| segment | gait2392 [kg] | default [kg] | difference |", "|---|---|---|---|"]
-    seg = {}
-    for s, bodies in SEGMENTS.items():
-        g = sum(ref.body_mass(b) for b in bodies)
-        d = sum(ours.body_mass(b) for b in bodies)
-        seg[s] = d / g - 1.0
-        lines.append(f"| {s} | {g:.3f} | {d:.3f} | {seg[s]:+.1%} |")
-    # Moment arms about the main coordinate.
-    main = {
-        r["muscle"]: r["main_coordinate"] for r in dm.parameters.read_table("muscles_delp1990.csv")
-    }
+def _path_plausibility(ref, ours, main: dict[str, str]) -> dict[str, tuple]:
+    """Per muscle: (max |r_ours - r_gait2392| / peak |r_gait2392|, same sign where |r| > 10% of the
+    peak, coordinate, gait2392 mean, our mean) of the moment arm about its main coordinate over the
+    common range."""
     pr, pd = _core.PathSet(ref), _core.PathSet(ours)
-    lines += [
-        "",
-        "| muscle | coordinate | gait2392 mean [cm] | default mean [cm] | max error / peak | same sign | within 30% |",
-        "|---|---|---|---|---|---|---|",
-    ]
-    arms = {}
+    out = {}
     for m, c in main.items():
         for side in "rl":
             name = f"{m}_{side}"
@@ -410,32 +506,93 @@ def plausibility(opensim_data: Path, tmp_path_factory: pytest.TempPathFactory) -
             err = float(np.abs(rd - rg).max() / peak)
             big = np.abs(rg) > 0.1 * peak
             same = bool(np.all(np.sign(rd[big]) == np.sign(rg[big])))
-            arms[name] = (err, same)
-            lines.append(
-                f"| {name} | {coord} | {100 * rg.mean():+.2f} | {100 * rd.mean():+.2f} | {err:.2f} | "
-                f"{'yes' if same else 'NO'} | {'yes' if err <= 0.3 and same else 'no'} |"
-            )
-    # Maximal isometric joint moments.
-    lines += [
-        "",
-        "| coordinate | direction | gait2392 peak [N m] | default peak [N m] | difference |",
-        "|---|---|---|---|---|",
-    ]
-    iso = {}
+            out[name] = (err, same, coord, rg.mean(), rd.mean())
+    return out
+
+
+def _isometric_plausibility(ref, ours) -> dict[tuple[str, str], tuple[float, float, float]]:
+    """Per (coordinate, direction): (relative difference, gait2392 peak, our peak) of the maximal
+    isometric moment over the common range."""
+    out = {}
     for c in ISOMETRIC_DOFS:
         grid = _common_grid(ref, ours, c, 9)
         pg, ng = _isometric(ref, ref.coordinate_index(c), grid)
         p_d, n_d = _isometric(ours, ours.coordinate_index(c), grid)
         for sign, g, d in (("+", pg.max(), p_d.max()), ("-", -ng.min(), -n_d.min())):
-            iso[(c, sign)] = d / g - 1.0
-            lines.append(f"| {c} | {sign} | {g:.1f} | {d:.1f} | {iso[(c, sign)]:+.0%} |")
-    n_ok = sum(e <= 0.3 and s for e, s in arms.values())
-    n_sign = sum(s for _, s in arms.values())
-    n_iso = sum(abs(v) <= 0.3 for v in iso.values())
+            out[(c, sign)] = (d / g - 1.0, g, d)
+    return out
+
+
+@pytest.fixture(scope="module")
+def plausibility(opensim_data: Path, tmp_path_factory: pytest.TempPathFactory) -> dict:
+    ref = nm.load_model(opensim_data / GAIT2392)
+    ours = dm.build_model(GAIT2392_HEIGHT, ref.total_mass)
+    lines = [f"# Default model vs gait2392 at {GAIT2392_HEIGHT} m, {ref.total_mass:.4g} kg", ""]
+    # Segment masses: the default table and the others (only the masses, mass centres and inertias
+    # depend on the table; the paths, hence moment arms and isometric moments, do not).
+    others = [t for t in dm.SEGMENT_TABLES if t != dm.DEFAULT_SEGMENT_TABLE]
+    models = {dm.DEFAULT_SEGMENT_TABLE: ours}
+    models.update(
+        (t, dm.build_model(GAIT2392_HEIGHT, ref.total_mass, segment_table=t)) for t in others
+    )
+    head = " | ".join(f"{t} [kg] | difference" for t in models)
+    lines += [f"| segment | gait2392 [kg] | {head} |", "|---" * (2 + 2 * len(models)) + "|"]
+    seg, seg_all = {}, {t: {} for t in models}
+    for s, bodies in SEGMENT_BODIES.items():
+        g = sum(ref.body_mass(b) for b in bodies)
+        cells = []
+        for t, m in models.items():
+            d = sum(m.body_mass(b) for b in bodies)
+            seg_all[t][s] = d / g - 1.0
+            cells.append(f"{d:.3f} | {seg_all[t][s]:+.1%}")
+        seg[s] = seg_all[dm.DEFAULT_SEGMENT_TABLE][s]
+        lines.append(f"| {s} | {g:.3f} | {' | '.join(cells)} |")
+    lines.append(f"(default segment table: {dm.DEFAULT_SEGMENT_TABLE})")
+    # Moment arms about the main coordinate.
+    main = {
+        r["muscle"]: r["main_coordinate"] for r in dm.parameters.read_table("muscles_delp1990.csv")
+    }
+    fourbar = dm.build_model(GAIT2392_HEIGHT, ref.total_mass, knee="fourbar")
+    arms, iso = _path_plausibility(ref, ours, main), _isometric_plausibility(ref, ours)
+    arms4, iso4 = _path_plausibility(ref, fourbar, main), _isometric_plausibility(ref, fourbar)
+    lines += [
+        "",
+        "| muscle | coordinate | gait2392 mean [cm] | default mean [cm] | max error / peak | same sign "
+        "| within 30% | four-bar knee: max error / peak | within 30% |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for name, (err, same, coord, mg, md) in arms.items():
+        err4, same4 = arms4[name][:2]
+        lines.append(
+            f"| {name} | {coord} | {100 * mg:+.2f} | {100 * md:+.2f} | {err:.2f} | "
+            f"{'yes' if same else 'NO'} | {'yes' if err <= 0.3 and same else 'no'} | {err4:.2f} | "
+            f"{'yes' if err4 <= 0.3 and same4 else 'no'} |"
+        )
+    lines += [
+        "",
+        "| coordinate | direction | gait2392 peak [N m] | default peak [N m] | difference "
+        "| four-bar knee peak [N m] | difference |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for (c, sign), (v, g, d) in iso.items():
+        v4, _, d4 = iso4[(c, sign)]
+        lines.append(f"| {c} | {sign} | {g:.1f} | {d:.1f} | {v:+.0%} | {d4:.1f} | {v4:+.0%} |")
+
+    def counts(arms, iso):
+        return (
+            sum(e <= 0.3 and s for e, s, *_ in arms.values()),
+            sum(s for _, s, *_ in arms.values()),
+            sum(abs(v) <= 0.3 for v, *_ in iso.values()),
+        )
+
+    n_ok, n_sign, n_iso = counts(arms, iso)
+    n_ok4, n_sign4, n_iso4 = counts(arms4, iso4)
     lines += [
         "",
         f"moment arms within 30% and same sign: {n_ok}/{len(arms)}; same sign: {n_sign}/{len(arms)}; "
         f"isometric moments within 30%: {n_iso}/{len(iso)}",
+        f"four-bar knee: moment arms within 30% and same sign: {n_ok4}/{len(arms)}; same sign: "
+        f"{n_sign4}/{len(arms)}; isometric moments within 30%: {n_iso4}/{len(iso)}",
     ]
     text = "\n".join(lines) + "\n"
     out = tmp_path_factory.mktemp("plausibility") / "default_model_vs_gait2392.md"
@@ -447,11 +604,13 @@ def plausibility(opensim_data: Path, tmp_path_factory: pytest.TempPathFactory) -
         "ref": ref,
         "ours": ours,
         "segments": seg,
-        "arms": arms,
-        "iso": iso,
+        "segments_by_table": seg_all,
+        "arms": {n: v[:2] for n, v in arms.items()},
+        "iso": {k: v[0] for k, v in iso.items()},
         "n_ok": n_ok,
         "n_sign": n_sign,
         "n_iso": n_iso,
+        "fourbar": {"n_ok": n_ok4, "n_sign": n_sign4, "n_iso": n_iso4},
     }
 
 
@@ -459,12 +618,20 @@ def test_plausibility_total_and_segment_masses(plausibility) -> None:
     assert plausibility["ours"].total_mass == pytest.approx(
         plausibility["ref"].total_mass, rel=1e-12
     )
-    seg = plausibility["segments"]
-    # de Leva 1996 against gait2392's distribution (measured): torso within 10%; pelvis, thigh,
-    # shank and foot are not (pelvis -29%, thigh +14%, shank -12%, foot -34%: see the README).
-    assert abs(seg["torso"]) <= 0.10
-    for s in ("pelvis", "thigh", "shank", "foot"):
-        assert abs(seg[s]) <= 0.40, s
+    by_table = plausibility["segments_by_table"]
+    for table, (n_min, within) in MIN_SEGMENTS_WITHIN_10.items():
+        seg = by_table[table]
+        assert sum(abs(v) <= 0.10 for v in seg.values()) >= n_min, table
+        for s in within:
+            assert abs(seg[s]) <= 0.10, (table, s)
+        assert all(abs(v) <= 0.55 for v in seg.values()), table
+    # Dumas et al. 2007 (males) is closer to gait2392 than de Leva 1996 on every segment but the
+    # foot (measured, 1.80 m / 75.16 kg: Dumas pelvis -9.6%, torso +8.2%, thigh -0.8%, shank -2.9%,
+    # foot -42.5%; de Leva -28.7%, +7.8%, +14.4%, -12.2%, -34.3%). No cited table reaches
+    # gait2392's foot (2.1% of body mass; Dumas 1.2%, de Leva 1.37%).
+    dumas, deleva = by_table["dumas2007"], by_table["deleva1996"]
+    for s in ("pelvis", "thigh", "shank"):
+        assert abs(dumas[s]) < abs(deleva[s]), s
 
 
 def test_plausibility_moment_arms(plausibility) -> None:
@@ -477,6 +644,18 @@ def test_plausibility_moment_arms(plausibility) -> None:
     assert plausibility["n_sign"] >= MIN_ARMS_SAME_SIGN
 
 
+def test_plausibility_fourbar_knee(plausibility) -> None:
+    """The four-bar knee (measured at 1.80 m): fewer knee moment arms like gait2392's than the hinge
+    (semimem 0.18 -> 0.51 of the peak, biceps femoris 0.70 -> 1.1; the quadriceps follow the femur's
+    patella path and do not change). Its instantaneous flexion centre moves 10 mm posterior and 9 mm
+    proximal by 90 deg of flexion, gait2392's 5 mm posterior and 6 mm distal; so the four-bar is not
+    the default. Lower bounds as for the hinge."""
+    f = plausibility["fourbar"]
+    assert f["n_ok"] >= MIN_FOURBAR_ARMS_WITHIN_30
+    assert f["n_sign"] >= MIN_ARMS_SAME_SIGN
+    assert f["n_iso"] >= MIN_FOURBAR_ISOMETRIC_WITHIN_30
+
+
 def test_plausibility_isometric_moments(plausibility) -> None:
     assert plausibility["n_iso"] >= MIN_ISOMETRIC_WITHIN_30
     for v in plausibility["iso"].values():
@@ -485,9 +664,17 @@ def test_plausibility_isometric_moments(plausibility) -> None:
 
 # Figures measured when the model was built (README, "The default model"); lower bounds so that a
 # change that makes the model less like gait2392 fails here.
+#: Per segment table: (segments within 10% of gait2392, the segments that must be among them).
+MIN_SEGMENTS_WITHIN_10 = {
+    "dumas2007": (4, ("pelvis", "torso", "thigh", "shank")),
+    "deleva1996": (1, ("torso",)),
+    "dumas2007_female": (3, ("pelvis", "torso", "shank")),
+}
 MIN_ARMS_WITHIN_30 = 66
 MIN_ARMS_SAME_SIGN = 88
 MIN_ISOMETRIC_WITHIN_30 = 12
+MIN_FOURBAR_ARMS_WITHIN_30 = 64
+MIN_FOURBAR_ISOMETRIC_WITHIN_30 = 11
 
 
 def test_cli_export_and_model_demo_use_the_default_model(tmp_path: Path) -> None:
@@ -514,6 +701,19 @@ def test_cli_export_and_model_demo_use_the_default_model(tmp_path: Path) -> None
     assert out.returncode == 0, out.stderr
     model = nm.load_model(path)
     assert model.total_mass == pytest.approx(84.5, rel=1e-12) and model.nq == 23
+    dumas = tmp_path / "dumas.osim"
+    out = cli(
+        "default-model", str(dumas), "--height", "1.79", "--mass", "84.5",
+        "--segment-table", "dumas2007", "--knee", "fourbar",
+    )  # fmt: skip
+    assert out.returncode == 0, out.stderr
+    assert "dumas2007 segments, fourbar knee" in out.stdout
+    d = nm.load_model(dumas)
+    ref = dm.build_model(1.79, 84.5, segment_table="dumas2007", knee="fourbar")
+    assert d.body_mass("femur_r") == ref.body_mass("femur_r") != model.body_mass("femur_r")
+    q = np.array(d.default_q)
+    q[d.coordinate_index("knee_angle_r")] = -1.0
+    np.testing.assert_array_equal(d.marker_positions(q), ref.marker_positions(q))
     assert path.read_text().startswith(
         '<?xml version="1.0" encoding="UTF-8" ?>\n<OpenSimDocument Version="40600">'
     )

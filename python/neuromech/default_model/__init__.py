@@ -19,13 +19,13 @@ reader, so export and re-import hold by construction::
 from __future__ import annotations
 
 import os
-import tempfile
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from .knee import knee_translation
 from .osim_writer import (
     contact_spheres,
     muscle_table,
@@ -33,7 +33,15 @@ from .osim_writer import (
     patella_location,
     standing_pelvis_height,
 )
-from .parameters import BODIES, DefaultModelParameters, data_dir, default_parameters
+from .parameters import (
+    BODIES,
+    DEFAULT_SEGMENT_TABLE,
+    KNEE_MODELS,
+    SEGMENT_TABLES,
+    DefaultModelParameters,
+    data_dir,
+    default_parameters,
+)
 from .variations import (
     VARIATIONS,
     redistribute_right_to_left,
@@ -56,6 +64,8 @@ def make_parameters(
     foot_length: float | None = None,
     overrides: Mapping[str, Any] | None = None,
     tendon_slack: str = "mid_range",
+    segment_table: str = DEFAULT_SEGMENT_TABLE,
+    knee: str = "hinge",
 ) -> DefaultModelParameters:
     """The parameters of a default model scaled to a subject.
 
@@ -74,11 +84,21 @@ def make_parameters(
             (the rationale of Manal & Buchanan 2004, J Appl Biomech 20:195: tendon slack lengths
             belong to a path geometry, and Delp's belong to Delp's). ``"delp1990"``: Delp et al.
             1990's published values scaled with stature.
+        segment_table: the segment inertia parameters (masses, mass centres, radii of gyration):
+            ``"dumas2007"`` (Dumas, Cheze & Verriest 2007, males), ``"dumas2007_female"`` (their
+            females) or ``"deleva1996"`` (de Leva 1996, males); see ``SEGMENT_TABLES``.
+        knee: ``"hinge"`` (default; a fixed flexion axis) or ``"fourbar"``: the tibia also
+            translates in the femur frame as the crossed four-bar linkage of the cruciate ligaments
+            (O'Connor et al. 1989) makes it (``neuromech.default_model.knee``), exported as two
+            SimmSplines of the knee angle in the knee's CustomJoint.
 
     Raises:
         ValueError: bad sizes, unknown bodies, muscles, override keys or variations.
     """
-    p = default_parameters(height, mass, foot_length)
+    p = default_parameters(height, mass, foot_length, segment_table)
+    if knee not in KNEE_MODELS:
+        raise ValueError(f"knee must be one of {KNEE_MODELS}; got {knee!r}")
+    p.knee = knee
     overrides = dict(overrides or {})
     known = {"body_mass", "body_inertia", "body_scale", "muscles", "variations"}
     bad = set(overrides) - known
@@ -168,6 +188,8 @@ def write_model(
     foot_length: float | None = None,
     overrides: Mapping[str, Any] | None = None,
     tendon_slack: str = "mid_range",
+    segment_table: str = DEFAULT_SEGMENT_TABLE,
+    knee: str = "hinge",
 ) -> Path:
     """Writes the default model as an OpenSim 4.x ``.osim`` file (format 40600); returns the path.
 
@@ -178,7 +200,13 @@ def write_model(
         height
         if isinstance(height, DefaultModelParameters)
         else make_parameters(
-            height, mass, foot_length=foot_length, overrides=overrides, tendon_slack=tendon_slack
+            height,
+            mass,
+            foot_length=foot_length,
+            overrides=overrides,
+            tendon_slack=tendon_slack,
+            segment_table=segment_table,
+            knee=knee,
         )
     )
     path = Path(path)
@@ -193,41 +221,67 @@ def build_model(
     foot_length: float | None = None,
     overrides: Mapping[str, Any] | None = None,
     tendon_slack: str = "mid_range",
+    segment_table: str = DEFAULT_SEGMENT_TABLE,
+    knee: str = "hinge",
     lock: Sequence[str] = (),
 ):
-    """Builds the default model for a subject and loads it with neuromech's ``.osim`` reader.
+    """Builds the default model for a subject and reads it with neuromech's ``.osim`` reader from
+    the document text (no file): ``model.spec.source_file`` is ``"<neuromech default model ...>"``
+    (stature, mass, segment table and knee model).
 
     Arguments as :func:`write_model`; ``lock``: coordinates to freeze (e.g. ``LOCK_19DOF``).
-    Returns a :class:`neuromech.Model`.
+    Returns a :class:`neuromech.Model`, the same as ``load_model`` of the file ``write_model`` writes.
     """
-    from ..models import load_model
+    from .._core import Model, read_osim_string
 
-    with tempfile.TemporaryDirectory(prefix="nm_default_model_") as tmp:
-        path = write_model(
-            Path(tmp) / "default_model.osim",
+    p = (
+        height
+        if isinstance(height, DefaultModelParameters)
+        else make_parameters(
             height,
             mass,
             foot_length=foot_length,
             overrides=overrides,
+            tendon_slack=tendon_slack,
+            segment_table=segment_table,
+            knee=knee,
         )
-        return load_model(path, lock=lock)
+    )
+    spec = read_osim_string(osim_text(p), source_name(p))
+    if lock:
+        spec = spec.lock_coordinates(list(lock), [])
+    return Model(spec)
+
+
+def source_name(p: DefaultModelParameters) -> str:
+    """The source name of a model built in memory from p (in ``model.spec.source_file`` and in
+    reader messages)."""
+    return (
+        f"<neuromech default model {p.height:g} m, {p.mass:g} kg; {p.segment_table} segments, "
+        f"{p.knee} knee>"
+    )
 
 
 __all__ = [
     "BODIES",
+    "DEFAULT_SEGMENT_TABLE",
+    "KNEE_MODELS",
     "LOCK_19DOF",
+    "SEGMENT_TABLES",
     "VARIATIONS",
     "DefaultModelParameters",
     "build_model",
     "calibrate_tendon_slack",
     "contact_spheres",
     "data_dir",
+    "knee_translation",
     "make_parameters",
     "muscle_table",
     "osim_text",
     "patella_location",
     "redistribute_right_to_left",
     "redistribute_upper_to_legs",
+    "source_name",
     "standing_pelvis_height",
     "vary_inertias",
     "vary_lengths",
