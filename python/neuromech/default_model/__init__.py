@@ -180,6 +180,21 @@ def calibrate_tendon_slack(p: DefaultModelParameters) -> DefaultModelParameters:
     return q
 
 
+def _parameters(height, mass, foot_length, overrides, tendon_slack, segment_table, knee):
+    """``height`` itself when it is a DefaultModelParameters, else :func:`make_parameters`."""
+    if isinstance(height, DefaultModelParameters):
+        return height
+    return make_parameters(
+        height,
+        mass,
+        foot_length=foot_length,
+        overrides=overrides,
+        tendon_slack=tendon_slack,
+        segment_table=segment_table,
+        knee=knee,
+    )
+
+
 def write_model(
     path: str | os.PathLike,
     height: float | DefaultModelParameters = 1.80,
@@ -196,19 +211,7 @@ def write_model(
     ``height`` may be a :class:`DefaultModelParameters` (e.g. from a variation function); otherwise
     the arguments are those of :func:`make_parameters`.
     """
-    p = (
-        height
-        if isinstance(height, DefaultModelParameters)
-        else make_parameters(
-            height,
-            mass,
-            foot_length=foot_length,
-            overrides=overrides,
-            tendon_slack=tendon_slack,
-            segment_table=segment_table,
-            knee=knee,
-        )
-    )
+    p = _parameters(height, mass, foot_length, overrides, tendon_slack, segment_table, knee)
     path = Path(path)
     path.write_text(osim_text(p))
     return path
@@ -234,19 +237,7 @@ def build_model(
     """
     from .._core import Model, read_osim_string
 
-    p = (
-        height
-        if isinstance(height, DefaultModelParameters)
-        else make_parameters(
-            height,
-            mass,
-            foot_length=foot_length,
-            overrides=overrides,
-            tendon_slack=tendon_slack,
-            segment_table=segment_table,
-            knee=knee,
-        )
-    )
+    p = _parameters(height, mass, foot_length, overrides, tendon_slack, segment_table, knee)
     spec = read_osim_string(osim_text(p), source_name(p))
     if lock:
         spec = spec.lock_coordinates(list(lock), [])
