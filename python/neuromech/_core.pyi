@@ -905,6 +905,9 @@ class BoundedQPResult:
     def iterations(self) -> int:
         ...
     @property
+    def phase1_iterations(self) -> int:
+        ...
+    @property
     def status(self) -> QPStatus:
         ...
     @property

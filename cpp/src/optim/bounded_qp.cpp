@@ -7,56 +7,85 @@
 
 namespace neuromech {
 
+namespace {
+// Farkas certificate of {A x = b, lo <= x <= hi} = empty: a y with
+// b.y > max over the box of (A^T y).x = sum_i max(g_i lo_i, g_i hi_i), g = A^T y (then no x in the
+// box meets A x = b; Farkas 1902). A component |g_i| <= 1e-11 colMax_i |y|_1 counts as 0: the
+// verdict then holds for A perturbed by at most 1e-11 of each column's largest entry, which
+// keeps rounding noise in A (e.g. a zero moment arm computed as 1e-17) times an infinite bound
+// from hiding a certificate. Relative margin 1e-9 against rounding in c.
+bool certifiesInfeasibility(const Eigen::Ref<const Eigen::VectorXd>& b, const Eigen::VectorXd& y,
+                            const Eigen::VectorXd& g, const Eigen::Ref<const Eigen::VectorXd>& lo,
+                            const Eigen::Ref<const Eigen::VectorXd>& hi,
+                            const Eigen::VectorXd& colMax) {
+    double c = 0.0, scale = 0.0, y1 = 0.0;
+    for (int k = 0; k < b.size(); ++k) {
+        c += b[k] * y[k];
+        scale += std::abs(b[k] * y[k]);
+        y1 += std::abs(y[k]);
+    }
+    for (int i = 0; i < g.size(); ++i) {
+        if (std::abs(g[i]) <= 1e-11 * colMax[i] * y1) continue;
+        if (g[i] > 0) {
+            c -= g[i] * hi[i];
+            scale += g[i] * std::abs(hi[i]);
+        } else {
+            c -= g[i] * lo[i];
+            scale -= g[i] * std::abs(lo[i]);
+        }
+    }
+    return std::isfinite(c) && c > 1e-9 * scale;
+}
+}  // namespace
+
 BoundedQP::BoundedQP(int m, int n) : m_(m), n_(n), S_(m, m), ldlt_(m), state_(n, 0) {
     if (m < 0 || n <= 0) fail("BoundedQP: need m >= 0 and n > 0, got m = ", m, ", n = ", n);
     lambda_.setZero(m);
     mu_.setZero(n);
     rhs_.setZero(m);
-    xnew_.setZero(std::max(n, m));
+    d_.setZero(m);
+    y_.setZero(m);
     winv_.setZero(n);
     g_.setZero(n);
+    gd_.setZero(n);
+    gt_.setZero(n);
+    colMax_.setZero(n);
     B_.setZero(m, n);
 }
 
-BoundedQPResult BoundedQP::solve(const Eigen::Ref<const Eigen::MatrixXd>& A,
-                                 const Eigen::Ref<const Eigen::VectorXd>& b,
-                                 const Eigen::Ref<const Eigen::VectorXd>& w,
-                                 const Eigen::Ref<const Eigen::VectorXd>& lo,
-                                 const Eigen::Ref<const Eigen::VectorXd>& hi, Eigen::Ref<Eigen::VectorXd> x,
-                                 int maxIterations) {
-    if (A.rows() != m_ || A.cols() != n_)
-        fail("BoundedQP: A has shape (", A.rows(), ", ", A.cols(), "); expected (", m_, ", ", n_, ")");
-    checkSize("b", b.size(), m_);
-    checkSize("w", w.size(), n_);
-    checkSize("lo", lo.size(), n_);
-    checkSize("hi", hi.size(), n_);
-    checkSize("x", x.size(), n_);
+double BoundedQP::primalFromG(const Eigen::VectorXd& g, const Eigen::Ref<const Eigen::VectorXd>& w,
+                              const Eigen::Ref<const Eigen::VectorXd>& lo,
+                              const Eigen::Ref<const Eigen::VectorXd>& hi,
+                              Eigen::Ref<Eigen::VectorXd> x) {
+    // x_i = clip((A^T lambda)_i / w_i, lo_i, hi_i); returns min_x 1/2 x'Wx - g.x over the box.
+    double phi = 0.0;
     for (int i = 0; i < n_; ++i) {
-        if (!(w[i] > 0) || !std::isfinite(w[i])) fail("BoundedQP: weight ", i, " is ", w[i], "; expected > 0");
-        if (!(lo[i] <= hi[i])) fail("BoundedQP: bounds of variable ", i, " are [", lo[i], ", ", hi[i], "]");
-        winv_[i] = 1.0 / w[i];
+        const double u = g[i] * winv_[i];
+        x[i] = std::clamp(u, lo[i], hi[i]);
+        state_[i] = u <= lo[i] ? -1 : (u >= hi[i] ? 1 : 0);
+        phi += 0.5 * w[i] * x[i] * x[i] - g[i] * x[i];
     }
-    if (!b.allFinite()) fail("BoundedQP: b is not finite");
-    if (!lambda_.allFinite()) lambda_.setZero();
-    // The primal minimizer for given multipliers: x_i = clip((A^T lambda)_i / w_i, lo_i, hi_i).
-    auto primal = [&](const Eigen::VectorXd& lam, Eigen::Ref<Eigen::VectorXd> xo) {
-        g_.noalias() = A.transpose() * lam;
-        double phi = 0.0;
-        for (int i = 0; i < n_; ++i) {
-            const double u = g_[i] * winv_[i];
-            xo[i] = std::clamp(u, lo[i], hi[i]);
-            state_[i] = u <= lo[i] ? -1 : (u >= hi[i] ? 1 : 0);
-            phi += 0.5 * w[i] * xo[i] * xo[i] - g_[i] * xo[i];
-        }
-        return phi + b.dot(lam);  // the concave dual function
-    };
-    BoundedQPResult res;
+    return phi;
+}
+
+BoundedQP::Ascent BoundedQP::ascend(const Eigen::Ref<const Eigen::MatrixXd>& A,
+                                    const Eigen::Ref<const Eigen::VectorXd>& b,
+                                    const Eigen::Ref<const Eigen::VectorXd>& w,
+                                    const Eigen::Ref<const Eigen::VectorXd>& lo,
+                                    const Eigen::Ref<const Eigen::VectorXd>& hi,
+                                    Eigen::Ref<Eigen::VectorXd> x, int maxIterations, double eps,
+                                    int& iterations) {
+    // Maximizes the concave dual phi(lambda) - eps/2 |lambda|^2 (eps = 0: the QP itself; eps > 0:
+    // the elastic problem, see solve()). g_ = A^T lambda is kept current.
     const double tol = 1e-10 * (1.0 + b.cwiseAbs().maxCoeff());
-    double dual = primal(lambda_, x);
-    for (res.iterations = 0; res.iterations < maxIterations; ++res.iterations) {
+    g_.noalias() = A.transpose() * lambda_;
+    double lam2 = lambda_.squaredNorm();
+    double dual = primalFromG(g_, w, lo, hi, x) + b.dot(lambda_) - 0.5 * eps * lam2;
+    for (iterations = 0; iterations < maxIterations; ++iterations) {
         rhs_.noalias() = b - A * x;  // dual gradient
-        if (rhs_.cwiseAbs().maxCoeff() <= tol) break;
-        // Semismooth Newton step on the dual: (A_F W_F^-1 A_F^T) d = b - A x.
+        if (eps > 0) rhs_ -= eps * lambda_;
+        if (rhs_.cwiseAbs().maxCoeff() <= tol) return Ascent::Converged;
+        // Semismooth Newton step on the dual: (A_F W_F^-1 A_F^T + eps I) d = gradient.
         // S = B B^T with B the free columns scaled by W^-1/2 (one blocked product, no heap).
         int nf = 0;
         for (int i = 0; i < n_; ++i)
@@ -66,45 +95,128 @@ BoundedQPResult BoundedQP::solve(const Eigen::Ref<const Eigen::MatrixXd>& A,
         else
             S_.setZero();
         const double ridge = 1e-12 * (1.0 + S_.diagonal().cwiseAbs().maxCoeff());
-        for (int k = 0; k < m_; ++k) S_(k, k) += ridge;
+        for (int k = 0; k < m_; ++k) S_(k, k) += ridge + eps;
         ldlt_.compute(S_);
-        xnew_.head(m_) = ldlt_.solve(rhs_);
-        // Backtracking (Armijo) on the dual function.
-        const double slope = rhs_.dot(xnew_.head(m_));
+        d_ = ldlt_.solve(rhs_);
+        gd_.noalias() = A.transpose() * d_;
+        // An infeasible problem has an unbounded dual: the Newton direction (or the multipliers
+        // themselves) soon becomes a Farkas certificate. O(n + m) per iteration given g_, gd_.
+        if (eps == 0 && (certifiesInfeasibility(b, d_, gd_, lo, hi, colMax_) ||
+                         certifiesInfeasibility(b, lambda_, g_, lo, hi, colMax_)))
+            return Ascent::Certified;
+        // Past the usual warm-started solve (2 iterations): also the dominant part of d (the rows
+        // the ridge sends to infinity when no variable can serve them), one more A^T product.
+        if (eps == 0 && iterations >= 2) {
+            const double big = 1e-6 * d_.cwiseAbs().maxCoeff();
+            int kept = 0;
+            for (int k = 0; k < m_; ++k) {
+                y_[k] = std::abs(d_[k]) >= big ? d_[k] : 0.0;
+                kept += y_[k] != 0.0;
+            }
+            if (kept < m_) {
+                gt_.noalias() = A.transpose() * y_;
+                if (certifiesInfeasibility(b, y_, gt_, lo, hi, colMax_)) return Ascent::Certified;
+            }
+        }
+        // Backtracking (Armijo) on the dual function along lambda + t d (A^T of it = g_ + t gd_).
+        const double slope = rhs_.dot(d_), bd = b.dot(d_), ld = lambda_.dot(d_),
+                     dd = d_.squaredNorm();
+        const double bl = b.dot(lambda_);
         double t = 1.0, trial = 0.0;
         bool moved = false;
         for (int k = 0; k < 60; ++k, t *= 0.5) {
-            trial = primal(lambda_ + t * xnew_.head(m_), x);
+            gt_ = g_ + t * gd_;
+            trial = primalFromG(gt_, w, lo, hi, x) + bl + t * bd -
+                    0.5 * eps * (lam2 + 2 * t * ld + t * t * dd);
             if (trial >= dual + 1e-4 * t * slope) {
                 moved = true;
                 break;
             }
         }
         if (!moved) {
-            primal(lambda_, x);
-            break;
+            primalFromG(g_, w, lo, hi, x);
+            return Ascent::Stalled;
         }
-        lambda_ += t * xnew_.head(m_);
+        lambda_ += t * d_;
+        g_.swap(gt_);
+        lam2 = lambda_.squaredNorm();
         dual = trial;
     }
-    primal(lambda_, x);
-    // Bound multipliers: positive = upper bound active, negative = lower bound active.
-    for (int i = 0; i < n_; ++i) mu_[i] = state_[i] == 0 ? 0.0 : g_[i] - w[i] * x[i];
-    res.cost = 0.5 * (w.array() * x.array().square()).sum();
+    return Ascent::IterationLimit;
+}
+
+BoundedQPResult BoundedQP::solve(const Eigen::Ref<const Eigen::MatrixXd>& A,
+                                 const Eigen::Ref<const Eigen::VectorXd>& b,
+                                 const Eigen::Ref<const Eigen::VectorXd>& w,
+                                 const Eigen::Ref<const Eigen::VectorXd>& lo,
+                                 const Eigen::Ref<const Eigen::VectorXd>& hi,
+                                 Eigen::Ref<Eigen::VectorXd> x, int maxIterations) {
+    if (A.rows() != m_ || A.cols() != n_)
+        fail("BoundedQP: A has shape (", A.rows(), ", ", A.cols(), "); expected (", m_, ", ", n_,
+             ")");
+    checkSize("b", b.size(), m_);
+    checkSize("w", w.size(), n_);
+    checkSize("lo", lo.size(), n_);
+    checkSize("hi", hi.size(), n_);
+    checkSize("x", x.size(), n_);
+    for (int i = 0; i < n_; ++i) {
+        if (!(w[i] > 0) || !std::isfinite(w[i]))
+            fail("BoundedQP: weight ", i, " is ", w[i], "; expected > 0");
+        if (!(lo[i] <= hi[i]))
+            fail("BoundedQP: bounds of variable ", i, " are [", lo[i], ", ", hi[i], "]");
+        winv_[i] = 1.0 / w[i];
+        colMax_[i] = m_ > 0 ? A.col(i).cwiseAbs().maxCoeff() : 0.0;
+    }
+    if (!b.allFinite()) fail("BoundedQP: b is not finite");
+    if (!lambda_.allFinite()) lambda_.setZero();
+    BoundedQPResult res;
+    const Ascent outcome = ascend(A, b, w, lo, hi, x, maxIterations, 0.0, res.iterations);
+    g_.noalias() = A.transpose() * lambda_;
+    primalFromG(g_, w, lo, hi, x);
     rhs_.noalias() = A * x - b;
     res.equalityResidual = rhs_.cwiseAbs().maxCoeff();
-    if (res.equalityResidual > 1e-8 * (1.0 + b.cwiseAbs().maxCoeff())) {
-        res.status = res.iterations >= maxIterations ? BoundedQPResult::Status::IterationLimit
-                                                     : BoundedQPResult::Status::Infeasible;
+    if (outcome == Ascent::Certified ||
+        res.equalityResidual > 1e-8 * (1.0 + b.cwiseAbs().maxCoeff())) {
+        // Phase 1 (rare path): the elastic problem min 1/2 x'Wx + 1/(2 eps) |A x - b|^2 over the
+        // box, whose dual is the QP's plus -eps/2 |lambda|^2 (strongly concave, so it converges).
+        // Its x is the nearest to feasible (bounded least squares, the cheapest such x as eps ->
+        // 0), and its lambda = (b - A x) / eps is a Farkas certificate when the problem is
+        // infeasible.
+        double diag = 0.0;
+        for (int k = 0; k < m_; ++k)
+            diag = std::max(diag, (A.row(k).array().square() * winv_.array().transpose()).sum());
+        // Continuation in eps (1e-2 down to 1e-10 of the largest diagonal of A W^-1 A^T), each
+        // stage warm started from the last with lambda scaled like (b - A x) / eps.
+        const double epsEnd = 1e-10 * (1.0 + diag);
+        lambda_.setZero();
+        for (double eps = 1e-2 * (1.0 + diag);; eps *= 1e-2) {
+            int it1 = 0;
+            ascend(A, b, w, lo, hi, x, maxIterations, eps, it1);
+            res.phase1Iterations += it1;
+            if (eps <= epsEnd * 1.5) break;
+            lambda_ *= 1e2;
+        }
+        g_.noalias() = A.transpose() * lambda_;
+        primalFromG(g_, w, lo, hi, x);
+        const bool proven =
+            outcome == Ascent::Certified || certifiesInfeasibility(b, lambda_, g_, lo, hi, colMax_);
+        res.status = proven || outcome == Ascent::Stalled ? BoundedQPResult::Status::Infeasible
+                                                          : BoundedQPResult::Status::IterationLimit;
+        rhs_.noalias() = A * x - b;
+        res.equalityResidual = rhs_.cwiseAbs().maxCoeff();
         // Rows that the bounds cannot meet: the largest residual first.
         std::vector<std::pair<double, int>> rows;
         for (int k = 0; k < m_; ++k)
-            if (std::abs(rhs_[k]) > 1e-8 * (1.0 + std::abs(b[k]))) rows.emplace_back(-std::abs(rhs_[k]), k);
+            if (std::abs(rhs_[k]) > 1e-8 * (1.0 + std::abs(b[k])))
+                rows.emplace_back(-std::abs(rhs_[k]), k);
         std::sort(rows.begin(), rows.end());
         for (auto& r : rows) res.unmetRows.push_back(r.second);
-        // An infeasible problem drives the multipliers without bound: restart cold next time.
-        lambda_.setZero();
     }
+    // Bound multipliers: positive = upper bound active, negative = lower bound active.
+    for (int i = 0; i < n_; ++i) mu_[i] = state_[i] == 0 ? 0.0 : g_[i] - w[i] * x[i];
+    res.cost = 0.5 * (w.array() * x.array().square()).sum();
+    // An infeasible problem drives the multipliers without bound: restart cold next time.
+    if (res.status != BoundedQPResult::Status::Optimal) lambda_.setZero();
     return res;
 }
 
