@@ -7,6 +7,7 @@
 #include "muscle_numerics.hpp"
 #include "neuromech/core/error.hpp"
 #include "neuromech/muscle/activation.hpp"
+#include "neuromech/muscle/fiber_equilibrium.hpp"
 
 namespace neuromech {
 namespace thelen2003 {
@@ -346,8 +347,7 @@ EquilibriumResult Thelen2003Muscle::equilibrium(double activation, double lMT, d
                                      100);
     };
 
-    int iter = 0;
-    try {
+    auto start = [&] {
         position();
         multipliers();
         fv = 1.0;
@@ -355,53 +355,29 @@ EquilibriumResult Thelen2003Muscle::equilibrium(double activation, double lMT, d
         velocity();
         forceError();
         partials();
-        double ferrPrev = ferr, lcePrev = lce;
-        while (std::abs(ferr) > tol && iter < maxIter) {
-            const double dferr_d_lce = dFmAT_dlce - dFt_d_lce;
-            double h = 1.0;
-            while (std::abs(ferr) >= std::abs(ferrPrev)) {
-                const double delta = -h * ferrPrev / dferr_d_lce;
-                if (std::abs(delta) > numerics::kSignificantReal) {
-                    lce = lcePrev + delta;
-                } else {
-                    lce = lcePrev - numerics::sign(delta) * numerics::kSqrtEps;
-                    h = 0;
-                }
-                if (lce < minFL) lce = minFL;
-                position();
-                multipliers();
-                forceError();
-                if (h <= numerics::kSqrtEps) break;
-                h = 0.5 * h;
-            }
-            ferrPrev = ferr;
-            lcePrev = lce;
-            partials();
-            velocity();
-            ++iter;
-        }
-    } catch (const std::exception& e) {
-        r.status = EquilibriumStatus::Failed;
-        r.iterations = iter;
-        r.message = message("Thelen2003Muscle '", s.name, "': equilibrium failed: ", e.what());
-        r.state = numerics::nanState();
-        return r;
-    }
-    r.iterations = iter;
-    r.residual = ferr;
-    if (std::abs(ferr) < tol) {
-        r.status = EquilibriumStatus::Converged;
-    } else if (lce <= minFL) {
-        r.status = EquilibriumStatus::FiberAtLowerBound;
-        lce = minFL;
-    } else {
-        r.status = EquilibriumStatus::Failed;
-        r.message = message("Thelen2003Muscle '", s.name, "': equilibrium error ", std::abs(ferr),
-                            " N exceeds the tolerance ", tol, " N after ", maxIter,
-                            " Newton iterations (activation ", ma, ", fiber length ", lce, ")");
-        r.state = numerics::nanState();
-        return r;
-    }
+        return ferr;
+    };
+    auto errorAt = [&](double l) {
+        lce = l;
+        position();
+        multipliers();
+        forceError();
+        return ferr;
+    };
+    auto slope = [&] { return dFmAT_dlce - dFt_d_lce; };
+    auto accept = [&] {
+        partials();
+        velocity();
+    };
+    FiberEquilibriumSettings set;
+    set.muscleClass = "Thelen2003Muscle";
+    set.name = s.name;
+    set.tolerance = tol;
+    set.maxIterations = maxIter;
+    set.minFiberLength = minFL;
+    set.activation = ma;
+    r = solveFiberEquilibrium(lce, {start, errorAt, slope, accept}, set);
+    if (r.status == EquilibriumStatus::Failed) return r;
     r.fiberStateValue = lce;
     r.state = state(activation, lMT, vMT, lce);
     return r;
