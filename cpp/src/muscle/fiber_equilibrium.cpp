@@ -10,17 +10,26 @@ namespace neuromech {
 
 // OpenSim 4.6 Thelen2003Muscle / Millard2012EquilibriumMuscle::estimateMuscleFiberState, step for
 // step (the two share this loop; Millard et al. 2013).
-EquilibriumResult solveFiberEquilibrium(double& lce, const FiberEquilibriumSteps& steps,
+EquilibriumResult solveFiberEquilibrium(const FiberEquilibriumVariables& v,
+                                        const FiberEquilibriumSteps& steps,
                                         const FiberEquilibriumSettings& set) {
     EquilibriumResult r;
+    double& lce = v.fiberLength;
     const double tol = set.tolerance, minFL = set.minFiberLength;
     double ferr = 0;
     int iter = 0;
     try {
-        ferr = steps.start();
+        steps.position();
+        steps.multipliers();
+        steps.initialVelocity();
+        steps.partials();
+        steps.velocity();
+        steps.forceError();
+        steps.partials();
+        ferr = v.forceError;
         double ferrPrev = ferr, lcePrev = lce;
         while (std::abs(ferr) > tol && iter < set.maxIterations) {
-            const double dferr_d_lce = steps.slope();
+            const double dferr_d_lce = v.dFiberForceAlongTendon - v.dTendonForce;
             double h = 1.0;
             while (std::abs(ferr) >= std::abs(ferrPrev)) {
                 const double delta = -h * ferrPrev / dferr_d_lce;
@@ -31,13 +40,17 @@ EquilibriumResult solveFiberEquilibrium(double& lce, const FiberEquilibriumSteps
                     h = 0;
                 }
                 if (lce < minFL) lce = minFL;
-                ferr = steps.forceError(lce);
+                steps.position();
+                steps.multipliers();
+                steps.forceError();
+                ferr = v.forceError;
                 if (h <= numerics::kSqrtEps) break;
                 h = 0.5 * h;
             }
             ferrPrev = ferr;
             lcePrev = lce;
-            steps.accept();
+            steps.partials();
+            steps.velocity();
             ++iter;
         }
     } catch (const std::exception& e) {

@@ -614,37 +614,14 @@ EquilibriumResult Millard2012Muscle::equilibrium(double activation, double lMT, 
         dlceN = dlce / (vmax * ofl);
         fv = fv_.value(dlceN);
     };
-    auto start = [&] {
-        position();
-        multipliers();
+    auto initialVelocity = [&] {
         fv = 1.0;
         Fm = fiberForce();
-        partials();
-        velocity();
-        forceError();
-        partials();
-        return ferr;
     };
-    auto errorAt = [&](double l) {
-        lce = l;
-        position();
-        multipliers();
-        forceError();
-        return ferr;
-    };
-    auto slope = [&] { return dFmAT_dlce - dFt_d_lce; };
-    auto accept = [&] {
-        partials();
-        velocity();
-    };
-    FiberEquilibriumSettings set;
-    set.muscleClass = "Millard2012EquilibriumMuscle";
-    set.name = s.name;
-    set.tolerance = tol;
-    set.maxIterations = maxIter;
-    set.minFiberLength = minFL;
-    set.activation = ma;
-    r = solveFiberEquilibrium(lce, {start, errorAt, slope, accept}, set);
+    r = solveFiberEquilibrium(
+        {lce, ferr, dFmAT_dlce, dFt_d_lce},
+        {position, multipliers, initialVelocity, forceError, partials, velocity},
+        {"Millard2012EquilibriumMuscle", s.name, tol, maxIter, minFL, ma});
     if (r.status == EquilibriumStatus::Failed) return r;
     if (r.status == EquilibriumStatus::Converged) lce = clampFL(lce);
     r.fiberStateValue = lce;

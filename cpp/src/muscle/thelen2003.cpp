@@ -347,36 +347,11 @@ EquilibriumResult Thelen2003Muscle::equilibrium(double activation, double lMT, d
                                      100);
     };
 
-    auto start = [&] {
-        position();
-        multipliers();
-        fv = 1.0;
-        partials();
-        velocity();
-        forceError();
-        partials();
-        return ferr;
-    };
-    auto errorAt = [&](double l) {
-        lce = l;
-        position();
-        multipliers();
-        forceError();
-        return ferr;
-    };
-    auto slope = [&] { return dFmAT_dlce - dFt_d_lce; };
-    auto accept = [&] {
-        partials();
-        velocity();
-    };
-    FiberEquilibriumSettings set;
-    set.muscleClass = "Thelen2003Muscle";
-    set.name = s.name;
-    set.tolerance = tol;
-    set.maxIterations = maxIter;
-    set.minFiberLength = minFL;
-    set.activation = ma;
-    r = solveFiberEquilibrium(lce, {start, errorAt, slope, accept}, set);
+    auto initialVelocity = [&] { fv = 1.0; };
+    r = solveFiberEquilibrium(
+        {lce, ferr, dFmAT_dlce, dFt_d_lce},
+        {position, multipliers, initialVelocity, forceError, partials, velocity},
+        {"Thelen2003Muscle", s.name, tol, maxIter, minFL, ma});
     if (r.status == EquilibriumStatus::Failed) return r;
     r.fiberStateValue = lce;
     r.state = state(activation, lMT, vMT, lce);

@@ -33,17 +33,24 @@ class FunctionRef<R(Args...)> {
     R (*call_)(void*, Args...);
 };
 
-/// The model's steps of the iteration, acting on the model's own working variables.
+/// The model's steps of the iteration (OpenSim's lambdas of estimateMuscleFiberState), each
+/// acting on the model's own working variables.
 struct FiberEquilibriumSteps {
-    /// Evaluates the initial guess (the model has set l_M): returns the force error [N] there,
-    /// with the partials and the fiber velocity current.
-    FunctionRef<double()> start;
-    /// Moves the fiber to l_M [m] (argument) and returns the force error [N] (velocity held).
-    FunctionRef<double(double)> forceError;
-    /// d(force error) / d l_M [N/m] at the last accepted fiber length.
-    FunctionRef<double()> slope;
-    /// After each accepted step: refreshes the partials and the fiber velocity.
-    FunctionRef<void()> accept;
+    FunctionRef<void()> position;     ///< from l_M: pennation, tendon length, normalized lengths
+    FunctionRef<void()> multipliers;  ///< curve multipliers at the current lengths
+    FunctionRef<void()> initialVelocity;  ///< the velocity state of the initial guess (f_V = 1)
+    FunctionRef<void()>
+        forceError;                ///< fiber force, its part along the tendon, tendon force, error
+    FunctionRef<void()> partials;  ///< derivatives of those forces with respect to l_M
+    FunctionRef<void()> velocity;  ///< fiber velocity (MTU speed shared by stiffness) and f_V
+};
+
+/// The model's working variables that the iteration reads and writes.
+struct FiberEquilibriumVariables {
+    double& fiberLength;                   ///< l_M [m]: the initial guess in, the final value out
+    const double& forceError;              ///< F_M cos(alpha) - F_T [N] (set by steps.forceError)
+    const double& dFiberForceAlongTendon;  ///< d(F_M cos alpha) / d l_M [N/m] (steps.partials)
+    const double& dTendonForce;            ///< d F_T / d l_M [N/m] (steps.partials)
 };
 
 /// Settings of the iteration.
@@ -56,11 +63,12 @@ struct FiberEquilibriumSettings {
     double activation = 0;         ///< the (clamped) activation used, for messages
 };
 
-/// Runs the iteration from the fiber length `fiberLength` [m] (updated in place: the final l_M,
+/// Runs the iteration from the fiber length v.fiberLength [m] (updated in place: the final l_M,
 /// the minimum at the lower bound). Returns status (Converged, FiberAtLowerBound or Failed),
 /// iterations, residual [N] and, when Failed, message and a NaN state; the caller fills
 /// fiberStateValue and state otherwise. Exceptions thrown by the steps become Failed.
-EquilibriumResult solveFiberEquilibrium(double& fiberLength, const FiberEquilibriumSteps& steps,
+EquilibriumResult solveFiberEquilibrium(const FiberEquilibriumVariables& v,
+                                        const FiberEquilibriumSteps& steps,
                                         const FiberEquilibriumSettings& settings);
 
 }  // namespace neuromech
