@@ -104,6 +104,11 @@ py::dict stateDict(const std::vector<MuscleState>& states, long npose, int n, bo
     return d;
 }
 
+// The number properties of `props` (as readMuscleXml reads them) into d, by OpenSim name.
+void addNumbers(py::dict& d, const MuscleSpec& s, const std::vector<MuscleNumberProperty>& props) {
+    for (const MuscleNumberProperty& p : props) d[p.name] = s.*p.field;
+}
+
 py::dict parameters(const MuscleSpec& s) {
     py::dict d;
     d["name"] = s.name;
@@ -120,43 +125,16 @@ py::dict parameters(const MuscleSpec& s) {
     d["default_activation"] = s.defaultActivation;
     d["activation_time_constant"] = s.activationTimeConstant;
     d["deactivation_time_constant"] = s.deactivationTimeConstant;
+    addNumbers(d, s, muscleNumberProperties(s.model));  // the model's own number properties
     switch (s.model) {
         case MuscleModel::Thelen2003:
-            d["default_fiber_length"] = s.defaultFiberLength;
-            d["minimum_activation"] = s.minimumActivation;
-            d["maximum_pennation_angle"] = s.maximumPennationAngle;
-            d["FmaxTendonStrain"] = s.fMaxTendonStrain;
-            d["FmaxMuscleStrain"] = s.fMaxMuscleStrain;
-            d["KshapeActive"] = s.kShapeActive;
-            d["KshapePassive"] = s.kShapePassive;
-            d["Af"] = s.af;
-            d["Flen"] = s.flen;
-            d["fv_linear_extrap_threshold"] = s.fvLinearExtrapThreshold;
             break;
         case MuscleModel::Millard2012Equilibrium:
-            d["default_fiber_length"] = s.defaultFiberLength;
-            d["minimum_activation"] = s.minimumActivation;
-            d["maximum_pennation_angle"] = s.maximumPennationAngle;
-            d["fiber_damping"] = s.fiberDamping;
-            d["ActiveForceLengthCurve"] = py::dict(
-                py::arg("min_norm_active_fiber_length") =
-                    s.activeForceLengthMinNormActiveFiberLength,
-                py::arg("transition_norm_fiber_length") =
-                    s.activeForceLengthTransitionNormFiberLength,
-                py::arg("max_norm_active_fiber_length") =
-                    s.activeForceLengthMaxNormActiveFiberLength,
-                py::arg("shallow_ascending_slope") = s.activeForceLengthShallowAscendingSlope,
-                py::arg("minimum_value") = s.activeForceLengthMinimumValue);
-            d["ForceVelocityCurve"] = py::dict(
-                py::arg("concentric_slope_at_vmax") = s.forceVelocityConcentricSlopeAtVmax,
-                py::arg("concentric_slope_near_vmax") = s.forceVelocityConcentricSlopeNearVmax,
-                py::arg("isometric_slope") = s.forceVelocityIsometricSlope,
-                py::arg("eccentric_slope_at_vmax") = s.forceVelocityEccentricSlopeAtVmax,
-                py::arg("eccentric_slope_near_vmax") = s.forceVelocityEccentricSlopeNearVmax,
-                py::arg("max_eccentric_velocity_force_multiplier") =
-                    s.forceVelocityMaxEccentricMultiplier,
-                py::arg("concentric_curviness") = s.forceVelocityConcentricCurviness,
-                py::arg("eccentric_curviness") = s.forceVelocityEccentricCurviness);
+            for (const char* curve : {"ActiveForceLengthCurve", "ForceVelocityCurve"}) {
+                py::dict c;
+                addNumbers(c, s, muscleNumberProperties(s.model, curve));
+                d[curve] = c;
+            }
             d["FiberForceLengthCurve"] = py::dict(
                 py::arg("strain_at_zero_force") = s.fiberForceLengthStrainAtZeroForce,
                 py::arg("strain_at_one_norm_force") = s.fiberForceLengthStrainAtOneNormForce,
@@ -170,11 +148,6 @@ py::dict parameters(const MuscleSpec& s) {
                 py::arg("curviness") = s.tendonForceLengthCurviness);
             break;
         case MuscleModel::DeGrooteFregly2016:
-            d["default_normalized_tendon_force"] = s.defaultNormalizedTendonForce;
-            d["active_force_width_scale"] = s.activeForceWidthScale;
-            d["fiber_damping"] = s.fiberDamping;
-            d["passive_fiber_strain_at_one_norm_force"] = s.passiveFiberStrainAtOneNormForce;
-            d["tendon_strain_at_one_norm_force"] = s.tendonStrainAtOneNormForce;
             d["ignore_passive_fiber_force"] = s.ignorePassiveFiberForce;
             d["tendon_compliance_dynamics_mode"] = s.tendonComplianceDynamicsMode;
             d["activation_dynamics_smoothing"] = s.activationDynamicsSmoothing;

@@ -51,6 +51,66 @@ MuscleSpec defaultMuscleSpec(MuscleModel model) {
     return s;
 }
 
+const std::vector<MuscleNumberProperty>& muscleNumberProperties(MuscleModel model,
+                                                                const std::string& object) {
+    static const std::vector<MuscleNumberProperty> thelen = {
+        {"FmaxTendonStrain", &MuscleSpec::fMaxTendonStrain},
+        {"FmaxMuscleStrain", &MuscleSpec::fMaxMuscleStrain},
+        {"KshapeActive", &MuscleSpec::kShapeActive},
+        {"KshapePassive", &MuscleSpec::kShapePassive},
+        {"Af", &MuscleSpec::af},
+        {"Flen", &MuscleSpec::flen},
+        {"fv_linear_extrap_threshold", &MuscleSpec::fvLinearExtrapThreshold},
+        {"maximum_pennation_angle", &MuscleSpec::maximumPennationAngle},
+        {"minimum_activation", &MuscleSpec::minimumActivation},
+        {"default_fiber_length", &MuscleSpec::defaultFiberLength},
+    };
+    static const std::vector<MuscleNumberProperty> millard = {
+        {"fiber_damping", &MuscleSpec::fiberDamping},
+        {"maximum_pennation_angle", &MuscleSpec::maximumPennationAngle},
+        {"minimum_activation", &MuscleSpec::minimumActivation},
+        {"default_fiber_length", &MuscleSpec::defaultFiberLength},
+    };
+    static const std::vector<MuscleNumberProperty> millardActiveForceLength = {
+        {"min_norm_active_fiber_length", &MuscleSpec::activeForceLengthMinNormActiveFiberLength},
+        {"transition_norm_fiber_length", &MuscleSpec::activeForceLengthTransitionNormFiberLength},
+        {"max_norm_active_fiber_length", &MuscleSpec::activeForceLengthMaxNormActiveFiberLength},
+        {"shallow_ascending_slope", &MuscleSpec::activeForceLengthShallowAscendingSlope},
+        {"minimum_value", &MuscleSpec::activeForceLengthMinimumValue},
+    };
+    static const std::vector<MuscleNumberProperty> millardForceVelocity = {
+        {"concentric_slope_at_vmax", &MuscleSpec::forceVelocityConcentricSlopeAtVmax},
+        {"concentric_slope_near_vmax", &MuscleSpec::forceVelocityConcentricSlopeNearVmax},
+        {"isometric_slope", &MuscleSpec::forceVelocityIsometricSlope},
+        {"eccentric_slope_at_vmax", &MuscleSpec::forceVelocityEccentricSlopeAtVmax},
+        {"eccentric_slope_near_vmax", &MuscleSpec::forceVelocityEccentricSlopeNearVmax},
+        {"max_eccentric_velocity_force_multiplier",
+         &MuscleSpec::forceVelocityMaxEccentricMultiplier},
+        {"concentric_curviness", &MuscleSpec::forceVelocityConcentricCurviness},
+        {"eccentric_curviness", &MuscleSpec::forceVelocityEccentricCurviness},
+    };
+    static const std::vector<MuscleNumberProperty> degroote = {
+        {"default_normalized_tendon_force", &MuscleSpec::defaultNormalizedTendonForce},
+        {"active_force_width_scale", &MuscleSpec::activeForceWidthScale},
+        {"fiber_damping", &MuscleSpec::fiberDamping},
+        {"passive_fiber_strain_at_one_norm_force", &MuscleSpec::passiveFiberStrainAtOneNormForce},
+        {"tendon_strain_at_one_norm_force", &MuscleSpec::tendonStrainAtOneNormForce},
+    };
+    static const std::vector<MuscleNumberProperty> none;
+    switch (model) {
+        case MuscleModel::Thelen2003:
+            return object.empty() ? thelen : none;
+        case MuscleModel::Millard2012Equilibrium:
+            if (object.empty()) return millard;
+            if (object == "ActiveForceLengthCurve") return millardActiveForceLength;
+            if (object == "ForceVelocityCurve") return millardForceVelocity;
+            return none;
+        case MuscleModel::DeGrooteFregly2016:
+            return object.empty() ? degroote : none;
+    }
+    return none;
+}
+
 bool isSupportedMuscleType(const std::string& t) {
     return t == "Thelen2003Muscle" || t == "Millard2012EquilibriumMuscle" ||
            t == "DeGrooteFregly2016Muscle";
@@ -97,6 +157,10 @@ struct Props {
     std::string string(const char* name, const std::string& def) const {
         const std::string t = text(node, name);
         return t.empty() ? def : t;
+    }
+    /// Reads each listed property into its field, in order; an absent one leaves the field as is.
+    void numbers(const std::vector<MuscleNumberProperty>& fields, MuscleSpec& s) const {
+        for (const MuscleNumberProperty& f : fields) s.*f.field = number(f.name, s.*f.field);
     }
     Props child(const char* name) const {
         return Props{node.child(name), where + " <" + name + ">"};
@@ -180,51 +244,18 @@ MuscleSpec readMuscleXml(const std::string& xml, const std::string& where, int f
 
     switch (model) {
         case MuscleModel::Thelen2003:
-            s.fMaxTendonStrain = p.number("FmaxTendonStrain", s.fMaxTendonStrain);
-            s.fMaxMuscleStrain = p.number("FmaxMuscleStrain", s.fMaxMuscleStrain);
-            s.kShapeActive = p.number("KshapeActive", s.kShapeActive);
-            s.kShapePassive = p.number("KshapePassive", s.kShapePassive);
-            s.af = p.number("Af", s.af);
-            s.flen = p.number("Flen", s.flen);
-            s.fvLinearExtrapThreshold =
-                p.number("fv_linear_extrap_threshold", s.fvLinearExtrapThreshold);
-            s.maximumPennationAngle = p.number("maximum_pennation_angle", s.maximumPennationAngle);
-            s.minimumActivation = p.number("minimum_activation", s.minimumActivation);
-            s.defaultFiberLength = p.number("default_fiber_length", s.defaultFiberLength);
+            p.numbers(muscleNumberProperties(MuscleModel::Thelen2003), s);
             break;
         case MuscleModel::Millard2012Equilibrium: {
-            s.fiberDamping = p.number("fiber_damping", s.fiberDamping);
-            s.maximumPennationAngle = p.number("maximum_pennation_angle", s.maximumPennationAngle);
-            s.minimumActivation = p.number("minimum_activation", s.minimumActivation);
-            s.defaultFiberLength = p.number("default_fiber_length", s.defaultFiberLength);
+            p.numbers(muscleNumberProperties(MuscleModel::Millard2012Equilibrium), s);
             const Props fal = p.child("ActiveForceLengthCurve");
-            s.activeForceLengthMinNormActiveFiberLength = fal.number(
-                "min_norm_active_fiber_length", s.activeForceLengthMinNormActiveFiberLength);
-            s.activeForceLengthTransitionNormFiberLength = fal.number(
-                "transition_norm_fiber_length", s.activeForceLengthTransitionNormFiberLength);
-            s.activeForceLengthMaxNormActiveFiberLength = fal.number(
-                "max_norm_active_fiber_length", s.activeForceLengthMaxNormActiveFiberLength);
-            s.activeForceLengthShallowAscendingSlope =
-                fal.number("shallow_ascending_slope", s.activeForceLengthShallowAscendingSlope);
-            s.activeForceLengthMinimumValue =
-                fal.number("minimum_value", s.activeForceLengthMinimumValue);
+            fal.numbers(muscleNumberProperties(MuscleModel::Millard2012Equilibrium,
+                                               "ActiveForceLengthCurve"),
+                        s);
             const Props fv = p.child("ForceVelocityCurve");
-            s.forceVelocityConcentricSlopeAtVmax =
-                fv.number("concentric_slope_at_vmax", s.forceVelocityConcentricSlopeAtVmax);
-            s.forceVelocityConcentricSlopeNearVmax =
-                fv.number("concentric_slope_near_vmax", s.forceVelocityConcentricSlopeNearVmax);
-            s.forceVelocityIsometricSlope =
-                fv.number("isometric_slope", s.forceVelocityIsometricSlope);
-            s.forceVelocityEccentricSlopeAtVmax =
-                fv.number("eccentric_slope_at_vmax", s.forceVelocityEccentricSlopeAtVmax);
-            s.forceVelocityEccentricSlopeNearVmax =
-                fv.number("eccentric_slope_near_vmax", s.forceVelocityEccentricSlopeNearVmax);
-            s.forceVelocityMaxEccentricMultiplier = fv.number(
-                "max_eccentric_velocity_force_multiplier", s.forceVelocityMaxEccentricMultiplier);
-            s.forceVelocityConcentricCurviness =
-                fv.number("concentric_curviness", s.forceVelocityConcentricCurviness);
-            s.forceVelocityEccentricCurviness =
-                fv.number("eccentric_curviness", s.forceVelocityEccentricCurviness);
+            fv.numbers(
+                muscleNumberProperties(MuscleModel::Millard2012Equilibrium, "ForceVelocityCurve"),
+                s);
             const Props fpe = p.child("FiberForceLengthCurve");
             s.fiberForceLengthStrainAtZeroForce =
                 fpe.number("strain_at_zero_force", s.fiberForceLengthStrainAtZeroForce);
@@ -247,14 +278,7 @@ MuscleSpec readMuscleXml(const std::string& xml, const std::string& where, int f
             break;
         }
         case MuscleModel::DeGrooteFregly2016:
-            s.defaultNormalizedTendonForce =
-                p.number("default_normalized_tendon_force", s.defaultNormalizedTendonForce);
-            s.activeForceWidthScale = p.number("active_force_width_scale", s.activeForceWidthScale);
-            s.fiberDamping = p.number("fiber_damping", s.fiberDamping);
-            s.passiveFiberStrainAtOneNormForce = p.number("passive_fiber_strain_at_one_norm_force",
-                                                          s.passiveFiberStrainAtOneNormForce);
-            s.tendonStrainAtOneNormForce =
-                p.number("tendon_strain_at_one_norm_force", s.tendonStrainAtOneNormForce);
+            p.numbers(muscleNumberProperties(MuscleModel::DeGrooteFregly2016), s);
             s.ignorePassiveFiberForce =
                 p.boolean("ignore_passive_fiber_force", s.ignorePassiveFiberForce);
             s.tendonComplianceDynamicsMode =

@@ -13,6 +13,20 @@
 
 namespace neuromech {
 
+/// A number property of an OpenSim muscle class (or of one of its curve objects) and the
+/// MuscleSpec field it fills (same units as the property).
+struct MuscleNumberProperty {
+    const char* name;           ///< OpenSim property name
+    double MuscleSpec::*field;  ///< the field it fills
+};
+
+/// The model-specific number properties that map one to one onto MuscleSpec fields, in the order
+/// readMuscleXml reads them: `object` "" for the muscle element's own properties, or one of
+/// Millard's curve objects ("ActiveForceLengthCurve", "ForceVelocityCurve"); empty for others.
+/// Shared by readMuscleXml and MuscleSet.parameters (Python), so the two name them alike.
+const std::vector<MuscleNumberProperty>& muscleNumberProperties(MuscleModel model,
+                                                                const std::string& object = "");
+
 /// Whether an element type is one of the muscle classes readMuscles understands.
 bool isSupportedMuscleType(const std::string& type);
 
