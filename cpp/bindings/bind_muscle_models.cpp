@@ -24,6 +24,7 @@ using neuromech::py_bindings::PyModel;
 namespace {
 
 using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
 // The fields of MuscleState returned to Python, by key.
 const std::vector<std::pair<const char*, double MuscleState::*>>& stateFields() {
@@ -55,8 +56,7 @@ const std::vector<std::pair<const char*, double MuscleState::*>>& stateFields() 
 }
 
 // Accepts (n,) or (npose, n) arrays; returns them as (npose, n) and whether the input was 1-D.
-RowMatrix asBatch(const py::array_t<double, py::array::c_style | py::array::forcecast>& a,
-                  const char* what, int n, bool& oneD, long& npose) {
+RowMatrix asBatch(const Array& a, const char* what, int n, bool& oneD, long& npose) {
     if (a.ndim() == 1) {
         checkSize(what, static_cast<long>(a.shape(0)), n);
         if (npose >= 0 && (!oneD || npose != 1))
@@ -88,6 +88,28 @@ py::object shaped(const RowMatrix& m, bool oneD) {
     if (oneD) return py::cast(Eigen::VectorXd(m.row(0).transpose()));
     return py::cast(m);
 }
+
+// The batched inputs of one call: per-muscle arrays in names order, all 1-D (one pose) or all
+// 2-D (poses x muscles); outputs take the same shape.
+struct MuscleBatch {
+    explicit MuscleBatch(const MuscleSet& ms) : n(ms.size()) {}
+    RowMatrix input(const Array& a, const char* what) { return asBatch(a, what, n, oneD, npose); }
+    py::object output(const RowMatrix& m) const { return shaped(m, oneD); }
+    int n;
+    bool oneD = false;
+    long npose = -1;
+};
+
+// The MTU inputs of equilibrium and state: lengths [m], lengthening speeds [m/s], activations.
+struct MtuBatch : MuscleBatch {
+    MtuBatch(const MuscleSet& ms, const Array& lengths, const Array& speeds,
+             const Array& activations)
+        : MuscleBatch(ms),
+          L(input(lengths, "lengths")),
+          V(input(speeds, "speeds")),
+          A(input(activations, "activations")) {}
+    RowMatrix L, V, A;
+};
 
 py::dict stateDict(const std::vector<MuscleState>& states, long npose, int n, bool oneD) {
     py::dict d;
@@ -164,8 +186,6 @@ int muscleIndex(const MuscleSet& ms, const py::object& which) {
     return i;
 }
 
-using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
-
 }  // namespace
 
 void bindMuscleModels(py::module_& m) {
@@ -215,12 +235,10 @@ optimal fiber length) or an unsupported muscle class.
             "equilibrium",
             [](const MuscleSet& ms, const Array& lengths, const Array& speeds,
                const Array& activations, bool millardSolveForVelocity) {
-                const int n = ms.size();
-                bool oneD = false;
-                long npose = -1;
-                const RowMatrix L = asBatch(lengths, "lengths", n, oneD, npose);
-                const RowMatrix V = asBatch(speeds, "speeds", n, oneD, npose);
-                const RowMatrix A = asBatch(activations, "activations", n, oneD, npose);
+                MtuBatch batch(ms, lengths, speeds, activations);
+                const RowMatrix &L = batch.L, &V = batch.V, &A = batch.A;
+                const int n = batch.n;
+                const long npose = batch.npose;
                 EquilibriumOptions opt;
                 opt.millardSolveForVelocity = millardSolveForVelocity;
                 std::vector<MuscleState> states(npose * n);
@@ -240,11 +258,11 @@ optimal fiber length) or an unsupported muscle class.
                                 failures.emplace_back(k, i, r.message);
                         }
                 }
-                py::dict d = stateDict(states, npose, n, oneD);
-                d["fiber_state"] = shaped(fiberState, oneD);
-                d["status"] = shaped(status, oneD).attr("astype")("int32");
-                d["iterations"] = shaped(iters, oneD).attr("astype")("int32");
-                d["residual"] = shaped(resid, oneD);
+                py::dict d = stateDict(states, npose, n, batch.oneD);
+                d["fiber_state"] = batch.output(fiberState);
+                d["status"] = batch.output(status).attr("astype")("int32");
+                d["iterations"] = batch.output(iters).attr("astype")("int32");
+                d["residual"] = batch.output(resid);
                 py::list messages;
                 for (const auto& [k, i, msg] : failures) messages.append(py::make_tuple(k, i, msg));
                 d["failures"] = messages;
@@ -276,13 +294,11 @@ bound, 2 rigid tendon, 3 failed: NaN values), ``iterations``, ``residual`` [N] a
             "state",
             [](const MuscleSet& ms, const Array& lengths, const Array& speeds,
                const Array& activations, const Array& fiberStates) {
-                const int n = ms.size();
-                bool oneD = false;
-                long npose = -1;
-                const RowMatrix L = asBatch(lengths, "lengths", n, oneD, npose);
-                const RowMatrix V = asBatch(speeds, "speeds", n, oneD, npose);
-                const RowMatrix A = asBatch(activations, "activations", n, oneD, npose);
-                const RowMatrix X = asBatch(fiberStates, "fiber_states", n, oneD, npose);
+                MtuBatch batch(ms, lengths, speeds, activations);
+                const RowMatrix &L = batch.L, &V = batch.V, &A = batch.A;
+                const int n = batch.n;
+                const long npose = batch.npose;
+                const RowMatrix X = batch.input(fiberStates, "fiber_states");
                 std::vector<MuscleState> states(npose * n);
                 {
                     py::gil_scoped_release release;
@@ -290,7 +306,7 @@ bound, 2 rigid tendon, 3 failed: NaN values), ``iterations``, ``residual`` [N] a
                         for (int i = 0; i < n; ++i)
                             states[k * n + i] = ms.state(i, A(k, i), L(k, i), V(k, i), X(k, i));
                 }
-                return stateDict(states, npose, n, oneD);
+                return stateDict(states, npose, n, batch.oneD);
             },
             py::arg("lengths"), py::arg("speeds"), py::arg("activations"), py::arg("fiber_states"),
             R"doc(The muscles at given fiber states (fiber length [m] for Thelen and Millard,
@@ -300,16 +316,14 @@ realized to Dynamics. The fiber velocity is the model's state derivative. Same k
         .def(
             "activation_derivative",
             [](const MuscleSet& ms, const Array& excitations, const Array& activations) {
-                const int n = ms.size();
-                bool oneD = false;
-                long npose = -1;
-                const RowMatrix U = asBatch(excitations, "excitations", n, oneD, npose);
-                const RowMatrix A = asBatch(activations, "activations", n, oneD, npose);
-                RowMatrix D(npose, n);
-                for (long k = 0; k < npose; ++k)
-                    for (int i = 0; i < n; ++i)
+                MuscleBatch batch(ms);
+                const RowMatrix U = batch.input(excitations, "excitations");
+                const RowMatrix A = batch.input(activations, "activations");
+                RowMatrix D(batch.npose, batch.n);
+                for (long k = 0; k < batch.npose; ++k)
+                    for (int i = 0; i < batch.n; ++i)
                         D(k, i) = ms.activationDerivative(i, U(k, i), A(k, i));
-                return shaped(D, oneD);
+                return batch.output(D);
             },
             py::arg("excitations"), py::arg("activations"),
             R"doc(da/dt [1/s] at excitations u and activations a (same shape as the inputs).
