@@ -185,17 +185,23 @@ BoundedQPResult BoundedQP::solve(const Eigen::Ref<const Eigen::MatrixXd>& A,
         double diag = 0.0;
         for (int k = 0; k < m_; ++k)
             diag = std::max(diag, (A.row(k).array().square() * winv_.array().transpose()).sum());
-        // Continuation in eps (1e-2 down to 1e-10 of the largest diagonal of A W^-1 A^T), each
-        // stage warm started from the last with lambda scaled like (b - A x) / eps.
+        // Continuation in eps from 1e-2 to 1e-10 of the largest diagonal of A W^-1 A^T, each
+        // stage warm started from the last: first in two stages (usually about 10 iterations
+        // in all), and if a stage needs more than 30, in five stages with lambda scaled like
+        // (b - A x) / eps (slower, but robust).
         const double epsEnd = 1e-10 * (1.0 + diag);
-        lambda_.setZero();
-        for (double eps = 1e-2 * (1.0 + diag);; eps *= 1e-2) {
-            int it1 = 0;
-            ascend(A, b, w, lo, hi, x, maxIterations, eps, it1);
-            res.phase1Iterations += it1;
-            if (eps <= epsEnd * 1.5) break;
-            lambda_ *= 1e2;
-        }
+        auto phase1 = [&](double factor, bool scaleLambda, int cap) {
+            lambda_.setZero();
+            for (double eps = 1e-2 * (1.0 + diag);; eps *= factor) {
+                int it = 0;
+                const Ascent a = ascend(A, b, w, lo, hi, x, cap, eps, it);
+                res.phase1Iterations += it;
+                if (a != Ascent::Converged && cap < maxIterations) return false;
+                if (eps <= epsEnd * 1.5) return true;
+                if (scaleLambda) lambda_ /= factor;
+            }
+        };
+        if (!phase1(1e-8, false, 30)) phase1(1e-2, true, maxIterations);
         g_.noalias() = A.transpose() * lambda_;
         primalFromG(g_, w, lo, hi, x);
         const bool proven =
