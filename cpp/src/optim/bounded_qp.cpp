@@ -51,6 +51,7 @@ BoundedQP::BoundedQP(int m, int n) : m_(m), n_(n), S_(m, m), ldlt_(m), state_(n,
     gt_.setZero(n);
     colMax_.setZero(n);
     B_.setZero(m, n);
+    rows_.reserve(m);
 }
 
 double BoundedQP::primalFromG(const Eigen::VectorXd& g, const Eigen::Ref<const Eigen::VectorXd>& w,
@@ -173,7 +174,9 @@ BoundedQPResult BoundedQP::solve(const Eigen::Ref<const Eigen::MatrixXd>& A,
     const Ascent outcome = ascend(A, b, w, lo, hi, x, maxIterations, 0.0, res.iterations);
     g_.noalias() = A.transpose() * lambda_;
     primalFromG(g_, w, lo, hi, x);
-    rhs_.noalias() = A * x - b;
+    // Product first: "A x - b" in one expression makes a heap temporary.
+    rhs_.noalias() = A * x;
+    rhs_ -= b;
     res.equalityResidual = rhs_.cwiseAbs().maxCoeff();
     if (outcome == Ascent::Certified ||
         res.equalityResidual > 1e-8 * (1.0 + b.cwiseAbs().maxCoeff())) {
@@ -208,15 +211,16 @@ BoundedQPResult BoundedQP::solve(const Eigen::Ref<const Eigen::MatrixXd>& A,
             outcome == Ascent::Certified || certifiesInfeasibility(b, lambda_, g_, lo, hi, colMax_);
         res.status = proven || outcome == Ascent::Stalled ? BoundedQPResult::Status::Infeasible
                                                           : BoundedQPResult::Status::IterationLimit;
-        rhs_.noalias() = A * x - b;
+        rhs_.noalias() = A * x;
+        rhs_ -= b;
         res.equalityResidual = rhs_.cwiseAbs().maxCoeff();
         // Rows that the bounds cannot meet: the largest residual first.
-        std::vector<std::pair<double, int>> rows;
+        rows_.clear();  // reserved for m rows: no allocation here
         for (int k = 0; k < m_; ++k)
             if (std::abs(rhs_[k]) > 1e-8 * (1.0 + std::abs(b[k])))
-                rows.emplace_back(-std::abs(rhs_[k]), k);
-        std::sort(rows.begin(), rows.end());
-        for (auto& r : rows) res.unmetRows.push_back(r.second);
+                rows_.emplace_back(-std::abs(rhs_[k]), k);
+        std::sort(rows_.begin(), rows_.end());
+        for (auto& r : rows_) res.unmetRows.push_back(r.second);
     }
     // Bound multipliers: positive = upper bound active, negative = lower bound active.
     for (int i = 0; i < n_; ++i) mu_[i] = state_[i] == 0 ? 0.0 : g_[i] - w[i] * x[i];

@@ -13,24 +13,31 @@ InverseKinematicsSolver::InverseKinematicsSolver(const Model& model, std::vector
                                                  std::vector<int> coordinates,
                                                  std::vector<double> coordinateWeights,
                                                  InverseKinematicsSettings settings)
-    : model_(model), markers_(std::move(markers)), coords_(std::move(coordinates)), settings_(settings) {
+    : model_(model),
+      markers_(std::move(markers)),
+      coords_(std::move(coordinates)),
+      settings_(settings) {
     if (markers_.size() != markerWeights.size())
-        fail("inverse kinematics: ", markers_.size(), " markers but ", markerWeights.size(), " weights");
+        fail("inverse kinematics: ", markers_.size(), " markers but ", markerWeights.size(),
+             " weights");
     if (coords_.size() != coordinateWeights.size())
-        fail("inverse kinematics: ", coords_.size(), " coordinate tasks but ", coordinateWeights.size(), " weights");
+        fail("inverse kinematics: ", coords_.size(), " coordinate tasks but ",
+             coordinateWeights.size(), " weights");
     for (size_t i = 0; i < markers_.size(); ++i) {
         if (markers_[i] < 0 || markers_[i] >= model.numMarkers())
-            failIndex("inverse kinematics: marker index ", markers_[i], " out of range [0, ", model.numMarkers(), ")");
+            failIndex("inverse kinematics: marker index ", markers_[i], " out of range [0, ",
+                      model.numMarkers(), ")");
         if (!(markerWeights[i] > 0) || !std::isfinite(markerWeights[i]))
             fail("inverse kinematics: marker '", model.markerNames()[markers_[i]], "' has weight ",
                  markerWeights[i], "; expected a finite value > 0");
     }
     for (size_t j = 0; j < coords_.size(); ++j) {
         if (coords_[j] < 0 || coords_[j] >= model.nq())
-            failIndex("inverse kinematics: coordinate index ", coords_[j], " out of range [0, ", model.nq(), ")");
+            failIndex("inverse kinematics: coordinate index ", coords_[j], " out of range [0, ",
+                      model.nq(), ")");
         if (!(coordinateWeights[j] > 0) || !std::isfinite(coordinateWeights[j]))
-            fail("inverse kinematics: coordinate task '", model.coordinateNames()[coords_[j]], "' has weight ",
-                 coordinateWeights[j], "; expected a finite value > 0");
+            fail("inverse kinematics: coordinate task '", model.coordinateNames()[coords_[j]],
+                 "' has weight ", coordinateWeights[j], "; expected a finite value > 0");
     }
     for (const JointSpec& j : model.spec().joints)
         if (j.type == JointType::Ball || j.type == JointType::Free)
@@ -71,7 +78,8 @@ double InverseKinematicsSolver::evaluate(Data& data, const Eigen::VectorXd& q,
         errors_[i] = d.norm();
         cost += wm_[i] * d.squaredNorm();
         if (withJacobian) {
-            calcStationJacobian(model_, data, model_.markerBody(markers_[i]), model_.markerLocation(markers_[i]), Ji_);
+            calcStationJacobian(model_, data, model_.markerBody(markers_[i]),
+                                model_.markerLocation(markers_[i]), Ji_);
             J_.middleRows<3>(3 * i) = s * Ji_;
         }
     }
@@ -89,13 +97,13 @@ double InverseKinematicsSolver::evaluate(Data& data, const Eigen::VectorXd& q,
     return cost;
 }
 
-InverseKinematicsReport InverseKinematicsSolver::solve(Data& data, Eigen::Ref<Eigen::VectorXd> q,
-                                                       const Eigen::Ref<const Eigen::MatrixXd>& targets,
-                                                       const Eigen::Ref<const Eigen::VectorXd>& coordTargets) {
+InverseKinematicsReport InverseKinematicsSolver::solve(
+    Data& data, Eigen::Ref<Eigen::VectorXd> q, const Eigen::Ref<const Eigen::MatrixXd>& targets,
+    const Eigen::Ref<const Eigen::VectorXd>& coordTargets) {
     checkSize("q", q.size(), model_.nq());
     if (targets.rows() != static_cast<long>(markers_.size()) || targets.cols() != 3)
-        fail("inverse kinematics: targets have shape (", targets.rows(), ", ", targets.cols(), "); expected (",
-             markers_.size(), ", 3)");
+        fail("inverse kinematics: targets have shape (", targets.rows(), ", ", targets.cols(),
+             "); expected (", markers_.size(), ", 3)");
     checkSize("coordinate targets", coordTargets.size(), static_cast<long>(coords_.size()));
     if (!q.allFinite()) fail("inverse kinematics: the initial q is not finite");
     InverseKinematicsReport rep;

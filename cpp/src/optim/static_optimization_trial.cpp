@@ -150,7 +150,8 @@ SOFrameReport StaticOptimizationTrial::solveForTau(Data& data, Eigen::Ref<Eigen:
     const BoundedQPResult res = qp_.solve(A_, tau_, w_, lo_, hi_, x);
     rep.status = res.status;
     rep.iterations = res.iterations;
-    r_.noalias() = A_ * x - tau_;
+    r_.noalias() = A_ * x;  // (product first: "A x - b" in one expression makes a temporary)
+    r_ -= tau_;
     rep.torqueResidual = r_.cwiseAbs().maxCoeff();
     // KKT of min 1/2 |x|^2: mu = A^T lambda - x is 0 on the free set, <= 0 at a lower bound,
     // >= 0 at an upper bound.

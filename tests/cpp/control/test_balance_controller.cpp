@@ -6,8 +6,11 @@
 
 #include <random>
 
+#include "../allocation_counter.hpp"
 #include "control_fixtures.hpp"
 #include "neuromech/control/balance_controller.hpp"
+#include "neuromech/muscle/muscle_reader.hpp"
+#include "neuromech/optim/static_optimization_allocation.hpp"
 
 using namespace neuromech;
 
@@ -176,4 +179,55 @@ TEST(BalanceController, CoMTargetFollowsASupportStepAsACriticallyDampedSystem) {
     EXPECT_EQ(c.references()[0], s.comReference[0]);
     s.comFollowTime = -0.1;
     EXPECT_THROW(BalanceController(model, s), std::invalid_argument);
+}
+
+TEST(BalanceController, StepWithStaticOptimizationOfTheMusclesDoesNotAllocate) {
+    // The whole control step (references, PIDs, delay, prioritized support-consistent torques,
+    // static optimization of gait2392's 92 muscles with rigid-tendon physiology and reserves)
+    // at 100 states near the standing pose: every SO feasible, no heap allocation.
+    NM_REQUIRE_BALANCE_MODEL(model);
+    BalanceControllerSettings s = settingsFor(*model, 1000.0);
+    s.surrogate.setZero();
+    s.postureReference = model->defaultQ();
+    s.postureKp = 100;
+    s.postureKd = 20;
+    const std::vector<MuscleSpec> specs = readMuscles(model->spec());
+    std::vector<PathSpec> paths;
+    std::vector<std::string> names;
+    for (const MuscleSpec& m : specs) paths.push_back(m.path), names.push_back(m.name);
+    const PathSet ps(*model, paths, names);
+    const int nm = static_cast<int>(specs.size());
+    std::vector<int> rows(nm), reserves;
+    Eigen::VectorXd fmax(nm);
+    for (int j = 0; j < nm; ++j) rows[j] = j, fmax[j] = specs[j].maxIsometricForce;
+    for (int c = 6; c < model->nu(); ++c) reserves.push_back(c);
+    auto alloc = std::make_shared<StaticOptimizationAllocation>(
+        model, ps, rows, fmax, InextensibleTendonForce(specs), reserves, 1.0);
+    BalanceController c(model, s, alloc);
+    Data data(*model);
+    ControllerOutput out{Eigen::VectorXd::Zero(model->nu()), Eigen::VectorXd::Zero(nm)};
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> d(-0.01, 0.01);
+    Eigen::VectorXd q = model->defaultQ(), u = Eigen::VectorXd::Zero(model->nu());
+    long allocations = 0;
+    for (int k = 0; k < 110; ++k) {
+        q = model->defaultQ();
+        for (int i = 0; i < q.size(); ++i) q[i] += d(rng), u[i] = d(rng);
+        setState(*model, data, q, u);
+        ControllerInput in{k * 1e-3, model.get(), &data, &q, &u, nullptr};
+        if (k >= 10) test::startAllocationCount();  // after warm-up
+        c.compute(in, out);
+        if (k >= 10) allocations += test::stopAllocationCount();
+        ASSERT_EQ(alloc->lastReport().status, BoundedQPResult::Status::Optimal) << "step " << k;
+    }
+    EXPECT_EQ(alloc->failures(), 0);
+    EXPECT_EQ(allocations, 0);
+    EXPECT_LT(alloc->maxResidual(), 1e-6);
+    // The counter sees allocations at all.
+    test::startAllocationCount();
+    {
+        Eigen::VectorXd probe = Eigen::VectorXd::Ones(50);
+        EXPECT_EQ(probe.sum(), 50.0);
+    }
+    EXPECT_GE(test::stopAllocationCount(), 1);
 }

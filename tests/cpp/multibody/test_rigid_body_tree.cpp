@@ -18,38 +18,11 @@
 #include <string>
 #include <vector>
 
+#include "../allocation_counter.hpp"
 #include "../test_support.hpp"
 #include "neuromech/multibody/dynamics.hpp"
 #include "neuromech/multibody/frame_math.hpp"
 #include "neuromech/multibody/rigid_body_tree.hpp"
-
-// Allocation counter for the no-allocation test: malloc, calloc and realloc are interposed in
-// this executable (glibc's own entry points do the work), so both operator new and Eigen's heap
-// allocations are counted while armed.
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-}
-namespace {
-std::atomic<bool> gCountAllocations{false};
-std::atomic<long> gAllocations{0};
-void countAllocation() {
-    if (gCountAllocations.load(std::memory_order_relaxed)) gAllocations.fetch_add(1);
-}
-}  // namespace
-extern "C" void* malloc(std::size_t n) {
-    countAllocation();
-    return __libc_malloc(n);
-}
-extern "C" void* calloc(std::size_t n, std::size_t size) {
-    countAllocation();
-    return __libc_calloc(n, size);
-}
-extern "C" void* realloc(void* p, std::size_t n) {
-    countAllocation();
-    return __libc_realloc(p, n);
-}
 
 using namespace neuromech;
 using namespace neuromech::test;
@@ -530,17 +503,14 @@ TEST(RigidBodyTree, KernelsDoNotAllocate) {
         BodyForces F = BodyForces::Ones(m.numBodies(), 6);
         double sink = 0;
         // The counter works: an Eigen heap vector and a std::vector are seen.
-        gAllocations = 0;
-        gCountAllocations = true;
+        startAllocationCount();
         {
             Eigen::VectorXd probe = Eigen::VectorXd::Constant(m.nu() + 7, 1.0);
             std::vector<double> probe2(m.nu() + 3, 2.0);
             sink += probe.sum() + probe2.back();
         }
-        gCountAllocations = false;
-        ASSERT_GE(gAllocations.load(), 2) << "the allocation counter does not see allocations";
-        gAllocations = 0;
-        gCountAllocations = true;
+        ASSERT_GE(stopAllocationCount(), 2) << "the allocation counter does not see allocations";
+        startAllocationCount();
         for (int rep = 0; rep < 2; ++rep) {
             setPosition(m, data, q);
             computeMassMatrix(m, data);
@@ -562,8 +532,7 @@ TEST(RigidBodyTree, KernelsDoNotAllocate) {
                     calcStationVelocity(m, data, 1, Eigen::Vector3d::Zero()).sum() +
                     calcBodyTransform(m, data, 1).translation().sum();
         }
-        gCountAllocations = false;
-        EXPECT_EQ(gAllocations.load(), 0) << name << " (checksum " << sink << ")";
+        EXPECT_EQ(stopAllocationCount(), 0) << name << " (checksum " << sink << ")";
     }
 }
 

@@ -13,6 +13,7 @@
 /// continuation in eps) for the reported x.
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <utility>
 #include <vector>
 
 namespace neuromech {
@@ -71,8 +72,9 @@ class BoundedQP {
     Eigen::MatrixXd B_;  // A_F W_F^-1/2, gathered free columns [m x n]
     Eigen::LDLT<Eigen::MatrixXd> ldlt_;
     Eigen::VectorXd lambda_, mu_, rhs_, d_, winv_, g_, gd_, gt_, colMax_,
-        y_;                   // g_ = A^T lambda_, gd_ = A^T d_
-    std::vector<int> state_;  // -1 at lower bound, +1 at upper, 0 free
+        y_;                                     // g_ = A^T lambda_, gd_ = A^T d_
+    std::vector<int> state_;                    // -1 at lower bound, +1 at upper, 0 free
+    std::vector<std::pair<double, int>> rows_;  // unmet rows by residual (reserved m)
 };
 
 }  // namespace neuromech
