@@ -1,5 +1,6 @@
 #include "neuromech/sim/muscle_driven_dynamics.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -38,10 +39,6 @@ const ModelPtr& checked(const ModelPtr& model) {
             fail("model '", model->name(), "': joint '", j.name,
                  "' is a Ball or Free joint, whose qdot differs from u; not supported by the "
                  "muscle-driven forward dynamics yet");
-        for (const CoordinateSpec& c : j.coordinates)
-            if (c.locked)
-                fail("model '", model->name(), "': coordinate '", c.name,
-                     "' is locked; remove it with lockCoordinates before simulating");
     }
     return model;
 }
@@ -72,6 +69,12 @@ MuscleDrivenModel::MuscleDrivenModel(ModelPtr model, const std::vector<MuscleSpe
                               "/speed");
         legacyNames_.push_back(model_->coordinateNames()[i] + "_u");
     }
+    for (const JointSpec& j : spec.joints)
+        for (const CoordinateSpec& c : j.coordinates)
+            if (c.locked) locked_.push_back(model_->coordinateIndex(c.name));
+    std::sort(locked_.begin(), locked_.end());
+    for (int i = 0; i < model_->nu(); ++i)
+        if (!std::binary_search(locked_.begin(), locked_.end(), i)) free_.push_back(i);
     int k = model_->nq() + model_->nu();
     activationIndex_.assign(nm, -1);
     fiberIndex_.assign(nm, -1);
@@ -128,7 +131,13 @@ MuscleDrivenData::MuscleDrivenData(const MuscleDrivenModel& m)
       muscleGeneralizedForces(Eigen::VectorXd::Zero(m.nu())),
       generalizedForces(Eigen::VectorXd::Zero(m.nu())),
       appliedGeneralizedForces(Eigen::VectorXd::Zero(m.nu())),
-      appliedBodyForces(BodyForces::Zero(m.model().numBodies(), 6)) {}
+      appliedBodyForces(BodyForces::Zero(m.model().numBodies(), 6)),
+      speedsUsed(Eigen::VectorXd::Zero(m.nu())),
+      zeroAccelerations(Eigen::VectorXd::Zero(m.nu())),
+      rhsFree(Eigen::VectorXd::Zero(m.freeCoordinates().size())),
+      qddFree(Eigen::VectorXd::Zero(m.freeCoordinates().size())),
+      massFree(Eigen::MatrixXd::Zero(m.freeCoordinates().size(), m.freeCoordinates().size())),
+      massFreeFactor(static_cast<int>(m.freeCoordinates().size())) {}
 
 namespace {
 
@@ -136,11 +145,14 @@ namespace {
 void computePaths(const MuscleDrivenModel& m, MuscleDrivenData& ws,
                   const Eigen::Ref<const Eigen::VectorXd>& x) {
     const Model& model = m.model();
-    setState(model, ws.data, x.head(m.nq()), x.segment(m.nq(), m.nu()));
+    // Locked coordinates do not move, whatever speed x holds for them.
+    ws.speedsUsed = x.segment(m.nq(), m.nu());
+    for (int i : m.lockedCoordinates()) ws.speedsUsed[i] = 0.0;
+    setState(model, ws.data, x.head(m.nq()), ws.speedsUsed);
     ws.paths.computeLengths(model, ws.data, ws.lengths);
     ws.paths.computeMomentArms(model, ws.data, ws.momentArms);
     // l_dot = dl/dq qdot = -R u (R = -dl/du): the lengthening speed, from the same moment arms.
-    ws.speeds.noalias() = -ws.momentArms * x.segment(m.nq(), m.nu());
+    ws.speeds.noalias() = -ws.momentArms * ws.speedsUsed;
 }
 
 double activationOf(const MuscleDrivenModel& m, int i, const Eigen::Ref<const Eigen::VectorXd>& x,
@@ -215,16 +227,34 @@ void computeMuscleDrivenDerivative(const MuscleDrivenModel& m, MuscleDrivenData&
         ws.generalizedForces += ws.appliedGeneralizedForces;
         bodyForces = &ws.appliedBodyForces;
     }
-    // u = qdot for every joint this model allows (MuscleDrivenModel rejects Ball and Free).
-    xdot.head(nq) = x.segment(nq, nu);
+    // u = qdot for every joint this model allows (MuscleDrivenModel rejects Ball and Free);
+    // zero for the locked coordinates.
+    xdot.head(nq) = ws.speedsUsed;
     // Non-finite forces (a state outside a muscle's domain, a runaway hook) give non-finite
     // accelerations, which the integrator rejects or reports naming the speed.
     if (!ws.generalizedForces.allFinite() || (bodyForces && !ws.appliedBodyForces.allFinite())) {
         xdot.segment(nq, nu).setConstant(std::numeric_limits<double>::quiet_NaN());
         return;
     }
-    computeForwardDynamics(model, ws.data, ws.generalizedForces, bodyForces);
-    xdot.segment(nq, nu) = ws.data.qdd;
+    if (m.lockedCoordinates().empty()) {
+        computeForwardDynamics(model, ws.data, ws.generalizedForces, bodyForces);
+        xdot.segment(nq, nu) = ws.data.qdd;
+        return;
+    }
+    // Locked coordinates: udot_L = 0 and M_FF udot_F = (tau - b - g + J^T F)_F, with
+    // b + g - J^T F from inverse dynamics at zero acceleration.
+    const std::vector<int>& fr = m.freeCoordinates();
+    const int nf = static_cast<int>(fr.size());
+    computeInverseDynamics(model, ws.data, ws.zeroAccelerations, bodyForces);
+    computeMassMatrix(model, ws.data);
+    for (int a = 0; a < nf; ++a) {
+        ws.rhsFree[a] = ws.generalizedForces[fr[a]] - ws.data.tau[fr[a]];
+        for (int b = 0; b < nf; ++b) ws.massFree(a, b) = ws.data.M(fr[a], fr[b]);
+    }
+    ws.massFreeFactor.compute(ws.massFree);
+    ws.qddFree = ws.massFreeFactor.solve(ws.rhsFree);
+    xdot.segment(nq, nu).setZero();
+    for (int a = 0; a < nf; ++a) xdot[nq + fr[a]] = ws.qddFree[a];
 }
 
 void equilibrateMuscles(const MuscleDrivenModel& m, MuscleDrivenData& ws,

@@ -2,6 +2,7 @@
 // equations by inverse dynamics, lengthening speeds, work-energy over an integration), purity.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -220,9 +221,78 @@ TEST(MuscleDrivenDynamics, BadInputs) {
                                                       Eigen::VectorXd::Zero(5), xdot);
                     }),
                     "excitations has size 5 but the model expects 6");
-    ModelSpec spec = model->spec();
-    spec.joints[1].coordinates[0].locked = true;
-    EXPECT_CONTAINS(test::thrownMessage<std::invalid_argument>(
-                        [&] { MuscleDrivenModel bad(Model::build(spec)); }),
-                    "coordinate 'r_shoulder_elev' is locked");
+}
+
+TEST(MuscleDrivenDynamics, LockedCoordinatesMatchTheWeldedModel) {
+    // gait2392 with the 19-DoF balance configuration's coordinates (hip rotation, mtp) locked
+    // through <locked> against the same model reduced by lockCoordinates (those joints welded
+    // at the locked values; an independent tree): same muscle lengths, moment arms and forces,
+    // same free accelerations, and zero rates for the locked coordinates, at seeded states
+    // with contact-like body forces from the hook.
+    NM_REQUIRE_SPEC(spec, test::kGait2392);
+    const std::vector<std::string> lock = {"hip_rotation_r", "hip_rotation_l", "mtp_angle_r",
+                                           "mtp_angle_l"};
+    ModelSpec flagged = *spec;
+    for (JointSpec& j : flagged.joints)
+        for (CoordinateSpec& c : j.coordinates)
+            if (std::find(lock.begin(), lock.end(), c.name) != lock.end()) c.locked = true;
+    MuscleDrivenModel a(Model::build(flagged));
+    MuscleDrivenModel b(Model::build(lockCoordinates(*spec, lock)));
+    ASSERT_EQ(a.nu(), 23);
+    ASSERT_EQ(b.nu(), 19);
+    ASSERT_EQ(a.lockedCoordinates().size(), 4u);
+    ASSERT_EQ(a.numMuscles(), b.numMuscles());
+    MuscleDrivenData wa(a), wb(b);
+    // Coordinate i of b is coordinate map[i] of a.
+    std::vector<int> map;
+    for (const std::string& n : b.model().coordinateNames())
+        map.push_back(a.model().coordinateIndex(n));
+    EXPECT_EQ(map, a.freeCoordinates());
+    const int nma = a.nq() + a.nu(), nmb = b.nq() + b.nu();
+    ASSERT_EQ(a.numStates() - nma, b.numStates() - nmb);
+    // Body forces on the feet (calcn, toes) from the hook, the same in both trees.
+    const AppliedForceFunction feet = [](double, const Model& model, const Data& data,
+                                         Eigen::Ref<Eigen::VectorXd> tau, BodyForces& f) {
+        for (const char* body : {"calcn_r", "toes_l"})
+            addPointForce(model, data, f, model.bodyIndex(body), Eigen::Vector3d(0.02, 0, 0.01),
+                          Eigen::Vector3d(30.0, 400.0, -20.0));
+        tau[model.coordinateIndex("knee_angle_r")] += 5.0;
+    };
+    std::mt19937 rng(2392);
+    for (int trial = 0; trial < 3; ++trial) {
+        Eigen::VectorXd xa = a.defaultState();
+        for (int i : a.freeCoordinates())
+            xa[i] += std::uniform_real_distribution<double>(-0.15, 0.15)(rng);
+        xa.segment(a.nq(), a.nu()) = test::randomVector(a.nu(), rng, 0.5);  // locked u ignored
+        std::uniform_real_distribution<double> act(0.05, 0.5);
+        for (int i = 0; i < a.numMuscles(); ++i) xa[a.activationIndex(i)] = act(rng);
+        const Eigen::VectorXd e = Eigen::VectorXd::Constant(a.numMuscles(), 0.3);
+        equilibrateMuscles(a, wa, xa, e);
+        Eigen::VectorXd xb(b.numStates());
+        for (int i = 0; i < b.nq(); ++i) {
+            xb[i] = xa[map[i]];
+            xb[b.nq() + i] = xa[a.nq() + map[i]];
+        }
+        xb.tail(b.numStates() - nmb) = xa.tail(a.numStates() - nma);
+        Eigen::VectorXd da(a.numStates()), db(b.numStates());
+        computeMuscleDrivenDerivative(a, wa, 0.0, xa, e, da, &feet);
+        computeMuscleDrivenDerivative(b, wb, 0.0, xb, e, db, &feet);
+        EXPECT_LT((wa.lengths - wb.lengths).cwiseAbs().maxCoeff(), 1e-12);
+        EXPECT_LT((wa.tensions - wb.tensions).cwiseAbs().maxCoeff(),
+                  1e-9 * wb.tensions.cwiseAbs().maxCoeff());
+        for (int i = 0; i < b.nu(); ++i) {
+            EXPECT_LT((wa.momentArms.col(map[i]) - wb.momentArms.col(i)).cwiseAbs().maxCoeff(),
+                      1e-12);
+            EXPECT_NEAR(da[map[i]], db[i], 1e-14) << b.model().coordinateNames()[i];
+            EXPECT_NEAR(da[a.nq() + map[i]], db[b.nq() + i],
+                        1e-8 * (1.0 + std::abs(db[b.nq() + i])))
+                << b.model().coordinateNames()[i];
+        }
+        for (int i : a.lockedCoordinates()) {
+            EXPECT_EQ(da[i], 0.0);
+            EXPECT_EQ(da[a.nq() + i], 0.0);
+        }
+        const Eigen::VectorXd ra = da.tail(a.numStates() - nma), rb = db.tail(b.numStates() - nmb);
+        EXPECT_LT((ra - rb).cwiseAbs().maxCoeff(), 1e-8 * (1.0 + rb.cwiseAbs().maxCoeff()));
+    }
 }

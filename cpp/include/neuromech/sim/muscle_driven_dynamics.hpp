@@ -10,12 +10,20 @@
 /// tensions), and an optional hook that adds other generalized and body forces (contact,
 /// external loads, reserve actuators).
 ///
+/// Locked coordinates (<locked>true</locked> in the .osim, CoordinateSpec::locked) stay in x but
+/// carry no dynamics, as OpenSim's coordinate locking constraint makes them: their qdot and
+/// udot are zero, their speed is taken as zero in the kinematics (paths, hook, dynamics) and
+/// their value is the one in x (the value they are locked at); the free coordinates'
+/// accelerations solve M_FF udot_F = (tau - b - g + J^T F_ext)_F, the equations of the tree with
+/// those joints welded (the same numbers as a model reduced by lockCoordinates).
+///
 /// The derivative is a pure function of (t, x, e) (and the hook): it keeps nothing between calls
 /// except scratch in its workspace, so finite differences of it are exact differences of the
 /// model (for predictive simulation). Its own code allocates nothing once the workspace is made;
 /// the PathSet calls it makes still do (measured per call: arm26 126, gait10dof18musc 147,
 /// gait2392 639 heap allocations, all in PathSet::computeMomentArms, which syncs and realizes the
 /// Simbody state and builds a row per path, and in the wrapped paths' lengths).
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <functional>
 #include <string>
@@ -41,8 +49,8 @@ enum class FiberStateKind { None, FiberLength, NormalizedTendonForce };
 class MuscleDrivenModel {
   public:
     /// Every muscle of the model (readMuscles). Throws std::invalid_argument for what the
-    /// dynamics does not support: coupler constraints, locked coordinates, Ball and Free joints
-    /// (their qdot is not u), De Groote muscles in implicit tendon mode.
+    /// dynamics does not support: coupler constraints, Ball and Free joints (their qdot is not
+    /// u), De Groote muscles in implicit tendon mode. Locked coordinates are held (file comment).
     explicit MuscleDrivenModel(ModelPtr model);
     /// The given muscles (e.g. a subset, or modified parameters) over `model`.
     MuscleDrivenModel(ModelPtr model, const std::vector<MuscleSpec>& muscles);
@@ -57,6 +65,10 @@ class MuscleDrivenModel {
     int nu() const { return model_->nu(); }
     /// Size of x.
     int numStates() const { return numStates_; }
+    /// u indices of the locked coordinates (held at their value in x, zero speed), ascending.
+    const std::vector<int>& lockedCoordinates() const { return locked_; }
+    /// u indices of the other coordinates, ascending.
+    const std::vector<int>& freeCoordinates() const { return free_; }
     /// Index in x of muscle i's activation, or -1 when it ignores activation dynamics.
     int activationIndex(int muscle) const { return activationIndex_.at(muscle); }
     /// Index in x of muscle i's fiber state, or -1 for a rigid tendon.
@@ -80,6 +92,7 @@ class MuscleDrivenModel {
     MuscleSet muscles_;
     PathSet paths_;
     int numStates_ = 0;
+    std::vector<int> locked_, free_;
     std::vector<int> activationIndex_, fiberIndex_;
     std::vector<FiberStateKind> fiberKind_;
     std::vector<std::string> stateNames_, legacyNames_;
@@ -111,6 +124,11 @@ struct MuscleDrivenData {
     Eigen::VectorXd generalizedForces;         ///< all applied generalized forces [nu]
     Eigen::VectorXd appliedGeneralizedForces;  ///< the hook's generalized forces [nu]
     BodyForces appliedBodyForces;              ///< the hook's body forces [nb x 6]
+    Eigen::VectorXd speedsUsed;  ///< u of x with the locked coordinates' speeds zeroed [nu]
+    // Scratch of the locked-coordinate dynamics (sized for the free coordinates).
+    Eigen::VectorXd zeroAccelerations, rhsFree, qddFree;
+    Eigen::MatrixXd massFree;
+    Eigen::LDLT<Eigen::MatrixXd> massFreeFactor;
 };
 
 /// The muscles at state x: fills ws.lengths, speeds, momentArms, activations, muscleStates,
