@@ -5,6 +5,7 @@
 
 #include <limits>
 
+#include "neuromech/control/allocated_controller.hpp"
 #include "neuromech/control/balance_controller.hpp"
 #include "neuromech/control/pid.hpp"
 #include "neuromech/muscle/muscle_equilibrium.hpp"
@@ -87,6 +88,14 @@ void bindBalance(py::module_& m) {
     py::class_<TorqueAllocation, std::shared_ptr<TorqueAllocation>>(
         m, "TorqueAllocation",
         "The last stage of BalanceController (desired torques -> actuators).");
+    py::class_<AllocatedController, Controller, std::shared_ptr<AllocatedController>>(
+        m, "AllocatedController",
+        "A torque controller followed by an allocation: its torques are the allocation's "
+        "desired torques; outputs excitations (muscle-driven) or the allocated torques.")
+        .def(py::init<std::shared_ptr<Controller>, std::shared_ptr<TorqueAllocation>>(),
+             py::arg("inner"), py::arg("allocation"), py::keep_alive<1, 2>(),
+             py::keep_alive<1, 3>())
+        .def_property_readonly("desired_torque", &AllocatedController::desiredTorque);
     py::class_<StaticOptimizationAllocation, TorqueAllocation,
                std::shared_ptr<StaticOptimizationAllocation>>(
         m, "StaticOptimizationAllocation",

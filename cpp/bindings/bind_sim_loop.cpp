@@ -9,6 +9,7 @@
 #include "neuromech/control/delay_line.hpp"
 #include "neuromech/control/joint_pd_controller.hpp"
 #include "neuromech/sim/closed_loop_simulation.hpp"
+#include "neuromech/sim/muscle_driven_closed_loop.hpp"
 #include "py_model.hpp"
 
 namespace py = pybind11;
@@ -19,8 +20,9 @@ namespace {
 
 using Vec = Eigen::VectorXd;
 
-// Python subclasses override compute(self, t, q, u) -> tau (array of nu), and optionally
-// name(self) and initialize(self, model_nq, model_nu). Calls happen with the GIL held.
+// Python subclasses override compute(self, t, q, u) -> tau (array of nu), or -> (tau,
+// excitations) for a muscle-driven simulation, and optionally name(self). Calls happen with the
+// GIL held.
 class PyController : public Controller {
   public:
     std::string name() const override {
@@ -34,7 +36,20 @@ class PyController : public Controller {
         py::function f = py::get_override(static_cast<const Controller*>(this), "compute");
         if (!f) fail("controller '", name(), "' does not define compute(self, t, q, u)");
         py::object r = f(in.time, *in.q, *in.u);
-        const Vec tau = r.cast<Vec>();
+        py::object torques = r;
+        if (py::isinstance<py::tuple>(r)) {
+            py::tuple pair = r.cast<py::tuple>();
+            if (pair.size() != 2)
+                fail("compute() returned a tuple of ", pair.size(),
+                     " items; expected (tau, excitations)");
+            torques = pair[0];
+            const Vec e = pair[1].cast<Vec>();
+            if (e.size() != out.excitations.size())
+                fail("compute() returned ", e.size(), " excitations; the simulation drives ",
+                     out.excitations.size(), " muscles");
+            out.excitations = e;
+        }
+        const Vec tau = torques.cast<Vec>();
         if (tau.size() != out.tau.size())
             fail("compute() returned ", tau.size(), " torques; the model has ", out.tau.size(),
                  " coordinates");
@@ -48,7 +63,8 @@ void bindSimLoop(py::module_& m) {
     py::class_<Controller, PyController, std::shared_ptr<Controller>>(
         m, "Controller",
         "A controller in the closed loop. Subclass it in Python and define compute(self, t, q, u) "
-        "returning joint torques [nu] (held until the next control tick); name(self) optional.")
+        "returning joint torques [nu], or (torques [nu], excitations [muscles]) in a "
+        "muscle-driven simulation (held until the next control tick); name(self) optional.")
         .def(py::init<>())
         .def("name", &Controller::name);
     py::class_<JointPDController, Controller, std::shared_ptr<JointPDController>>(
@@ -98,6 +114,8 @@ void bindSimLoop(py::module_& m) {
         .def_readonly("values", &ClosedLoopResult::values)
         .def_readonly("final_q", &ClosedLoopResult::finalQ)
         .def_readonly("final_u", &ClosedLoopResult::finalU)
+        .def_readonly("final_state", &ClosedLoopResult::finalState,
+                      "the whole system state at end_time")
         .def_readonly("steps", &ClosedLoopResult::steps)
         .def_readonly("rejected", &ClosedLoopResult::rejected)
         .def_readonly("evaluations", &ClosedLoopResult::evaluations);
@@ -151,5 +169,38 @@ void bindSimLoop(py::module_& m) {
             "Applies measured ExternalLoads (force plates) during the run.")
         .def("run", &ClosedLoopSimulation::run, py::arg("q0"), py::arg("u0"), py::arg("settings"),
              py::call_guard<py::gil_scoped_release>(),
-             "Runs from (q0, u0) at t = 0; returns a ClosedLoopResult (status, columns, values).");
+             "Runs from (q0, u0) at t = 0; returns a ClosedLoopResult (status, columns, values).")
+        .def("run_from", &ClosedLoopSimulation::runFrom, py::arg("y0"), py::arg("settings"),
+             py::call_guard<py::gil_scoped_release>(),
+             "Runs from the whole system state y0 [state_size] at t = 0.")
+        .def_property_readonly("state_size", &ClosedLoopSimulation::stateSize)
+        .def_property_readonly("state_names", &ClosedLoopSimulation::stateNames)
+        .def_property_readonly("excitation_names", &ClosedLoopSimulation::excitationNames);
+    py::class_<MuscleDrivenClosedLoop, ClosedLoopSimulation>(
+        m, "MuscleDrivenClosedLoop",
+        "The closed loop on the model's muscles: the controller's excitations drive activation "
+        "dynamics and fiber states (state [q, u, activations, fiber lengths]); its torques are "
+        "added (reserves); contact and loads as ClosedLoopSimulation.")
+        .def(py::init([](const PyModel& pm, std::shared_ptr<ContactSet> contact,
+                         std::shared_ptr<Controller> controller) {
+                 return new MuscleDrivenClosedLoop(
+                     std::make_shared<const MuscleDrivenModel>(pm.model),
+                     std::shared_ptr<const ContactSet>(contact), std::move(controller));
+             }),
+             py::arg("model"), py::arg("contact") = nullptr, py::arg("controller") = nullptr,
+             py::keep_alive<1, 4>())
+        .def(
+            "initial_state",
+            [](MuscleDrivenClosedLoop& sim, const Vec& q0, const Vec& u0, const Vec& a) {
+                return sim.initialState(q0, u0, a);
+            },
+            py::arg("q0"), py::arg("u0"), py::arg("activations") = Vec(),
+            "The state at (q0, u0) with these activations (empty: default_activation) and the "
+            "fibers at equilibrium.")
+        .def_property_readonly(
+            "muscle_names",
+            [](const MuscleDrivenClosedLoop& sim) { return sim.muscleModel().muscles().names(); })
+        .def_property_readonly("locked_coordinates", [](const MuscleDrivenClosedLoop& sim) {
+            return sim.muscleModel().lockedCoordinates();
+        });
 }

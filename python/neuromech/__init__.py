@@ -22,6 +22,7 @@ from __future__ import annotations
 
 from . import contact, control, default_model, io, tools  # noqa: E402  (submodules)
 from ._core import (
+    AllocatedController,
     BodyLoad,
     BodySpec,
     ContactForceSpec,
@@ -40,6 +41,7 @@ from ._core import (
     MarkerSpec,
     Model,
     ModelSpec,
+    MuscleDrivenClosedLoop,
     MuscleDrivenModel,
     PointTrackingSpringDamper,
     RawElementSpec,
@@ -90,6 +92,7 @@ def __dir__() -> list[str]:
 
 
 __all__ = [
+    "AllocatedController",
     "BodyLoad",
     "BodySpec",
     "PointTrackingSpringDamper",
@@ -117,6 +120,7 @@ __all__ = [
     "MarkerSpec",
     "Model",
     "ModelSpec",
+    "MuscleDrivenClosedLoop",
     "MuscleDrivenModel",
     "RawElementSpec",
     "Surrogate",

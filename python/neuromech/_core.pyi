@@ -7,7 +7,7 @@ import numpy
 import numpy.typing
 import typing
 muscle_curves: typing.Any  # submodule of curve functions (see neuromech._core.muscle_curves.__doc__)
-__all__: list[str] = ['BalanceController', 'BalanceControllerSettings', 'BodyLoad', 'BodySpec', 'BoundedQP', 'BoundedQPResult', 'ClosedLoopResult', 'ClosedLoopSettings', 'ClosedLoopSimulation', 'ComTask', 'ContactForceSpec', 'ContactHalfSpaceSpec', 'ContactSet', 'ContactSpec', 'ContactSphereSpec', 'ControlLinear', 'ControlSet', 'Controller', 'CoordinateSpec', 'DelayLine', 'EQUILIBRIUM_STATUS', 'ExternalForceSpec', 'ExternalLoads', 'ExternalLoadsSpec', 'FootSpheresPlacement', 'HuntCrossleyMaterial', 'HuntCrossleyParameters', 'InextensibleTendonForce', 'IntegratorSettings', 'InverseKinematicsReport', 'InverseKinematicsSolver', 'IpoptSOResult', 'IpoptSOStatus', 'JointPDController', 'JointSpec', 'MarkerSpec', 'MarkerTable', 'Model', 'ModelSpec', 'MuscleDrivenModel', 'MuscleSet', 'NaturalCubicSpline', 'OrientationTask', 'PathSet', 'Pid', 'PidGains', 'PointTrackingSpringDamper', 'PostureTask', 'PrioritizedControl', 'QPStatus', 'RawElementSpec', 'SimulationError', 'SmoothSphereHalfSpaceParameters', 'SmoothingSpline', 'StaticOptimizationAllocation', 'StaticOptimizationIpopt', 'StaticOptimizationTrial', 'StationTask', 'SupportConsistentControl', 'SupportSurface', 'Task', 'TimeSeriesTable', 'TorqueAllocation', 'TrapezoidalTranslation', 'add_foot_contact_spheres', 'floating_base_dofs', 'muscle_curves', 'operational_space', 'orientation_error', 'psd_inverse', 'read_contact_spec', 'read_controls', 'read_controls_string', 'read_external_loads', 'read_osim', 'read_osim_string', 'read_storage', 'read_storage_string', 'read_trc', 'read_trc_string', 'uniform_report_times', 'write_storage', 'write_trc']
+__all__: list[str] = ['AllocatedController', 'BalanceController', 'BalanceControllerSettings', 'BodyLoad', 'BodySpec', 'BoundedQP', 'BoundedQPResult', 'ClosedLoopResult', 'ClosedLoopSettings', 'ClosedLoopSimulation', 'ComTask', 'ContactForceSpec', 'ContactHalfSpaceSpec', 'ContactSet', 'ContactSpec', 'ContactSphereSpec', 'ControlLinear', 'ControlSet', 'Controller', 'CoordinateSpec', 'DelayLine', 'EQUILIBRIUM_STATUS', 'ExternalForceSpec', 'ExternalLoads', 'ExternalLoadsSpec', 'FootSpheresPlacement', 'HuntCrossleyMaterial', 'HuntCrossleyParameters', 'InextensibleTendonForce', 'IntegratorSettings', 'InverseKinematicsReport', 'InverseKinematicsSolver', 'IpoptSOResult', 'IpoptSOStatus', 'JointPDController', 'JointSpec', 'MarkerSpec', 'MarkerTable', 'Model', 'ModelSpec', 'MuscleDrivenClosedLoop', 'MuscleDrivenModel', 'MuscleSet', 'NaturalCubicSpline', 'OrientationTask', 'PathSet', 'Pid', 'PidGains', 'PointTrackingSpringDamper', 'PostureTask', 'PrioritizedControl', 'QPStatus', 'RawElementSpec', 'SimulationError', 'SmoothSphereHalfSpaceParameters', 'SmoothingSpline', 'StaticOptimizationAllocation', 'StaticOptimizationIpopt', 'StaticOptimizationTrial', 'StationTask', 'SupportConsistentControl', 'SupportSurface', 'Task', 'TimeSeriesTable', 'TorqueAllocation', 'TrapezoidalTranslation', 'add_foot_contact_spheres', 'floating_base_dofs', 'muscle_curves', 'operational_space', 'orientation_error', 'psd_inverse', 'read_contact_spec', 'read_controls', 'read_controls_string', 'read_external_loads', 'read_osim', 'read_osim_string', 'read_storage', 'read_storage_string', 'read_trc', 'read_trc_string', 'uniform_report_times', 'write_storage', 'write_trc']
 class NaturalCubicSpline:
     """
     Interpolating natural cubic spline of several columns.
@@ -1227,7 +1227,7 @@ class MuscleDrivenModel:
         """
 class Controller:
     """
-    A controller in the closed loop. Subclass it in Python and define compute(self, t, q, u) returning joint torques [nu] (held until the next control tick); name(self) optional.
+    A controller in the closed loop. Subclass it in Python and define compute(self, t, q, u) returning joint torques [nu], or (torques [nu], excitations [muscles]) in a muscle-driven simulation (held until the next control tick); name(self) optional.
     """
     def __init__(self) -> None:
         ...
@@ -1337,6 +1337,11 @@ class ClosedLoopResult:
     def final_q(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
         ...
     @property
+    def final_state(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        the whole system state at end_time
+        """
+    @property
     def final_u(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
         ...
     @property
@@ -1388,6 +1393,35 @@ class ClosedLoopSimulation:
         """
         Runs from (q0, u0) at t = 0; returns a ClosedLoopResult (status, columns, values).
         """
+    def run_from(self, y0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], settings: ClosedLoopSettings) -> ClosedLoopResult:
+        """
+        Runs from the whole system state y0 [state_size] at t = 0.
+        """
+    @property
+    def excitation_names(self) -> list[str]:
+        ...
+    @property
+    def state_names(self) -> list[str]:
+        ...
+    @property
+    def state_size(self) -> int:
+        ...
+class MuscleDrivenClosedLoop(ClosedLoopSimulation):
+    """
+    The closed loop on the model's muscles: the controller's excitations drive activation dynamics and fiber states (state [q, u, activations, fiber lengths]); its torques are added (reserves); contact and loads as ClosedLoopSimulation.
+    """
+    def __init__(self, model: Model, contact: ContactSet = None, controller: Controller = None) -> None:
+        ...
+    def initial_state(self, q0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], u0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], activations: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] = ...) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        The state at (q0, u0) with these activations (empty: default_activation) and the fibers at equilibrium.
+        """
+    @property
+    def locked_coordinates(self) -> list[int]:
+        ...
+    @property
+    def muscle_names(self) -> list[str]:
+        ...
 class InextensibleTendonForce:
     """
     Muscle force per unit activation [N] as OpenSim 4.6's StaticOptimization computes it with
@@ -1814,6 +1848,15 @@ class TorqueAllocation:
     """
     The last stage of BalanceController (desired torques -> actuators).
     """
+class AllocatedController(Controller):
+    """
+    A torque controller followed by an allocation: its torques are the allocation's desired torques; outputs excitations (muscle-driven) or the allocated torques.
+    """
+    def __init__(self, inner: Controller, allocation: TorqueAllocation) -> None:
+        ...
+    @property
+    def desired_torque(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
 class StaticOptimizationAllocation(TorqueAllocation):
     """
     Static optimization at each control step: desired torques -> muscle activations (rigid tendon) + reserves; the muscles' torques replace the joint torques.

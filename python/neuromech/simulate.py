@@ -7,6 +7,15 @@ recorded control tick (columns: ``time``, coordinates, ``<coord>_u``, ``<coord>_
 contact group ``<group>_force_x``.. ``_moment_`` .. ``_cop_``, ``surface_position_*``,
 ``surface_velocity_*``, ``com_x``, ``com_y``, ``com_z``).
 
+With ``muscles=True`` the model is muscle-driven (:class:`neuromech.MuscleDrivenClosedLoop`): the
+controller's excitations (one per muscle, e.g. an :class:`neuromech.AllocatedController` whose
+static optimization gives them, or a Python controller returning ``(tau, excitations)``) drive
+the muscles' activation dynamics and fiber lengths, integrated with q and u by the same
+error-controlled integrator; the controller's torques are added (reserve actuators); contact
+forces enter through the muscle-driven dynamics' force hook. Extra columns: ``<muscle>.excitation``,
+``<muscle>.activation``, ``<muscle>.fiber_length``; locked coordinates (``<locked>`` in the
+``.osim``) stay where they are.
+
 Example::
 
     import neuromech as nm
@@ -24,7 +33,7 @@ Example::
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import pandas as pd
@@ -38,6 +47,7 @@ from ._core import (
     Controller,
     ExternalLoadsSpec,
     Model,
+    MuscleDrivenClosedLoop,
     SupportSurface,
     TimeSeriesTable,
 )
@@ -58,6 +68,9 @@ class SimulationResult:
         data: recorded columns, one row per recorded control tick (kept up to the end).
         final_q, final_u: state at ``end_time``.
         steps, evaluations: integrator totals (accepted steps, derivative evaluations).
+        final_state: the whole system state at ``end_time`` (muscle-driven: with the
+            activations and fiber lengths).
+        state_names: names of ``final_state``'s components.
     """
 
     status: str
@@ -68,6 +81,8 @@ class SimulationResult:
     final_u: np.ndarray
     steps: int
     evaluations: int
+    final_state: np.ndarray | None = None
+    state_names: list[str] = field(default_factory=list)
 
     @property
     def completed(self) -> bool:
@@ -93,6 +108,8 @@ def simulate(
     fall_height: float = 0.0,
     loads: Sequence[BodyLoad] = (),
     external_loads: tuple[ExternalLoadsSpec, TimeSeriesTable] | None = None,
+    muscles: bool = False,
+    activations0: np.ndarray | None = None,
 ) -> SimulationResult:
     """Runs a closed-loop forward simulation from (q0, u0) at t = 0.
 
@@ -112,6 +129,10 @@ def simulate(
             than ``fall_height`` [m] (e.g. "pelvis", 0.6).
         loads: body loads applied throughout (e.g. ``PointTrackingSpringDamper``).
         external_loads: measured loads, (``read_external_loads(...)``, its data table).
+        muscles: muscle-driven (all the model's muscles; the controller returns excitations)
+            instead of torque-driven.
+        activations0: muscle-driven: initial activations [muscles] (default: each muscle's
+            default_activation); the fiber lengths start at equilibrium.
 
     Raises:
         ValueError: bad settings (control rate <= 0, sizes, unknown fall body).
@@ -131,12 +152,19 @@ def simulate(
     s.max_step = float(max_step)
     s.fall_body = fall_body
     s.fall_height = float(fall_height)
-    sim = ClosedLoopSimulation(model, contact, controller)
+    if muscles:
+        sim = MuscleDrivenClosedLoop(model, contact, controller)
+        a0 = np.zeros(0) if activations0 is None else np.asarray(activations0, dtype=float)
+        y0 = sim.initial_state(q0, u0, a0)
+    elif activations0 is not None:
+        raise ValueError("activations0 applies to a muscle-driven run (muscles=True)")
+    else:
+        sim = ClosedLoopSimulation(model, contact, controller)
     for load in loads:
         sim.add_load(load)
     if external_loads is not None:
         sim.add_external_loads(*external_loads)
-    r = sim.run(q0, u0, s)
+    r = sim.run_from(y0, s) if muscles else sim.run(q0, u0, s)
     data = pd.DataFrame(np.asarray(r.values), columns=list(r.columns))
     return SimulationResult(
         status=r.status,
@@ -147,4 +175,6 @@ def simulate(
         final_u=np.asarray(r.final_u),
         steps=int(r.steps),
         evaluations=int(r.evaluations),
+        final_state=np.asarray(r.final_state),
+        state_names=list(sim.state_names),
     )

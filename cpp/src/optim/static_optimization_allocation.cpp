@@ -57,8 +57,13 @@ void StaticOptimizationAllocation::allocate(const ControllerInput& in,
     if (report_.status != BoundedQPResult::Status::Optimal) ++failures_;
     maxResidual_ = std::fmax(maxResidual_, report_.torqueResidual);
     for (int k = 0; k < nr_; ++k) maxReserve_ = std::fmax(maxReserve_, std::abs(force_[nm_ + k]));
-    out.tau.noalias() = trial_->A() * x_;
-    if (out.excitations.size() == nm_) out.excitations = x_.head(nm_);
+    if (out.excitations.size() == nm_) {
+        // Muscle-driven: the muscles make their own forces; only the reserves are torques.
+        out.excitations = x_.head(nm_);
+        out.tau.noalias() = trial_->A().rightCols(nr_) * x_.tail(nr_);
+    } else {
+        out.tau.noalias() = trial_->A() * x_;
+    }
 }
 
 }  // namespace neuromech

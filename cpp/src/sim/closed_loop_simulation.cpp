@@ -77,12 +77,32 @@ void ClosedLoopSimulation::computeStateDerivative(double t, const Eigen::VectorX
     ydot.segment(nq, nu) = data_.qdd;
 }
 
+Eigen::VectorXd ClosedLoopSimulation::initialState(const Eigen::VectorXd& q0,
+                                                   const Eigen::VectorXd& u0) {
+    Eigen::VectorXd y(model_->nq() + model_->nu());
+    y << q0, u0;
+    return y;
+}
+
+std::vector<std::string> ClosedLoopSimulation::excitationNames() const {
+    std::vector<std::string> names;
+    for (int i = 0; i < numExcitations(); ++i) names.push_back(message("excitation_", i));
+    return names;
+}
+
 ClosedLoopResult ClosedLoopSimulation::run(const Eigen::VectorXd& q0, const Eigen::VectorXd& u0,
                                            const ClosedLoopSettings& s) {
+    checkSize("q0", q0.size(), model_->nq());
+    checkSize("u0", u0.size(), model_->nu());
+    return runFrom(initialState(q0, u0), s);
+}
+
+ClosedLoopResult ClosedLoopSimulation::runFrom(const Eigen::VectorXd& y0,
+                                               const ClosedLoopSettings& s) {
     const Model& m = *model_;
     const int nq = m.nq(), nu = m.nu(), n = stateSize();
-    checkSize("q0", q0.size(), nq);
-    checkSize("u0", u0.size(), nu);
+    checkSize("y0", y0.size(), n);
+    if (!y0.allFinite()) fail("closed-loop simulation: the initial state is not finite");
     if (!(s.controlRate > 0) || !std::isfinite(s.controlRate))
         fail("closed-loop simulation: the control rate must be > 0 Hz, got ", s.controlRate);
     if (!(s.duration > 0) || !std::isfinite(s.duration))
@@ -104,7 +124,10 @@ ClosedLoopResult ClosedLoopSimulation::run(const Eigen::VectorXd& q0, const Eige
     for (const auto& c : m.coordinateNames()) cols.push_back(c + "_u");
     for (const auto& c : m.coordinateNames()) cols.push_back(c + "_tau");
     const int ne = numExcitations();
-    for (int i = 0; i < ne; ++i) cols.push_back(message("excitation_", i));
+    for (const auto& e : excitationNames()) cols.push_back(e);
+    const std::vector<std::string> names = stateNames();
+    const int nextra = n - nq - nu;  // states after q and u (activations, fiber states)
+    for (int i = 0; i < nextra; ++i) cols.push_back(names[nq + nu + i]);
     const char* xyz[] = {"_x", "_y", "_z"};
     if (contact_) {
         for (const auto& g : contact_->groupNames()) {
@@ -123,17 +146,12 @@ ClosedLoopResult ClosedLoopSimulation::run(const Eigen::VectorXd& q0, const Eige
     r.values.resize(maxRecords, ncol);
     long nrec = 0;
 
-    Eigen::VectorXd y(n);
-    y.head(nq) = q0;
-    y.segment(nq, nu) = u0;
-    // Extra states of derived systems start at zero unless they set them in an override.
-    if (n > nq + nu) y.tail(n - nq - nu).setZero();
+    Eigen::VectorXd y = y0;
     ControllerOutput controls;
     controls.tau = Eigen::VectorXd::Zero(nu);
     controls.excitations = Eigen::VectorXd::Zero(ne);
     Eigen::VectorXd qk(nq), uk(nu);
     DormandPrince45 integrator(n, s.integrator);
-    const std::vector<std::string> names = stateNames();
     std::vector<double> reportTimes(1);
 
     auto record = [&](double t) {
@@ -148,6 +166,8 @@ ClosedLoopResult ClosedLoopSimulation::run(const Eigen::VectorXd& q0, const Eige
         c += nu;
         row.segment(c, ne) = controls.excitations.transpose();
         c += ne;
+        row.segment(c, nextra) = y.tail(nextra).transpose();
+        c += nextra;
         if (contact_) {
             for (int g = 0; g < contact_->numGroups(); ++g) {
                 row.segment<3>(c) = contactData_.groupForce.row(g);
@@ -170,6 +190,7 @@ ClosedLoopResult ClosedLoopSimulation::run(const Eigen::VectorXd& q0, const Eige
         r.values.conservativeResize(nrec, ncol);
         r.finalQ = y.head(nq);
         r.finalU = y.segment(nq, nu);
+        r.finalState = y;
         return r;
     };
 
@@ -212,11 +233,11 @@ ClosedLoopResult ClosedLoopSimulation::run(const Eigen::VectorXd& q0, const Eige
                         t);
             for (int i = 0; i < ne; ++i)
                 if (!std::isfinite(controls.excitations[i]))
-                    return finish(
-                        SimulationStatus::ControllerFailed,
-                        message("controller '", ctrlName, "' returned ", controls.excitations[i],
-                                " for excitation ", i, " at t = ", t, " s"),
-                        t);
+                    return finish(SimulationStatus::ControllerFailed,
+                                  message("controller '", ctrlName, "' returned ",
+                                          controls.excitations[i], " for excitation ", i, " ('",
+                                          cols[1 + nq + 2 * nu + i], "') at t = ", t, " s"),
+                                  t);
         }
         if (k % s.recordEvery == 0 || k == ticks) record(t);
         if (fallBody >= 0) {

@@ -51,14 +51,19 @@ TEST(StaticOptimizationAllocation, MeetsDesiredTorquesAsWholeTrialSO) {
         const Eigen::VectorXd tau = data.tau;
         setState(*model, data, q, u);
         ControllerInput in{0.0, model.get(), &data, &q, &u, nullptr};
+        // Torque-driven (no excitations): the muscles' and reserves' torques meet tau.
+        ControllerOutput torques{Eigen::VectorXd::Zero(nu), Eigen::VectorXd()};
+        alloc.allocate(in, tau, torques);
+        EXPECT_LT((torques.tau - tau).cwiseAbs().maxCoeff(), 1e-8);
+        // Muscle-driven: excitations, and the reserve torques only (one per coordinate here).
         alloc.allocate(in, tau, out);
         ASSERT_EQ(alloc.lastReport().status, BoundedQPResult::Status::Optimal);
-        EXPECT_LT((out.tau - tau).cwiseAbs().maxCoeff(), 1e-8);
+        EXPECT_LT((out.tau - alloc.reserveTorques()).cwiseAbs().maxCoeff(), 1e-12);
         EXPECT_LT((alloc.activations() - xr.head(nm)).cwiseAbs().maxCoeff(), 1e-9);
         EXPECT_EQ((out.excitations - alloc.activations()).norm(), 0.0);
         EXPECT_LT((alloc.reserveTorques() - fr.tail(nu)).cwiseAbs().maxCoeff(), 1e-6);
     }
-    EXPECT_EQ(alloc.steps(), 4);
+    EXPECT_EQ(alloc.steps(), 8);
     EXPECT_EQ(alloc.failures(), 0);
     EXPECT_THROW(StaticOptimizationAllocation(model, ps, rows, fmax, std::nullopt, {nu}, 1.0),
                  std::out_of_range);

@@ -5,9 +5,10 @@
 /// static_optimization_trial.hpp, min sum a^2 + reserves^2, A x = tau) turns the controller's
 /// desired generalized forces into muscle activations in [0, 1] and reserve torques, and the
 /// muscles' rigid-tendon forces times their moment arms (plus reserves) replace the joint
-/// torques. The activations are written into ControllerOutput::excitations when the
-/// simulation is muscle-driven (numExcitations() > 0 there); a torque-driven simulation
-/// applies the muscles' generalized forces A x. Allocation-free per step.
+/// torques. When the simulation is muscle-driven (ControllerOutput::excitations sized for the
+/// muscles there) the activations are written into the excitations and out.tau carries the
+/// reserve torques only (the muscles make their own forces); a torque-driven simulation applies
+/// the muscles' and reserves' generalized forces A x. Allocation-free per step.
 #include <Eigen/Core>
 #include <memory>
 #include <optional>

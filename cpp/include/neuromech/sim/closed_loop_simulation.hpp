@@ -48,14 +48,19 @@ struct ClosedLoopResult {
     std::vector<std::string> columns;               ///< "time", q names, "<q>_u", "<q>_tau", ...
     Eigen::MatrixXd values;                         ///< [records x columns]
     Eigen::VectorXd finalQ, finalU;                 ///< state at endTime
+    Eigen::VectorXd finalState;                     ///< the whole system state y at endTime
     long steps = 0, rejected = 0, evaluations = 0;  ///< integrator totals
 };
 
 /// A closed-loop simulation of a torque-driven multibody model with optional contact.
 /// System state y = [q; u] (stateSize() = nq + nu). Extension point: a muscle-driven system
-/// derives from this class and appends its states (activations, fiber lengths) through the
-/// virtual stateSize / stateNames / computeStateDerivative, reading the excitations that the
-/// controller wrote into ControllerOutput::excitations.
+/// (muscle_driven_closed_loop.hpp) derives from this class and appends its states
+/// (activations, fiber lengths) through the virtual stateSize / stateNames / initialState /
+/// computeStateDerivative, reading the excitations that the controller wrote into
+/// ControllerOutput::excitations. Recorded columns: "time", q names, "<q>_u", "<q>_tau", the
+/// excitations (excitationNames()), the states after q and u (named by stateNames()), per
+/// contact group "<group>_force_x".. "_moment_".. "_cop_", "surface_position_x".. and
+/// "surface_velocity_x".., "com_x".. "com_z".
 class ClosedLoopSimulation {
   public:
     /// `contact` and `controller` may be null (no contact; zero controls). Throws
@@ -64,10 +69,18 @@ class ClosedLoopSimulation {
                          std::shared_ptr<Controller> controller);
     virtual ~ClosedLoopSimulation() = default;
 
-    /// Runs from (q0, u0) at t = 0. Bad settings (control rate <= 0, ...) throw
-    /// std::invalid_argument; failures during the run end it with a status instead.
+    /// Runs from (q0, u0) at t = 0, the other states from initialState(q0, u0). Bad settings
+    /// (control rate <= 0, ...) throw std::invalid_argument; failures during the run end it
+    /// with a status instead.
     ClosedLoopResult run(const Eigen::VectorXd& q0, const Eigen::VectorXd& u0,
                          const ClosedLoopSettings& settings);
+    /// Runs from the whole system state y0 [stateSize()] at t = 0; as run().
+    ClosedLoopResult runFrom(const Eigen::VectorXd& y0, const ClosedLoopSettings& settings);
+
+    /// The system state at (q0, u0) that run() starts from ([q0; u0] here).
+    virtual Eigen::VectorXd initialState(const Eigen::VectorXd& q0, const Eigen::VectorXd& u0);
+    /// Names of the excitation columns ("excitation_<i>" here).
+    virtual std::vector<std::string> excitationNames() const;
 
     /// Size of the system state y.
     virtual int stateSize() const { return model_->nq() + model_->nu(); }

@@ -1,0 +1,163 @@
+"""Muscle-driven closed loop (issues 7 and 8): the 19-DoF default model (subject 1; hip rotation
+and mtp locked) standing on both feet on ten Hunt-Crossley spheres with its 92 Thelen muscles
+driven by the excitations of a static-optimization allocation (rigid-tendon physiology, 1 N m
+reserves) of a PD posture torque with the standing torques as feed-forward, control at 1 kHz
+(zero-order hold), activation dynamics and fiber lengths integrated with q and u. Also: a
+Python controller returning (tau, excitations) gives the C++ controller's numbers, and the
+muscle-driven derivative of the 19-DoF model equals the torque-driven forward dynamics with
+tau = R^T F_T computed separately from the PathSet and MuscleSet."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import pytest
+
+import neuromech as nm
+from neuromech import _core, balance, default_model
+
+G = 9.80665
+DURATION = 0.4
+#: As tests/python/test_default_model_standing.py (subject 1 held 3 s torque-driven there).
+COM_OFFSET = -0.045
+#: PD posture gains through the muscles [N m/rad, N m s/rad]: kp is a fifth of the torque-driven
+#: test's (the activation lag of 15-50 ms sits in this loop); kd as there.
+GAINS = {
+    "hip": (300.0, 15.0),
+    "knee": (300.0, 15.0),
+    "ankle": (300.0, 2.0),
+    "subtalar": (60.0, 1.0),
+    "lumbar": (300.0, 20.0),
+}
+
+
+@pytest.fixture(scope="module")
+def standing():
+    s = balance.SUBJECT_1
+    model = default_model.build_model(
+        s.height, s.mass, foot_length=s.foot_length, lock=default_model.LOCK_19DOF
+    )
+    spec = nm.contact.foot_contact_spec(model, foot_length=s.foot_length)
+    contact = nm.ContactSet(model, spec, nm.SupportSurface())
+    q0 = balance.double_stance_pose(model, contact, spec, com_offset=COM_OFFSET)
+    return model, contact, q0
+
+
+def standing_controller(model: nm.Model, contact: nm.ContactSet, q0: np.ndarray):
+    """PD posture torques toward q0 plus the static standing torques (inverse dynamics at q0
+    at rest with the contact forces there), as a PD law whose reference is shifted by
+    tau_ff / kp, then static optimization to the 92 activations."""
+    zero = np.zeros(model.nu)
+    forces = contact.compute(model, q0, zero)["body_forces"]
+    tau_ff = np.asarray(model.inverse_dynamics(q0, zero, zero, body_forces=forces))
+    kp, kd = np.zeros(model.nu), np.zeros(model.nu)
+    for j, name in enumerate(model.coordinate_names):
+        for group, (p, d) in GAINS.items():
+            if name.startswith(group):
+                kp[j], kd[j] = p, d
+    q_ref = q0.copy()
+    act = kp > 0
+    q_ref[act] += tau_ff[act] / kp[act]
+    pd = nm.JointPDController(q_ref, kp, kd, "posture_pd")
+    allocation = balance.muscle_allocation(model)
+    return nm.AllocatedController(pd, allocation), allocation, tau_ff
+
+
+def test_muscle_driven_derivative_is_torque_driven_dynamics_of_muscle_forces(standing) -> None:
+    model, _, q0 = standing
+    md = nm.MuscleDrivenModel(model)
+    assert md.num_muscles == 92 and md.nq == 19
+    rng = np.random.default_rng(19)
+    x = np.asarray(md.default_state())
+    x[: md.nq] = q0 + rng.uniform(-0.05, 0.05, md.nq)
+    x[md.nq : md.nq + md.nu] = rng.uniform(-0.3, 0.3, md.nu)
+    e = rng.uniform(0.05, 0.6, md.num_muscles)
+    x[md.nq + md.nu : md.nq + md.nu + md.num_muscles] = e
+    x = np.asarray(md.equilibrate(x, e))
+    xdot = np.asarray(md.derivative(0.0, x, e))
+    q, u = x[: md.nq], x[md.nq : md.nq + md.nu]
+    # Separately: moment arms of the PathSet, tendon forces of the MuscleSet at the MTU lengths
+    # and speeds, then the rigid-body forward dynamics with tau = R^T F_T.
+    paths, mset = _core.PathSet(model), _core.MuscleSet(model)
+    assert list(paths.names) == list(md.muscle_names) == list(mset.names)
+    R = np.asarray(paths.moment_arms(model, q))
+    lmt = np.asarray(paths.lengths(model, q))
+    v = -R @ u
+    fibers = x[md.nq + md.nu + md.num_muscles :]
+    acts = x[md.nq + md.nu : md.nq + md.nu + md.num_muscles]
+    f = np.asarray(mset.state(lmt, v, acts, fibers)["tendon_force"])
+    qdd = np.asarray(model.forward_dynamics(q, u, R.T @ f))
+    np.testing.assert_allclose(xdot[: md.nq], u, rtol=0, atol=0)
+    np.testing.assert_allclose(xdot[md.nq : md.nq + md.nu], qdd, rtol=1e-9, atol=1e-9)
+
+
+class Replay(nm.Controller):
+    """Returns the recorded torques and excitations of the tick at time t."""
+
+    def __init__(self, times: np.ndarray, tau: np.ndarray, excitations: np.ndarray) -> None:
+        super().__init__()
+        self.times, self.tau, self.excitations = times, tau, excitations
+
+    def compute(self, t, q, u):
+        k = int(np.argmin(np.abs(self.times - t)))
+        return self.tau[k], self.excitations[k]
+
+
+def test_default_model_stands_muscle_driven(standing) -> None:
+    model, contact, q0 = standing
+    ctrl, allocation, _ = standing_controller(model, contact, q0)
+    kwargs = dict(
+        q0=q0,
+        contact=contact,
+        control_rate=1000.0,
+        fall_body="pelvis",
+        fall_height=0.6,
+        muscles=True,
+    )
+    t0 = time.perf_counter()
+    r = nm.simulate(model, ctrl, duration=DURATION, **kwargs)
+    seconds = time.perf_counter() - t0
+    assert r.status == "completed", r.message
+    d = r.data
+    names = list(model.coordinate_names)
+    muscles = list(nm.MuscleDrivenModel(model).muscle_names)
+    assert list(_core.PathSet(model).names) == muscles  # the allocation's order
+    excitations = d[[f"{m}.excitation" for m in muscles]].to_numpy()
+    activations = d[[f"{m}.activation" for m in muscles]].to_numpy()
+    assert len(d) == 401 and r.final_state.shape == (19 + 19 + 92 + 92,)
+    weight = model.total_mass * G
+    end = d[d.time > DURATION - 0.1]
+    grf = end.foot_r_force_y + end.foot_l_force_y
+    ty = names.index("pelvis_ty")
+    pelvis_drift = float((d.pelvis_ty - q0[ty]).abs().max())
+    com = d[["com_x", "com_z"]].to_numpy()
+    com_drift = float(np.linalg.norm(com - com[0], axis=1).max())
+    print(
+        f"muscle-driven standing {DURATION} s in {seconds:.1f} s ({r.steps} steps, "
+        f"{r.evaluations} evaluations): pelvis drift {pelvis_drift * 1e3:.2f} mm, CoM drift "
+        f"{com_drift * 1e3:.1f} mm, GRF/weight {grf.mean() / weight:.4f}, max excitation "
+        f"{excitations.max():.3f}, max reserve {allocation.max_reserve:.3f} N m"
+    )
+    # Measured (subject 1): pelvis drift 0.75 mm, CoM drift 38 mm (the body rocks forward on
+    # its feet: no CoM feedback), GRF/weight 0.998 over the last 0.1 s.
+    assert pelvis_drift < 0.003
+    assert com_drift < 0.06
+    np.testing.assert_allclose(grf.mean(), weight, rtol=0.02)
+    assert end.foot_r_force_y.min() > weight / 3 and end.foot_l_force_y.min() > weight / 3
+    # Static optimization feasible at every tick, excitations in [0, 1], reserves small.
+    assert allocation.steps == 401 and allocation.failures == 0
+    assert allocation.max_residual < 1e-6 and allocation.max_reserve < 1.0
+    assert excitations.min() >= 0.0 and excitations.max() <= 1.0
+    assert activations.max() <= 1.0 and activations.max() > 0.2
+    # Zero-order hold: replaying the recorded controls from Python (the (tau, excitations)
+    # form of Controller.compute) reproduces the run.
+    head = d[d.time <= 0.1 + 1e-9]
+    replay = Replay(
+        head.time.to_numpy(),
+        head[[f"{n}_tau" for n in names]].to_numpy(),
+        head[[f"{m}.excitation" for m in muscles]].to_numpy(),
+    )
+    r2 = nm.simulate(model, replay, duration=0.1, **kwargs)
+    assert r2.status == "completed", r2.message
+    np.testing.assert_allclose(r2.data.to_numpy(), head.to_numpy(), rtol=0, atol=1e-12)
