@@ -1,0 +1,283 @@
+#!/usr/bin/env python
+"""Muscle-driven standing benchmark: real-time factor of the 19-DoF default model (subject 1,
+92 Thelen muscles, hip rotation and mtp locked) standing on both feet on ten Hunt-Crossley
+spheres, neuromech beside OpenSim's forward simulation of the same exported model.
+
+Usage::
+
+    .venv/bin/python bench/bench_muscle_standing.py [--duration T] [--repeats N] [--no-opensim]
+
+Both sides start from the least-squares double-stance pose (balance.double_stance_pose), at
+rest, with the activations of a static optimization of the standing torques (inverse dynamics
+at the pose with its contact forces; rigid-tendon physiology, 1 N m reserves) and the fibers at
+equilibrium, and integrate activation dynamics, fiber lengths, q and u at accuracy 1e-6:
+
+- ``open loop``: those activations held as constant excitations; neuromech
+  (``nm.simulate(..., muscles=True)``, a controller returning them at 1 kHz, Dormand-Prince
+  5(4)) and OpenSim (PyPI opensim, in a subprocess: the same .osim written by
+  default_model.write_model, the four coordinates locked, the same ten spheres with one
+  HuntCrossleyForce each, a PrescribedController of Constant excitations, equilibrateMuscles,
+  Manager (Runge-Kutta-Merson)). No feedback: the body slowly collapses, on both sides the
+  same ODE, so the pelvis height and CoM every 0.1 s are printed side by side (no fall
+  detection in this run).
+- ``closed loop`` (neuromech only): PD posture torques with the standing torques as
+  feed-forward, static optimization to the 92 excitations at every 1 kHz tick
+  (nm.AllocatedController), the reserves added as torques.
+
+Prints medians over N runs, real-time factors (simulated / wall time) and the ratio; results go
+to ``bench/results/bench_muscle_standing-*.json``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import platform
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parent
+sys.path.insert(0, str(ROOT / "tests" / "python"))
+from opensim_oracle import add_contact_spheres, call_script  # noqa: E402
+
+LOCK = ["hip_rotation_r", "hip_rotation_l", "mtp_angle_r", "mtp_angle_l"]
+COM_OFFSET = -0.045  # as tests/python/test_default_model_standing.py
+#: PD gains through the muscles, as tests/python/test_muscle_driven_closed_loop.py.
+GAINS = {
+    "hip": (300.0, 15.0),
+    "knee": (300.0, 15.0),
+    "ankle": (300.0, 2.0),
+    "subtalar": (60.0, 1.0),
+    "lumbar": (300.0, 20.0),
+}
+HC = dict(
+    stiffness=1.0e7,
+    dissipation=3.0,
+    static_friction=0.8,
+    dynamic_friction=0.6,
+    viscous_friction=0.0,
+    transition_velocity=0.01,
+)
+
+
+def setup(osim_path: Path):
+    import neuromech as nm
+    from neuromech import balance, default_model
+
+    s = balance.SUBJECT_1
+    default_model.write_model(osim_path, s.height, s.mass, foot_length=s.foot_length)
+    model = nm.load_model(osim_path, lock=LOCK)
+    spec = nm.contact.foot_contact_spec(model, foot_length=s.foot_length)
+    contact = nm.ContactSet(model, spec, nm.SupportSurface())
+    q0 = balance.double_stance_pose(model, contact, spec, com_offset=COM_OFFSET)
+    zero = np.zeros(model.nu)
+    forces = contact.compute(model, q0, zero)["body_forces"]
+    tau_ff = np.asarray(model.inverse_dynamics(q0, zero, zero, body_forces=forces))
+    kp, kd = np.zeros(model.nu), np.zeros(model.nu)
+    for j, name in enumerate(model.coordinate_names):
+        for group, (p, d) in GAINS.items():
+            if name.startswith(group):
+                kp[j], kd[j] = p, d
+    q_ref = q0.copy()
+    act = kp > 0
+    q_ref[act] += tau_ff[act] / kp[act]
+    return model, spec, contact, q0, q_ref, kp, kd
+
+
+def run_neuromech(osim_path: Path, duration: float, repeats: int) -> dict:
+    import neuromech as nm
+    from neuromech import balance
+
+    model, spec, contact, q0, q_ref, kp, kd = setup(osim_path)
+    names = list(model.coordinate_names)
+
+    def closed_loop():
+        alloc = balance.muscle_allocation(model)
+        return nm.AllocatedController(nm.JointPDController(q_ref, kp, kd), alloc), alloc
+
+    # The static-optimization activations at q0 (the first tick of the closed loop).
+    ctrl, alloc = closed_loop()
+    nm.simulate(model, ctrl, duration=1e-3, q0=q0, contact=contact, muscles=True)
+    a0 = np.clip(np.asarray(alloc.activations), 0.0, 1.0)
+    sim_names = list(nm.MuscleDrivenModel(model).muscle_names)
+
+    class Held(nm.Controller):
+        def compute(self, t, q, u):
+            return np.zeros(model.nu), a0
+
+    out = {"excitations": dict(zip(sim_names, a0.tolist()))}
+    for label, make in (("open_loop", lambda: (Held(), None)), ("closed_loop", closed_loop)):
+        walls, r = [], None
+        fall = {} if label == "open_loop" else {"fall_body": "pelvis", "fall_height": 0.6}
+        for _ in range(repeats):
+            c, _ = make()
+            t0 = time.perf_counter()
+            r = nm.simulate(
+                model,
+                c,
+                duration=duration,
+                q0=q0,
+                contact=contact,
+                control_rate=1000.0,
+                record_every=100,
+                muscles=True,
+                activations0=a0,
+                **fall,
+            )
+            walls.append(time.perf_counter() - t0)
+        out[label] = {
+            "times": r.data.time.tolist(),
+            "pelvis_ty": r.data.pelvis_ty.tolist(),
+            "com": r.data[["com_x", "com_y", "com_z"]].to_numpy().tolist(),
+            "wall": walls,
+            "status": r.status,
+            "message": r.message,
+            "end_time": r.end_time,
+            "steps": r.steps,
+            "evaluations": r.evaluations,
+            "final_pelvis_ty": float(r.final_q[names.index("pelvis_ty")]),
+            "final_com": r.data[["com_x", "com_y", "com_z"]].iloc[-1].tolist(),
+        }
+    out["q0"] = dict(zip(names, q0.tolist()))
+    out["spheres"] = [
+        {"name": s.name, "body": s.body, "location": list(s.location), "radius": s.radius}
+        for s in spec.spheres
+    ]
+    return out
+
+
+def opensim_worker(request: dict) -> dict:
+    import opensim as osim
+
+    osim.Logger.setLevelString("error")
+    model = osim.Model(request["model"])
+    add_contact_spheres(model, request["spheres"], HC, floor="floor")
+    ctrl = osim.PrescribedController()
+    ctrl.setName("held_excitations")
+    muscles = model.getMuscles()
+    for name, e in request["excitations"].items():
+        ctrl.addActuator(muscles.get(name))
+        ctrl.prescribeControlForActuator(name, osim.Constant(float(e)))
+    model.addController(ctrl)
+    cset = model.getCoordinateSet()
+    for c in LOCK:
+        cset.get(c).setDefaultLocked(True)
+    state = model.initSystem()
+    for name, v in request["q0"].items():
+        cset.get(name).setValue(state, v, False)
+        cset.get(name).setSpeedValue(state, 0.0)
+    model.assemble(state)
+    for name, e in request["excitations"].items():
+        muscles.get(name).setActivation(state, float(e))
+    model.equilibrateMuscles(state)
+    times, s = [], None
+    report = request["report_times"]
+    for _ in range(request["repeats"]):
+        s = osim.State(state)
+        s.setTime(0.0)
+        manager = osim.Manager(model)
+        manager.setIntegratorAccuracy(1e-6)
+        manager.initialize(s)
+        pelvis, com = [], []
+        t0 = time.perf_counter()
+        for t in report:
+            if t > 0:
+                s = manager.integrate(t)
+            model.realizePosition(s)
+            pelvis.append(cset.get("pelvis_ty").getValue(s))
+            com.append(model.calcMassCenterPosition(s).to_numpy())
+        times.append(time.perf_counter() - t0)
+    return {
+        "wall": np.array(times),
+        "pelvis_ty": np.array(pelvis),
+        "com": np.array(com),
+        "end_time": np.array(s.getTime()),
+        "final_pelvis_ty": np.array(cset.get("pelvis_ty").getValue(s)),
+        "final_com": model.calcMassCenterPosition(s).to_numpy(),
+    }
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--duration", type=float, default=0.5)
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--no-opensim", action="store_true")
+    ap.add_argument("--opensim-worker", nargs=2, help=argparse.SUPPRESS)
+    args = ap.parse_args()
+    if args.opensim_worker:  # REQUEST.json ANSWER.npz, from call_script
+        req = json.loads(Path(args.opensim_worker[0]).read_text())
+        np.savez(args.opensim_worker[1], **opensim_worker(req))
+        return 0
+    T = args.duration
+    with tempfile.TemporaryDirectory(prefix="nm_bench_muscle_") as tmp:
+        osim_path = Path(tmp) / "default_model_s1.osim"
+        nm_res = run_neuromech(osim_path, T, args.repeats)
+        os_res = None
+        if not args.no_opensim:
+            try:
+                ans = call_script(
+                    Path(__file__),
+                    {
+                        "model": str(osim_path),
+                        "q0": nm_res["q0"],
+                        "spheres": nm_res["spheres"],
+                        "excitations": nm_res["excitations"],
+                        "duration": T,
+                        "report_times": nm_res["open_loop"]["times"],
+                        "repeats": args.repeats,
+                    },
+                    "OpenSim muscle-driven standing worker",
+                    None,
+                    prefix="nm_bench_muscle_os_",
+                    args=("--opensim-worker",),
+                )
+            except RuntimeError as e:
+                print(e, file=sys.stderr)
+                return 1
+            os_res = {k: np.asarray(v).tolist() for k, v in ans.items()}
+    print(
+        "muscle-driven standing, default model subject 1, 19 DoF, 92 Thelen muscles, "
+        f"10 Hunt-Crossley spheres, {T} s simulated, accuracy 1e-6"
+    )
+    for label in ("open_loop", "closed_loop"):
+        r = nm_res[label]
+        med = float(np.median(r["wall"]))
+        print(
+            f"  neuromech {label:11s}: median {med:.3f} s wall, real-time factor {T / med:.3f}, "
+            f"{r['status']} at {r['end_time']:.3f} s, {r['steps']} steps, "
+            f"{r['evaluations']} evaluations, final pelvis_ty {r['final_pelvis_ty']:.4f} m"
+        )
+    out = {"neuromech": nm_res, "duration": T, "machine": platform.platform()}
+    if os_res:
+        os_med = float(np.median(os_res["wall"]))
+        nm_med = float(np.median(nm_res["open_loop"]["wall"]))
+        print(
+            f"  OpenSim   open_loop  : median {os_med:.3f} s wall, real-time factor "
+            f"{T / os_med:.3f}, reached {os_res['end_time']:.3f} s, final pelvis_ty "
+            f"{os_res['final_pelvis_ty']:.4f} m"
+        )
+        print("  open loop, t [s]: pelvis_ty neuromech / OpenSim [m], |CoM difference| [mm]")
+        nl = nm_res["open_loop"]
+        for k, t in enumerate(nl["times"]):
+            dc = np.linalg.norm(np.subtract(nl["com"][k], os_res["com"][k]))
+            print(
+                f"    {t:.2f}: {nl['pelvis_ty'][k]:.4f} / {os_res['pelvis_ty'][k]:.4f}, "
+                f"{dc * 1e3:.3f}"
+            )
+        print(f"  ratio OpenSim/neuromech wall time (open loop): {os_med / nm_med:.1f}")
+        out["opensim"] = os_res
+    res = HERE / "results"
+    res.mkdir(exist_ok=True)
+    (res / f"bench_muscle_standing-{time.strftime('%Y%m%d-%H%M%S')}.json").write_text(
+        json.dumps(out, indent=1)
+    )
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
