@@ -42,6 +42,13 @@ every HuntCrossleyForce and SmoothSphereHalfSpaceForce (``contact_labels`` (nl,)
 ``contact_values`` (npose, nl)): body forces (force; torque about the body origin) in ground, as
 OpenSim's force reporter writes them.
 
+A request with ``"kind": "muscle_derivative"`` (:func:`run_muscle_derivative_oracle`) keeps the
+model's muscles (and its coordinates' <locked> flags; every other force switched off), drives every muscle with a constant
+excitation (PrescribedController), sets whole states by 4.x state name and returns, per state,
+OpenSim's state derivatives ``derivatives`` (nstate, ns) in the order of the request's
+``state_names`` and the muscles' tendon forces ``tendon_forces`` (nstate, nm) in the order of
+``muscles``.
+
 Three kinds run OpenSim's tools on files and write their usual outputs where told
 (:func:`run_inverse_kinematics_tool`, :func:`run_inverse_dynamics_tool`,
 :func:`run_static_optimization_tool`; ``"kind"`` ``ik_tool``, ``id_tool``, ``so_tool``); they
@@ -572,6 +579,62 @@ def _evaluate_manager(payload: dict[str, Any]) -> dict[str, np.ndarray]:
     return {"q": q, "u": u, "com": com}
 
 
+def run_muscle_derivative_oracle(
+    model: str | Path,
+    state_names: list[str],
+    states: np.ndarray,
+    excitations: dict[str, float],
+    timeout: float = TIMEOUT,
+) -> dict[str, np.ndarray]:
+    """OpenSim's derivative of whole muscle-driven states (see the module doc): ``states``
+    (nstate, ns) by 4.x ``state_names`` (/jointset/J/C/value, /speed, /forceset/M/activation,
+    /fiber_length), ``excitations`` muscle -> constant excitation. Returns ``derivatives``
+    (nstate, ns) and ``tendon_forces`` (nstate, nm) in the order of ``muscles`` (nm,)."""
+    payload = {
+        "kind": "muscle_derivative",
+        "model": str(Path(model).resolve()),
+        "state_names": list(state_names),
+        "states": np.atleast_2d(np.asarray(states, dtype=float)).tolist(),
+        "excitations": {k: float(v) for k, v in excitations.items()},
+    }
+    return call_script(
+        Path(__file__), payload, "OpenSim muscle derivative", timeout, prefix="nm_oracle_md_"
+    )
+
+
+def _muscle_derivative(payload: dict[str, Any]) -> dict[str, np.ndarray]:
+    import opensim as osim
+
+    osim.Logger.setLevelString("error")
+    model = osim.Model(payload["model"])
+    # Only the muscles apply forces (as neuromech's muscle-driven dynamics without its hook).
+    for comp in model.getComponentsList():
+        force = osim.Force.safeDownCast(comp)
+        if force is not None and osim.Muscle.safeDownCast(comp) is None:
+            force.set_appliesForce(False)
+    ctrl = osim.PrescribedController()
+    muscles = model.getMuscles()
+    for name, e in payload["excitations"].items():
+        ctrl.addActuator(muscles.get(name))
+        ctrl.prescribeControlForActuator(name, osim.Constant(float(e)))
+    model.addController(ctrl)
+    state = model.initSystem()
+    names = payload["state_names"]
+    mnames = [muscles.get(i).getName() for i in range(muscles.getSize())]
+    derivs, forces = [], []
+    for row in payload["states"]:
+        for n, v in zip(names, row, strict=True):
+            model.setStateVariableValue(state, n, float(v))
+        model.realizeAcceleration(state)
+        derivs.append([model.getStateVariableDerivativeValue(state, n) for n in names])
+        forces.append([muscles.get(m).getTendonForce(state) for m in mnames])
+    return {
+        "derivatives": np.array(derivs),
+        "tendon_forces": np.array(forces),
+        "muscles": np.array(mnames),
+    }
+
+
 def _evaluate_contact(payload: dict[str, Any]) -> dict[str, np.ndarray]:
     import opensim as osim
 
@@ -828,6 +891,7 @@ def _main(argv: list[str]) -> int:
         "muscle_timing": _muscle_timing,
         "manager": _evaluate_manager,
         "contact": _evaluate_contact,
+        "muscle_derivative": _muscle_derivative,
         "ik_tool": _ik_tool,
         "id_tool": _id_tool,
         "so_tool": _so_tool,

@@ -161,3 +161,72 @@ def test_default_model_stands_muscle_driven(standing) -> None:
     r2 = nm.simulate(model, replay, duration=0.1, **kwargs)
     assert r2.status == "completed", r2.message
     np.testing.assert_allclose(r2.data.to_numpy(), head.to_numpy(), rtol=0, atol=1e-12)
+
+
+def test_locked_default_model_derivative_matches_opensim(tmp_path) -> None:
+    """The default model with the 19-DoF coordinates locked through <locked>true</locked>
+    (kept in q, held) against OpenSim on the same file (its coordinate locking constraints):
+    state derivatives at seeded states; and the same derivative as the welded 19-DoF model."""
+    import re
+
+    from opensim_oracle import run_muscle_derivative_oracle
+
+    s = balance.SUBJECT_1
+    path = default_model.write_model(
+        tmp_path / "locked.osim", s.height, s.mass, foot_length=s.foot_length
+    )
+    text = path.read_text()
+    for name in default_model.LOCK_19DOF:
+        text, n = re.subn(
+            rf'(<Coordinate name="{name}">.*?)<locked>false</locked>',
+            r"\1<locked>true</locked>",
+            text,
+            count=1,
+        )
+        assert n == 1, name
+    path.write_text(text)
+    flagged = nm.load_model(path)
+    md = nm.MuscleDrivenModel(flagged)
+    assert md.nq == 23
+    nq, nu, nm_ = md.nq, md.nu, md.num_muscles
+    names = list(flagged.coordinate_names)
+    locked = [names.index(n) for n in default_model.LOCK_19DOF]
+    free = [i for i in range(nq) if i not in locked]
+    rng = np.random.default_rng(23)
+    e = rng.uniform(0.05, 0.5, nm_)
+    states, xdots = [], []
+    for _ in range(3):
+        x = np.asarray(md.default_state())
+        x[free] += rng.uniform(-0.1, 0.1, len(free))
+        x[[nq + i for i in free]] = rng.uniform(-0.5, 0.5, len(free))
+        x[nq + nu : nq + nu + nm_] = rng.uniform(0.05, 0.5, nm_)
+        x = np.asarray(md.equilibrate(x, e))
+        states.append(x)
+        xdots.append(np.asarray(md.derivative(0.0, x, e)))
+    states, xdots = np.array(states), np.array(xdots)
+    osim = run_muscle_derivative_oracle(
+        path, list(md.state_names), states, dict(zip(md.muscle_names, e, strict=True))
+    )
+    ref = osim["derivatives"]
+    np.testing.assert_array_equal(xdots[:, [nq + i for i in locked]], 0.0)
+    np.testing.assert_allclose(ref[:, [nq + i for i in locked]], 0.0, atol=1e-9)
+    udot, udot_ref = xdots[:, nq : nq + nu], ref[:, nq : nq + nu]
+    err_u = np.abs(udot - udot_ref).max() / np.abs(udot_ref).max()
+    fibers = slice(nq + nu + nm_, None)
+    err_f = np.abs(xdots[:, fibers] - ref[:, fibers]).max()
+    err_a = np.abs(xdots[:, nq + nu : nq + nu + nm_] - ref[:, nq + nu : nq + nu + nm_]).max()
+    print(f"vs OpenSim: udot {err_u:.2e} rel, fiber velocity {err_f:.2e} m/s, adot {err_a:.2e}")
+    np.testing.assert_allclose(xdots[:, :nq], ref[:, :nq], rtol=0, atol=1e-12)
+    assert err_u < 1e-6
+    assert err_f < 1e-6
+    assert err_a < 1e-9
+    # The welded 19-DoF model (lock=LOCK_19DOF, as the balance platform uses) gives the same.
+    welded = nm.load_model(path, lock=default_model.LOCK_19DOF)
+    mw = nm.MuscleDrivenModel(welded)
+    wnames = list(welded.coordinate_names)
+    cols = [names.index(n) for n in wnames]
+    for x, xdot in zip(states, xdots, strict=True):
+        xw = np.concatenate([x[cols], x[[nq + i for i in cols]], x[nq + nu :]])
+        dw = np.asarray(mw.derivative(0.0, xw, e))
+        np.testing.assert_allclose(dw[19:38], xdot[[nq + i for i in cols]], rtol=1e-8, atol=1e-8)
+        np.testing.assert_allclose(dw[38:], xdot[nq + nu :], rtol=1e-8, atol=1e-10)
