@@ -15,8 +15,8 @@ equilibrium, and integrate activation dynamics, fiber lengths, q and u at accura
 - ``open loop``: those activations held as constant excitations; neuromech
   (``nm.simulate(..., muscles=True)``, a controller returning them at 1 kHz, Dormand-Prince
   5(4)) and OpenSim (PyPI opensim, in a subprocess: the same .osim written by
-  default_model.write_model, the four coordinates locked, the same ten spheres with one
-  HuntCrossleyForce each, a PrescribedController of Constant excitations, equilibrateMuscles,
+  default_model.write_model, the four coordinates locked, the file's own foot contact switched
+  off and the same ten spheres as neuromech's with one HuntCrossleyForce each, a PrescribedController of Constant excitations, equilibrateMuscles,
   Manager (Runge-Kutta-Merson)). No feedback: the body slowly collapses, on both sides the
   same ODE, so the pelvis height and CoM every 0.1 s are printed side by side (no fall
   detection in this run).
@@ -156,7 +156,13 @@ def opensim_worker(request: dict) -> dict:
 
     osim.Logger.setLevelString("error")
     model = osim.Model(request["model"])
-    add_contact_spheres(model, request["spheres"], HC, floor="floor")
+    # The file's own foot contact (default_model's spheres) off: neuromech's side uses
+    # foot_contact_spec's ten spheres, added here the same.
+    for comp in model.getComponentsList():
+        force = osim.Force.safeDownCast(comp)
+        if force is not None and osim.Muscle.safeDownCast(comp) is None:
+            force.set_appliesForce(False)
+    add_contact_spheres(model, request["spheres"], HC, floor="nm_floor")
     ctrl = osim.PrescribedController()
     ctrl.setName("held_excitations")
     muscles = model.getMuscles()
@@ -267,7 +273,7 @@ def main() -> int:
             dc = np.linalg.norm(np.subtract(nl["com"][k], os_res["com"][k]))
             print(
                 f"    {t:.2f}: {nl['pelvis_ty'][k]:.4f} / {os_res['pelvis_ty'][k]:.4f}, "
-                f"{dc * 1e3:.3f}"
+                f"{dc * 1e3:.2e}"
             )
         print(f"  ratio OpenSim/neuromech wall time (open loop): {os_med / nm_med:.1f}")
         out["opensim"] = os_res
