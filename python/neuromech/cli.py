@@ -34,7 +34,7 @@ def _experiment(args: argparse.Namespace) -> int:
         figures=not args.no_figures,
         progress=say,
     )
-    for name in ("status", "com_displacement", "task_position_rms"):
+    for name in ("status", "com_displacement", "task_position_rms", "paper_comparison"):
         if name in res.tables:
             from .tables import to_markdown
 
@@ -89,8 +89,18 @@ def _info(args: argparse.Namespace) -> int:
 def _default_model(args: argparse.Namespace) -> int:
     from .default_model import write_model
 
-    path = write_model(args.out, args.height, args.mass, foot_length=args.foot_length)
-    print(f"wrote {path} (OpenSim 4.x, format 40600): {args.height:g} m, {args.mass:g} kg")
+    path = write_model(
+        args.out,
+        args.height,
+        args.mass,
+        foot_length=args.foot_length,
+        segment_table=args.segment_table,
+        knee=args.knee,
+    )
+    print(
+        f"wrote {path} (OpenSim 4.x, format 40600): {args.height:g} m, {args.mass:g} kg, "
+        f"{args.segment_table} segments, {args.knee} knee"
+    )
     return 0
 
 
@@ -107,6 +117,9 @@ compared with the other trials' mean +- SD. Writes to OUT (Markdown + CSV tables
                        simulated and trials (mean, SD); figure com_displacement.png
   task_position_rms    CoM, swing-foot and torso displacement vs the trial mean (RMS 3-D, m);
                        figures task_displacement_<direction>.png
+  paper_comparison     the paper's headline figures beside ours [mm]: CoM mean distance to the
+                       trial mean (paper: 7 anterior, 13 posterior), swing foot / torso RMS
+                       (paper: within 20)
   joint_angle_rms      joint angles vs the trial mean (RMS, deg)
   surrogate_<dir>      surrogate coefficients, R^2, RMS (+ .json, surrogate_<dir>.png surfaces)
   activations          mean and peak activation of the 8 measured muscles (with muscles;
@@ -187,6 +200,17 @@ def main(argv: list[str] | None = None) -> int:
     w.add_argument("--height", type=float, default=1.80, help="stature [m]")
     w.add_argument("--mass", type=float, default=75.0, help="body mass [kg]")
     w.add_argument("--foot-length", type=float, default=None, help="heel to toe tip [m]")
+    from .default_model.parameters import DEFAULT_SEGMENT_TABLE, KNEE_MODELS, SEGMENT_TABLES
+
+    w.add_argument(
+        "--segment-table",
+        choices=SEGMENT_TABLES,
+        default=DEFAULT_SEGMENT_TABLE,
+        help="segment masses, mass centres and inertias (default: %(default)s)",
+    )
+    w.add_argument(
+        "--knee", choices=KNEE_MODELS, default="hinge", help="knee model (default: %(default)s)"
+    )
     w.set_defaults(func=_default_model)
     i = sub.add_parser("info", help="print a model summary")
     i.add_argument("model")

@@ -7,6 +7,7 @@
 /// the muscles' torques for a torque-driven one. Allocation-free per tick.
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "neuromech/control/balance_controller.hpp"
 #include "neuromech/control/controller.hpp"
@@ -23,6 +24,9 @@ class AllocatedController : public Controller {
     std::string name() const override;
     void initialize(const Model& model) override;
     void compute(const ControllerInput& in, ControllerOutput& out) override;
+    /// The inner controller's signals.
+    std::vector<std::string> signalNames() const override { return inner_->signalNames(); }
+    void signals(Eigen::Ref<Eigen::VectorXd> out) const override { inner_->signals(out); }
     /// The inner controller's torques at the last tick [nu].
     const Eigen::VectorXd& desiredTorque() const { return inner_out_.tau; }
 

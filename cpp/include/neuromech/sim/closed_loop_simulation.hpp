@@ -60,7 +60,8 @@ struct ClosedLoopResult {
 /// ControllerOutput::excitations. Recorded columns: "time", q names, "<q>_u", "<q>_tau", the
 /// excitations (excitationNames()), the states after q and u (named by stateNames()), per
 /// contact group "<group>_force_x".. "_moment_".. "_cop_", "surface_position_x".. and
-/// "surface_velocity_x".., "com_x".. "com_z".
+/// "surface_velocity_x".., "surface_acceleration_x".., "com_x".. "com_z", then the controller's
+/// signals (Controller::signalNames).
 class ClosedLoopSimulation {
   public:
     /// `contact` and `controller` may be null (no contact; zero controls). Throws
