@@ -214,14 +214,17 @@ def _actuator_spec(model: _core.Model, a: Actuator) -> dict:
     )
 
 
-def _classify_failure(A, tau, lo, hi, names, status, unmet):
-    """A frame the solver did not solve: the bounded least-squares problem min |A x - tau| over
-    the bounds certifies infeasibility (a positive minimum) and names the coordinates whose
-    generalized force cannot be met, largest shortfall first."""
-    from scipy.optimize import lsq_linear
+def _classify_failure(A, tau, names, status, unmet, *, x=None, bounds=None):
+    """A frame the solver did not solve: the point within the bounds nearest to A x = tau
+    certifies infeasibility by a positive shortfall and names the coordinates whose generalized
+    force cannot be met, largest shortfall first. That point is ``x`` when the solver returned it
+    (BoundedQP's bounded least squares, within 3e-8 of scipy's BVLS), else scipy's BVLS over
+    ``bounds`` (lo, hi) (e.g. after an Ipopt failure)."""
+    if x is None:
+        from scipy.optimize import lsq_linear
 
-    r = lsq_linear(A, tau, bounds=(lo, hi), method="bvls", tol=1e-12)
-    short = np.abs(A @ r.x - tau)
+        x = lsq_linear(A, tau, bounds=bounds, method="bvls", tol=1e-12).x
+    short = np.abs(A @ np.asarray(x, float) - tau)
     if short.max() > 1e-6 * max(1.0, np.abs(tau).max()):
         return "infeasible", [names[i] for i in np.argsort(-short) if short[i] > 1e-6]
     return status, unmet
@@ -360,7 +363,7 @@ def run_static_optimization(
             status, unmet = str(labels[k]), []
             if status != "optimal":
                 A, tau = out["failed"][k]
-                status, unmet = _classify_failure(A, tau, lo, hi, names, status, unmet)
+                status, unmet = _classify_failure(A, tau, names, status, unmet, x=out["x"][k])
             kkt = out["kkt_error"][k] if status == "optimal" else np.nan
             report.append(
                 (
@@ -412,7 +415,10 @@ def run_static_optimization(
                     [] if status == "optimal" else [names[i] for i in np.argsort(-r) if r[i] > 1e-6]
                 )
             if status != "optimal":
-                status, unmet = _classify_failure(A, tau, lo, hi, names, status, unmet)
+                nearest = x if solver == "qp" else None
+                status, unmet = _classify_failure(
+                    A, tau, names, status, unmet, x=nearest, bounds=(lo, hi)
+                )
             resid = A @ x - tau
             acts.append(x)
             forces.append(
