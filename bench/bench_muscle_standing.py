@@ -46,15 +46,9 @@ sys.path.insert(0, str(ROOT / "tests" / "python"))
 from opensim_oracle import add_contact_spheres, call_script  # noqa: E402
 
 LOCK = ["hip_rotation_r", "hip_rotation_l", "mtp_angle_r", "mtp_angle_l"]
-COM_OFFSET = -0.045  # as tests/python/test_default_model_standing.py
-#: PD gains through the muscles, as tests/python/test_muscle_driven_closed_loop.py.
-GAINS = {
-    "hip": (300.0, 15.0),
-    "knee": (300.0, 15.0),
-    "ankle": (300.0, 2.0),
-    "subtalar": (60.0, 1.0),
-    "lumbar": (300.0, 20.0),
-}
+#: The pose of the figures in the README (2 mm deep spheres, CoM 4.5 cm behind the feet's
+#: midpoint); the tests now stand from balance.double_stance_pose(depth=None), in equilibrium.
+COM_OFFSET = -0.045
 HC = dict(
     stiffness=1.0e7,
     dissipation=3.0,
@@ -75,17 +69,7 @@ def setup(osim_path: Path):
     spec = nm.contact.foot_contact_spec(model, foot_length=s.foot_length)
     contact = nm.ContactSet(model, spec, nm.SupportSurface())
     q0 = balance.double_stance_pose(model, contact, spec, com_offset=COM_OFFSET)
-    zero = np.zeros(model.nu)
-    forces = contact.compute(model, q0, zero)["body_forces"]
-    tau_ff = np.asarray(model.inverse_dynamics(q0, zero, zero, body_forces=forces))
-    kp, kd = np.zeros(model.nu), np.zeros(model.nu)
-    for j, name in enumerate(model.coordinate_names):
-        for group, (p, d) in GAINS.items():
-            if name.startswith(group):
-                kp[j], kd[j] = p, d
-    q_ref = q0.copy()
-    act = kp > 0
-    q_ref[act] += tau_ff[act] / kp[act]
+    q_ref, kp, kd, _ = balance.standing_pd(model, contact, q0)  # balance.STANDING_GAINS
     return model, spec, contact, q0, q_ref, kp, kd
 
 

@@ -40,6 +40,7 @@ from ._core import (
 from .simulate import SimulationResult, simulate
 
 __all__ = [
+    "STANDING_GAINS",
     "SUBJECT_1",
     "SUBJECT_2",
     "TASKS",
@@ -53,6 +54,7 @@ __all__ = [
     "run",
     "single_leg_pose",
     "single_leg_setup",
+    "standing_pd",
     "surrogate_matrix",
     "tracking_surrogate",
 ]
@@ -241,12 +243,14 @@ def double_stance_pose(
     contact: ContactSet,
     spec,
     *,
-    depth: float = 0.002,
+    depth: float | None = 0.002,
     com_offset: float = 0.0,
     stance_width: float | None = None,
 ) -> np.ndarray:
-    """A statically consistent quiet-standing pose on both feet: every contact sphere of both
-    feet ``depth`` [m] into the platform (feet flat), the CoM ground projection over the
+    """A quiet-standing pose on both feet: every contact sphere of both feet ``depth`` [m] into
+    the platform (feet flat; ``None``: the equal depth at which the spheres' vertical force at rest
+    equals the body weight, so that with com_offset = 0 the pose is in static equilibrium), the
+    CoM ground projection over the
     midpoint of the two feet's sphere centroids (``com_offset`` [m] anterior of it), torso
     upright, pelvis level and not rotated, both legs with the same joint angles (``*_r`` =
     ``*_l``), the calcaneus origins ``stance_width`` [m] apart along ground z (None: as in the
@@ -273,8 +277,16 @@ def double_stance_pose(
     ]
     level = [names.index(n) for n in ("pelvis_list", "pelvis_rotation") if n in names]
 
+    weight = model.total_mass * float(np.linalg.norm(model.gravity))
+
     def residual(x: np.ndarray) -> np.ndarray:
-        d = np.asarray(contact.compute(model, x, zero_u)["depth"])
+        c = contact.compute(model, x, zero_u)
+        d = np.asarray(c["depth"])
+        if depth is None:  # equal depths, vertical force = weight (y is up)
+            fy = float(np.asarray(c["group_force"])[:, 1].sum())
+            contact_terms = np.concatenate([10.0 * (d - d.mean()), [(fy - weight) / weight]])
+        else:
+            contact_terms = 10.0 * (d - depth)
         com = np.asarray(model.center_of_mass(x))
         mid = np.mean(
             [np.mean([model.station_position(x, b, s) for b, s in f], axis=0) for f in feet],
@@ -283,7 +295,7 @@ def double_stance_pose(
         torso = np.asarray(model.body_transform(x, "torso"))[:3, :3]
         return np.concatenate(
             [
-                10.0 * (d - depth),
+                contact_terms,
                 10.0 * (com[[0, 2]] - mid[[0, 2]] - [com_offset, 0.0]),
                 [10.0 * (heel_z(x, "r") - heel_z(x, "l") - stance_width)],
                 [torso[0, 1], torso[2, 1]],  # torso upright
@@ -342,6 +354,48 @@ def single_leg_setup(
         translation=translation,
         onset=onset,
     )
+
+
+#: PD posture gains through the muscles for quiet standing [N m/rad, N m s/rad] by coordinate-name
+#: prefix: a fifth of the torque-driven standing test's kp (the 15-50 ms activation lag sits in the
+#: loop), kd as there (tests/python/test_muscle_driven_closed_loop.py, bench_muscle_standing.py).
+STANDING_GAINS: dict[str, tuple[float, float]] = {
+    "hip": (300.0, 15.0),
+    "knee": (300.0, 15.0),
+    "ankle": (300.0, 2.0),
+    "subtalar": (60.0, 1.0),
+    "lumbar": (300.0, 20.0),
+}
+
+
+def standing_pd(
+    model: Model,
+    contact: ContactSet,
+    q0: np.ndarray,
+    gains: dict[str, tuple[float, float]] | None = None,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """A joint PD posture law toward ``q0`` with the static standing torques as feed-forward.
+
+    ``gains``: (kp, kd) by coordinate-name prefix (default :data:`STANDING_GAINS`; coordinates
+    that match none, e.g. the pelvis, get 0). The feed-forward tau_ff is the inverse dynamics at
+    ``q0`` at rest with the contact forces there; it is folded into the reference, q_ref = q0 +
+    tau_ff / kp on the actuated coordinates, so that ``JointPDController(q_ref, kp, kd)`` gives
+    tau_ff + kp (q0 - q) - kd u. Returns (q_ref, kp, kd, tau_ff) [rad or m, N m/rad, N m s/rad,
+    N m or N]."""
+    gains = STANDING_GAINS if gains is None else gains
+    q0 = np.asarray(q0, dtype=float)
+    zero = np.zeros(model.nu)
+    forces = contact.compute(model, q0, zero)["body_forces"]
+    tau_ff = np.asarray(model.inverse_dynamics(q0, zero, zero, body_forces=forces))
+    kp, kd = np.zeros(model.nu), np.zeros(model.nu)
+    for j, name in enumerate(model.coordinate_names):
+        for group, (p, d) in gains.items():
+            if name.startswith(group):
+                kp[j], kd[j] = p, d
+    q_ref = q0.copy()
+    act = kp > 0
+    q_ref[act] += tau_ff[act] / kp[act]
+    return q_ref, kp, kd, tau_ff
 
 
 def muscle_allocation(

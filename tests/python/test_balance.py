@@ -130,3 +130,32 @@ def test_muscle_stage_static_optimization_every_step() -> None:
     pelvis = [f"{n}_tau" for n in setup.model.coordinate_names if n.startswith("pelvis")]
     assert np.abs(r.data[pelvis].to_numpy()).max() < 1e-9
     print(f"SO: max reserve {alloc.max_reserve:.3f} N m, residual {alloc.max_residual:.1e}")
+
+
+def test_standing_pd_feed_forward_holds_the_double_stance_pose() -> None:
+    """standing_pd at the static-equilibrium double-stance pose (depth=None): the PD law's output
+    at q0 is the inverse-dynamics standing torque with the contact forces there, the unactuated
+    pelvis needs almost none (the contact carries the weight under the CoM), and the forward
+    dynamics at q0 at rest with that torque is at rest."""
+    import neuromech as nm
+
+    model = balance.single_leg_setup(balance.SUBJECT_1).model
+    spec = nm.contact.foot_contact_spec(model, foot_length=balance.SUBJECT_1.foot_length)
+    contact = nm.ContactSet(model, spec, nm.SupportSurface())
+    q0 = balance.double_stance_pose(model, contact, spec, depth=None)
+    q_ref, kp, kd, tau_ff = balance.standing_pd(model, contact, q0)
+    names = list(model.coordinate_names)
+    pelvis = [i for i, n in enumerate(names) if n.startswith("pelvis")]
+    act = [i for i in range(model.nu) if i not in pelvis]
+    assert np.all(kp[act] > 0) and np.all(kp[pelvis] == 0)
+    # PD law at q0 (u = 0): kp (q_ref - q0) = tau_ff on the actuated coordinates.
+    np.testing.assert_allclose(kp[act] * (q_ref - q0)[act], tau_ff[act], rtol=1e-12)
+    # Weight carried by the contact under the CoM: the pelvis residual is small against m g.
+    weight = model.total_mass * 9.80665
+    assert np.abs(tau_ff[pelvis]).max() < 1e-3 * weight
+    # tau_ff is the inverse dynamics at rest with those contact forces: forward dynamics with
+    # it (pelvis entries included) is at rest.
+    zero = np.zeros(model.nu)
+    forces = contact.compute(model, q0, zero)["body_forces"]
+    udot = np.asarray(model.forward_dynamics(q0, zero, tau_ff, body_forces=forces))
+    assert np.abs(udot).max() < 1e-8, udot

@@ -19,17 +19,6 @@ from neuromech import _core, balance, default_model
 
 G = 9.80665
 DURATION = 0.4
-#: As tests/python/test_default_model_standing.py (subject 1 held 3 s torque-driven there).
-COM_OFFSET = -0.045
-#: PD posture gains through the muscles [N m/rad, N m s/rad]: kp is a fifth of the torque-driven
-#: test's (the activation lag of 15-50 ms sits in this loop); kd as there.
-GAINS = {
-    "hip": (300.0, 15.0),
-    "knee": (300.0, 15.0),
-    "ankle": (300.0, 2.0),
-    "subtalar": (60.0, 1.0),
-    "lumbar": (300.0, 20.0),
-}
 
 
 @pytest.fixture(scope="module")
@@ -40,7 +29,8 @@ def standing():
     )
     spec = nm.contact.foot_contact_spec(model, foot_length=s.foot_length)
     contact = nm.ContactSet(model, spec, nm.SupportSurface())
-    q0 = balance.double_stance_pose(model, contact, spec, com_offset=COM_OFFSET)
+    # The static-equilibrium pose (as tests/python/test_default_model_standing.py).
+    q0 = balance.double_stance_pose(model, contact, spec, depth=None)
     return model, contact, q0
 
 
@@ -48,17 +38,7 @@ def standing_controller(model: nm.Model, contact: nm.ContactSet, q0: np.ndarray)
     """PD posture torques toward q0 plus the static standing torques (inverse dynamics at q0
     at rest with the contact forces there), as a PD law whose reference is shifted by
     tau_ff / kp, then static optimization to the 92 activations."""
-    zero = np.zeros(model.nu)
-    forces = contact.compute(model, q0, zero)["body_forces"]
-    tau_ff = np.asarray(model.inverse_dynamics(q0, zero, zero, body_forces=forces))
-    kp, kd = np.zeros(model.nu), np.zeros(model.nu)
-    for j, name in enumerate(model.coordinate_names):
-        for group, (p, d) in GAINS.items():
-            if name.startswith(group):
-                kp[j], kd[j] = p, d
-    q_ref = q0.copy()
-    act = kp > 0
-    q_ref[act] += tau_ff[act] / kp[act]
+    q_ref, kp, kd, tau_ff = balance.standing_pd(model, contact, q0)
     pd = nm.JointPDController(q_ref, kp, kd, "posture_pd")
     allocation = balance.muscle_allocation(model)
     return nm.AllocatedController(pd, allocation), allocation, tau_ff
@@ -139,10 +119,11 @@ def test_default_model_stands_muscle_driven(standing) -> None:
         f"{com_drift * 1e3:.1f} mm, GRF/weight {grf.mean() / weight:.4f}, max excitation "
         f"{excitations.max():.3f}, max reserve {allocation.max_reserve:.3f} N m"
     )
-    # Measured (subject 1): pelvis drift 0.75 mm, CoM drift 38 mm (the body rocks forward on
-    # its feet: no CoM feedback), GRF/weight 0.998 over the last 0.1 s.
-    assert pelvis_drift < 0.003
-    assert com_drift < 0.06
+    # Measured (subject 1, static-equilibrium pose): pelvis drift 2.27 mm, CoM drift 12.7 mm (no
+    # CoM feedback; from the pose -4.5 cm off equilibrium it was 0.75 mm and 38 mm), GRF/weight
+    # 1.007 over the last 0.1 s.
+    assert pelvis_drift < 0.004
+    assert com_drift < 0.03
     np.testing.assert_allclose(grf.mean(), weight, rtol=0.02)
     assert end.foot_r_force_y.min() > weight / 3 and end.foot_l_force_y.min() > weight / 3
     # Static optimization feasible at every tick, excitations in [0, 1], reserves small.
