@@ -175,7 +175,7 @@ def single_leg_pose(
     contact: ContactSet,
     support_points: list[tuple[int, np.ndarray]],
     *,
-    depth: float = 0.004,
+    depth: float | None = None,
     lift: float = 0.10,
     hip_flexion_l: float = 0.5,
     knee_angle_l: float = -1.3,
@@ -184,7 +184,8 @@ def single_leg_pose(
 ) -> np.ndarray:
     """A statically consistent single-leg pose: the left leg flexed (hip ``hip_flexion_l``,
     knee ``knee_angle_l``, ankle ``ankle_angle_l`` [rad]) so that its lowest sphere is at least ``lift`` above the
-    platform, the right foot flat with its spheres ``depth`` [m] into it, the CoM ground
+    platform, the right foot flat with its spheres ``depth`` [m] into it (``None``: the equal depth
+    at which they carry the body weight at rest, as :func:`double_stance_pose`), the CoM ground
     projection over the right foot's spheres (``com_offset`` [m] anterior of their centroid,
     near the forefoot-heel balance point), the torso upright. Solved by least squares over the
     pelvis, right leg and lumbar coordinates with a small pull toward the default pose.
@@ -210,10 +211,20 @@ def single_leg_pose(
     zero_u = np.zeros(model.nu)
     q_nominal = q.copy()
 
+    weight = model.total_mass * float(np.linalg.norm(model.gravity))
+
     def residual(x: np.ndarray) -> np.ndarray:
         qq = q.copy()
         qq[free] = x
-        d = np.asarray(contact.compute(model, qq, zero_u)["depth"])
+        c = contact.compute(model, qq, zero_u)
+        d = np.asarray(c["depth"])
+        if depth is None:  # equal depths, vertical force = weight (y is up)
+            fy = float(np.asarray(c["group_force"])[:, 1].sum())
+            contact_terms = np.concatenate(
+                [10.0 * (d[:nr] - d[:nr].mean()), [(fy - weight) / weight]]
+            )
+        else:
+            contact_terms = 10.0 * (d[:nr] - depth)
         com = np.asarray(model.center_of_mass(qq))
         pts = np.array([model.station_position(qq, b, s) for b, s in support_points])
         centroid = pts.mean(axis=0)
@@ -221,7 +232,7 @@ def single_leg_pose(
         pelvis = np.asarray(model.body_transform(qq, "pelvis"))[:3, :3]
         return np.concatenate(
             [
-                10.0 * (d[:nr] - depth),
+                contact_terms,
                 10.0 * (com[[0, 2]] - centroid[[0, 2]] - [com_offset, 0.0]),
                 [torso[0, 1], torso[2, 1], 0.3 * pelvis[2, 1]],  # torso upright, pelvis level
                 0.03 * (x - q_nominal[free]),

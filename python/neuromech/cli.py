@@ -127,7 +127,7 @@ compared with the other trials' mean +- SD. Writes to OUT (Markdown + CSV tables
   table_I_joint_angles the paper's Table I on the closed loop: virtual markers -> synthetic and
                        noisy .trc (OUT/markers) -> IK -> joint-angle RMS [deg]
   table_II_positions   Table II: CoM, torso, left-calcaneus position RMS [m] of the same IK
-The default configuration takes about 1 min on 2 cores (measured 52 s; torque-driven less).
+The default configuration takes about 40 s on 2 cores (measured 36-52 s; torque-driven less).
 Exit status: 0 if every closed loop completed, 1 if one failed (partial results are written),
 2 for bad arguments.
 

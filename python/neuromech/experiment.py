@@ -75,6 +75,10 @@ EXPERIMENT_CONFIG = balance.BalanceConfig(com_follows_support=True, com_follow_t
 #: Task points compared with the trials: name -> (body, station [m]) as the controller's tasks.
 TASK_POINTS = {"swing foot": ("calcn_l", (0.0, 0.0, 0.0)), "torso": ("torso", (0.0, 0.3, 0.0))}
 
+#: A reference trial whose CoM moves more than this many times the platform translation relative
+#: to the base of support has diverged (it may still end upright) and stops that direction.
+DIVERGENCE_FACTOR = 3.0
+
 #: The paper's headline result [mm] (Mansouri et al. 2017, abstract and Results): simulated CoM
 #: within 7 mm (anterior) and 13 mm (posterior) average Euclidean distance of the trial mean; the
 #: subtasks (swing foot, torso) within 2 cm RMS.
@@ -275,7 +279,18 @@ def run_balance_experiment(
                     )
                     if tr.status != "completed":
                         raise RuntimeError(f"reference trial {name} ended '{tr.status}'")
-                    tr_q.append(reference_trials.read_trial(model, tr.kinematics))
+                    qk = reference_trials.read_trial(model, tr.kinematics)
+                    # A run can end upright yet have diverged (the CoM carried far off the
+                    # foot): such a trial is no reference.
+                    ck, _ = displacements(model, qk, tr.onset)
+                    limit = DIVERGENCE_FACTOR * abs(DIRECTIONS[d])
+                    if ck.distance.max() > limit:
+                        raise RuntimeError(
+                            f"reference trial {name} diverged: the CoM moved "
+                            f"{ck.distance.max():.3f} m relative to the base of support "
+                            f"(> {limit:.2f} m, {DIVERGENCE_FACTOR:g} x the translation)"
+                        )
+                    tr_q.append(qk)
                     tr_onset.append(tr.onset)
                 # 2. Surrogates from the first trial.
                 t0 = time.perf_counter()

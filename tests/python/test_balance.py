@@ -28,8 +28,11 @@ def test_single_leg_pose_is_statically_consistent(still: balance.BalanceSetup) -
     depth = np.asarray(c["depth"])
     nr = len(still.support_points)
     assert nr == 5
-    # Right foot flat on the platform, left foot lifted >= 10 cm.
-    np.testing.assert_allclose(depth[:nr], 0.004, atol=2e-4)
+    # Right foot flat on the platform (equal depths within 0.1 mm) carrying the weight at rest,
+    # left foot lifted >= 10 cm.
+    assert np.ptp(depth[:nr]) < 1e-4 and 0.002 < depth[:nr].mean() < 0.006
+    weight = model.total_mass * 9.80665
+    np.testing.assert_allclose(np.asarray(c["group_force"])[:, 1].sum(), weight, rtol=1e-6)
     assert -depth[nr:].max() >= 0.10
     # CoM over the right foot's spheres: inside their ground-projected bounding box.
     pts = np.array([model.station_position(q0, b, s) for b, s in still.support_points])

@@ -88,7 +88,10 @@ def test_built_model_names_its_source_and_equals_the_file(subject) -> None:
     path, from_file = subject
     built = dm.build_model(1.72, 68.0)
     src = built.spec.source_file
-    assert src == "<neuromech default model 1.72 m, 68 kg; deleva1996 segments, hinge knee>"
+    assert (
+        src
+        == f"<neuromech default model 1.72 m, 68 kg; {dm.DEFAULT_SEGMENT_TABLE} segments, hinge knee>"
+    )
     assert not Path(src).exists() and src in str(built)
     assert from_file.spec.source_file == str(path)
     assert list(built.coordinate_names) == list(from_file.coordinate_names)
@@ -701,15 +704,16 @@ def test_cli_export_and_model_demo_use_the_default_model(tmp_path: Path) -> None
     assert out.returncode == 0, out.stderr
     model = nm.load_model(path)
     assert model.total_mass == pytest.approx(84.5, rel=1e-12) and model.nq == 23
-    dumas = tmp_path / "dumas.osim"
+    other = "deleva1996" if dm.DEFAULT_SEGMENT_TABLE != "deleva1996" else "dumas2007"
+    dumas = tmp_path / "other.osim"
     out = cli(
         "default-model", str(dumas), "--height", "1.79", "--mass", "84.5",
-        "--segment-table", "dumas2007", "--knee", "fourbar",
+        "--segment-table", other, "--knee", "fourbar",
     )  # fmt: skip
     assert out.returncode == 0, out.stderr
-    assert "dumas2007 segments, fourbar knee" in out.stdout
+    assert f"{other} segments, fourbar knee" in out.stdout
     d = nm.load_model(dumas)
-    ref = dm.build_model(1.79, 84.5, segment_table="dumas2007", knee="fourbar")
+    ref = dm.build_model(1.79, 84.5, segment_table=other, knee="fourbar")
     assert d.body_mass("femur_r") == ref.body_mass("femur_r") != model.body_mass("femur_r")
     q = np.array(d.default_q)
     q[d.coordinate_index("knee_angle_r")] = -1.0

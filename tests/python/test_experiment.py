@@ -187,6 +187,20 @@ def test_a_failed_run_keeps_partial_results(tmp_path, monkeypatch) -> None:
     assert st.loc["anterior", "status"].startswith("failed")
 
 
+def test_a_diverged_reference_trial_stops_its_direction(tmp_path, monkeypatch) -> None:
+    """A trial that ends upright but carried the CoM further than DIVERGENCE_FACTOR x the
+    translation from the base of support is no reference: its direction fails, naming it. The
+    factor is lowered here so that a normal trial (CoM ~ the 6 cm translation) trips it."""
+    monkeypatch.setattr(experiment, "DIVERGENCE_FACTOR", 0.2)  # limit 1.2 cm
+    res = experiment.run_balance_experiment(
+        tmp_path, directions=("anterior",), n_trials=2, duration=0.6, onset=0.2,
+        muscles=False, figures=False, progress=None,
+    )  # fmt: skip
+    assert not res.ok
+    assert "reference trial s1_ant_01 diverged" in res.status["anterior"]
+    assert "(> 0.01 m, 0.2 x the translation)" in res.status["anterior"]
+
+
 def test_cli_help_and_errors(capsys, tmp_path) -> None:
     with pytest.raises(SystemExit) as e:
         cli.main(["demo", "--help"])
