@@ -19,7 +19,6 @@ real-time factor (simulated / wall time); results go to ``bench/results/bench_co
 
 from __future__ import annotations
 
-import argparse
 import json
 import os
 import platform
@@ -32,7 +31,13 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 sys.path.insert(0, str(ROOT / "tests" / "python"))
-from opensim_oracle import add_contact_spheres, call_script  # noqa: E402
+from opensim_oracle import (  # noqa: E402
+    add_contact_spheres,
+    bench_main_arguments,
+    call_script,
+    init_state_at_rest,
+    serve_bench_worker,
+)
 
 LOCK = ["hip_rotation_r", "hip_rotation_l", "mtp_angle_r", "mtp_angle_l"]
 GAINS = {  # as tests/python/test_closed_loop.py
@@ -120,13 +125,7 @@ def opensim_worker(request: dict) -> dict:
         f = osim.ExpressionBasedCoordinateForce(name, f"-{kp!r}*(q-({qr!r}))-{kd!r}*qdot")
         f.setName("pd_" + name)
         model.addForce(f)
-    cset = model.getCoordinateSet()
-    for c in LOCK:
-        cset.get(c).setDefaultLocked(True)
-    state = model.initSystem()
-    for name, v in request["q0"].items():
-        cset.get(name).setValue(state, v, False)
-        cset.get(name).setSpeedValue(state, 0.0)
+    state, cset = init_state_at_rest(model, request["q0"], LOCK)
     times, s = [], None
     for _ in range(request["repeats"]):
         s = osim.State(state)
@@ -147,15 +146,8 @@ def opensim_worker(request: dict) -> dict:
 
 
 def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--duration", type=float, default=1.0)
-    ap.add_argument("--repeats", type=int, default=3)
-    ap.add_argument("--no-opensim", action="store_true")
-    ap.add_argument("--opensim-worker", nargs=2, help=argparse.SUPPRESS)
-    args = ap.parse_args()
-    if args.opensim_worker:  # REQUEST.json ANSWER.npz, from call_script
-        req = json.loads(Path(args.opensim_worker[0]).read_text())
-        np.savez(args.opensim_worker[1], **opensim_worker(req))
+    args = bench_main_arguments(__doc__.splitlines()[0], duration=1.0).parse_args()
+    if serve_bench_worker(args, opensim_worker):
         return 0
     nm_res = run_neuromech(args.duration, args.repeats)
     os_res = None

@@ -30,7 +30,6 @@ to ``bench/results/bench_muscle_standing-*.json``.
 
 from __future__ import annotations
 
-import argparse
 import json
 import platform
 import sys
@@ -43,7 +42,14 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 sys.path.insert(0, str(ROOT / "tests" / "python"))
-from opensim_oracle import add_contact_spheres, call_script  # noqa: E402
+from opensim_oracle import (  # noqa: E402
+    add_contact_spheres,
+    bench_main_arguments,
+    call_script,
+    init_state_at_rest,
+    muscles_only_with_constant_excitations,
+    serve_bench_worker,
+)
 
 LOCK = ["hip_rotation_r", "hip_rotation_l", "mtp_angle_r", "mtp_angle_l"]
 #: The pose of the figures in the README (2 mm deep spheres, CoM 4.5 cm behind the feet's
@@ -142,25 +148,9 @@ def opensim_worker(request: dict) -> dict:
     model = osim.Model(request["model"])
     # The file's own foot contact (default_model's spheres) off: neuromech's side uses
     # foot_contact_spec's ten spheres, added here the same.
-    for comp in model.getComponentsList():
-        force = osim.Force.safeDownCast(comp)
-        if force is not None and osim.Muscle.safeDownCast(comp) is None:
-            force.set_appliesForce(False)
+    muscles = muscles_only_with_constant_excitations(model, request["excitations"])
     add_contact_spheres(model, request["spheres"], HC, floor="nm_floor")
-    ctrl = osim.PrescribedController()
-    ctrl.setName("held_excitations")
-    muscles = model.getMuscles()
-    for name, e in request["excitations"].items():
-        ctrl.addActuator(muscles.get(name))
-        ctrl.prescribeControlForActuator(name, osim.Constant(float(e)))
-    model.addController(ctrl)
-    cset = model.getCoordinateSet()
-    for c in LOCK:
-        cset.get(c).setDefaultLocked(True)
-    state = model.initSystem()
-    for name, v in request["q0"].items():
-        cset.get(name).setValue(state, v, False)
-        cset.get(name).setSpeedValue(state, 0.0)
+    state, cset = init_state_at_rest(model, request["q0"], LOCK)
     model.assemble(state)
     for name, e in request["excitations"].items():
         muscles.get(name).setActivation(state, float(e))
@@ -193,15 +183,8 @@ def opensim_worker(request: dict) -> dict:
 
 
 def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--duration", type=float, default=0.5)
-    ap.add_argument("--repeats", type=int, default=3)
-    ap.add_argument("--no-opensim", action="store_true")
-    ap.add_argument("--opensim-worker", nargs=2, help=argparse.SUPPRESS)
-    args = ap.parse_args()
-    if args.opensim_worker:  # REQUEST.json ANSWER.npz, from call_script
-        req = json.loads(Path(args.opensim_worker[0]).read_text())
-        np.savez(args.opensim_worker[1], **opensim_worker(req))
+    args = bench_main_arguments(__doc__.splitlines()[0], duration=0.5).parse_args()
+    if serve_bench_worker(args, opensim_worker):
         return 0
     T = args.duration
     with tempfile.TemporaryDirectory(prefix="nm_bench_muscle_") as tmp:

@@ -602,22 +602,68 @@ def run_muscle_derivative_oracle(
     )
 
 
+def muscles_only_with_constant_excitations(model, excitations: dict[str, float]):
+    """Switches off every force of an OpenSim ``model`` but its muscles and adds a
+    PrescribedController holding ``excitations`` (muscle name -> value); returns the muscle set."""
+    import opensim as osim
+
+    for comp in model.getComponentsList():
+        force = osim.Force.safeDownCast(comp)
+        if force is not None and osim.Muscle.safeDownCast(comp) is None:
+            force.set_appliesForce(False)
+    ctrl = osim.PrescribedController()
+    ctrl.setName("held_excitations")
+    muscles = model.getMuscles()
+    for name, e in excitations.items():
+        ctrl.addActuator(muscles.get(name))
+        ctrl.prescribeControlForActuator(name, osim.Constant(float(e)))
+    model.addController(ctrl)
+    return muscles
+
+
+def init_state_at_rest(model, q: dict[str, float], locked=()):
+    """Locks the coordinates ``locked``, initializes the OpenSim ``model`` and sets each named
+    coordinate to ``q[name]`` at zero speed; returns (state, coordinate set)."""
+    cset = model.getCoordinateSet()
+    for c in locked:
+        cset.get(c).setDefaultLocked(True)
+    state = model.initSystem()
+    for name, v in q.items():
+        cset.get(name).setValue(state, v, False)
+        cset.get(name).setSpeedValue(state, 0.0)
+    return state, cset
+
+
+def bench_main_arguments(description: str, duration: float):
+    """The common command line of the benchmarks that time OpenSim in a worker process:
+    --duration, --repeats, --no-opensim, and the hidden --opensim-worker REQUEST ANSWER."""
+    import argparse
+
+    ap = argparse.ArgumentParser(description=description)
+    ap.add_argument("--duration", type=float, default=duration)
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--no-opensim", action="store_true")
+    ap.add_argument("--opensim-worker", nargs=2, help=argparse.SUPPRESS)
+    return ap
+
+
+def serve_bench_worker(args, worker) -> bool:
+    """If ``args`` ask for the OpenSim worker (``call_script(..., args=("--opensim-worker",))``),
+    runs ``worker(request)`` on the request file and writes its answer; returns whether it did."""
+    if not args.opensim_worker:
+        return False
+    request = json.loads(Path(args.opensim_worker[0]).read_text())
+    np.savez(args.opensim_worker[1], **worker(request))
+    return True
+
+
 def _muscle_derivative(payload: dict[str, Any]) -> dict[str, np.ndarray]:
     import opensim as osim
 
     osim.Logger.setLevelString("error")
     model = osim.Model(payload["model"])
     # Only the muscles apply forces (as neuromech's muscle-driven dynamics without its hook).
-    for comp in model.getComponentsList():
-        force = osim.Force.safeDownCast(comp)
-        if force is not None and osim.Muscle.safeDownCast(comp) is None:
-            force.set_appliesForce(False)
-    ctrl = osim.PrescribedController()
-    muscles = model.getMuscles()
-    for name, e in payload["excitations"].items():
-        ctrl.addActuator(muscles.get(name))
-        ctrl.prescribeControlForActuator(name, osim.Constant(float(e)))
-    model.addController(ctrl)
+    muscles = muscles_only_with_constant_excitations(model, payload["excitations"])
     state = model.initSystem()
     names = payload["state_names"]
     mnames = [muscles.get(i).getName() for i in range(muscles.getSize())]
