@@ -103,23 +103,44 @@ void bindBalance(py::module_& m) {
         "(rigid tendon) + reserves; the muscles' torques replace the joint torques.")
         .def(py::init([](const PyModel& pm, const PathSet& paths, std::vector<int> rows,
                          Eigen::VectorXd fmax, py::object muscles, std::vector<int> muscleIndices,
-                         std::vector<int> reserves, double reserveForce) {
+                         std::vector<int> reserves, double reserveForce, bool passive) {
                  std::optional<InextensibleTendonForce> phys;
+                 std::optional<MuscleSet> forward;
                  if (!muscles.is_none()) {
                      const MuscleSet& ms = muscles.cast<const MuscleSet&>();
                      std::vector<MuscleSpec> specs;
-                     for (int i : muscleIndices) specs.push_back(ms.spec(i));
+                     for (int i : muscleIndices) {
+                         if (i < 0 || i >= ms.size())
+                             throw py::index_error("muscle index " + std::to_string(i) +
+                                                   " outside [0, " + std::to_string(ms.size()) +
+                                                   ")");
+                         specs.push_back(ms.spec(i));
+                     }
                      phys.emplace(specs);
+                     if (passive) {
+                         for (MuscleSpec& s : specs) s.ignoreTendonCompliance = true;
+                         forward.emplace(specs);
+                     }
+                 } else if (passive) {
+                     throw py::value_error("passive=True needs muscles (a MuscleSet)");
                  }
                  return std::make_shared<StaticOptimizationAllocation>(
                      pm.model, paths, std::move(rows), std::move(fmax), std::move(phys),
-                     std::move(reserves), reserveForce);
+                     std::move(reserves), reserveForce, std::move(forward));
              }),
              py::arg("model"), py::arg("paths"), py::arg("path_rows"),
              py::arg("max_isometric_force"), py::arg("muscles"), py::arg("muscle_indices"),
              py::arg("reserve_coordinates"), py::arg("reserve_optimal_force") = 1.0,
+             py::arg("passive") = false,
              "muscles: a MuscleSet for rigid-tendon physiology (None: maximum isometric force); "
-             "muscle_indices: its index of each path row's muscle.")
+             "muscle_indices: its index of each path row's muscle; passive: count the muscles' "
+             "forces at activation 0 (rigid tendons: passive + minimum activation) at the "
+             "current state as known, activations in [0, 1 - minimum activation] on top of it "
+             "(a muscle-driven loop with rigid tendons).")
+        .def_property_readonly("passive_torque",
+                               [](const StaticOptimizationAllocation& a) {
+                                   return Eigen::VectorXd(a.passiveTorque());
+                               })
         .def_property_readonly(
             "activations",
             [](const StaticOptimizationAllocation& a) { return Eigen::VectorXd(a.activations()); })

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "muscle_options.hpp"
 #include "neuromech/io/controls.hpp"
 #include "neuromech/sim/forward_simulation.hpp"
 #include "neuromech/sim/integrator.hpp"
@@ -103,11 +104,18 @@ void bindSim(py::module_& m) {
         m, "MuscleDrivenModel",
         "A model with its muscles compiled for forward dynamics. State x = (q, u, "
         "activations, fiber states); controls = one excitation per muscle.")
-        .def(py::init([](const PyModel& pm) {
-                 py::gil_scoped_release r;
-                 return new PyMuscleDriven(std::make_shared<const MuscleDrivenModel>(pm.model));
-             }),
-             py::arg("model"))
+        .def(
+            py::init([](const PyModel& pm, bool rigidTendon, bool activationDynamics) {
+                py::gil_scoped_release r;
+                return new PyMuscleDriven(std::make_shared<const MuscleDrivenModel>(
+                    pm.model,
+                    py_bindings::musclesWithOptions(*pm.model, rigidTendon, activationDynamics)));
+            }),
+            py::arg("model"), py::arg("rigid_tendon") = false,
+            py::arg("activation_dynamics") = true,
+            "rigid_tendon: every muscle with an inextensible tendon (ignore_tendon_compliance); "
+            "activation_dynamics=False: activation = excitation (ignore_activation_dynamics; for "
+            "Thelen2003Muscle an extension: OpenSim rejects it). Defaults: as the model file says.")
         .def_property_readonly("num_states",
                                [](const PyMuscleDriven& p) { return p.M().numStates(); })
         .def_property_readonly("num_muscles",

@@ -4,6 +4,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include "muscle_options.hpp"
 #include "neuromech/contact/body_load.hpp"
 #include "neuromech/control/controller.hpp"
 #include "neuromech/control/delay_line.hpp"
@@ -182,13 +183,20 @@ void bindSimLoop(py::module_& m) {
         "dynamics and fiber states (state [q, u, activations, fiber lengths]); its torques are "
         "added (reserves); contact and loads as ClosedLoopSimulation.")
         .def(py::init([](const PyModel& pm, std::shared_ptr<ContactSet> contact,
-                         std::shared_ptr<Controller> controller) {
+                         std::shared_ptr<Controller> controller, bool rigidTendon,
+                         bool activationDynamics) {
                  return new MuscleDrivenClosedLoop(
-                     std::make_shared<const MuscleDrivenModel>(pm.model),
+                     std::make_shared<const MuscleDrivenModel>(
+                         pm.model, py_bindings::musclesWithOptions(*pm.model, rigidTendon,
+                                                                   activationDynamics)),
                      std::shared_ptr<const ContactSet>(contact), std::move(controller));
              }),
              py::arg("model"), py::arg("contact") = nullptr, py::arg("controller") = nullptr,
-             py::keep_alive<1, 4>())
+             py::arg("rigid_tendon") = false, py::arg("activation_dynamics") = true,
+             py::keep_alive<1, 4>(),
+             "rigid_tendon: every muscle with an inextensible tendon (no fiber state; OpenSim's "
+             "ignore_tendon_compliance); activation_dynamics=False: every muscle's activation is "
+             "its excitation (ignore_activation_dynamics). Defaults: as the model file says.")
         .def(
             "initial_state",
             [](MuscleDrivenClosedLoop& sim, const Vec& q0, const Vec& u0, const Vec& a) {

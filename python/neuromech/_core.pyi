@@ -1143,8 +1143,10 @@ class MuscleDrivenModel:
     """
     A model with its muscles compiled for forward dynamics. State x = (q, u, activations, fiber states); controls = one excitation per muscle.
     """
-    def __init__(self, model: Model) -> None:
-        ...
+    def __init__(self, model: Model, rigid_tendon: bool = False, activation_dynamics: bool = True) -> None:
+        """
+        rigid_tendon: every muscle with an inextensible tendon (ignore_tendon_compliance); activation_dynamics=False: activation = excitation (ignore_activation_dynamics; for Thelen2003Muscle an extension: OpenSim rejects it). Defaults: as the model file says.
+        """
     def activation_index(self, muscle: typing.SupportsInt | typing.SupportsIndex) -> int:
         """
         Index in x of the muscle's activation, or -1.
@@ -1413,8 +1415,10 @@ class MuscleDrivenClosedLoop(ClosedLoopSimulation):
     """
     The closed loop on the model's muscles: the controller's excitations drive activation dynamics and fiber states (state [q, u, activations, fiber lengths]); its torques are added (reserves); contact and loads as ClosedLoopSimulation.
     """
-    def __init__(self, model: Model, contact: ContactSet = None, controller: Controller = None) -> None:
-        ...
+    def __init__(self, model: Model, contact: ContactSet = None, controller: Controller = None, rigid_tendon: bool = False, activation_dynamics: bool = True) -> None:
+        """
+        rigid_tendon: every muscle with an inextensible tendon (no fiber state; OpenSim's ignore_tendon_compliance); activation_dynamics=False: every muscle's activation is its excitation (ignore_activation_dynamics). Defaults: as the model file says.
+        """
     def initial_state(self, q0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], u0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], activations: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] = ...) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
         """
         The state at (q0, u0) with these activations (empty: default_activation) and the fibers at equilibrium.
@@ -1864,9 +1868,9 @@ class StaticOptimizationAllocation(TorqueAllocation):
     """
     Static optimization at each control step: desired torques -> muscle activations (rigid tendon) + reserves; the muscles' torques replace the joint torques.
     """
-    def __init__(self, model: Model, paths: PathSet, path_rows: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], max_isometric_force: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], muscles: typing.Any, muscle_indices: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], reserve_coordinates: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], reserve_optimal_force: typing.SupportsFloat | typing.SupportsIndex = 1.0) -> None:
+    def __init__(self, model: Model, paths: PathSet, path_rows: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], max_isometric_force: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], muscles: typing.Any, muscle_indices: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], reserve_coordinates: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], reserve_optimal_force: typing.SupportsFloat | typing.SupportsIndex = 1.0, passive: bool = False) -> None:
         """
-        muscles: a MuscleSet for rigid-tendon physiology (None: maximum isometric force); muscle_indices: its index of each path row's muscle.
+        muscles: a MuscleSet for rigid-tendon physiology (None: maximum isometric force); muscle_indices: its index of each path row's muscle; passive: count the muscles' forces at activation 0 (rigid tendons: passive + minimum activation) at the current state as known, activations in [0, 1 - minimum activation] on top of it (a muscle-driven loop with rigid tendons).
         """
     @property
     def activations(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
@@ -1879,6 +1883,9 @@ class StaticOptimizationAllocation(TorqueAllocation):
         ...
     @property
     def max_residual(self) -> float:
+        ...
+    @property
+    def passive_torque(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
         ...
     @property
     def reserve_torques(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:

@@ -177,13 +177,16 @@ def single_leg_pose(
     *,
     depth: float | None = None,
     lift: float = 0.10,
-    hip_flexion_l: float = 0.5,
-    knee_angle_l: float = -1.3,
-    ankle_angle_l: float = 0.4,
+    hip_flexion_l: float = 0.7,
+    knee_angle_l: float = -1.5,
+    ankle_angle_l: float = 0.0,
     com_offset: float = 0.0,
 ) -> np.ndarray:
     """A statically consistent single-leg pose: the left leg flexed (hip ``hip_flexion_l``,
-    knee ``knee_angle_l``, ankle ``ankle_angle_l`` [rad]) so that its lowest sphere is at least ``lift`` above the
+    knee ``knee_angle_l``, ankle ``ankle_angle_l`` [rad]; default 40 deg hip and 86 deg knee
+    flexion, ankle neutral: the lowest sphere 11 cm up; the earlier 23 deg of swing-ankle
+    dorsiflexion stretched the soleus, whose rigid-tendon passive force made 344 N m of
+    plantarflexion moment there) so that its lowest sphere is at least ``lift`` above the
     platform, the right foot flat with its spheres ``depth`` [m] into it (``None``: the equal depth
     at which they carry the body weight at rest, as :func:`double_stance_pose`), the CoM ground
     projection over the right foot's spheres (``com_offset`` [m] anterior of their centroid,
@@ -410,13 +413,23 @@ def standing_pd(
 
 
 def muscle_allocation(
-    model: Model, *, physiology: bool = True, reserve_optimal_force: float = 1.0
+    model: Model,
+    *,
+    physiology: bool = True,
+    reserve_optimal_force: float = 1.0,
+    passive: bool = False,
 ) -> StaticOptimizationAllocation:
     """The muscle stage: static optimization of all the model's muscles (92 on the default
     model) at each control step, with rigid-tendon physiology (OpenSim's
     use_muscle_physiology) or the maximum isometric forces, and an unbounded reserve
     CoordinateActuator of ``reserve_optimal_force`` [N m] on every actuated coordinate (the
-    pelvis gets none: its desired generalized force is zero and muscles make none there)."""
+    pelvis gets none: its desired generalized force is zero and muscles make none there).
+
+    ``passive``: the muscles' rigid-tendon passive fiber forces at the current state are
+    subtracted from the desired torques first (with the minimum activation's force, the
+    activations going on top of it: ``StaticOptimizationAllocation(..., passive=True)``), for a muscle-driven
+    loop with rigid tendons (``run(..., muscles=True, rigid_tendon=True)``), whose muscles make
+    those forces themselves."""
     from .control import floating_base_dofs
     from .tools.static_optimization import max_isometric_forces
 
@@ -437,6 +450,7 @@ def muscle_allocation(
         index,
         reserves,
         reserve_optimal_force,
+        passive,
     )
 
 

@@ -30,6 +30,7 @@ def _experiment(args: argparse.Namespace) -> int:
         duration=args.duration,
         onset=args.onset,
         muscles=not args.no_muscles,
+        muscle_driven=not args.applied_torques,
         seed=args.seed,
         figures=not args.no_figures,
         progress=say,
@@ -110,8 +111,9 @@ model scaled to subject 1 (1.72 m, 68 kg, 19 DoF, five contact spheres per foot)
 right foot on a platform that translates 6 cm (0.4 m/s) anterior and posterior. Per direction:
 --trials reference trials (randomized gains and onset; .trc and .mot files in OUT/trials), eq. 1
 surrogates fitted from the first, the task-level closed loop (60 ms delay, prioritized
-operational-space torques, optionally static optimization of the 92 muscles at every step),
-compared with the other trials' mean +- SD. Writes to OUT (Markdown + CSV tables, PNG figures):
+operational-space torques, static optimization of the 92 muscles at every step, whose
+activations drive the muscles: rigid tendons, activation = excitation), compared with the other
+trials' mean +- SD. Writes to OUT (Markdown + CSV tables, PNG figures):
   status               closed-loop status and wall time per direction
   com_displacement     CoM displacement relative to the base of support: RMS / max distance [m],
                        simulated and trials (mean, SD); figure com_displacement.png
@@ -127,7 +129,8 @@ compared with the other trials' mean +- SD. Writes to OUT (Markdown + CSV tables
   table_I_joint_angles the paper's Table I on the closed loop: virtual markers -> synthetic and
                        noisy .trc (OUT/markers) -> IK -> joint-angle RMS [deg]
   table_II_positions   Table II: CoM, torso, left-calcaneus position RMS [m] of the same IK
-The default configuration takes about 40 s on 2 cores (measured 36-52 s; torque-driven less).
+The default configuration takes about 2 min on 2 cores (measured 113 s with other work running;
+--applied-torques about 40 s, --no-muscles less).
 Exit status: 0 if every closed loop completed, 1 if one failed (partial results are written),
 2 for bad arguments.
 
@@ -189,6 +192,13 @@ def main(argv: list[str] | None = None) -> int:
         action="store_true",
         help="torque-driven closed loop (default: static optimization of the 92 muscles at "
         "every control step, activations of the 8 measured muscles reported)",
+    )
+    e.add_argument(
+        "--applied-torques",
+        action="store_true",
+        help="apply the static optimization's muscle torques to the torque-driven model "
+        "(about 3x faster) instead of the activations driving the 92 muscles (default: "
+        "muscle-driven, rigid tendons, activation = excitation)",
     )
     e.add_argument("--no-figures", action="store_true", help="tables only")
     m = d.add_argument_group("model demo (with MODEL)")

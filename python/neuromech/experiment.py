@@ -8,7 +8,10 @@
 2. fits the eq. 1 surrogates of the swing foot and torso from the first trial (read back from
    its ``.mot``);
 3. runs the task-level closed loop (:mod:`neuromech.balance`) with those surrogates, torque-driven
-   or with static optimization of the 92 muscles at every control step (``muscles=True``);
+   or with static optimization of the 92 muscles at every control step (``muscles=True``), or
+   muscle-driven (``muscle_driven=True``): the activations drive the 92 muscles (rigid tendons,
+   activation = excitation; :data:`MUSCLE_DRIVEN`), whose forces, with the passive forces the
+   optimization accounts for, move the model;
 4. compares it with the other trials (mean +- SD, aligned at the perturbation onset): CoM
    displacement relative to the base of support (the right calcaneus origin, which rides the
    platform) with the RMS and maximum of its ground-plane Euclidean distance from the start; the
@@ -21,7 +24,7 @@
    torso and left-calcaneus positions (Table II, m) against the simulation;
 6. writes tables (Markdown + CSV, :mod:`neuromech.tables`) and figures (PNG, :mod:`neuromech.plots`).
 
-Activations: the closed loop records torques, not the allocation's activations, so the activation
+Activations: muscle-driven, they are the recorded excitations. Otherwise the closed loop records torques, not the allocation's activations, so the activation
 time series of the eight measured muscles are recomputed after the run by the same static
 optimization (rigid tendon, sum of squared activations and reserve controls, reserves on the
 actuated coordinates) on the recorded states and torques at each recorded tick (strictly convex:
@@ -46,12 +49,14 @@ import pandas as pd
 
 from . import balance, plots, reference_trials, tables
 from . import markers as _markers
+from ._core import MuscleSet, PathSet
 from .emg import PAPER_MUSCLES
 from .surrogate import fit_surrogate, trial_table
 
 __all__ = [
     "DIRECTIONS",
     "EXPERIMENT_CONFIG",
+    "MUSCLE_DRIVEN",
     "PAPER_RESULTS",
     "ExperimentResult",
     "displacements",
@@ -74,6 +79,14 @@ EXPERIMENT_CONFIG = balance.BalanceConfig(com_follows_support=True, com_follow_t
 
 #: Task points compared with the trials: name -> (body, station [m]) as the controller's tasks.
 TASK_POINTS = {"swing foot": ("calcn_l", (0.0, 0.0, 0.0)), "torso": ("torso", (0.0, 0.3, 0.0))}
+
+#: The muscle-driven closed loop's options for :func:`neuromech.balance.run`: the 92 Thelen
+#: muscles with rigid tendons (the force model static optimization assumes) and activation =
+#: excitation (the issue allows either; with first-order activation dynamics on top of the 60 ms
+#: delay the model fell at 2.7 s of the anterior 3 s run). Measured 6 cm anterior/posterior, 3 s,
+#: subject 1: both completed, SO feasible on every tick, max reserve 0.17 N m, CoM relative to
+#: the support max 5.75 cm.
+MUSCLE_DRIVEN = {"muscles": True, "rigid_tendon": True, "activation_dynamics": False}
 
 #: A reference trial whose CoM moves more than this many times the platform translation relative
 #: to the base of support has diverged (it may still end upright) and stops that direction.
@@ -209,6 +222,7 @@ def run_balance_experiment(
     duration: float = 2.5,
     onset: float = 0.5,
     muscles: bool = True,
+    muscle_driven: bool = True,
     seed: int = 0,
     figures: bool = True,
     progress: Callable[[str], object] | None = print,
@@ -221,7 +235,9 @@ def run_balance_experiment(
     give the mean +- SD (SD needs >= 3 trials); ``duration`` [s] of every run, the closed loop's
     perturbation at ``onset`` [s], the trials' at onset + U[0, 0.2] s (all compared over
     [-onset, duration - onset] s from their onsets); ``muscles``: static optimization of the 92
-    muscles at every control step; ``seed``: trial seeds seed + 100 d + k. ``progress``: called
+    muscles at every control step; ``muscle_driven`` (with ``muscles``): the activations drive
+    the muscles (:data:`MUSCLE_DRIVEN`), else the allocation's muscle torques are applied to the
+    torque-driven model; ``seed``: trial seeds seed + 100 d + k. ``progress``: called
     with one line per step (``None``: silent). ``config``: the controller of the trials and the
     closed loop, default :data:`EXPERIMENT_CONFIG`; ``validate``: Tables I and II on the closed loop
     (:func:`marker_validation`, noise seed ``seed + d``). Returns an :class:`ExperimentResult`; raises
@@ -234,6 +250,7 @@ def run_balance_experiment(
         raise ValueError(f"n_trials = {n_trials}: need >= 2 (one to fit, one to compare)")
     if not duration > onset > 0:
         raise ValueError(f"need duration > onset > 0 s; got duration {duration}, onset {onset}")
+    muscle_driven = muscles and muscle_driven
     out = Path(out_dir)
     (out / "trials").mkdir(parents=True, exist_ok=True)
     res = ExperimentResult(out_dir=out)
@@ -247,10 +264,17 @@ def run_balance_experiment(
         res.timings[key] = time.perf_counter() - t0
 
     after = duration - onset
+    mode = (
+        "muscle-driven (92 muscles, static optimization at every step)"
+        if muscle_driven
+        else "static optimization of the muscles"
+        if muscles
+        else "torque-driven"
+    )
     say(
         f"balance experiment: subject {subject.height:g} m / {subject.mass:g} kg, "
         f"{list(directions)}, {n_trials} trials each, {duration:g} s runs, "
-        f"{'static optimization of the muscles' if muscles else 'torque-driven'} -> {out}"
+        f"{mode} -> {out}"
     )
     model = balance.single_leg_setup(subject).model  # same model for every run of this subject
     cfg = EXPERIMENT_CONFIG if config is None else config
@@ -325,11 +349,21 @@ def run_balance_experiment(
                 # 3. Closed loop.
                 t0 = time.perf_counter()
                 setup = balance.single_leg_setup(subject, translation=DIRECTIONS[d], onset=onset)
-                alloc = balance.muscle_allocation(setup.model) if muscles else None
+                alloc = (
+                    balance.muscle_allocation(setup.model, passive=muscle_driven)
+                    if muscles
+                    else None
+                )
                 ctrl = balance.make_controller(
                     setup, cfg, surrogate=balance.surrogate_matrix(s), allocation=alloc
                 )
-                r = balance.run(setup, ctrl, duration=duration, record_every=10)
+                r = balance.run(
+                    setup,
+                    ctrl,
+                    duration=duration,
+                    record_every=10,
+                    **(MUSCLE_DRIVEN if muscle_driven else {}),
+                )
                 timed(f"{d} closed loop", t0)
                 res.status[d] = r.status
                 msg = f" ({r.message})" if r.message else ""
@@ -338,7 +372,23 @@ def run_balance_experiment(
                 c, tk = displacements(setup.model, qdf, onset)
                 res.com[d], res.tasks[d] = c, tk
                 res.q[d] = qdf.set_axis(np.asarray(qdf.index, float) - onset, axis=0)
-                if alloc is not None:
+                if alloc is not None and muscle_driven:
+                    # Activation = excitation; the last record is the last tick.
+                    names = list(PathSet(setup.model).names)
+                    a = r.data.set_index("time")[[f"{n}.excitation" for n in names]]
+                    a.columns = names
+                    ms = MuscleSet(setup.model)
+                    a_min = [ms.parameters(ms.index(n))["minimum_activation"] for n in names]
+                    inloop = np.minimum(np.asarray(alloc.activations) + a_min, 1.0)
+                    res.activation_check[d] = float(np.abs(inloop - a.iloc[-1].to_numpy()).max())
+                    a.index = a.index - onset
+                    res.activations[d] = a[_paper_columns()]
+                    say(
+                        f"{d}: activations of the 8 measured muscles, muscle-driven "
+                        f"(SO failures in the loop: {alloc.failures}/{alloc.steps}, max reserve "
+                        f"{alloc.max_reserve:.2f} N m)"
+                    )
+                elif alloc is not None:
                     t0 = time.perf_counter()
                     a, _ = posthoc_activations(setup.model, r.data)
                     inloop = np.asarray(alloc.activations)

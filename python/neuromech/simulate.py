@@ -113,6 +113,8 @@ def simulate(
     external_loads: tuple[ExternalLoadsSpec, TimeSeriesTable] | None = None,
     muscles: bool = False,
     activations0: np.ndarray | None = None,
+    rigid_tendon: bool = False,
+    activation_dynamics: bool = True,
 ) -> SimulationResult:
     """Runs a closed-loop forward simulation from (q0, u0) at t = 0.
 
@@ -136,6 +138,11 @@ def simulate(
             instead of torque-driven.
         activations0: muscle-driven: initial activations [muscles] (default: each muscle's
             default_activation); the fiber lengths start at equilibrium.
+        rigid_tendon: muscle-driven: every muscle with an inextensible tendon (OpenSim's
+            ignore_tendon_compliance; no fiber states), the force model static optimization
+            with physiology assumes.
+        activation_dynamics: muscle-driven: False makes every muscle's activation its
+            excitation (ignore_activation_dynamics).
 
     Raises:
         ValueError: bad settings (control rate <= 0, sizes, unknown fall body).
@@ -156,11 +163,20 @@ def simulate(
     s.fall_body = fall_body
     s.fall_height = float(fall_height)
     if muscles:
-        sim = MuscleDrivenClosedLoop(model, contact, controller)
+        sim = MuscleDrivenClosedLoop(
+            model,
+            contact,
+            controller,
+            rigid_tendon=rigid_tendon,
+            activation_dynamics=activation_dynamics,
+        )
         a0 = np.zeros(0) if activations0 is None else np.asarray(activations0, dtype=float)
         y0 = sim.initial_state(q0, u0, a0)
-    elif activations0 is not None:
-        raise ValueError("activations0 applies to a muscle-driven run (muscles=True)")
+    elif activations0 is not None or rigid_tendon or not activation_dynamics:
+        raise ValueError(
+            "activations0, rigid_tendon and activation_dynamics apply to a muscle-driven run "
+            "(muscles=True)"
+        )
     else:
         sim = ClosedLoopSimulation(model, contact, controller)
     for load in loads:

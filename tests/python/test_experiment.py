@@ -20,7 +20,13 @@ def run(tmp_path_factory):
     out = tmp_path_factory.mktemp("experiment")
     lines: list[str] = []
     res = experiment.run_balance_experiment(
-        out, n_trials=2, duration=DURATION, onset=ONSET, muscles=True, progress=lines.append
+        out,
+        n_trials=2,
+        duration=DURATION,
+        onset=ONSET,
+        muscles=True,
+        muscle_driven=False,  # the post-hoc activations are checked against the loop's
+        progress=lines.append,
     )
     return res, out, lines
 
@@ -206,7 +212,15 @@ def test_cli_help_and_errors(capsys, tmp_path) -> None:
         cli.main(["demo", "--help"])
     assert e.value.code == 0
     text = capsys.readouterr().out
-    for opt in ("--out", "--duration", "--trials", "--no-muscles", "com_displacement", "MODEL"):
+    for opt in (
+        "--out",
+        "--duration",
+        "--trials",
+        "--no-muscles",
+        "--applied-torques",
+        "com_displacement",
+        "MODEL",
+    ):
         assert opt in text
     with pytest.raises(SystemExit) as e:
         cli.main(["demo", "--bogus"])

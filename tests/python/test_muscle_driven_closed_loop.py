@@ -211,3 +211,104 @@ def test_locked_default_model_derivative_matches_opensim(tmp_path) -> None:
         dw = np.asarray(mw.derivative(0.0, xw, e))
         np.testing.assert_allclose(dw[19:38], xdot[[nq + i for i in cols]], rtol=1e-8, atol=1e-8)
         np.testing.assert_allclose(dw[38:], xdot[nq + nu :], rtol=1e-8, atol=1e-10)
+
+
+def test_rigid_tendon_allocation_makes_the_desired_torque_with_the_passive_forces(
+    standing,
+) -> None:
+    """Rigid tendons, activation = excitation, and static optimization that counts the muscles'
+    forces at zero activation (passive + the minimum activation's force): at rest the muscles'
+    generalized force with the allocation's excitations, plus its reserves, equals the desired
+    torque (the standing torques from inverse dynamics) to round-off; the allocation's passive
+    torque equals the muscle-driven dynamics' generalized force at the minimum activation."""
+    model, contact, q0 = standing
+    q_ref, kp, kd, tau_ff = balance.standing_pd(model, contact, q0)
+    pd = nm.JointPDController(q_ref, kp, kd, "posture_pd")
+    allocation = balance.muscle_allocation(model, passive=True)
+    ctrl = nm.AllocatedController(pd, allocation)
+    kw = dict(muscles=True, rigid_tendon=True, activation_dynamics=False)
+    r = nm.simulate(model, ctrl, duration=0.001, q0=q0, contact=contact, **kw)
+    md = nm.MuscleDrivenModel(model, rigid_tendon=True, activation_dynamics=False)
+    assert md.num_states == md.nq + md.nu  # no muscle states
+    muscles = list(md.muscle_names)
+    row = r.data.iloc[0]
+    e = row[[f"{m}.excitation" for m in muscles]].to_numpy()
+    names = list(model.coordinate_names)
+    reserves = row[[f"{n}_tau" for n in names]].to_numpy()
+    x = np.concatenate([q0, np.zeros(md.nu)])
+
+    def muscle_force(excitations, x=x):
+        """The muscles' generalized force: inverse dynamics of the muscle-driven accelerations
+        without contact (M udot + bias = R^T F)."""
+        q, u = x[: md.nq], x[md.nq :]
+        udot = np.asarray(md.derivative(0.0, x, excitations))[md.nq :]
+        return np.asarray(model.inverse_dynamics(q, u, udot))
+
+    mset = _core.MuscleSet(model)
+    a_min = np.array([mset.parameters(i)["minimum_activation"] for i in range(len(muscles))])
+    # The passive torque is the last tick's (t = 1 ms, the recorded last row).
+    last = r.data.iloc[-1]
+    x_last = last[names + [f"{n}_u" for n in names]].to_numpy(dtype=float)
+    np.testing.assert_allclose(
+        muscle_force(a_min, x_last), allocation.passive_torque, rtol=0, atol=1e-9
+    )
+    assert np.abs(allocation.passive_torque).max() > 5.0  # passive forces are not negligible
+    assert e.min() >= a_min.min() - 1e-15 and e.max() <= 1.0
+    act = kp > 0
+    total = muscle_force(e) + reserves
+    print(
+        f"rigid-tendon allocation at rest: max |R^T F + reserves - tau| "
+        f"{np.abs(total - tau_ff)[act].max():.2e} N m, max |passive| "
+        f"{np.abs(allocation.passive_torque).max():.1f} N m, max reserve "
+        f"{np.abs(reserves).max():.3f} N m"
+    )
+    np.testing.assert_allclose(total[act], tau_ff[act], rtol=0, atol=1e-6)
+    assert allocation.failures == 0
+
+
+@pytest.mark.parametrize("direction", ["anterior", "posterior"])
+def test_muscle_driven_single_leg_balance_recovers_from_a_6cm_translation(direction) -> None:
+    """Issue 8's end-to-end test (short configuration): the 19-DoF default model (subject 1) on
+    its right foot, the task-level balance controller's static optimization of the 92 muscles at
+    every control step, the activations driving the muscles (rigid tendons, activation =
+    excitation; experiment.MUSCLE_DRIVEN), a 6 cm / 0.4 m/s translation at 0.3 s: no fall, every
+    step feasible, activations in [0, 1], reserves below 1 N m, no pelvis forces; and the CoM
+    moves as in the torque-driven closed loop of the same controller (independent run)."""
+    from neuromech import experiment
+
+    onset, duration = 0.3, 1.3
+    setup = balance.single_leg_setup(
+        balance.SUBJECT_1, translation=experiment.DIRECTIONS[direction], onset=onset
+    )
+    alloc = balance.muscle_allocation(setup.model, passive=True)
+    ctrl = balance.make_controller(setup, experiment.EXPERIMENT_CONFIG, allocation=alloc)
+    t0 = time.perf_counter()
+    r = balance.run(setup, ctrl, duration=duration, **experiment.MUSCLE_DRIVEN)
+    seconds = time.perf_counter() - t0
+    assert r.status == "completed", r.message
+    d = r.data
+    names = list(setup.model.coordinate_names)
+    muscles = list(_core.PathSet(setup.model).names)
+    e = d[[f"{m}.excitation" for m in muscles]].to_numpy()
+    assert e.min() >= 0.0 and e.max() <= 1.0
+    assert alloc.failures == 0 and alloc.steps == 1301
+    assert alloc.max_reserve < 1.0
+    pelvis = [f"{n}_tau" for n in names if n.startswith("pelvis")]
+    assert np.abs(d[pelvis].to_numpy()).max() == 0.0
+    ex = balance.com_excursion(r, setup)
+    # The torque-driven loop of the same controller (the allocation's muscle torques applied).
+    alloc_t = balance.muscle_allocation(setup.model)
+    ctrl_t = balance.make_controller(setup, experiment.EXPERIMENT_CONFIG, allocation=alloc_t)
+    rt = balance.run(setup, ctrl_t, duration=duration)
+    assert rt.status == "completed", rt.message
+    com = d[["com_x", "com_z"]].to_numpy()
+    com_t = rt.data[["com_x", "com_z"]].to_numpy()
+    diff = float(np.linalg.norm(com - com_t, axis=1).max())
+    print(
+        f"muscle-driven {direction}: {duration} s in {seconds:.1f} s, CoM relative to the "
+        f"support max {ex['max'] * 100:.2f} cm, max reserve {alloc.max_reserve:.3f} N m, max "
+        f"activation {e.max():.3f}; CoM vs torque-driven max {diff * 1e3:.2f} mm"
+    )
+    assert diff < 0.005
+    assert 0.04 < ex["max"] < 0.08  # the support moved 6 cm under a CoM that follows it
+    assert ex["height_drop"] < 0.01

@@ -143,10 +143,6 @@ Thelen2003Muscle::Thelen2003Muscle(const MuscleSpec& s) : spec_(s) {
             "must be > 0", s.activationTimeConstant);
     require(s.deactivationTimeConstant >= numerics::kSignificantReal, "deactivation_time_constant",
             "must be > 0", s.deactivationTimeConstant);
-    if (s.ignoreActivationDynamics)
-        fail(who,
-             "ignore_activation_dynamics = true is not supported by Thelen2003Muscle (as in "
-             "OpenSim)");
     try {
         pennation_ = FixedWidthPennation(s.optimalFiberLength, s.pennationAngleAtOptimal,
                                          s.maximumPennationAngle);
@@ -164,6 +160,9 @@ double Thelen2003Muscle::fse(double l) const {
 }
 
 double Thelen2003Muscle::activationDerivative(double u, double a) const {
+    // ignore_activation_dynamics (an extension: OpenSim's Thelen2003Muscle rejects it): the
+    // activation is the excitation, no state.
+    if (spec_.ignoreActivationDynamics) return 0.0;
     return firstOrderActivationDerivative(u, a, spec_.activationTimeConstant,
                                           spec_.deactivationTimeConstant, spec_.minimumActivation);
 }

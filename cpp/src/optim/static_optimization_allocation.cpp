@@ -25,8 +25,8 @@ std::vector<SOActuatorSpec> reserves(const std::vector<int>& coords, double fopt
 StaticOptimizationAllocation::StaticOptimizationAllocation(
     ModelPtr model, PathSet paths, std::vector<int> pathRows, Eigen::VectorXd maxIsometricForce,
     std::optional<InextensibleTendonForce> physiology, std::vector<int> reserveCoordinates,
-    double reserveOptimalForce)
-    : model_(std::move(model)), paths_(std::move(paths)) {
+    double reserveOptimalForce, std::optional<MuscleSet> passiveMuscles)
+    : model_(std::move(model)), paths_(std::move(paths)), passive_(std::move(passiveMuscles)) {
     if (!model_) fail("StaticOptimizationAllocation: null model");
     if (!(reserveOptimalForce > 0))
         fail("StaticOptimizationAllocation: reserve optimal force must be > 0; got ",
@@ -40,19 +40,54 @@ StaticOptimizationAllocation::StaticOptimizationAllocation(
     Eigen::VectorXd lo(nm_ + nr_), hi(nm_ + nr_);
     lo.head(nm_).setZero();
     hi.head(nm_).setOnes();
+    if (passive_) {
+        if (passive_->size() != nm_)
+            fail("StaticOptimizationAllocation: ", nm_,
+                 " passive muscles expected (one per allocated muscle); got ", passive_->size());
+        // Activations above the minimum one, whose force is counted as known.
+        minActivation_.resize(nm_);
+        for (int j = 0; j < nm_; ++j) minActivation_[j] = passive_->spec(j).minimumActivation;
+        hi.head(nm_).array() -= minActivation_.array();
+        lengths_ = Eigen::VectorXd::Zero(paths_.size());
+        speeds_ = Eigen::VectorXd::Zero(paths_.size());
+        R_ = Eigen::MatrixXd::Zero(paths_.size(), model_->nu());
+    }
     lo.tail(nr_).setConstant(-1e9);
     hi.tail(nr_).setConstant(1e9);
+    rows_ = pathRows;
     trial_ = std::make_unique<StaticOptimizationTrial>(
         *model_, paths_, std::move(pathRows), std::move(maxIsometricForce), std::move(physiology),
         reserves(reserveCoordinates, reserveOptimalForce), lo, hi);
     x_ = Eigen::VectorXd::Zero(nm_ + nr_);
     force_ = Eigen::VectorXd::Zero(nm_ + nr_);
+    tauPassive_ = Eigen::VectorXd::Zero(model_->nu());
+    tauActive_ = Eigen::VectorXd::Zero(model_->nu());
 }
 
 void StaticOptimizationAllocation::allocate(const ControllerInput& in,
                                             const Eigen::VectorXd& tauDesired,
                                             ControllerOutput& out) {
-    report_ = trial_->solveTorque(*in.data, tauDesired, x_, force_);
+    if (passive_) {
+        // R^T F_P at the current state (v = -R u; locked coordinates have u = 0 here).
+        Data& data = *in.data;
+        paths_.computeLengthsAndMomentArms(*model_, data, lengths_, R_);
+        if (model_->nq() == model_->nu())
+            speeds_.noalias() = -R_ * data.u;
+        else
+            paths_.computeSpeeds(*model_, data, speeds_);
+        tauPassive_.setZero();
+        for (int j = 0; j < nm_; ++j) {
+            const int row = rows_[j];
+            // At activation 0 the model clamps to its minimum activation: passive elastic and
+            // damping force plus the minimum activation's active force.
+            const MuscleState m = passive_->state(j, 0.0, lengths_[row], speeds_[row], 0.0);
+            tauPassive_ += R_.row(row).transpose() * m.tendonForce;
+        }
+        tauActive_ = tauDesired - tauPassive_;
+        report_ = trial_->solveTorque(*in.data, tauActive_, x_, force_);
+    } else {
+        report_ = trial_->solveTorque(*in.data, tauDesired, x_, force_);
+    }
     ++steps_;
     if (report_.status != BoundedQPResult::Status::Optimal) ++failures_;
     maxResidual_ = std::fmax(maxResidual_, report_.torqueResidual);
@@ -60,9 +95,12 @@ void StaticOptimizationAllocation::allocate(const ControllerInput& in,
     if (out.excitations.size() == nm_) {
         // Muscle-driven: the muscles make their own forces; only the reserves are torques.
         out.excitations = x_.head(nm_);
+        // On top of the minimum activation already counted with the passive forces.
+        if (passive_) out.excitations += minActivation_;
         out.tau.noalias() = trial_->A().rightCols(nr_) * x_.tail(nr_);
     } else {
         out.tau.noalias() = trial_->A() * x_;
+        if (passive_) out.tau += tauPassive_;
     }
 }
 

@@ -67,7 +67,8 @@ double forceVelocityMultiplier(double activation, double activeForceLength,
 /// ignore_tendon_compliance = true (which OpenSim's Thelen2003Muscle rejects) gives a rigid
 /// tendon of slack length: fiber length from the pennation geometry, fiber velocity
 /// (v_MT cos alpha), f_V from Thelen's relation at that velocity, tendon force = fiber force
-/// along the tendon.
+/// along the tendon. ignore_activation_dynamics = true (also rejected by OpenSim's class) makes
+/// the activation the excitation (clamped to minimum_activation): no activation state.
 class Thelen2003Muscle {
   public:
     /// Checks the parameters as OpenSim does (Thelen2003Muscle, pennation and activation

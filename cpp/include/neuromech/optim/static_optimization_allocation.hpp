@@ -9,6 +9,15 @@
 /// muscles there) the activations are written into the excitations and out.tau carries the
 /// reserve torques only (the muscles make their own forces); a torque-driven simulation applies
 /// the muscles' and reserves' generalized forces A x. Allocation-free per step.
+///
+/// With passive muscles (the muscle-driven loop with rigid tendons): the forces the muscles
+/// make at activation 0 (clamped by the model to its minimum activation a_min: passive elastic
+/// and damping force plus a_min's active force) at the current lengths and speeds are
+/// subtracted from the desired torque before the optimization, tau_active = tau - R^T F_0, so
+/// that the activations above a_min make the desired torque together with them, as in the
+/// physiological static optimization of Anderson & Pandy 2001 (OpenSim's StaticOptimization
+/// ignores passive forces); the excitations are then a_min + a, a in [0, 1 - a_min], and a
+/// torque-driven loop applies A x + R^T F_0.
 #include <Eigen/Core>
 #include <memory>
 #include <optional>
@@ -17,6 +26,7 @@
 #include "neuromech/control/balance_controller.hpp"
 #include "neuromech/muscle/geometry_path.hpp"
 #include "neuromech/muscle/inextensible_tendon_force.hpp"
+#include "neuromech/muscle/muscle_equilibrium.hpp"
 #include "neuromech/optim/static_optimization_trial.hpp"
 
 namespace neuromech {
@@ -27,13 +37,20 @@ class StaticOptimizationAllocation : public TorqueAllocation {
     /// paths: the model's PathSet; pathRows[j]: its row of muscle j; maxIsometricForce
     /// [muscles] [N]; physiology: force per unit activation (none: the maximum isometric force);
     /// reserveCoordinates: u indices with a reserve CoordinateActuator of optimal force
-    /// reserveOptimalForce [N m] (unbounded control). Throws std::invalid_argument on sizes.
+    /// reserveOptimalForce [N m] (unbounded control); passiveMuscles: the forward model's
+    /// muscles (one per allocated muscle, in allocation order; rigid tendons, fiber state
+    /// ignored) whose forces at activation 0 are counted as known (file comment); the
+    /// activation bounds are then [0, 1 - a_min]. Throws std::invalid_argument on sizes.
     StaticOptimizationAllocation(ModelPtr model, PathSet paths, std::vector<int> pathRows,
                                  Eigen::VectorXd maxIsometricForce,
                                  std::optional<InextensibleTendonForce> physiology,
                                  std::vector<int> reserveCoordinates,
-                                 double reserveOptimalForce = 1.0);
+                                 double reserveOptimalForce = 1.0,
+                                 std::optional<MuscleSet> passiveMuscles = std::nullopt);
     int numExcitations() const override { return nm_; }
+    /// The muscles' generalized force at activation 0, R^T F_0, of the last step [nu] (zero
+    /// without passive muscles) [N m or N].
+    const Eigen::VectorXd& passiveTorque() const { return tauPassive_; }
     void allocate(const ControllerInput& in, const Eigen::VectorXd& tauDesired,
                   ControllerOutput& out) override;
 
@@ -52,6 +69,10 @@ class StaticOptimizationAllocation : public TorqueAllocation {
     ModelPtr model_;
     PathSet paths_;
     std::unique_ptr<StaticOptimizationTrial> trial_;
+    std::vector<int> rows_;
+    std::optional<MuscleSet> passive_;
+    Eigen::VectorXd lengths_, speeds_, tauPassive_, tauActive_, minActivation_;
+    Eigen::MatrixXd R_;
     int nm_, nr_;
     Eigen::VectorXd x_, force_;
     SOFrameReport report_;
