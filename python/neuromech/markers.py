@@ -6,22 +6,35 @@ runs inverse kinematics on each and compares with the simulation.
 
 Noise model (:class:`SkinArtifactModel`; every marker, every axis of ground x/y/z):
 
-    noisy = true + a_seg * (sqrt(rho) c_seg(t) + sqrt(1 - rho) i_marker(t)) + e(t)
+    noisy = true + R(theta_b(t)) (true - c_b) - (true - c_b)                    (rigid part)
+                 + a_seg * (sqrt(rho) c_seg(t) + sqrt(1 - rho) i_marker(t))     (non-rigid part)
+                 + e(t)                                                          (measurement)
 
-- ``c_seg`` (one per segment and axis) and ``i_marker`` (one per marker and axis) are independent
-  unit-variance stationary Gaussian processes: white noise low-passed by a zero-lag Butterworth
-  filter (``order``, ``cutoff_hz``), scaled by the filter's exact noise gain. Soft-tissue artifact
-  is a displacement of the skin relative to the bone at the frequencies of the movement, partly
-  common to the markers of a segment (Leardini et al. 2005; Cappozzo et al. 1996), hence the
-  low-pass and the within-segment correlation ``rho``.
-- ``a_seg`` is the artifact's RMS per axis for the marker's segment (from its body name).
-  Reviews report soft-tissue artifact up to 10-30 mm on the thigh and about half that on the
-  shank in gait and wide-range tasks, less on the pelvis (outside deep hip flexion) and the foot
-  (Leardini et al. 2005, Gait Posture 21:212; Peters et al. 2010, Gait Posture 31:1). Single-leg
-  balance moves the joints by a few degrees only, so the defaults take RMS values of a few
-  millimetres in the same order (thigh > pelvis = shank = torso > foot). They are a documented
-  choice, not measurements: pass your own amplitudes.
-- ``e`` is white Gaussian measurement noise (``measurement_sd``, default 0.5 mm per axis, the
+- The rigid part rotates the markers of each body b about their centroid c_b(t) by the rotation
+  vector theta_b(t) (Rodrigues), an independent process per body and axis of RMS
+  ``rotation_deg[segment]``: the cluster moves as a rigid body relative to the bone. The rigid
+  component is the largest part of soft-tissue artifact (Andersen et al. 2012, J Biomech 45:2173;
+  Grimpampi et al. 2014, J Biomech 47:746; Dumas et al. 2014, J Biomech 47:476), and the rotation
+  about the centroid (rather than a common translation) is what makes the joint angles err by
+  about a degree while the segments' positions, fitted by IK through the joints, stay within
+  about a millimetre: the paper's Tables I and II (0.7-3.0 deg, 0.4-0.95 mm). With the defaults
+  and the default model on a 2.5 s single-leg closed loop (three seeds): angles 0.25-1.37 deg
+  (median 0.74-0.88), CoM / torso / left calcaneus 0.67-0.76 / 0.97-1.06 / 0.72-0.87 mm. A
+  common translation of the segment's markers (the earlier default, rho = 0.5 with 2-6 mm)
+  gave 0.8-2.0 deg but 3.2-3.5 mm.
+- ``c_seg`` (one per segment and axis), ``i_marker`` (one per marker and axis) and theta_b are
+  independent unit-variance stationary Gaussian processes: white noise low-passed by a zero-lag
+  Butterworth filter (``order``, ``cutoff_hz``), scaled by the filter's exact noise gain.
+  Soft-tissue artifact moves the skin relative to the bone at the frequencies of the movement
+  (Leardini et al. 2005; Cappozzo et al. 1996), hence the low-pass.
+- ``a_seg`` is the non-rigid (cluster-deforming) artifact's RMS per axis for the marker's segment
+  (from its body name). Reviews report soft-tissue artifact up to 10-30 mm on the thigh and about
+  half that on the shank in gait and wide-range tasks, less on the pelvis (outside deep hip
+  flexion) and the foot (Leardini et al. 2005, Gait Posture 21:212; Peters et al. 2010, Gait
+  Posture 31:1). Single-leg balance moves the joints by a few degrees only, so the defaults take
+  a few degrees of rigid rotation and millimetres of deformation, in the same order (thigh =
+  shank > foot > pelvis > torso). They are a documented choice, not measurements: pass your own.
+- ``e`` is white Gaussian measurement noise (``measurement_sd``, default 0.3 mm per axis, the
   order of a calibrated optoelectronic system's marker noise).
 
 Positions are in meters, time in seconds.
@@ -42,6 +55,7 @@ from . import io
 
 __all__ = [
     "DEFAULT_ARTIFACT_RMS",
+    "DEFAULT_ROTATION_DEG",
     "NoisyMarkers",
     "SkinArtifactModel",
     "noise_gain",
@@ -52,17 +66,30 @@ __all__ = [
     "write_marker_copies",
 ]
 
-#: Default artifact RMS per axis [m] by segment (see the module documentation).
+#: Default non-rigid artifact RMS per axis [m] by segment (see the module documentation).
 DEFAULT_ARTIFACT_RMS: dict[str, float] = {
-    "pelvis": 0.004,
-    "thigh": 0.006,
-    "shank": 0.004,
-    "foot": 0.002,
-    "torso": 0.004,
-    "head": 0.002,
-    "upper_arm": 0.005,
-    "forearm": 0.003,
-    "hand": 0.002,
+    "pelvis": 0.0003,
+    "thigh": 0.002,
+    "shank": 0.002,
+    "foot": 0.0003,
+    "torso": 0.0003,
+    "head": 0.0003,
+    "upper_arm": 0.002,
+    "forearm": 0.001,
+    "hand": 0.0003,
+}
+
+#: Default rigid-rotation artifact RMS per axis [deg] by segment (see the module documentation).
+DEFAULT_ROTATION_DEG: dict[str, float] = {
+    "pelvis": 1.0,
+    "thigh": 3.0,
+    "shank": 3.0,
+    "foot": 1.2,
+    "torso": 0.6,
+    "head": 0.6,
+    "upper_arm": 3.0,
+    "forearm": 2.0,
+    "hand": 1.0,
 }
 
 _BODY_SEGMENTS = (
@@ -100,32 +127,42 @@ def segment_of_body(body: str) -> str:
 
 @dataclass(frozen=True)
 class SkinArtifactModel:
-    """Parameters of the noise model (module documentation): amplitudes [m] RMS per axis by segment,
-    ``default_rms`` for segments not listed, band-limit ``cutoff_hz`` and filter ``order`` of the
-    artifact, within-segment correlation ``rho`` in [0, 1], white ``measurement_sd`` [m]."""
+    """Parameters of the noise model (module documentation): non-rigid amplitudes ``rms`` [m] RMS
+    per axis by segment (``default_rms`` for segments not listed), rigid cluster rotations
+    ``rotation_deg`` [deg] RMS per axis by segment (``default_rotation_deg``), band-limit
+    ``cutoff_hz`` and filter ``order`` of the artifact, within-segment correlation ``rho`` in
+    [0, 1] of the non-rigid part, white ``measurement_sd`` [m]."""
 
     rms: Mapping[str, float] = field(default_factory=lambda: dict(DEFAULT_ARTIFACT_RMS))
-    default_rms: float = 0.003
+    default_rms: float = 0.001
+    rotation_deg: Mapping[str, float] = field(default_factory=lambda: dict(DEFAULT_ROTATION_DEG))
+    default_rotation_deg: float = 1.0
     cutoff_hz: float = 2.0
     order: int = 2
-    rho: float = 0.5
-    measurement_sd: float = 0.0005
+    rho: float = 0.0
+    measurement_sd: float = 0.0003
 
     def amplitude(self, segment: str) -> float:
-        """Artifact RMS per axis [m] of a segment class."""
+        """Non-rigid artifact RMS per axis [m] of a segment class."""
         return float(self.rms.get(segment, self.default_rms))
+
+    def rotation(self, segment: str) -> float:
+        """Rigid cluster rotation RMS per axis [rad] of a segment class."""
+        return float(np.radians(self.rotation_deg.get(segment, self.default_rotation_deg)))
 
 
 @dataclass
 class NoisyMarkers:
-    """A noisy copy and its parts: ``markers = true + artifact + noise`` (same layout as the input);
-    ``segments`` maps marker -> segment class; ``model`` the parameters used."""
+    """A noisy copy and its parts: ``markers = true + rigid + artifact + noise`` (same layout as
+    the input; ``rigid``: the clusters' rotation about their centroids, ``artifact``: the
+    non-rigid part); ``segments`` maps marker -> segment class; ``model`` the parameters used."""
 
     markers: pd.DataFrame
     artifact: pd.DataFrame
     noise: pd.DataFrame
     segments: dict[str, str]
     model: SkinArtifactModel
+    rigid: pd.DataFrame
 
 
 def _marker_list(df: pd.DataFrame) -> list[str]:
@@ -235,13 +272,40 @@ def noisy_markers(
         art[:, j] = a * (np.sqrt(model.rho) * common[:, s] + np.sqrt(1 - model.rho) * own[:, j])
     cols = pd.MultiIndex.from_product([names, ["x", "y", "z"]], names=["marker", "axis"])
     truth = markers[cols].to_numpy(float)
+    # Rigid part: each body's markers rotated about their centroid (markers without a body are
+    # their own cluster: a rotation about itself moves nothing).
+    xyz = truth.reshape(n, len(names), 3)
+    rigid = np.zeros_like(xyz)
+    clusters: dict[str, list[int]] = {}
+    for j, m in enumerate(names):
+        clusters.setdefault(bodies.get(m, f"marker:{m}"), []).append(j)
+    theta = _unit_lowpass_noise(rng, n, (len(clusters), 3), fs, model)
+    for k, idx in enumerate(clusters.values()):
+        th = model.rotation(segs[names[idx[0]]]) * theta[:, k]  # (n, 3) [rad]
+        d = xyz[:, idx] - np.nanmean(xyz[:, idx], axis=1, keepdims=True)
+        rigid[:, idx] = np.einsum("tij,tmj->tmi", _rotation_matrices(th), d) - d
+    rigid_df = pd.DataFrame(rigid.reshape(n, -1), index=markers.index, columns=cols)
     artifact = pd.DataFrame(art.reshape(n, -1), index=markers.index, columns=cols)
     noise = pd.DataFrame(white.reshape(n, -1), index=markers.index, columns=cols)
     noisy = pd.DataFrame(
-        truth + artifact.to_numpy() + noise.to_numpy(), index=markers.index, columns=cols
+        truth + rigid_df.to_numpy() + artifact.to_numpy() + noise.to_numpy(),
+        index=markers.index,
+        columns=cols,
     )
     noisy.attrs = dict(markers.attrs, source=f"noisy copy (seed {seed})")
-    return NoisyMarkers(noisy, artifact, noise, segs, model)
+    return NoisyMarkers(noisy, artifact, noise, segs, model, rigid_df)
+
+
+def _rotation_matrices(theta: np.ndarray) -> np.ndarray:
+    """Rodrigues: rotation matrices (n, 3, 3) of rotation vectors theta (n, 3) [rad]."""
+    angle = np.linalg.norm(theta, axis=1)
+    safe = np.where(angle > 0, angle, 1.0)
+    k = theta / safe[:, None]
+    K = np.zeros((len(theta), 3, 3))
+    K[:, 0, 1], K[:, 0, 2], K[:, 1, 2] = -k[:, 2], k[:, 1], -k[:, 0]
+    K[:, 1, 0], K[:, 2, 0], K[:, 2, 1] = k[:, 2], -k[:, 1], k[:, 0]
+    s, c = np.sin(angle)[:, None, None], np.cos(angle)[:, None, None]
+    return np.eye(3) + s * K + (1 - c) * (K @ K)
 
 
 def write_marker_copies(

@@ -50,12 +50,16 @@ def process_autocorrelation(model: mk.SkinArtifactModel) -> np.ndarray:
 
 
 def test_noise_statistics_match_model() -> None:
-    model = mk.SkinArtifactModel()
+    # The non-rigid part with a within-segment correlation (the rigid part: the next test).
+    model = mk.SkinArtifactModel(rho=0.5)
     n = 30000  # 5 min at 100 Hz
     truth = still_markers(n, BODIES)
     out = mk.noisy_markers(truth, model, seed=11)
-    np.testing.assert_array_equal(
-        out.markers.to_numpy(), truth.to_numpy() + out.artifact.to_numpy() + out.noise.to_numpy()
+    np.testing.assert_allclose(
+        out.markers.to_numpy(),
+        truth.to_numpy() + out.rigid.to_numpy() + out.artifact.to_numpy() + out.noise.to_numpy(),
+        rtol=0,
+        atol=1e-15,
     )
     assert out.segments["T0"] == "thigh" and out.segments["X0"] == "other"
     rho_k = process_autocorrelation(model)
@@ -81,6 +85,57 @@ def test_noise_statistics_match_model() -> None:
     assert abs(np.corrcoef(w[:-1], w[1:])[0, 1]) < 4.5 / np.sqrt(w.size)
 
 
+def test_rigid_part_rotates_each_cluster_about_its_centroid() -> None:
+    """The rigid part moves each body's markers as a rigid body about their centroid: distances
+    within the cluster and the centroid are kept (1e-12), the displacement is R(theta) d - d for
+    one rotation per frame (recovered by Kabsch/SVD from the displaced cluster), and theta's RMS
+    per axis is the model's rotation (statistical bound), the same process for all markers of
+    a body and independent between bodies; a marker alone on its body does not move."""
+    model = mk.SkinArtifactModel(measurement_sd=0.0, rms={}, default_rms=0.0)
+    n = 20000
+    truth = still_markers(n, BODIES)
+    out = mk.noisy_markers(truth, model, seed=7)
+    np.testing.assert_array_equal(out.artifact.to_numpy(), 0.0)
+    x = truth.to_numpy().reshape(n, -1, 3)
+    y = out.markers.to_numpy().reshape(n, -1, 3)
+    names = list(BODIES)
+    rho_k = process_autocorrelation(model)
+    se = np.sqrt(2 * float(np.sum(rho_k**2)) / n)  # relative SE of a sample variance
+    angles = {}
+    for body, seg in (("femur_r", "thigh"), ("tibia_r", "shank"), ("calcn_r", "foot")):
+        idx = [i for i, m in enumerate(names) if BODIES[m] == body]
+        cx, cy = x[:, idx].mean(axis=1), y[:, idx].mean(axis=1)
+        np.testing.assert_allclose(cy, cx, rtol=0, atol=1e-12)
+        dx, dy = x[:, idx] - cx[:, None], y[:, idx] - cy[:, None]
+        for a in range(len(idx)):
+            for b in range(a + 1, len(idx)):
+                np.testing.assert_allclose(
+                    np.linalg.norm(dy[:, a] - dy[:, b], axis=1),
+                    np.linalg.norm(dx[:, a] - dx[:, b], axis=1),
+                    rtol=0,
+                    atol=1e-12,
+                )
+        # Kabsch: the rotation taking dx to dy in every frame, then its rotation vector.
+        H = np.einsum("tmi,tmj->tij", dx, dy)
+        U, _, Vt = np.linalg.svd(H)
+        # A proper rotation (3 centred markers are coplanar: fix the reflection's sign).
+        sign = np.sign(np.linalg.det(np.einsum("tji,tkj->tik", Vt, U)))
+        Vt[:, 2, :] *= sign[:, None]
+        R = np.einsum("tji,tkj->tik", Vt, U)
+        np.testing.assert_allclose(np.einsum("tij,tmj->tmi", R, dx), dy, rtol=0, atol=1e-12)
+        ang = np.arccos(np.clip((np.trace(R, axis1=1, axis2=2) - 1) / 2, -1, 1))
+        w = np.stack([R[:, 2, 1] - R[:, 1, 2], R[:, 0, 2] - R[:, 2, 0], R[:, 1, 0] - R[:, 0, 1]], 1)
+        theta = w * (ang / (2 * np.sin(np.where(ang > 0, ang, 1.0))))[:, None]
+        want = model.rotation(seg)
+        z = (theta.var(axis=0) - want**2) / (want**2 * se)
+        assert np.all(np.abs(z) < 4.5), (body, z)
+        angles[body] = theta[:, 0]
+    assert abs(np.corrcoef(angles["femur_r"], angles["tibia_r"])[0, 1]) < 4.5 * se
+    # P0 and X0 are alone on their bodies: no rigid motion.
+    for m in ("P0", "X0"):
+        np.testing.assert_array_equal(out.rigid[m].to_numpy(), 0.0)
+
+
 def test_seeded_and_custom_amplitudes() -> None:
     truth = still_markers(500, BODIES)
     a = mk.noisy_markers(truth, seed=3).markers
@@ -88,7 +143,13 @@ def test_seeded_and_custom_amplitudes() -> None:
     c = mk.noisy_markers(truth, seed=4).markers
     np.testing.assert_array_equal(a.to_numpy(), b.to_numpy())
     assert not np.allclose(a.to_numpy(), c.to_numpy())
-    quiet = mk.SkinArtifactModel(rms={"thigh": 0.0}, default_rms=0.0, measurement_sd=0.0)
+    quiet = mk.SkinArtifactModel(
+        rms={"thigh": 0.0},
+        default_rms=0.0,
+        measurement_sd=0.0,
+        rotation_deg={},
+        default_rotation_deg=0.0,
+    )
     np.testing.assert_array_equal(
         mk.noisy_markers(truth, quiet).markers.to_numpy(), truth.to_numpy()
     )
