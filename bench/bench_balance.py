@@ -5,13 +5,17 @@ translation at 1 s) under the C++ BalanceController at 1 kHz, with the split by 
 
 Usage::
 
-    .venv/bin/python bench/bench_balance.py [--duration T] [--repeats N]
+    .venv/bin/python bench/bench_balance.py [--duration T] [--repeats N] [--muscles | --muscle-driven]
 
 Stages: the controller's own timers (references = task updates and surrogate evaluation;
 pid = the three PIDs, delay line and posture PD; operational_space = the support-consistent
 prioritized torques; allocation = static optimization of the 92 muscles with ``--muscles``, else
 nothing: torque-driven)
-and the rest of the run (integration of the multibody dynamics with contact, recording).
+and the rest of the run (integration of the multibody dynamics with contact, recording). With
+``--muscle-driven`` the activations drive the 92 muscles (rigid tendons, activation = excitation,
+``experiment.MUSCLE_DRIVEN``): the rest then includes the muscles' forces at every derivative
+evaluation, split out as evaluations x (muscle-driven derivative - rigid-body forward dynamics)
+timed per call at the initial state.
 Medians over N runs; results go to ``bench/results/bench_balance-*.json``. Measured on the shared
 2-core box (load ~3): real-time factor 1.01 torque-driven (controller 51 us/tick, of which the
 operational-space stage 48 us), 0.92 with SO of the 92 muscles every step (controller 107 us/tick,
@@ -38,18 +42,34 @@ def main() -> int:
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--accuracy", type=float, default=1e-6, help="integrator accuracy")
     ap.add_argument("--muscles", action="store_true", help="static optimization every step")
+    ap.add_argument(
+        "--muscle-driven",
+        action="store_true",
+        help="static optimization every step, its activations driving the muscles",
+    )
     args = ap.parse_args()
+    args.muscles = args.muscles or args.muscle_driven
 
-    from neuromech import balance
+    import neuromech as nm
+    from neuromech import balance, experiment
 
     setup = balance.single_leg_setup(balance.SUBJECT_1, translation=0.06, onset=1.0)
     runs = []
     for _ in range(args.repeats):
-        alloc = balance.muscle_allocation(setup.model) if args.muscles else None
+        alloc = (
+            balance.muscle_allocation(setup.model, passive=args.muscle_driven)
+            if args.muscles
+            else None
+        )
         ctrl = balance.make_controller(setup, balance.BalanceConfig(), allocation=alloc)
         t0 = time.perf_counter()
         r = balance.run(
-            setup, ctrl, duration=args.duration, record_every=10, accuracy=args.accuracy
+            setup,
+            ctrl,
+            duration=args.duration,
+            record_every=10,
+            accuracy=args.accuracy,
+            **(experiment.MUSCLE_DRIVEN if args.muscle_driven else {}),
         )
         wall = time.perf_counter() - t0
         st = ctrl.stage_times
@@ -71,13 +91,40 @@ def main() -> int:
             }
         )
     med = {k: float(np.median([x[k] for x in runs])) for k in runs[0] if k != "status"}
+    if args.muscle_driven:
+        # Per-evaluation cost of the muscles: muscle-driven derivative minus rigid-body forward
+        # dynamics, at the initial state (median of 2000 calls each, Python call overhead in both).
+        md = nm.MuscleDrivenModel(setup.model, rigid_tendon=True, activation_dynamics=False)
+        x = np.concatenate([setup.q0, np.zeros(md.nu)])
+        e = np.full(md.num_muscles, 0.1)
+        tau = np.zeros(md.nu)
+
+        def per_call(f) -> float:
+            ts = []
+            for _ in range(2000):
+                t = time.perf_counter()
+                f()
+                ts.append(time.perf_counter() - t)
+            return float(np.median(ts))
+
+        t_md = per_call(lambda: md.derivative(0.0, x, e))
+        t_fd = per_call(lambda: setup.model.forward_dynamics(setup.q0, x[md.nq :], tau))
+        med["muscles_per_evaluation_us"] = 1e6 * (t_md - t_fd)
+        med["muscles"] = med["evaluations"] * (t_md - t_fd)
     med["rtf"] = args.duration / med["wall"]
     med["per_step_us"] = {
         k: 1e6 * med[k] / med["calls"]
         for k in ("controller", "references", "pid", "operational_space", "allocation")
     }
+    mode = (
+        ", muscle-driven (92 muscles, SO every step)"
+        if args.muscle_driven
+        else " + SO of 92 muscles"
+        if args.muscles
+        else ""
+    )
     print(
-        f"balance closed loop{' + SO of 92 muscles' if args.muscles else ''}, {args.duration} s "
+        f"balance closed loop{mode}, {args.duration} s "
         f"simulated, accuracy {args.accuracy:g}, {args.repeats} runs, status "
         f"{[x['status'] for x in runs]}"
     )
@@ -93,6 +140,11 @@ def main() -> int:
         f"  dynamics + contact + recording {med['dynamics_and_rest']:.3f} s "
         f"({med['steps']:.0f} steps, {med['evaluations']:.0f} evaluations)"
     )
+    if args.muscle_driven:
+        print(
+            f"  of which muscles (forces at every evaluation) ~{med['muscles']:.3f} s "
+            f"({med['muscles_per_evaluation_us']:.1f} us per evaluation)"
+        )
     print(f"  CoM ground excursion {1e3 * med['com_max_ground']:.2f} mm")
     out = {
         "median": med,

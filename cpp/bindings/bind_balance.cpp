@@ -137,6 +137,16 @@ void bindBalance(py::module_& m) {
              "forces at activation 0 (rigid tendons: passive + minimum activation) at the "
              "current state as known, activations in [0, 1 - minimum activation] on top of it "
              "(a muscle-driven loop with rigid tendons).")
+        .def("set_activation_lead", &StaticOptimizationAllocation::setActivationLead,
+             py::arg("lead"),
+             "Muscle-driven with activation dynamics (needs passive=True): excitations that move "
+             "the activations toward the optimal ones at the rate (a* - a) / lead [s] (computed "
+             "muscle control's law), a being the allocation's own estimate from its held "
+             "excitations; 0: excitations = a*.")
+        .def_property_readonly("activation_estimate",
+                               [](const StaticOptimizationAllocation& a) {
+                                   return Eigen::VectorXd(a.activationEstimate());
+                               })
         .def_property_readonly("passive_torque",
                                [](const StaticOptimizationAllocation& a) {
                                    return Eigen::VectorXd(a.passiveTorque());

@@ -1872,6 +1872,13 @@ class StaticOptimizationAllocation(TorqueAllocation):
         """
         muscles: a MuscleSet for rigid-tendon physiology (None: maximum isometric force); muscle_indices: its index of each path row's muscle; passive: count the muscles' forces at activation 0 (rigid tendons: passive + minimum activation) at the current state as known, activations in [0, 1 - minimum activation] on top of it (a muscle-driven loop with rigid tendons).
         """
+    def set_activation_lead(self, lead: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        """
+        Muscle-driven with activation dynamics (needs passive=True): excitations that move the activations toward the optimal ones at the rate (a* - a) / lead [s] (computed muscle control's law), a being the allocation's own estimate from its held excitations; 0: excitations = a*.
+        """
+    @property
+    def activation_estimate(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
     @property
     def activations(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
         ...

@@ -418,6 +418,7 @@ def muscle_allocation(
     physiology: bool = True,
     reserve_optimal_force: float = 1.0,
     passive: bool = False,
+    activation_lead: float = 0.0,
 ) -> StaticOptimizationAllocation:
     """The muscle stage: static optimization of all the model's muscles (92 on the default
     model) at each control step, with rigid-tendon physiology (OpenSim's
@@ -429,7 +430,10 @@ def muscle_allocation(
     subtracted from the desired torques first (with the minimum activation's force, the
     activations going on top of it: ``StaticOptimizationAllocation(..., passive=True)``), for a muscle-driven
     loop with rigid tendons (``run(..., muscles=True, rigid_tendon=True)``), whose muscles make
-    those forces themselves."""
+    those forces themselves. ``activation_lead`` [s] (> 0, with ``passive``; for a muscle-driven
+    loop with activation dynamics): excitations by computed muscle control's law, e solving
+    da/dt(e, a) = (a* - a) / lead with a the allocation's own activation estimate
+    (``set_activation_lead``)."""
     from .control import floating_base_dofs
     from .tools.static_optimization import max_isometric_forces
 
@@ -441,7 +445,7 @@ def muscle_allocation(
     index = [muscles.index(n) for n in names] if muscles is not None else []
     base = set(floating_base_dofs(model))
     reserves = [i for i in range(model.nu) if i not in base]
-    return StaticOptimizationAllocation(
+    allocation = StaticOptimizationAllocation(
         model,
         paths,
         rows,
@@ -452,6 +456,9 @@ def muscle_allocation(
         reserve_optimal_force,
         passive,
     )
+    if activation_lead:
+        allocation.set_activation_lead(activation_lead)
+    return allocation
 
 
 def make_controller(

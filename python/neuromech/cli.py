@@ -31,6 +31,7 @@ def _experiment(args: argparse.Namespace) -> int:
         onset=args.onset,
         muscles=not args.no_muscles,
         muscle_driven=not args.applied_torques,
+        activation_dynamics=args.activation_dynamics,
         seed=args.seed,
         figures=not args.no_figures,
         progress=say,
@@ -199,6 +200,12 @@ def main(argv: list[str] | None = None) -> int:
         help="apply the static optimization's muscle torques to the torque-driven model "
         "(about 3x faster) instead of the activations driving the 92 muscles (default: "
         "muscle-driven, rigid tendons, activation = excitation)",
+    )
+    e.add_argument(
+        "--activation-dynamics",
+        action="store_true",
+        help="muscle-driven with the muscles' activation dynamics (excitations by computed "
+        "muscle control's law, 5 ms lead)",
     )
     e.add_argument("--no-figures", action="store_true", help="tables only")
     m = d.add_argument_group("model demo (with MODEL)")

@@ -56,7 +56,9 @@ from .surrogate import fit_surrogate, trial_table
 __all__ = [
     "DIRECTIONS",
     "EXPERIMENT_CONFIG",
+    "ACTIVATION_LEAD",
     "MUSCLE_DRIVEN",
+    "MUSCLE_DRIVEN_ACTIVATION",
     "PAPER_RESULTS",
     "ExperimentResult",
     "displacements",
@@ -87,6 +89,14 @@ TASK_POINTS = {"swing foot": ("calcn_l", (0.0, 0.0, 0.0)), "torso": ("torso", (0
 #: subject 1: both completed, SO feasible on every tick, max reserve 0.17 N m, CoM relative to
 #: the support max 5.75 cm.
 MUSCLE_DRIVEN = {"muscles": True, "rigid_tendon": True, "activation_dynamics": False}
+
+#: The same with the muscles' first-order activation dynamics (Thelen 2003: 15 / 50 ms) and the
+#: allocation's computed-muscle-control excitations (``muscle_allocation(activation_lead=)``):
+#: ACTIVATION_LEAD = 5 ms. Measured 3 s, 6 cm, subject 1: anterior / posterior completed, max
+#: reserve 1.4 / 2.4 N m, CoM relative to the support max 6.33 / 5.55 cm; with 10 ms 14 / 8.2 N m,
+#: with 20 and 30 ms the anterior run fell.
+MUSCLE_DRIVEN_ACTIVATION = {"muscles": True, "rigid_tendon": True, "activation_dynamics": True}
+ACTIVATION_LEAD = 0.005
 
 #: A reference trial whose CoM moves more than this many times the platform translation relative
 #: to the base of support has diverged (it may still end upright) and stops that direction.
@@ -223,6 +233,7 @@ def run_balance_experiment(
     onset: float = 0.5,
     muscles: bool = True,
     muscle_driven: bool = True,
+    activation_dynamics: bool = False,
     seed: int = 0,
     figures: bool = True,
     progress: Callable[[str], object] | None = print,
@@ -237,7 +248,8 @@ def run_balance_experiment(
     [-onset, duration - onset] s from their onsets); ``muscles``: static optimization of the 92
     muscles at every control step; ``muscle_driven`` (with ``muscles``): the activations drive
     the muscles (:data:`MUSCLE_DRIVEN`), else the allocation's muscle torques are applied to the
-    torque-driven model; ``seed``: trial seeds seed + 100 d + k. ``progress``: called
+    torque-driven model; ``activation_dynamics`` (muscle-driven): with the muscles' activation
+    dynamics (:data:`MUSCLE_DRIVEN_ACTIVATION`, excitations by :data:`ACTIVATION_LEAD`); ``seed``: trial seeds seed + 100 d + k. ``progress``: called
     with one line per step (``None``: silent). ``config``: the controller of the trials and the
     closed loop, default :data:`EXPERIMENT_CONFIG`; ``validate``: Tables I and II on the closed loop
     (:func:`marker_validation`, noise seed ``seed + d``). Returns an :class:`ExperimentResult`; raises
@@ -251,6 +263,7 @@ def run_balance_experiment(
     if not duration > onset > 0:
         raise ValueError(f"need duration > onset > 0 s; got duration {duration}, onset {onset}")
     muscle_driven = muscles and muscle_driven
+    activation_dynamics = muscle_driven and activation_dynamics
     out = Path(out_dir)
     (out / "trials").mkdir(parents=True, exist_ok=True)
     res = ExperimentResult(out_dir=out)
@@ -349,8 +362,11 @@ def run_balance_experiment(
                 # 3. Closed loop.
                 t0 = time.perf_counter()
                 setup = balance.single_leg_setup(subject, translation=DIRECTIONS[d], onset=onset)
+                lead = ACTIVATION_LEAD if muscle_driven and activation_dynamics else 0.0
                 alloc = (
-                    balance.muscle_allocation(setup.model, passive=muscle_driven)
+                    balance.muscle_allocation(
+                        setup.model, passive=muscle_driven, activation_lead=lead
+                    )
                     if muscles
                     else None
                 )
@@ -362,7 +378,11 @@ def run_balance_experiment(
                     ctrl,
                     duration=duration,
                     record_every=10,
-                    **(MUSCLE_DRIVEN if muscle_driven else {}),
+                    **(
+                        (MUSCLE_DRIVEN_ACTIVATION if activation_dynamics else MUSCLE_DRIVEN)
+                        if muscle_driven
+                        else {}
+                    ),
                 )
                 timed(f"{d} closed loop", t0)
                 res.status[d] = r.status
@@ -373,13 +393,19 @@ def run_balance_experiment(
                 res.com[d], res.tasks[d] = c, tk
                 res.q[d] = qdf.set_axis(np.asarray(qdf.index, float) - onset, axis=0)
                 if alloc is not None and muscle_driven:
-                    # Activation = excitation; the last record is the last tick.
+                    # The simulated activations (= excitations without activation dynamics);
+                    # the last record is the last tick.
                     names = list(PathSet(setup.model).names)
-                    a = r.data.set_index("time")[[f"{n}.excitation" for n in names]]
+                    kind = "activation" if activation_dynamics else "excitation"
+                    a = r.data.set_index("time")[[f"{n}.{kind}" for n in names]]
                     a.columns = names
                     ms = MuscleSet(setup.model)
                     a_min = [ms.parameters(ms.index(n))["minimum_activation"] for n in names]
-                    inloop = np.minimum(np.asarray(alloc.activations) + a_min, 1.0)
+                    inloop = (
+                        np.asarray(alloc.activation_estimate)
+                        if activation_dynamics
+                        else np.asarray(alloc.activations) + a_min
+                    )
                     res.activation_check[d] = float(np.abs(inloop - a.iloc[-1].to_numpy()).max())
                     a.index = a.index - onset
                     res.activations[d] = a[_paper_columns()]

@@ -312,3 +312,41 @@ def test_muscle_driven_single_leg_balance_recovers_from_a_6cm_translation(direct
     assert diff < 0.005
     assert 0.04 < ex["max"] < 0.08  # the support moved 6 cm under a CoM that follows it
     assert ex["height_drop"] < 0.01
+
+
+def test_muscle_driven_balance_with_activation_dynamics() -> None:
+    """The same loop with the muscles' first-order activation dynamics: the allocation's
+    computed-muscle-control excitations (5 ms lead) keep the model up through a 6 cm anterior
+    translation; its own activation estimate (held excitations through the activation ODE, RK4)
+    equals the simulation's activations (error-controlled integration of the whole state).
+    The run starts from the default activations (0.05); with the translation at 0.3 s, before
+    that start-up has settled, the stance ankle's reserve reached 202 N m (measured), so the
+    translation comes at 0.5 s as in the experiment."""
+    from neuromech import experiment
+
+    onset, duration = 0.5, 1.5
+    setup = balance.single_leg_setup(balance.SUBJECT_1, translation=0.06, onset=onset)
+    alloc = balance.muscle_allocation(
+        setup.model, passive=True, activation_lead=experiment.ACTIVATION_LEAD
+    )
+    ctrl = balance.make_controller(setup, experiment.EXPERIMENT_CONFIG, allocation=alloc)
+    r = balance.run(setup, ctrl, duration=duration, **experiment.MUSCLE_DRIVEN_ACTIVATION)
+    assert r.status == "completed", r.message
+    muscles = list(_core.PathSet(setup.model).names)
+    last = r.data.iloc[-1]
+    assert last.time == pytest.approx(duration)
+    sim = last[[f"{m}.activation" for m in muscles]].to_numpy(dtype=float)
+    err = float(np.abs(np.asarray(alloc.activation_estimate) - sim).max())
+    ex = balance.com_excursion(r, setup)
+    print(
+        f"muscle-driven with activation dynamics: CoM relative to the support max "
+        f"{ex['max'] * 100:.2f} cm, max reserve {alloc.max_reserve:.2f} N m, activation "
+        f"estimate error {err:.1e}"
+    )
+    assert err < 1e-5
+    assert alloc.failures == 0 and alloc.max_reserve < 5.0
+    assert 0.04 < ex["max"] < 0.08 and ex["height_drop"] < 0.02
+    with pytest.raises(ValueError, match="lead must be >= 0"):
+        alloc.set_activation_lead(-1.0)
+    with pytest.raises(ValueError, match="passive"):
+        balance.muscle_allocation(setup.model, activation_lead=0.01)

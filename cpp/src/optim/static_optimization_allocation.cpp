@@ -1,5 +1,6 @@
 #include "neuromech/optim/static_optimization_allocation.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "neuromech/core/error.hpp"
@@ -51,6 +52,9 @@ StaticOptimizationAllocation::StaticOptimizationAllocation(
         lengths_ = Eigen::VectorXd::Zero(paths_.size());
         speeds_ = Eigen::VectorXd::Zero(paths_.size());
         R_ = Eigen::MatrixXd::Zero(paths_.size(), model_->nu());
+        aEst_ = Eigen::VectorXd::Zero(nm_);
+        ePrev_ = Eigen::VectorXd::Zero(nm_);
+        initialize(*model_);
     }
     lo.tail(nr_).setConstant(-1e9);
     hi.tail(nr_).setConstant(1e9);
@@ -62,6 +66,55 @@ StaticOptimizationAllocation::StaticOptimizationAllocation(
     force_ = Eigen::VectorXd::Zero(nm_ + nr_);
     tauPassive_ = Eigen::VectorXd::Zero(model_->nu());
     tauActive_ = Eigen::VectorXd::Zero(model_->nu());
+}
+
+void StaticOptimizationAllocation::initialize(const Model& /*model*/) {
+    started_ = false;
+    if (passive_)
+        for (int j = 0; j < nm_; ++j)
+            aEst_[j] = std::clamp(passive_->spec(j).defaultActivation, minActivation_[j], 1.0);
+}
+
+void StaticOptimizationAllocation::setActivationLead(double lead) {
+    if (!(lead >= 0.0))
+        fail("StaticOptimizationAllocation::setActivationLead: lead must be >= 0 s; got ", lead);
+    if (lead > 0.0 && !passive_)
+        fail(
+            "StaticOptimizationAllocation::setActivationLead: needs the passive muscles "
+            "(passive = true), whose activation dynamics it inverts");
+    lead_ = lead;
+}
+
+void StaticOptimizationAllocation::propagateActivations(double dt) {
+    // RK4 with the excitations held (zero-order hold, as the simulation applies them).
+    const int steps = 4;
+    const double h = dt / steps;
+    for (int j = 0; j < nm_; ++j) {
+        const double e = ePrev_[j];
+        double a = aEst_[j];
+        for (int k = 0; k < steps; ++k) {
+            const double k1 = passive_->activationDerivative(j, e, a);
+            const double k2 = passive_->activationDerivative(j, e, a + 0.5 * h * k1);
+            const double k3 = passive_->activationDerivative(j, e, a + 0.5 * h * k2);
+            const double k4 = passive_->activationDerivative(j, e, a + h * k3);
+            a += h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
+        }
+        aEst_[j] = a;
+    }
+}
+
+double StaticOptimizationAllocation::leadExcitation(int j, double target) const {
+    const double a = aEst_[j];
+    const double want = (target - a) / lead_;
+    double lo = minActivation_[j], hi = 1.0;
+    // da/dt increases with the excitation; the bounds give the reachable rates.
+    if (passive_->activationDerivative(j, hi, a) <= want) return hi;
+    if (passive_->activationDerivative(j, lo, a) >= want) return lo;
+    for (int it = 0; it < 50 && hi - lo > 1e-12; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        (passive_->activationDerivative(j, mid, a) < want ? lo : hi) = mid;
+    }
+    return 0.5 * (lo + hi);
 }
 
 void StaticOptimizationAllocation::allocate(const ControllerInput& in,
@@ -97,6 +150,16 @@ void StaticOptimizationAllocation::allocate(const ControllerInput& in,
         out.excitations = x_.head(nm_);
         // On top of the minimum activation already counted with the passive forces.
         if (passive_) out.excitations += minActivation_;
+        if (lead_ > 0.0) {
+            if (started_) propagateActivations(in.time - tPrev_);
+            for (int j = 0; j < nm_; ++j)
+                out.excitations[j] = passive_->spec(j).ignoreActivationDynamics
+                                         ? out.excitations[j]
+                                         : leadExcitation(j, out.excitations[j]);
+            ePrev_ = out.excitations;
+            tPrev_ = in.time;
+            started_ = true;
+        }
         out.tau.noalias() = trial_->A().rightCols(nr_) * x_.tail(nr_);
     } else {
         out.tau.noalias() = trial_->A() * x_;

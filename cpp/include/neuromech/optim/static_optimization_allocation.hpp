@@ -48,6 +48,19 @@ class StaticOptimizationAllocation : public TorqueAllocation {
                                  double reserveOptimalForce = 1.0,
                                  std::optional<MuscleSet> passiveMuscles = std::nullopt);
     int numExcitations() const override { return nm_; }
+    /// Resets the activation estimate (setActivationLead) to the muscles' default activations.
+    void initialize(const Model& model) override;
+    /// With passive muscles in a muscle-driven loop with activation dynamics: excitations that
+    /// make the activations approach the optimal ones a* at the rate (a* - a) / T, with
+    /// T = `lead` [s] (computed muscle control's excitation law, Thelen et al. 2003, J Biomech
+    /// 36:321: e solves da/dt(e, a) = (a* - a) / T, bisection on [a_min, 1]). The activation a
+    /// is the allocation's own estimate: its excitations, held between ticks, integrated
+    /// through the muscles' activation dynamics (RK4, 4 steps per tick) from each muscle's
+    /// default_activation at the first tick. 0 (default): the excitations are a*. Throws
+    /// std::invalid_argument for lead < 0 or without passive muscles.
+    void setActivationLead(double lead);
+    /// The activation estimate [muscles] (setActivationLead).
+    const Eigen::VectorXd& activationEstimate() const { return aEst_; }
     /// The muscles' generalized force at activation 0, R^T F_0, of the last step [nu] (zero
     /// without passive muscles) [N m or N].
     const Eigen::VectorXd& passiveTorque() const { return tauPassive_; }
@@ -72,6 +85,11 @@ class StaticOptimizationAllocation : public TorqueAllocation {
     std::vector<int> rows_;
     std::optional<MuscleSet> passive_;
     Eigen::VectorXd lengths_, speeds_, tauPassive_, tauActive_, minActivation_;
+    double lead_ = 0.0, tPrev_ = 0.0;
+    bool started_ = false;
+    Eigen::VectorXd aEst_, ePrev_, aTarget_;
+    void propagateActivations(double dt);
+    double leadExcitation(int j, double target) const;
     Eigen::MatrixXd R_;
     int nm_, nr_;
     Eigen::VectorXd x_, force_;
