@@ -143,6 +143,10 @@ void bindBalance(py::module_& m) {
              "the activations toward the optimal ones at the rate (a* - a) / lead [s] (computed "
              "muscle control's law), a being the allocation's own estimate from its held "
              "excitations; 0: excitations = a*.")
+        .def("set_initial_activations", &StaticOptimizationAllocation::setInitialActivations,
+             py::arg("activations"),
+             "Where the activation estimate starts (the simulation's initial activations, "
+             "allocation order); empty: default_activation.")
         .def_property_readonly("activation_estimate",
                                [](const StaticOptimizationAllocation& a) {
                                    return Eigen::VectorXd(a.activationEstimate());

@@ -1876,6 +1876,10 @@ class StaticOptimizationAllocation(TorqueAllocation):
         """
         Muscle-driven with activation dynamics (needs passive=True): excitations that move the activations toward the optimal ones at the rate (a* - a) / lead [s] (computed muscle control's law), a being the allocation's own estimate from its held excitations; 0: excitations = a*.
         """
+    def set_initial_activations(self, activations: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> None:
+        """
+        Where the activation estimate starts (the simulation's initial activations, allocation order); empty: default_activation.
+        """
     @property
     def activation_estimate(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
         ...

@@ -461,6 +461,34 @@ def muscle_allocation(
     return allocation
 
 
+def starting_activations(
+    setup: BalanceSetup,
+    config: BalanceConfig,
+    surrogate: np.ndarray | None = None,
+) -> np.ndarray:
+    """The muscles' activations that make the controller's first torque at ``setup.q0`` at rest
+    (its static optimization with the passive forces, :func:`muscle_allocation` ``passive=True``),
+    in allocation (path) order, for a muscle-driven run with activation dynamics to start from
+    (``run(..., activations0=)`` and the allocation's ``set_initial_activations``) instead of
+    the default activation, whose start-up transient otherwise overlaps an early perturbation."""
+    allocation = muscle_allocation(setup.model, passive=True)
+    controller = make_controller(setup, config, surrogate, allocation)
+    # The first tick's excitations of the activation = excitation loop (its first record).
+    r = simulate(
+        setup.model,
+        controller,
+        duration=1.0 / config.control_rate,
+        q0=setup.q0,
+        contact=setup.contact,
+        control_rate=controller_rate(controller),
+        muscles=True,
+        rigid_tendon=True,
+        activation_dynamics=False,
+    )
+    names = list(PathSet(setup.model).names)
+    return r.data[[f"{n}.excitation" for n in names]].iloc[0].to_numpy(dtype=float)
+
+
 def make_controller(
     setup: BalanceSetup,
     config: BalanceConfig,

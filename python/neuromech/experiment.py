@@ -92,9 +92,11 @@ MUSCLE_DRIVEN = {"muscles": True, "rigid_tendon": True, "activation_dynamics": F
 
 #: The same with the muscles' first-order activation dynamics (Thelen 2003: 15 / 50 ms) and the
 #: allocation's computed-muscle-control excitations (``muscle_allocation(activation_lead=)``):
-#: ACTIVATION_LEAD = 5 ms. Measured 3 s, 6 cm, subject 1: anterior / posterior completed, max
-#: reserve 1.4 / 2.4 N m, CoM relative to the support max 6.33 / 5.55 cm; with 10 ms 14 / 8.2 N m,
-#: with 20 and 30 ms the anterior run fell.
+#: ACTIVATION_LEAD = 5 ms, starting from :func:`neuromech.balance.starting_activations`.
+#: Measured 3 s, 6 cm, subject 1, from the default activations (0.05): anterior / posterior
+#: completed, max reserve 1.4 / 2.4 N m; with 10 ms 14 / 8.2 N m, with 20 and 30 ms the anterior
+#: run fell; with the translation at 0.3 s the start-up transient made 202 N m at the stance
+#: ankle, from the starting activations 0.32 N m.
 MUSCLE_DRIVEN_ACTIVATION = {"muscles": True, "rigid_tendon": True, "activation_dynamics": True}
 ACTIVATION_LEAD = 0.005
 
@@ -373,11 +375,17 @@ def run_balance_experiment(
                 ctrl = balance.make_controller(
                     setup, cfg, surrogate=balance.surrogate_matrix(s), allocation=alloc
                 )
+                start = {}
+                if activation_dynamics:  # from the activations of the first tick's torques
+                    a0 = balance.starting_activations(setup, cfg, balance.surrogate_matrix(s))
+                    alloc.set_initial_activations(a0)
+                    start = {"activations0": a0}
                 r = balance.run(
                     setup,
                     ctrl,
                     duration=duration,
                     record_every=10,
+                    **start,
                     **(
                         (MUSCLE_DRIVEN_ACTIVATION if activation_dynamics else MUSCLE_DRIVEN)
                         if muscle_driven

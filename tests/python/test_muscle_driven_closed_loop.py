@@ -319,20 +319,30 @@ def test_muscle_driven_balance_with_activation_dynamics() -> None:
     computed-muscle-control excitations (5 ms lead) keep the model up through a 6 cm anterior
     translation; its own activation estimate (held excitations through the activation ODE, RK4)
     equals the simulation's activations (error-controlled integration of the whole state).
-    The run starts from the default activations (0.05); with the translation at 0.3 s, before
-    that start-up has settled, the stance ankle's reserve reached 202 N m (measured), so the
-    translation comes at 0.5 s as in the experiment."""
+    The run starts from the activations of the controller's first torque (starting_activations;
+    from the default 0.05 the start-up transient, overlapping the translation at 0.3 s, made
+    202 N m of reserve at the stance ankle, measured), which the muscles make: the first tick's
+    excitations are those activations (their rate toward a* is zero)."""
     from neuromech import experiment
 
-    onset, duration = 0.5, 1.5
+    onset, duration = 0.3, 1.3
+    cfg = experiment.EXPERIMENT_CONFIG
     setup = balance.single_leg_setup(balance.SUBJECT_1, translation=0.06, onset=onset)
+    a0 = balance.starting_activations(setup, cfg)
     alloc = balance.muscle_allocation(
         setup.model, passive=True, activation_lead=experiment.ACTIVATION_LEAD
     )
-    ctrl = balance.make_controller(setup, experiment.EXPERIMENT_CONFIG, allocation=alloc)
-    r = balance.run(setup, ctrl, duration=duration, **experiment.MUSCLE_DRIVEN_ACTIVATION)
-    assert r.status == "completed", r.message
+    alloc.set_initial_activations(a0)
+    ctrl = balance.make_controller(setup, cfg, allocation=alloc)
+    r = balance.run(
+        setup, ctrl, duration=duration, activations0=a0, **experiment.MUSCLE_DRIVEN_ACTIVATION
+    )
     muscles = list(_core.PathSet(setup.model).names)
+    first = r.data.iloc[0]
+    np.testing.assert_allclose(
+        first[[f"{m}.excitation" for m in muscles]].to_numpy(dtype=float), a0, rtol=0, atol=1e-9
+    )
+    assert r.status == "completed", r.message
     last = r.data.iloc[-1]
     assert last.time == pytest.approx(duration)
     sim = last[[f"{m}.activation" for m in muscles]].to_numpy(dtype=float)
@@ -344,7 +354,7 @@ def test_muscle_driven_balance_with_activation_dynamics() -> None:
         f"estimate error {err:.1e}"
     )
     assert err < 1e-5
-    assert alloc.failures == 0 and alloc.max_reserve < 5.0
+    assert alloc.failures == 0 and alloc.max_reserve < 1.0
     assert 0.04 < ex["max"] < 0.08 and ex["height_drop"] < 0.02
     with pytest.raises(ValueError, match="lead must be >= 0"):
         alloc.set_activation_lead(-1.0)

@@ -72,7 +72,17 @@ void StaticOptimizationAllocation::initialize(const Model& /*model*/) {
     started_ = false;
     if (passive_)
         for (int j = 0; j < nm_; ++j)
-            aEst_[j] = std::clamp(passive_->spec(j).defaultActivation, minActivation_[j], 1.0);
+            aEst_[j] =
+                std::clamp(aInitial_.size() ? aInitial_[j] : passive_->spec(j).defaultActivation,
+                           minActivation_[j], 1.0);
+}
+
+void StaticOptimizationAllocation::setInitialActivations(const Eigen::VectorXd& activations) {
+    if (activations.size() != 0 && activations.size() != nm_)
+        fail("StaticOptimizationAllocation::setInitialActivations: ", nm_,
+             " activations expected (or none); got ", activations.size());
+    aInitial_ = activations;
+    if (passive_) initialize(*model_);
 }
 
 void StaticOptimizationAllocation::setActivationLead(double lead) {

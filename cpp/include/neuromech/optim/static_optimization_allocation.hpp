@@ -59,6 +59,10 @@ class StaticOptimizationAllocation : public TorqueAllocation {
     /// default_activation at the first tick. 0 (default): the excitations are a*. Throws
     /// std::invalid_argument for lead < 0 or without passive muscles.
     void setActivationLead(double lead);
+    /// The activations the estimate starts from at the first tick (the simulation's initial
+    /// activations) [muscles], each clamped to [a_min, 1]; empty: every muscle's
+    /// default_activation. Throws std::invalid_argument on size.
+    void setInitialActivations(const Eigen::VectorXd& activations);
     /// The activation estimate [muscles] (setActivationLead).
     const Eigen::VectorXd& activationEstimate() const { return aEst_; }
     /// The muscles' generalized force at activation 0, R^T F_0, of the last step [nu] (zero
@@ -87,7 +91,7 @@ class StaticOptimizationAllocation : public TorqueAllocation {
     Eigen::VectorXd lengths_, speeds_, tauPassive_, tauActive_, minActivation_;
     double lead_ = 0.0, tPrev_ = 0.0;
     bool started_ = false;
-    Eigen::VectorXd aEst_, ePrev_, aTarget_;
+    Eigen::VectorXd aEst_, ePrev_, aInitial_;
     void propagateActivations(double dt);
     double leadExcitation(int j, double target) const;
     Eigen::MatrixXd R_;
