@@ -649,8 +649,8 @@ def test_plausibility_moment_arms(plausibility) -> None:
 
 def test_plausibility_fourbar_knee(plausibility) -> None:
     """The four-bar knee (measured at 1.80 m): fewer knee moment arms like gait2392's than the hinge
-    (semimem 0.18 -> 0.51 of the peak, biceps femoris 0.70 -> 1.1; the quadriceps follow the femur's
-    patella path and do not change). Its instantaneous flexion centre moves 10 mm posterior and 9 mm
+    (semimem 0.18 -> 0.51 of the peak, biceps femoris long / short head 0.19 / 0.16 -> 0.63 / 0.56;
+    the quadriceps follow the femur's patella path and do not change). Its instantaneous flexion centre moves 10 mm posterior and 9 mm
     proximal by 90 deg of flexion, gait2392's 5 mm posterior and 6 mm distal; so the four-bar is not
     the default. Lower bounds as for the hinge."""
     f = plausibility["fourbar"]
@@ -673,11 +673,11 @@ MIN_SEGMENTS_WITHIN_10 = {
     "deleva1996": (1, ("torso",)),
     "dumas2007_female": (3, ("pelvis", "torso", "shank")),
 }
-MIN_ARMS_WITHIN_30 = 66
+MIN_ARMS_WITHIN_30 = 84
 MIN_ARMS_SAME_SIGN = 88
-MIN_ISOMETRIC_WITHIN_30 = 12
-MIN_FOURBAR_ARMS_WITHIN_30 = 64
-MIN_FOURBAR_ISOMETRIC_WITHIN_30 = 11
+MIN_ISOMETRIC_WITHIN_30 = 13
+MIN_FOURBAR_ARMS_WITHIN_30 = 78
+MIN_FOURBAR_ISOMETRIC_WITHIN_30 = 13
 
 
 def test_cli_export_and_model_demo_use_the_default_model(tmp_path: Path) -> None:
