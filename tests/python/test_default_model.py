@@ -652,7 +652,7 @@ def test_plausibility_fourbar_knee(plausibility) -> None:
     (semimem 0.18 -> 0.51 of the peak, biceps femoris long / short head 0.19 / 0.16 -> 0.63 / 0.56;
     the quadriceps follow the femur's patella path and do not change). Its instantaneous flexion centre moves 10 mm posterior and 9 mm
     proximal by 90 deg of flexion, gait2392's 5 mm posterior and 6 mm distal; so the four-bar is not
-    the default. Lower bounds as for the hinge."""
+    the default. Lower bounds: its own measured figures (same-sign bound as for the hinge)."""
     f = plausibility["fourbar"]
     assert f["n_ok"] >= MIN_FOURBAR_ARMS_WITHIN_30
     assert f["n_sign"] >= MIN_ARMS_SAME_SIGN
@@ -675,7 +675,7 @@ MIN_SEGMENTS_WITHIN_10 = {
 }
 MIN_ARMS_WITHIN_30 = 84
 MIN_ARMS_SAME_SIGN = 88
-MIN_ISOMETRIC_WITHIN_30 = 13
+MIN_ISOMETRIC_WITHIN_30 = 14
 MIN_FOURBAR_ARMS_WITHIN_30 = 78
 MIN_FOURBAR_ISOMETRIC_WITHIN_30 = 13
 
