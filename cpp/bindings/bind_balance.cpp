@@ -96,6 +96,12 @@ void bindBalance(py::module_& m) {
              py::arg("inner"), py::arg("allocation"), py::keep_alive<1, 2>(),
              py::keep_alive<1, 3>())
         .def_property_readonly("desired_torque", &AllocatedController::desiredTorque);
+    // A read-only vector property as a NumPy copy of what the getter returns.
+    auto copied = [](auto getter) {
+        return [getter](const StaticOptimizationAllocation& a) {
+            return Eigen::VectorXd((a.*getter)());
+        };
+    };
     py::class_<StaticOptimizationAllocation, TorqueAllocation,
                std::shared_ptr<StaticOptimizationAllocation>>(
         m, "StaticOptimizationAllocation",
@@ -148,20 +154,12 @@ void bindBalance(py::module_& m) {
              "Where the activation estimate starts (the simulation's initial activations, "
              "allocation order); empty: default_activation.")
         .def_property_readonly("activation_estimate",
-                               [](const StaticOptimizationAllocation& a) {
-                                   return Eigen::VectorXd(a.activationEstimate());
-                               })
+                               copied(&StaticOptimizationAllocation::activationEstimate))
         .def_property_readonly("passive_torque",
-                               [](const StaticOptimizationAllocation& a) {
-                                   return Eigen::VectorXd(a.passiveTorque());
-                               })
-        .def_property_readonly(
-            "activations",
-            [](const StaticOptimizationAllocation& a) { return Eigen::VectorXd(a.activations()); })
+                               copied(&StaticOptimizationAllocation::passiveTorque))
+        .def_property_readonly("activations", copied(&StaticOptimizationAllocation::activations))
         .def_property_readonly("reserve_torques",
-                               [](const StaticOptimizationAllocation& a) {
-                                   return Eigen::VectorXd(a.reserveTorques());
-                               })
+                               copied(&StaticOptimizationAllocation::reserveTorques))
         .def_property_readonly("steps", &StaticOptimizationAllocation::steps)
         .def_property_readonly("failures", &StaticOptimizationAllocation::failures)
         .def_property_readonly("max_reserve", &StaticOptimizationAllocation::maxReserve)

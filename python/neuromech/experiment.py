@@ -96,7 +96,9 @@ MUSCLE_DRIVEN = {"muscles": True, "rigid_tendon": True, "activation_dynamics": F
 #: Measured 3 s, 6 cm, subject 1, from the default activations (0.05): anterior / posterior
 #: completed, max reserve 1.4 / 2.4 N m; with 10 ms 14 / 8.2 N m, with 20 and 30 ms the anterior
 #: run fell; with the translation at 0.3 s the start-up transient made 202 N m at the stance
-#: ankle, from the starting activations 0.32 N m.
+#: ankle, from the starting activations 0.32 N m. From the starting activations, 3 s, 0.5 s
+#: onset: anterior / posterior completed, max reserve 0.31 / 0.31 N m, CoM relative to the
+#: support max 5.92 / 5.82 cm.
 MUSCLE_DRIVEN_ACTIVATION = {"muscles": True, "rigid_tendon": True, "activation_dynamics": True}
 ACTIVATION_LEAD = 0.005
 
