@@ -36,8 +36,9 @@ Compiled compile(const MuscleSpec& s) {
 
 double force(const Thelen2003Muscle& m, double lMT, double vMT) {
     // Thelen2003Muscle::calcInextensibleTendonActiveFiberForce(s, 1) and
-    // calcActiveFiberForceAlongTendon: rigid tendon, f_V by calcfvInv (tolerance 1e-6, 100
-    // iterations).
+    // calcActiveFiberForceAlongTendon: rigid tendon, f_V the root of Thelen's relation at the
+    // fiber velocity, in closed form (OpenSim's calcfvInv approaches it by Newton's method, to
+    // 1e-6 in velocity and one step more; on gait2392's SO frames the activations move < 1e-11).
     const MuscleSpec& s = m.spec();
     const FixedWidthPennation& pm = m.pennation();
     const double lce = pm.fiberLength(lMT, s.tendonSlackLength);
@@ -47,8 +48,8 @@ double force(const Thelen2003Muscle& m, double lMT, double vMT) {
     const double lceN = std::max(lce, pm.minFiberLength) / s.optimalFiberLength;
     const double dlceN = dlce / (s.optimalFiberLength * s.maxContractionVelocity);
     const double fal = thelen2003::activeForceLength(lceN, s.kShapeActive);
-    const double fv = thelen2003::forceVelocityMultiplier(1.0, fal, dlceN, s.af, s.flen,
-                                                          s.fvLinearExtrapThreshold, 1e-6, 100);
+    const double fv = thelen2003::forceVelocityMultiplierClosedForm(1.0, fal, dlceN, s.af, s.flen,
+                                                                    s.fvLinearExtrapThreshold);
     return s.maxIsometricForce * fal * fv * std::cos(phi);
 }
 

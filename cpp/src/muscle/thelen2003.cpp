@@ -1,5 +1,6 @@
 #include "neuromech/muscle/thelen2003.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -116,6 +117,31 @@ double forceVelocityMultiplier(double a, double fal, double v, double af, double
     if (!(std::abs(err) < tolerance))
         throw std::runtime_error("the force-velocity multiplier did not converge");
     return std::max(0.0, F / (a * fal));
+}
+
+// Thelen (2003) eqs. 6-7 inverted piece by piece (see the header); the extrapolations are the
+// lines of normFiberVelocity through (F0, v(F0)) with slope v'(F0), F0 = 0 or thr a f_L Flen.
+double forceVelocityMultiplierClosedForm(double a, double fal, double v, double af, double flen,
+                                         double thr) {
+    const double afl = a * fal;
+    const double scale = 0.25 + 0.75 * a;
+    double F = 0.0;
+    if (v <= -scale) {
+        // Below F = 0 (v(0) = -s): slope s / afl + s / (afl Af), from eq. 7's shortening b.
+        F = (v + scale) / (scale / afl + scale / (afl * af));
+    } else if (v <= 0.0) {
+        F = afl * (scale + v) / (scale - v / af);  // shortening: v (afl + F/Af) = s (F - afl)
+    } else {
+        const double k = (2.0 + 2.0 / af) / (flen - 1.0);  // lengthening b = k (afl Flen - F)
+        const double F0 = thr * afl * flen;
+        const double b0 = k * (afl * flen - F0);
+        const double v0 = scale * (F0 - afl) / b0;
+        if (v < v0)
+            F = afl * (scale + k * flen * v) / (scale + k * v);
+        else
+            F = F0 + (v - v0) / (scale / b0 + scale * (F0 - afl) / (b0 * b0) * k);
+    }
+    return std::max(0.0, F / afl);
 }
 
 }  // namespace thelen2003

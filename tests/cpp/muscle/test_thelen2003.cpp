@@ -115,6 +115,52 @@ TEST(Thelen2003Curves, ForceVelocityRelation) {
     }
 }
 
+TEST(Thelen2003Curves, ForceVelocityClosedFormInvertsTheRelation) {
+    // The closed-form f_V against the relation itself (round trip v -> f_V -> v), against
+    // Newton's method (OpenSim's calcfvInv) to 1e-12 (then one step more), and against it at
+    // OpenSim's tolerance 1e-6, on every piece: extrapolated shortening, shortening, lengthening,
+    // extrapolated lengthening.
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> A(0.01, 1.0), FAL(0.05, 1.0), V(-1.5, 1.5);
+    int pieces[4] = {0, 0, 0, 0};
+    for (double af : {0.25, 0.3}) {
+        for (double flen : {1.4, 1.8}) {
+            for (double thr : {0.95, 0.99}) {
+                for (int k = 0; k < 300; ++k) {
+                    const double a = A(rng), fal = FAL(rng), v = V(rng), afl = a * fal;
+                    const double f =
+                        th::forceVelocityMultiplierClosedForm(a, fal, v, af, flen, thr);
+                    const double s = 0.25 + 0.75 * a;
+                    if (v <= -s) {  // faster than Thelen's maximum shortening velocity
+                        EXPECT_EQ(f, 0.0);
+                        ++pieces[0];
+                        continue;
+                    }
+                    const double F = afl * f;
+                    ++pieces[F <= afl ? 1 : (F < thr * afl * flen ? 2 : 3)];
+                    EXPECT_NEAR(th::normFiberVelocity(a, fal, F, af, flen, thr), v, 1e-12)
+                        << "a " << a << " fal " << fal << " v " << v;
+                    const double newton =
+                        th::forceVelocityMultiplier(a, fal, v, af, flen, thr, 1e-12, 100);
+                    EXPECT_NEAR(f, newton, 1e-12 * std::max(1.0, f));
+                    // OpenSim's tolerance: 1e-6 in velocity, then one more Newton step.
+                    const double loose =
+                        th::forceVelocityMultiplier(a, fal, v, af, flen, thr, 1e-6, 100);
+                    EXPECT_NEAR(f, loose, 1e-6 * std::max(1.0, f));
+                }
+            }
+        }
+    }
+    for (int p : pieces) EXPECT_GT(p, 50);
+    // The ends of the pieces: isometric, zero force, the start of the lengthening extrapolation.
+    const double a = 0.6, fal = 0.8, af = 0.25, flen = 1.4, thr = 0.95, afl = a * fal;
+    EXPECT_EQ(th::forceVelocityMultiplierClosedForm(a, fal, 0.0, af, flen, thr), 1.0);
+    EXPECT_EQ(th::forceVelocityMultiplierClosedForm(a, fal, -(0.25 + 0.75 * a), af, flen, thr),
+              0.0);
+    const double F0 = thr * afl * flen, v0 = th::normFiberVelocity(a, fal, F0, af, flen, thr);
+    EXPECT_NEAR(th::forceVelocityMultiplierClosedForm(a, fal, v0, af, flen, thr), F0 / afl, 1e-13);
+}
+
 TEST(Thelen2003Muscle, PennationKeepsThicknessConstant) {
     Thelen2003Muscle m(thelenSpec());
     const double h = 0.1 * std::sin(0.2);

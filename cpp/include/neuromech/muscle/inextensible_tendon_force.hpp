@@ -5,8 +5,9 @@
 /// class, the active fiber force at full activation with a rigid tendon of slack length:
 /// l_M = sqrt(h^2 + (l_MT - l_T^slack)^2) (fixed-width pennation, h = l_opt sin(alpha_opt)),
 /// v_M = v_MT cos(alpha), and
-///   Thelen2003Muscle: F_max f_L(l_M) f_V(v_M) cos(alpha), f_V by Newton on Thelen's
-///     force-velocity relation (calcfvInv, tolerance 1e-6, 100 iterations); 0 at or below the
+///   Thelen2003Muscle: F_max f_L(l_M) f_V(v_M) cos(alpha), f_V the root of Thelen's
+///     force-velocity relation in closed form (thelen2003::forceVelocityMultiplierClosedForm;
+///     OpenSim's calcfvInv approaches it by Newton's method, tolerance 1e-6); 0 at or below the
 ///     minimum fiber length;
 ///   Millard2012EquilibriumMuscle: F_max f_L f_V cos(alpha(l_M / l_opt)) with the muscle's
 ///     own curves (OpenSim passes the normalized length to the pennation model there;

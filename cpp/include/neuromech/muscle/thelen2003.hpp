@@ -60,6 +60,19 @@ double normFiberVelocityDerivative(double activation, double activeForceLength, 
 double forceVelocityMultiplier(double activation, double activeForceLength,
                                double normFiberVelocity, double af, double flen,
                                double extrapThreshold, double tolerance, int maxIterations);
+/// The same f_V in closed form: the exact root of normFiberVelocity(a, f_L, F) = v, which
+/// forceVelocityMultiplier (OpenSim's calcfvInv) approaches by Newton's method. Each piece of
+/// Thelen's relation is a linear fractional (eq. 6 with eq. 7's b linear in F) or linear
+/// (OpenSim's extrapolation) function of F, so it inverts exactly; v(F) is continuous and
+/// increasing, so v picks the piece: v <= -(0.25 + 0.75 a) (F <= 0, extrapolated),
+///   F = a f_L (s + v) / (s - v / Af) for v <= 0 (shortening, s = 0.25 + 0.75 a),
+///   F = a f_L (s + k Flen v) / (s + k v), k = (2 + 2/Af) / (Flen - 1) (lengthening),
+/// and the extrapolation past F = thr a f_L Flen. Returns max(0, F / (a f_L)) as
+/// forceVelocityMultiplier does; never throws. Domain as normFiberVelocity. Thelen (2003) eqs. 6-7.
+// Thelen (2003) eqs. 6-7 inverted; the linear extrapolation is OpenSim's.
+double forceVelocityMultiplierClosedForm(double activation, double activeForceLength,
+                                         double normFiberVelocity, double af, double flen,
+                                         double extrapThreshold);
 
 }  // namespace thelen2003
 
