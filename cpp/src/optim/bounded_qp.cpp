@@ -38,7 +38,8 @@ bool certifiesInfeasibility(const Eigen::Ref<const Eigen::VectorXd>& b, const Ei
 }
 }  // namespace
 
-BoundedQP::BoundedQP(int m, int n) : m_(m), n_(n), S_(m, m), ldlt_(m), state_(n, 0) {
+BoundedQP::BoundedQP(int m, int n)
+    : m_(m), n_(n), S_(m, m), K_(m, m), ldlt_(m), state_(n, 0), assembled_(n, 0) {
     if (m < 0 || n <= 0) fail("BoundedQP: need m >= 0 and n > 0, got m = ", m, ", n = ", n);
     lambda_.setZero(m);
     mu_.setZero(n);
@@ -87,17 +88,33 @@ BoundedQP::Ascent BoundedQP::ascend(const Eigen::Ref<const Eigen::MatrixXd>& A,
         if (eps > 0) rhs_ -= eps * lambda_;
         if (rhs_.cwiseAbs().maxCoeff() <= tol) return Ascent::Converged;
         // Semismooth Newton step on the dual: (A_F W_F^-1 A_F^T + eps I) d = gradient.
-        // S = B B^T with B the free columns scaled by W^-1/2 (one blocked product, no heap).
-        int nf = 0;
-        for (int i = 0; i < n_; ++i)
-            if (state_[i] == 0) B_.col(nf++) = std::sqrt(winv_[i]) * A.col(i);
-        if (nf > 0)
-            S_.noalias() = B_.leftCols(nf) * B_.leftCols(nf).transpose();
-        else
+        // S = sum over the free set of a_i a_i^T / w_i, lower triangle only (what LDLT reads):
+        // built once per call as B B^T (B the free columns scaled by W^-1/2, one blocked
+        // symmetric product, no heap), then kept current by a rank-1 update for each variable
+        // that entered (+) or left (-) the free set since, while those are fewer than half the
+        // free set (the active set settles within a few iterations of a warm start).
+        int nf = 0, changed = 0;
+        for (int i = 0; i < n_; ++i) {
+            nf += state_[i] == 0;
+            changed += (state_[i] == 0) != (assembled_[i] == 0);
+        }
+        if (iterations == 0 || 2 * changed > nf) {
+            nf = 0;
+            for (int i = 0; i < n_; ++i)
+                if (state_[i] == 0) B_.col(nf++) = std::sqrt(winv_[i]) * A.col(i);
             S_.setZero();
+            if (nf > 0) S_.selfadjointView<Eigen::Lower>().rankUpdate(B_.leftCols(nf));
+        } else {
+            for (int i = 0; i < n_; ++i)
+                if ((state_[i] == 0) != (assembled_[i] == 0))
+                    S_.selfadjointView<Eigen::Lower>().rankUpdate(
+                        A.col(i), state_[i] == 0 ? winv_[i] : -winv_[i]);
+        }
+        assembled_ = state_;
         const double ridge = 1e-12 * (1.0 + S_.diagonal().cwiseAbs().maxCoeff());
-        for (int k = 0; k < m_; ++k) S_(k, k) += ridge + eps;
-        ldlt_.compute(S_);
+        K_ = S_;
+        for (int k = 0; k < m_; ++k) K_(k, k) += ridge + eps;
+        ldlt_.compute(K_);
         d_ = ldlt_.solve(rhs_);
         gd_.noalias() = A.transpose() * d_;
         // An infeasible problem has an unbounded dual: the Newton direction (or the multipliers
