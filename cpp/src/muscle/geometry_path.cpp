@@ -6,6 +6,7 @@
 #include <pugixml.hpp>
 
 #include "neuromech/core/error.hpp"
+#include "neuromech/multibody/body_wrench_jacobian.hpp"
 #include "neuromech/multibody/dynamics.hpp"
 #include "neuromech/multibody/frame_math.hpp"
 #include "neuromech/multibody/kinematics.hpp"
@@ -49,6 +50,9 @@ void PathSet::build(const Model& model, const std::vector<PathSpec>& paths,
                     const std::vector<std::pair<std::string, std::string>>& unsupported) {
     if (names_.size() != paths.size())
         fail("PathSet: ", paths.size(), " paths but ", names_.size(), " names");
+    wrench_.assign(static_cast<size_t>(model.numBodies()), Vector6d::Zero());
+    wrenchUsed_.assign(static_cast<size_t>(model.numBodies()), 0);
+    loaded_.reserve(static_cast<size_t>(model.numBodies()));
     auto coordinate = [&](const std::string& c, const std::string& at) {
         for (int i = 0; i < model.nq(); ++i)
             if (model.coordinateNames()[i] == c) return i;
@@ -234,13 +238,19 @@ void PathSet::momentArms(const Model& model, Data& data, Eigen::Ref<Eigen::Matri
         // (Delp & Loan 1995; OpenSim GeometryPath::produceForces and MomentArmSolver). Tangent
         // points are fixed on their surface's body; a moving path point adds the work of its
         // motion in its body.
-        // neuromech's own J^T (rigid_body_tree), no Simbody state needed; allocation-free.
-        BodyForces& F = data.bodyForces;
-        F.setZero();
-        auto row = R.row(k);
+        // neuromech's own J^T (rigid_body_tree), no Simbody state needed; allocation-free: the
+        // forces are summed per body (ground Plücker coordinates), then each loaded body's
+        // wrench is carried down its own chain of joints only (body_wrench_jacobian.hpp).
+        Eigen::VectorXd& row = data.generalizedForces;  // scratch [nu], copied into R's row
         row.setZero();
         auto addForce = [&](const WrappedPathPoint& w, const Eigen::Vector3d& f) {
-            addPointForce(model, data, F, w.body, w.local, f);
+            if (!wrenchUsed_[w.body]) {
+                wrenchUsed_[w.body] = 1;
+                wrench_[w.body].setZero();
+                loaded_.push_back(w.body);  // reserved for every body: no allocation
+            }
+            wrench_[w.body] +=
+                calcPluckerForce(calcStationPosition(model, data, w.body, w.local), f);
             if (w.pathPoint < 0) return;
             const Point& pt = path.points[w.pathPoint];
             if (pt.kind != 2) return;
@@ -251,6 +261,7 @@ void PathSet::momentArms(const Model& model, Data& data, Eigen::Ref<Eigen::Matri
                     row[pt.axisCoordinate[a]] +=
                         fb[a] * pt.axisFunction[a].derivative(data.q[pt.axisCoordinate[a]], 1);
         };
+        loaded_.clear();
         for (size_t i = 0; i + 1 < current_.size(); ++i) {
             const WrappedPathPoint &a = current_[i], &b = current_[i + 1];
             if (a.body == b.body) continue;
@@ -260,8 +271,11 @@ void PathSet::momentArms(const Model& model, Data& data, Eigen::Ref<Eigen::Matri
             addForce(a, d / n);
             addForce(b, -d / n);
         }
-        multiplyBySystemJacobianTranspose(model, data, F, data.generalizedForces);
-        row += data.generalizedForces.transpose();
+        for (int b : loaded_) {
+            addBodyWrenchGeneralizedForces(model, data, b, wrench_[b], row);
+            wrenchUsed_[b] = 0;
+        }
+        R.row(k) = row.transpose();
     }
 }
 

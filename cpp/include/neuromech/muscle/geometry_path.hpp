@@ -77,6 +77,11 @@ private:
     // Scratch: the current path (active points, then tangent points) and the active flags.
     mutable std::vector<WrappedPathPoint> current_;
     mutable std::vector<char> activeFlags_;
+    // Scratch of the moment arms: one path's unit-tension wrench per body [numBodies] (ground
+    // Plücker), whether it is in use, and the bodies in use.
+    mutable std::vector<Vector6d> wrench_;
+    mutable std::vector<char> wrenchUsed_;
+    mutable std::vector<int> loaded_;
 
     void build(const Model& model, const std::vector<PathSpec>& paths,
                const std::vector<WrapObjectSpec>& wrapObjects,
