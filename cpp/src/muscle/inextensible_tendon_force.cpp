@@ -4,6 +4,7 @@
 #include <cmath>
 #include <variant>
 
+#include "muscle_numerics.hpp"
 #include "neuromech/core/error.hpp"
 #include "neuromech/muscle/degroote2016.hpp"
 #include "neuromech/muscle/millard2012.hpp"
@@ -43,14 +44,19 @@ double force(const Thelen2003Muscle& m, double lMT, double vMT) {
     const FixedWidthPennation& pm = m.pennation();
     const double lce = pm.fiberLength(lMT, s.tendonSlackLength);
     if (!(lce > pm.minFiberLength)) return 0.0;
-    const double phi = pm.pennationAngle(lce);
-    const double dlce = vMT * std::cos(phi);
+    // cos(alpha) of pm.pennationAngle(lce) without the angle: sqrt(1 - (h / l_M)^2) while
+    // asin(h / l_M) is below alpha_max.
+    const double sinPhi = pm.height / lce;
+    const double cosPhi = !(pm.optimalPennation > numerics::kEps) ? 1.0
+                          : sinPhi < pm.maxSinPennation           ? std::sqrt(1.0 - sinPhi * sinPhi)
+                                                                  : std::cos(pm.maxPennation);
+    const double dlce = vMT * cosPhi;
     const double lceN = std::max(lce, pm.minFiberLength) / s.optimalFiberLength;
     const double dlceN = dlce / (s.optimalFiberLength * s.maxContractionVelocity);
     const double fal = thelen2003::activeForceLength(lceN, s.kShapeActive);
     const double fv = thelen2003::forceVelocityMultiplierClosedForm(1.0, fal, dlceN, s.af, s.flen,
                                                                     s.fvLinearExtrapThreshold);
-    return s.maxIsometricForce * fal * fv * std::cos(phi);
+    return s.maxIsometricForce * fal * fv * cosPhi;
 }
 
 double force(const Millard2012Muscle& m, double lMT, double vMT) {

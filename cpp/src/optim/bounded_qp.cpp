@@ -39,7 +39,7 @@ bool certifiesInfeasibility(const Eigen::Ref<const Eigen::VectorXd>& b, const Ei
 }  // namespace
 
 BoundedQP::BoundedQP(int m, int n)
-    : m_(m), n_(n), S_(m, m), K_(m, m), ldlt_(m), state_(n, 0), assembled_(n, 0) {
+    : m_(m), n_(n), S_(m, m), K_(m, m), llt_(m), ldlt_(m), state_(n, 0), assembled_(n, 0) {
     if (m < 0 || n <= 0) fail("BoundedQP: need m >= 0 and n > 0, got m = ", m, ", n = ", n);
     lambda_.setZero(m);
     mu_.setZero(n);
@@ -114,8 +114,14 @@ BoundedQP::Ascent BoundedQP::ascend(const Eigen::Ref<const Eigen::MatrixXd>& A,
         const double ridge = 1e-12 * (1.0 + S_.diagonal().cwiseAbs().maxCoeff());
         K_ = S_;
         for (int k = 0; k < m_; ++k) K_(k, k) += ridge + eps;
-        ldlt_.compute(K_);
-        d_ = ldlt_.solve(rhs_);
+        // Cholesky (K is positive definite by the ridge); the pivoted LDLT if rounding defeats it.
+        llt_.compute(K_);
+        if (llt_.info() == Eigen::Success) {
+            d_ = llt_.solve(rhs_);
+        } else {
+            ldlt_.compute(K_);
+            d_ = ldlt_.solve(rhs_);
+        }
         gd_.noalias() = A.transpose() * d_;
         // An infeasible problem has an unbounded dual: the Newton direction (or the multipliers
         // themselves) soon becomes a Farkas certificate. O(n + m) per iteration given g_, gd_.

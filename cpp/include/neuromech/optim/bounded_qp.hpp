@@ -71,7 +71,8 @@ class BoundedQP {
     Eigen::MatrixXd S_;  // A_F W_F^-1 A_F^T (lower triangle), kept across iterations
     Eigen::MatrixXd K_;  // S_ + (ridge + eps) I, factored
     Eigen::MatrixXd B_;  // A_F W_F^-1/2, gathered free columns [m x n]
-    Eigen::LDLT<Eigen::MatrixXd> ldlt_;
+    Eigen::LLT<Eigen::MatrixXd> llt_;
+    Eigen::LDLT<Eigen::MatrixXd> ldlt_;  // fallback when llt_ fails
     Eigen::VectorXd lambda_, mu_, rhs_, d_, winv_, g_, gd_, gt_, colMax_,
         y_;                                     // g_ = A^T lambda_, gd_ = A^T d_
     std::vector<int> state_;                    // -1 at lower bound, +1 at upper, 0 free
