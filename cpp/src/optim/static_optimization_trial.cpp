@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "neuromech/core/error.hpp"
+#include "neuromech/multibody/body_wrench_jacobian.hpp"
 #include "neuromech/multibody/dynamics.hpp"
 #include "neuromech/multibody/kinematics.hpp"
 
@@ -125,26 +126,23 @@ SOFrameReport StaticOptimizationTrial::solveForTau(Data& data, Eigen::Ref<Eigen:
             col[a.coordinate] = a.optimalForce;
             continue;
         }
-        BodyForces& F = data.bodyForces;
-        F.setZero();
+        // J^T of the actuator's spatial force (ground Plücker) along its bodies' chains only.
+        Eigen::VectorXd& g = data.generalizedForces;
+        g.setZero();
         const Eigen::Isometry3d X = calcBodyTransform(model_, data, a.body);
         const Eigen::Vector3d dir =
-            a.forceIsGlobal ? a.direction : Eigen::Vector3d(X.linear() * a.direction);
+            a.optimalForce *
+            (a.forceIsGlobal ? a.direction : Eigen::Vector3d(X.linear() * a.direction));
         if (a.kind == SOActuatorSpec::Kind::Point) {
-            const Eigen::Vector3d p =
-                a.pointIsGlobal
-                    ? Eigen::Vector3d(X.linear().transpose() * (a.point - X.translation()))
-                    : a.point;
-            addPointForce(model_, data, F, a.body, p, a.optimalForce * dir);
+            const Eigen::Vector3d p = a.pointIsGlobal ? a.point : Eigen::Vector3d(X * a.point);
+            addBodyWrenchGeneralizedForces(model_, data, a.body, calcPluckerForce(p, dir), g);
         } else {
-            addPointForce(model_, data, F, a.body, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
-                          a.optimalForce * dir);
-            if (a.bodyB > 0)
-                addPointForce(model_, data, F, a.bodyB, Eigen::Vector3d::Zero(),
-                              Eigen::Vector3d::Zero(), -a.optimalForce * dir);
+            Vector6d w = Vector6d::Zero();
+            w.head<3>() = dir;  // a pure torque: the same moment about every point
+            addBodyWrenchGeneralizedForces(model_, data, a.body, w, g);
+            if (a.bodyB > 0) addBodyWrenchGeneralizedForces(model_, data, a.bodyB, -w, g);
         }
-        multiplyBySystemJacobianTranspose(model_, data, F, data.generalizedForces);
-        col = data.generalizedForces;
+        col = g;
     }
     SOFrameReport rep;
     const BoundedQPResult res = qp_.solve(A_, tau_, w_, lo_, hi_, x);
