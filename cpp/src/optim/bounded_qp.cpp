@@ -60,12 +60,15 @@ double BoundedQP::primalFromG(const Eigen::VectorXd& g, const Eigen::Ref<const E
                               const Eigen::Ref<const Eigen::VectorXd>& hi,
                               Eigen::Ref<Eigen::VectorXd> x) {
     // x_i = clip((A^T lambda)_i / w_i, lo_i, hi_i); returns min_x 1/2 x'Wx - g.x over the box.
+    // Branch-free (the states flip unpredictably): min/max and comparisons as 0/1.
     double phi = 0.0;
     for (int i = 0; i < n_; ++i) {
         const double u = g[i] * winv_[i];
-        x[i] = std::clamp(u, lo[i], hi[i]);
-        state_[i] = u <= lo[i] ? -1 : (u >= hi[i] ? 1 : 0);
-        phi += 0.5 * w[i] * x[i] * x[i] - g[i] * x[i];
+        const double xi = std::min(std::max(u, lo[i]), hi[i]);
+        const int atLo = u <= lo[i], atHi = u >= hi[i];
+        x[i] = xi;
+        state_[i] = atHi * (1 - atLo) - atLo;
+        phi += 0.5 * w[i] * xi * xi - g[i] * xi;
     }
     return phi;
 }

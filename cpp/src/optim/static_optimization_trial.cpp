@@ -55,7 +55,6 @@ StaticOptimizationTrial::StaticOptimizationTrial(const Model& model, const PathS
     fopt_ = fmax_;
     tau_.setZero(nu_);
     w_.setOnes(n);
-    r_.setZero(nu_);
     mu_.setZero(n);
     external_.setZero(model.numBodies(), 6);
 }
@@ -148,9 +147,7 @@ SOFrameReport StaticOptimizationTrial::solveForTau(Data& data, Eigen::Ref<Eigen:
     const BoundedQPResult res = qp_.solve(A_, tau_, w_, lo_, hi_, x);
     rep.status = res.status;
     rep.iterations = res.iterations;
-    r_.noalias() = A_ * x;  // (product first: "A x - b" in one expression makes a temporary)
-    r_ -= tau_;
-    rep.torqueResidual = r_.cwiseAbs().maxCoeff();
+    rep.torqueResidual = res.equalityResidual;  // max |A x - tau| at this x, as the QP left it
     // KKT of min 1/2 |x|^2: mu = A^T lambda - x is 0 on the free set, <= 0 at a lower bound,
     // >= 0 at an upper bound.
     mu_.noalias() = A_.transpose() * qp_.lambda();

@@ -102,7 +102,7 @@ class StaticOptimizationTrial {
     BoundedQP qp_;
     Eigen::MatrixXd R_, A_;
     BodyForces external_;
-    Eigen::VectorXd lengths_, speeds_, lm_, vm_, fopt_, tau_, w_, r_, mu_;
+    Eigen::VectorXd lengths_, speeds_, lm_, vm_, fopt_, tau_, w_, mu_;
 };
 
 }  // namespace neuromech
