@@ -91,7 +91,7 @@ BoundedQP::Ascent BoundedQP::ascend(const Eigen::Ref<const Eigen::MatrixXd>& A,
         if (eps > 0) rhs_ -= eps * lambda_;
         if (rhs_.cwiseAbs().maxCoeff() <= tol) return Ascent::Converged;
         // Semismooth Newton step on the dual: (A_F W_F^-1 A_F^T + eps I) d = gradient.
-        // S = sum over the free set of a_i a_i^T / w_i, lower triangle only (what LDLT reads):
+        // S = sum over the free set of a_i a_i^T / w_i, lower triangle only (what LLT/LDLT read):
         // built once per call as B B^T (B the free columns scaled by W^-1/2, one blocked
         // symmetric product, no heap), then kept current by a rank-1 update for each variable
         // that entered (+) or left (-) the free set since, while those are fewer than half the
