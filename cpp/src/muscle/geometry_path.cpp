@@ -249,8 +249,11 @@ void PathSet::momentArms(const Model& model, Data& data, Eigen::Ref<Eigen::Matri
                 wrench_[w.body].setZero();
                 loaded_.push_back(w.body);  // reserved for every body: no allocation
             }
-            wrench_[w.body] +=
-                calcPluckerForce(calcStationPosition(model, data, w.body, w.local), f);
+            // A path point's position is gather's calcStationPosition at w.local (the same
+            // bits); a tangent point's is recomputed from w.local on its body.
+            wrench_[w.body] += calcPluckerForce(
+                w.pathPoint >= 0 ? w.position : calcStationPosition(model, data, w.body, w.local),
+                f);
             if (w.pathPoint < 0) return;
             const Point& pt = path.points[w.pathPoint];
             if (pt.kind != 2) return;
