@@ -1,7 +1,10 @@
 #include "neuromech/muscle/wrapping.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "neuromech/core/error.hpp"
 #include "neuromech/multibody/frame_math.hpp"
@@ -88,6 +91,25 @@ double wrappedPathLength(const std::vector<WrappedPathPoint>& path) {
 
 namespace {
 
+// n values of T: on the stack up to N (a path crosses a few wrap objects), on the heap beyond;
+// keeps the per-call wrapping of a path allocation-free.
+template <class T, std::size_t N>
+class SmallArray {
+  public:
+    SmallArray(std::size_t n, const T& value) : n_(n) {
+        if (n > N)
+            heap_.assign(n, value);
+        else
+            std::fill_n(local_.begin(), n, value);
+    }
+    T& operator[](std::size_t i) { return n_ > N ? heap_[i] : local_[i]; }
+
+  private:
+    std::size_t n_;
+    std::array<T, N> local_;
+    std::vector<T> heap_;
+};
+
 // OpenSim GeometryPath::applyWrapObjects on `path`; `measure(point)` is OpenSim's
 // getLocationInGround, which caches a tangent point's first measured location.
 template <class Measure>
@@ -96,15 +118,16 @@ void iterateWraps(const Model& model, const Data& data, const std::vector<WrapSu
                   std::vector<WrappedPathPoint>& path, Measure&& measure) {
     const int nw = static_cast<int>(wraps.size());
     const int np = static_cast<int>(active.size());
-    // Ground placement of each surface (X_GW) at this pose.
-    std::vector<Eigen::Isometry3d> groundFromWrap(surfaces.size());
-    std::vector<char> placed(surfaces.size(), 0);
-    auto placement = [&](int k) -> const Eigen::Isometry3d& {
-        if (!placed[k]) {
-            groundFromWrap[k] = calcBodyTransform(model, data, surfaces[k].body) * surfaces[k].bodyFromWrap;
-            placed[k] = 1;
+    // Ground placement (X_GW) at this pose of each wrap's surface.
+    SmallArray<Eigen::Isometry3d, 8> groundFromWrap(nw, Eigen::Isometry3d::Identity());
+    SmallArray<char, 8> placed(nw, 0);
+    auto placement = [&](int w) -> const Eigen::Isometry3d& {
+        if (!placed[w]) {
+            const WrapSurface& surf = surfaces[wraps[w].surface];
+            groundFromWrap[w] = calcBodyTransform(model, data, surf.body) * surf.bodyFromWrap;
+            placed[w] = 1;
         }
-        return groundFromWrap[k];
+        return groundFromWrap[w];
     };
     auto removeTangentPoints = [&](int w) {
         for (size_t j = 0; j < path.size(); ++j)
@@ -124,7 +147,7 @@ void iterateWraps(const Model& model, const Data& data, const std::vector<WrapSu
         return l;
     };
 
-    std::vector<int> order(nw), result(nw);
+    SmallArray<int, 8> order(nw, 0), result(nw, 0);
     for (int i = 0; i < nw; ++i) order[i] = i;
     const int maxIterations = nw < 2 ? 1 : 8;
     double lastLength = std::numeric_limits<double>::infinity();
@@ -151,7 +174,7 @@ void iterateWraps(const Model& model, const Data& data, const std::vector<WrapSu
             }
             if (start < 0 || end < 0) return;
             // The segment to wrap: the first that must wrap, else the least lengthening.
-            const Eigen::Isometry3d& X_GW = placement(use.surface);
+            const Eigen::Isometry3d& X_GW = placement(w);
             const Eigen::Isometry3d X_WG = X_GW.inverse();
             SegmentWrap best;
             int bestEnd = -1;
@@ -214,8 +237,8 @@ void applyPathWraps(const Model& model, const Data& data, const std::vector<Wrap
                     std::vector<WrappedPathPoint>& path) {
     // The first measured ground location of each wrap's two tangent points (OpenSim's per-state
     // cache of Point::getLocationInGround, which a moved PathWrapPoint does not refresh).
-    std::vector<Eigen::Vector3d> measured(2 * wraps.size());
-    std::vector<char> isMeasured(2 * wraps.size(), 0);
+    SmallArray<Eigen::Vector3d, 16> measured(2 * wraps.size(), Eigen::Vector3d::Zero());
+    SmallArray<char, 16> isMeasured(2 * wraps.size(), 0);
     auto measure = [&](const WrappedPathPoint& p) -> Eigen::Vector3d {
         if (p.wrap < 0) return p.position;
         const size_t k = 2 * p.wrap + (p.second ? 1 : 0);

@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "../allocation_counter.hpp"
 #include "../test_support.hpp"
 #include "neuromech/io/osim_reader.hpp"
 #include "neuromech/multibody/kinematics.hpp"
@@ -238,6 +239,44 @@ TEST(WrapPath, Arm26SpeedsAndMomentArmsAgainstFiniteDifferences) {
     EXPECT_GT(ellipsoidChecks, 30);
     EXPECT_GE(ellipsoidClose, 0.8 * ellipsoidChecks);
     EXPECT_GT(checked, 150);
+}
+
+TEST(WrapPath, Arm26LengthsAndMomentArmsDoNotAllocate) {
+    // Wrapped paths (arm26: cylinders and an ellipsoid, up to three wraps per path) at poses
+    // over the coordinate ranges: after the first call, no heap allocation per call.
+    NM_REQUIRE_MODEL(m, "arm26/arm26_v40000.osim");
+    std::vector<PathSpec> paths;
+    std::vector<std::string> names;
+    for (const RawElementSpec& f : m->spec().forces)
+        if (f.xml.find("<GeometryPath") != std::string::npos) {
+            paths.push_back(readPathXml(f.xml, f.name));
+            names.push_back(f.name);
+        }
+    const PathSet ps(*m, paths, names);
+    Data d(*m);
+    const int n = ps.size(), nu = m->nu();
+    Eigen::VectorXd l(n), q(nu);
+    Eigen::MatrixXd R(n, nu);
+    std::mt19937 rng(7);
+    auto pose = [&] {
+        for (int j = 0; j < nu; ++j)
+            q[j] = std::uniform_real_distribution<double>(m->rangeMin()[j], m->rangeMax()[j])(rng);
+        setPosition(*m, d, q);
+    };
+    pose();
+    ps.computeLengthsAndMomentArms(*m, d, l, R);  // scratch sized on first use
+    long allocations = 0;
+    int wrapped = 0;
+    for (int k = 0; k < 40; ++k) {
+        pose();
+        startAllocationCount();
+        ps.computeLengthsAndMomentArms(*m, d, l, R);
+        allocations += stopAllocationCount();
+        for (int i = 0; i < n; ++i)
+            for (const WrappedPathPoint& w : ps.currentPath(*m, d, i)) wrapped += w.wrap >= 0;
+    }
+    EXPECT_GT(wrapped, 0);
+    EXPECT_EQ(allocations, 0);
 }
 
 TEST(WrapPath, Arm26FormatsAgree) {
