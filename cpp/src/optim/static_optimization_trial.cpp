@@ -129,15 +129,15 @@ SOFrameReport StaticOptimizationTrial::solveForTau(Data& data, Eigen::Ref<Eigen:
         Eigen::VectorXd& g = data.generalizedForces;
         g.setZero();
         const Eigen::Isometry3d X = calcBodyTransform(model_, data, a.body);
-        const Eigen::Vector3d dir =
+        const Eigen::Vector3d force =
             a.optimalForce *
             (a.forceIsGlobal ? a.direction : Eigen::Vector3d(X.linear() * a.direction));
         if (a.kind == SOActuatorSpec::Kind::Point) {
             const Eigen::Vector3d p = a.pointIsGlobal ? a.point : Eigen::Vector3d(X * a.point);
-            addBodyWrenchGeneralizedForces(model_, data, a.body, calcPluckerForce(p, dir), g);
+            addBodyWrenchGeneralizedForces(model_, data, a.body, calcPluckerForce(p, force), g);
         } else {
             Vector6d w = Vector6d::Zero();
-            w.head<3>() = dir;  // a pure torque: the same moment about every point
+            w.head<3>() = force;  // a pure torque: the same moment about every point
             addBodyWrenchGeneralizedForces(model_, data, a.body, w, g);
             if (a.bodyB > 0) addBodyWrenchGeneralizedForces(model_, data, a.bodyB, -w, g);
         }
