@@ -4,6 +4,7 @@
 #include <cmath>
 #include <variant>
 
+#include "muscle_numerics.hpp"
 #include "neuromech/core/error.hpp"
 #include "neuromech/muscle/degroote2016.hpp"
 #include "neuromech/muscle/millard2012.hpp"
@@ -36,20 +37,26 @@ Compiled compile(const MuscleSpec& s) {
 
 double force(const Thelen2003Muscle& m, double lMT, double vMT) {
     // Thelen2003Muscle::calcInextensibleTendonActiveFiberForce(s, 1) and
-    // calcActiveFiberForceAlongTendon: rigid tendon, f_V by calcfvInv (tolerance 1e-6, 100
-    // iterations).
+    // calcActiveFiberForceAlongTendon: rigid tendon, f_V the root of Thelen's relation at the
+    // fiber velocity, in closed form (OpenSim's calcfvInv approaches it by Newton's method, to
+    // 1e-6 in velocity and one step more; on gait2392's SO frames the activations move < 1e-11).
     const MuscleSpec& s = m.spec();
     const FixedWidthPennation& pm = m.pennation();
     const double lce = pm.fiberLength(lMT, s.tendonSlackLength);
     if (!(lce > pm.minFiberLength)) return 0.0;
-    const double phi = pm.pennationAngle(lce);
-    const double dlce = vMT * std::cos(phi);
+    // cos(alpha) of pm.pennationAngle(lce) without the angle: sqrt(1 - (h / l_M)^2) while
+    // asin(h / l_M) is below alpha_max.
+    const double sinPhi = pm.height / lce;
+    const double cosPhi = !(pm.optimalPennation > numerics::kEps) ? 1.0
+                          : sinPhi < pm.maxSinPennation           ? std::sqrt(1.0 - sinPhi * sinPhi)
+                                                                  : std::cos(pm.maxPennation);
+    const double dlce = vMT * cosPhi;
     const double lceN = std::max(lce, pm.minFiberLength) / s.optimalFiberLength;
     const double dlceN = dlce / (s.optimalFiberLength * s.maxContractionVelocity);
     const double fal = thelen2003::activeForceLength(lceN, s.kShapeActive);
-    const double fv = thelen2003::forceVelocityMultiplier(1.0, fal, dlceN, s.af, s.flen,
-                                                          s.fvLinearExtrapThreshold, 1e-6, 100);
-    return s.maxIsometricForce * fal * fv * std::cos(phi);
+    const double fv = thelen2003::forceVelocityMultiplierClosedForm(1.0, fal, dlceN, s.af, s.flen,
+                                                                    s.fvLinearExtrapThreshold);
+    return s.maxIsometricForce * fal * fv * cosPhi;
 }
 
 double force(const Millard2012Muscle& m, double lMT, double vMT) {

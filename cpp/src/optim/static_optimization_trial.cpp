@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "neuromech/core/error.hpp"
+#include "neuromech/multibody/body_wrench_jacobian.hpp"
 #include "neuromech/multibody/dynamics.hpp"
 #include "neuromech/multibody/kinematics.hpp"
 
@@ -54,7 +55,6 @@ StaticOptimizationTrial::StaticOptimizationTrial(const Model& model, const PathS
     fopt_ = fmax_;
     tau_.setZero(nu_);
     w_.setOnes(n);
-    r_.setZero(nu_);
     mu_.setZero(n);
     external_.setZero(model.numBodies(), 6);
 }
@@ -125,34 +125,29 @@ SOFrameReport StaticOptimizationTrial::solveForTau(Data& data, Eigen::Ref<Eigen:
             col[a.coordinate] = a.optimalForce;
             continue;
         }
-        BodyForces& F = data.bodyForces;
-        F.setZero();
+        // J^T of the actuator's spatial force (ground Plücker) along its bodies' chains only.
+        Eigen::VectorXd& g = data.generalizedForces;
+        g.setZero();
         const Eigen::Isometry3d X = calcBodyTransform(model_, data, a.body);
-        const Eigen::Vector3d dir =
-            a.forceIsGlobal ? a.direction : Eigen::Vector3d(X.linear() * a.direction);
+        const Eigen::Vector3d force =
+            a.optimalForce *
+            (a.forceIsGlobal ? a.direction : Eigen::Vector3d(X.linear() * a.direction));
         if (a.kind == SOActuatorSpec::Kind::Point) {
-            const Eigen::Vector3d p =
-                a.pointIsGlobal
-                    ? Eigen::Vector3d(X.linear().transpose() * (a.point - X.translation()))
-                    : a.point;
-            addPointForce(model_, data, F, a.body, p, a.optimalForce * dir);
+            const Eigen::Vector3d p = a.pointIsGlobal ? a.point : Eigen::Vector3d(X * a.point);
+            addBodyWrenchGeneralizedForces(model_, data, a.body, calcPluckerForce(p, force), g);
         } else {
-            addPointForce(model_, data, F, a.body, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
-                          a.optimalForce * dir);
-            if (a.bodyB > 0)
-                addPointForce(model_, data, F, a.bodyB, Eigen::Vector3d::Zero(),
-                              Eigen::Vector3d::Zero(), -a.optimalForce * dir);
+            Vector6d w = Vector6d::Zero();
+            w.head<3>() = force;  // a pure torque: the same moment about every point
+            addBodyWrenchGeneralizedForces(model_, data, a.body, w, g);
+            if (a.bodyB > 0) addBodyWrenchGeneralizedForces(model_, data, a.bodyB, -w, g);
         }
-        multiplyBySystemJacobianTranspose(model_, data, F, data.generalizedForces);
-        col = data.generalizedForces;
+        col = g;
     }
     SOFrameReport rep;
     const BoundedQPResult res = qp_.solve(A_, tau_, w_, lo_, hi_, x);
     rep.status = res.status;
     rep.iterations = res.iterations;
-    r_.noalias() = A_ * x;  // (product first: "A x - b" in one expression makes a temporary)
-    r_ -= tau_;
-    rep.torqueResidual = r_.cwiseAbs().maxCoeff();
+    rep.torqueResidual = res.equalityResidual;  // max |A x - tau| at this x, as the QP left it
     // KKT of min 1/2 |x|^2: mu = A^T lambda - x is 0 on the free set, <= 0 at a lower bound,
     // >= 0 at an upper bound.
     mu_.noalias() = A_.transpose() * qp_.lambda();
