@@ -276,9 +276,10 @@ MuscleState Thelen2003Muscle::rigidState(double activation, double lMT, double v
         m.fiberVelocity = m.normFiberVelocity = m.fiberVelocityAlongTendon =
             m.pennationAngularVelocity = 0;
     } else {
-        m.forceVelocityMultiplier =
-            forceVelocityMultiplier(a, m.activeForceLengthMultiplier, vN, s.af, s.flen,
-                                    s.fvLinearExtrapThreshold, 1e-13, 100);
+        // The exact root of Thelen's relation (equals Newton to 1e-13 to 1e-12; 92 Newton
+        // solves were a third of the muscle-driven rigid-tendon derivative).
+        m.forceVelocityMultiplier = forceVelocityMultiplierClosedForm(
+            a, m.activeForceLengthMultiplier, vN, s.af, s.flen, s.fvLinearExtrapThreshold);
         m.activeFiberForce = a * m.activeForceLengthMultiplier * m.forceVelocityMultiplier * fiso;
         m.fiberForce = m.activeFiberForce + m.passiveForceMultiplier * fiso;
     }

@@ -215,6 +215,38 @@ TEST(Thelen2003Muscle, RigidTendonVariant) {
         st.normFiberVelocity, 1e-12);
 }
 
+TEST(Thelen2003Muscle, RigidTendonForceVelocityInvertsThelensRelationBothWays) {
+    // Shortening and lengthening (and past the lengthening extrapolation threshold): the rigid
+    // state's f_V is the root of Thelen's relation v(a, f_L, F) at the fiber's velocity, or 0
+    // where the fiber shortens faster than the relation's v(F = 0).
+    MuscleSpec s = thelenSpec();
+    s.ignoreTendonCompliance = true;
+    Thelen2003Muscle m(s);
+    for (double vMT : {-0.3, -0.02, 0.0, 0.02, 0.3, 2.0})
+        for (double a : {0.01, 0.2, 1.0}) {
+            const MuscleState st = m.state(a, 0.34, vMT, 0.0);
+            const double v = th::normFiberVelocity(
+                st.activation, st.activeForceLengthMultiplier,
+                st.activation * st.activeForceLengthMultiplier * st.forceVelocityMultiplier, s.af,
+                s.flen, s.fvLinearExtrapThreshold);
+            if (st.forceVelocityMultiplier > 0.0) {
+                EXPECT_NEAR(v, st.normFiberVelocity, 1e-12) << "vMT " << vMT << " a " << a;
+            } else {  // faster than v(F = 0) = -(0.25 + 0.75 a): the force is clamped at 0
+                EXPECT_LE(st.normFiberVelocity, -(0.25 + 0.75 * st.activation) + 1e-12);
+            }
+        }
+}
+
+TEST(Thelen2003Muscle, IgnoringActivationDynamicsMeansNoActivationRate) {
+    // An extension (OpenSim's Thelen2003Muscle rejects the flag): activation = excitation.
+    MuscleSpec s = thelenSpec();
+    EXPECT_GT(Thelen2003Muscle(s).activationDerivative(0.8, 0.2), 0.0);
+    s.ignoreActivationDynamics = true;
+    Thelen2003Muscle m(s);
+    EXPECT_EQ(m.activationDerivative(0.8, 0.2), 0.0);
+    EXPECT_EQ(m.activationDerivative(0.1, 0.6), 0.0);
+}
+
 TEST(Thelen2003Muscle, RejectsBadParametersByName) {
     MuscleSpec s = thelenSpec();
     s.flen = 0.9;
