@@ -71,7 +71,7 @@ def main() -> int:
         f"load average {os.getloadavg()[0]:.2f}"
     )
     tmp = Path(tempfile.mkdtemp())
-    ours_id, ours_so, ours_loop = [], [], []
+    ours_id, ours_so, ours_loop, ours_frames = [], [], [], []
     physiology = not args.no_physiology
     for _ in range(args.repeats):
         t = time.perf_counter()
@@ -95,6 +95,7 @@ def main() -> int:
         )
         ours_so.append(time.perf_counter() - t)
         ours_loop.append(rep.attrs["solve_seconds"])
+        ours_frames.append(rep["solve_seconds"].to_numpy())
     n_id, n_so = len(tau), len(act)
     try:
         os_times = {
@@ -144,6 +145,12 @@ def main() -> int:
         t = 1e3 * theirs / frames
         print(f"{name:28s}{frames:8d}{o:22.4f}{t:20.3f}{t / o:8.0f}")
     loop_us = 1e6 * np.array(ours_loop) / n_so
+    frame_us = 1e6 * np.concatenate(ours_frames)
+    print(
+        f"SO frame, timed one by one: median {np.median(frame_us):.1f} us, first frames of the "
+        f"runs (cold start) {np.median(frame_us[::n_so]):.1f} us, 90th percentile "
+        f"{np.percentile(frame_us, 90):.1f} us over {frame_us.size} frames (goal <= 50 us)"
+    )
     print(
         f"SO C++ frame loop per frame: median {np.median(loop_us):.1f} us, min {loop_us.min():.1f} us "
         f"over {args.repeats} runs (goal <= 50 us); OpenSim/neuromech at the min: "

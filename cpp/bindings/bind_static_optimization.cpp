@@ -167,7 +167,7 @@ neuromech.tools.run_static_optimization.)doc")
                     loads.is_none() ? nullptr : &loads.cast<const ExternalLoads&>();
                 Eigen::MatrixXd X(F, n), Fo(F, n);
                 Eigen::VectorXi status(F), iters(F);
-                Eigen::VectorXd resid(F), kkt(F);
+                Eigen::VectorXd resid(F), kkt(F), frameSeconds(F);
                 py::dict failed;
                 std::vector<std::tuple<int, Eigen::MatrixXd, Eigen::VectorXd>> bad;
                 double seconds = 0;
@@ -180,9 +180,13 @@ neuromech.tools.run_static_optimization.)doc")
                         q = Q.row(k).transpose();
                         u = U.row(k).transpose();
                         qdd = QDD.row(k).transpose();
+                        const auto tf = std::chrono::steady_clock::now();
                         SOFrameReport r =
                             el ? p.trial->solveFrame(*p.data, times[k], q, u, qdd, *el, x, f)
                                : p.trial->solveFrame(*p.data, q, u, qdd, nullptr, x, f);
+                        frameSeconds[k] =
+                            std::chrono::duration<double>(std::chrono::steady_clock::now() - tf)
+                                .count();
                         X.row(k) = x.transpose();
                         Fo.row(k) = f.transpose();
                         status[k] = static_cast<int>(r.status);
@@ -197,6 +201,7 @@ neuromech.tools.run_static_optimization.)doc")
                 }
                 for (auto& [k, A, tau] : bad) failed[py::int_(k)] = py::make_tuple(A, tau);
                 py::dict out;
+                out["frame_seconds"] = frameSeconds;
                 out["x"] = X;
                 out["forces"] = Fo;
                 out["status"] = status;
@@ -212,7 +217,7 @@ neuromech.tools.run_static_optimization.)doc")
             "Solves every frame (rows of q [F x nq], u, qdd [F x nu] at times [F]). Returns a "
             "dict: x and "
             "forces [F x n], status (0 optimal, 1 infeasible, 2 iteration limit), iterations, "
-            "torque_residual, kkt_error [F], failed {frame: (A, tau)} and seconds (C++ wall time "
-            "of "
-            "the frame loop, external loads included).");
+            "torque_residual, kkt_error [F], failed {frame: (A, tau)}, seconds (C++ wall time "
+            "of the frame loop, external loads included) and frame_seconds [F] (each frame's "
+            "solve).");
 }

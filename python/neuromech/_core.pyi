@@ -1542,7 +1542,7 @@ class StaticOptimizationTrial:
         """
     def solve(self, times: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], u: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], qdd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], external_loads: typing.Any = None) -> dict:
         """
-        Solves every frame (rows of q [F x nq], u, qdd [F x nu] at times [F]). Returns a dict: x and forces [F x n], status (0 optimal, 1 infeasible, 2 iteration limit), iterations, torque_residual, kkt_error [F], failed {frame: (A, tau)} and seconds (C++ wall time of the frame loop, external loads included).
+        Solves every frame (rows of q [F x nq], u, qdd [F x nu] at times [F]). Returns a dict: x and forces [F x n], status (0 optimal, 1 infeasible, 2 iteration limit), iterations, torque_residual, kkt_error [F], failed {frame: (A, tau)}, seconds (C++ wall time of the frame loop, external loads included) and frame_seconds [F] (each frame's solve).
         """
 class Task:
     """

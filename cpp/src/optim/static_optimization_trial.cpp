@@ -150,8 +150,7 @@ SOFrameReport StaticOptimizationTrial::solveForTau(Data& data, Eigen::Ref<Eigen:
     rep.torqueResidual = res.equalityResidual;  // max |A x - tau| at this x, as the QP left it
     // KKT of min 1/2 |x|^2: mu = A^T lambda - x is 0 on the free set, <= 0 at a lower bound,
     // >= 0 at an upper bound.
-    mu_.noalias() = A_.transpose() * qp_.lambda();
-    mu_ -= x;
+    mu_ = qp_.dualProduct() - x;  // A^T lambda, as the QP left it with lambda
     double kkt = 0.0;
     constexpr double tol = 1e-9;
     for (int i = 0; i < n; ++i) {

@@ -337,6 +337,7 @@ def run_static_optimization(
     acts, forces, report = [], [], []
     names = list(model.coordinate_names)
     seconds = np.nan
+    frame_seconds = None
     if solver == "qp" and optimal_force is None:
         # The whole trial in C++ (StaticOptimizationTrial), allocation-free per frame.
         nf = len(frames)
@@ -358,6 +359,7 @@ def run_static_optimization(
         )
         out = trial.solve(np.asarray(frames, float), Q, U, QDD, loads)
         seconds = out["seconds"]
+        frame_seconds = np.asarray(out["frame_seconds"])
         labels = np.array(["optimal", "infeasible", "iteration_limit"])[out["status"]]
         for k in range(nf):
             status, unmet = str(labels[k]), []
@@ -437,6 +439,8 @@ def run_static_optimization(
         index=index,
     )
     rep.attrs["solve_seconds"] = seconds
+    if frame_seconds is not None:
+        rep["solve_seconds"] = frame_seconds  # each frame's C++ solve [s]
     bad = rep.index[rep["status"] != "optimal"]
     for df in (act, frc, rep):
         df.attrs.update(

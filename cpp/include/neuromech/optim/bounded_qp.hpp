@@ -52,6 +52,9 @@ class BoundedQP {
     /// free).
     const Eigen::VectorXd& lambda() const { return lambda_; }
     const Eigen::VectorXd& boundMultipliers() const { return mu_; }
+    /// A^T lambda of the last solve [n] (x = clip(W^-1 A^T lambda)); after a solve that is not
+    /// Optimal, of the multipliers before lambda() was reset to 0.
+    const Eigen::VectorXd& dualProduct() const { return g_; }
 
   private:
     enum class Ascent { Converged, Certified, Stalled, IterationLimit };
