@@ -9,6 +9,7 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "../allocation_counter.hpp"
 #include "../test_support.hpp"
@@ -64,7 +65,8 @@ PathPointSpec point(const std::string& name, const std::string& body, const Eige
 // From (-kD, 0, 0) on ground to (kD, 0, 0) on the arm (at angle theta in ground), over `object`.
 PathSpec acrossTheJoint(const std::string& object) {
     PathSpec p;
-    p.points = {point("origin", "ground", Eigen::Vector3d(-kD, 0, 0)), point("insertion", "arm", Eigen::Vector3d(kD, 0, 0))};
+    p.points = {point("origin", "ground", Eigen::Vector3d(-kD, 0, 0)),
+                point("insertion", "arm", Eigen::Vector3d(kD, 0, 0))};
     PathWrapSpec w;
     w.wrapObject = object;
     p.wraps = {w};
@@ -76,7 +78,8 @@ PathSpec acrossTheJoint(const std::string& object) {
 double analyticLength(double theta, bool& wraps) {
     const double sep = kPi - theta, lim = 2.0 * std::acos(kR / kD);
     wraps = sep > lim;
-    return wraps ? 2.0 * std::sqrt(kD * kD - kR * kR) + kR * (sep - lim) : 2.0 * kD * std::sin(sep / 2.0);
+    return wraps ? 2.0 * std::sqrt(kD * kD - kR * kR) + kR * (sep - lim)
+                 : 2.0 * kD * std::sin(sep / 2.0);
 }
 
 struct Evaluated {
@@ -93,6 +96,18 @@ Evaluated evaluate(const Model& m, const PathSet& ps, double theta, double u) {
     Eigen::MatrixXd R(1, 1);
     ps.computeMomentArms(m, d, R);
     return {l[0], s[0], R(0, 0)};
+}
+
+// The model's force elements with a <GeometryPath>: their paths and names, in file order.
+std::pair<std::vector<PathSpec>, std::vector<std::string>> geometryPaths(const Model& m) {
+    std::vector<PathSpec> paths;
+    std::vector<std::string> names;
+    for (const RawElementSpec& f : m.spec().forces)
+        if (f.xml.find("<GeometryPath") != std::string::npos) {
+            paths.push_back(readPathXml(f.xml, f.name));
+            names.push_back(f.name);
+        }
+    return {paths, names};
 }
 
 }  // namespace
@@ -160,33 +175,30 @@ TEST(WrapPath, RangeInactiveObjectAndQuadrant) {
     bool wraps = false;
     const double wrapped = 0.2 + analyticLength(theta, wraps);
     ASSERT_TRUE(wraps);
-    EXPECT_NEAR(evaluate(*m, PathSet(*m, {threePoints(-1, -1)}, {"all"}), theta, 0).length, wrapped, 1e-14);
-    EXPECT_NEAR(evaluate(*m, PathSet(*m, {threePoints(2, 3)}, {"2-3"}), theta, 0).length, wrapped, 1e-14);
-    EXPECT_NEAR(evaluate(*m, PathSet(*m, {threePoints(1, 2)}, {"1-2"}), theta, 0).length, straight, 1e-14);
+    EXPECT_NEAR(evaluate(*m, PathSet(*m, {threePoints(-1, -1)}, {"all"}), theta, 0).length, wrapped,
+                1e-14);
+    EXPECT_NEAR(evaluate(*m, PathSet(*m, {threePoints(2, 3)}, {"2-3"}), theta, 0).length, wrapped,
+                1e-14);
+    EXPECT_NEAR(evaluate(*m, PathSet(*m, {threePoints(1, 2)}, {"1-2"}), theta, 0).length, straight,
+                1e-14);
 
     std::vector<WrapObjectSpec> objects = readWrapObjects(m->spec());
     ASSERT_EQ(objects.size(), 1u);
     objects[0].active = false;
-    EXPECT_NEAR(evaluate(*m, PathSet(*m, {threePoints(-1, -1)}, {"off"}, objects), theta, 0).length, straight,
-                1e-14);
+    EXPECT_NEAR(evaluate(*m, PathSet(*m, {threePoints(-1, -1)}, {"off"}, objects), theta, 0).length,
+                straight, 1e-14);
     // Quadrant -y: the path must go round the far (-y) side of the cylinder.
     objects[0].active = true;
     objects[0].quadrant = "-y";
-    const double farSide = 0.2 + 2.0 * std::sqrt(kD * kD - kR * kR) +
-                           kR * (kPi + theta - 2.0 * std::acos(kR / kD));
-    EXPECT_NEAR(evaluate(*m, PathSet(*m, {threePoints(-1, -1)}, {"-y"}, objects), theta, 0).length, farSide,
-                1e-14);
+    const double farSide =
+        0.2 + 2.0 * std::sqrt(kD * kD - kR * kR) + kR * (kPi + theta - 2.0 * std::acos(kR / kD));
+    EXPECT_NEAR(evaluate(*m, PathSet(*m, {threePoints(-1, -1)}, {"-y"}, objects), theta, 0).length,
+                farSide, 1e-14);
 }
 
 TEST(WrapPath, Arm26SpeedsAndMomentArmsAgainstFiniteDifferences) {
     NM_REQUIRE_MODEL(m, "arm26/arm26_v40000.osim");
-    std::vector<PathSpec> paths;
-    std::vector<std::string> names;
-    for (const RawElementSpec& f : m->spec().forces)
-        if (f.xml.find("<GeometryPath") != std::string::npos) {
-            paths.push_back(readPathXml(f.xml, f.name));
-            names.push_back(f.name);
-        }
+    const auto [paths, names] = geometryPaths(*m);
     ASSERT_EQ(paths.size(), 6u);
     const PathSet ps(*m, paths, names);
     Data d(*m);
@@ -223,8 +235,9 @@ TEST(WrapPath, Arm26SpeedsAndMomentArmsAgainstFiniteDifferences) {
             // With one wrap, the speed and the moment arms are the same linear map of u.
             EXPECT_NEAR(s[i], -(R.row(i) * u)(0), 1e-14);
             if (names[i] == "BIClong") {
-                // The hybrid ellipsoid path is not a geodesic and bends sharply in places (OpenSim's
-                // fixed-tangent-point speed can be far from the derivative there): most poses agree.
+                // The hybrid ellipsoid path is not a geodesic and bends sharply in places
+                // (OpenSim's fixed-tangent-point speed can be far from the derivative there): most
+                // poses agree.
                 ++ellipsoidChecks;
                 ellipsoidClose += std::abs(s[i] - fd) < 1e-3;
                 continue;
@@ -245,13 +258,7 @@ TEST(WrapPath, Arm26LengthsAndMomentArmsDoNotAllocate) {
     // Wrapped paths (arm26: cylinders and an ellipsoid, up to three wraps per path) at poses
     // over the coordinate ranges: after the first call, no heap allocation per call.
     NM_REQUIRE_MODEL(m, "arm26/arm26_v40000.osim");
-    std::vector<PathSpec> paths;
-    std::vector<std::string> names;
-    for (const RawElementSpec& f : m->spec().forces)
-        if (f.xml.find("<GeometryPath") != std::string::npos) {
-            paths.push_back(readPathXml(f.xml, f.name));
-            names.push_back(f.name);
-        }
+    const auto [paths, names] = geometryPaths(*m);
     const PathSet ps(*m, paths, names);
     Data d(*m);
     const int n = ps.size(), nu = m->nu();
@@ -339,12 +346,13 @@ TEST(WrapPathErrors, UnsupportedWrapObjectTypesInAFileAreNamedWhenUsed) {
     // An obstacle-set object (not supported) in the file: reading the model and paths that do not
     // use it is fine; a path over it is an error naming the type.
     const std::string xml = oneJointModel(
-        kCylinder + R"(<WrapDoubleCylinderObst name="obstacle"><radiusUcyl>0.02</radiusUcyl></WrapDoubleCylinderObst>)");
+        kCylinder +
+        R"(<WrapDoubleCylinderObst name="obstacle"><radiusUcyl>0.02</radiusUcyl></WrapDoubleCylinderObst>)");
     ModelPtr m = Model::build(readOsimString(xml, "one_joint.osim"));
     EXPECT_EQ(readWrapObjects(m->spec()).size(), 1u);
     EXPECT_NO_THROW(PathSet(*m, {acrossTheJoint("cyl")}, {"biceps"}));
-    const std::string e =
-        thrownMessage<std::invalid_argument>([&] { PathSet(*m, {acrossTheJoint("obstacle")}, {"biceps"}); });
+    const std::string e = thrownMessage<std::invalid_argument>(
+        [&] { PathSet(*m, {acrossTheJoint("obstacle")}, {"biceps"}); });
     EXPECT_CONTAINS(e, "muscle 'biceps'");
     EXPECT_CONTAINS(e, "WrapDoubleCylinderObst");
     EXPECT_CONTAINS(e, "'obstacle'");
