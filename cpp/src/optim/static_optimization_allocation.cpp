@@ -49,23 +49,19 @@ StaticOptimizationAllocation::StaticOptimizationAllocation(
         minActivation_.resize(nm_);
         for (int j = 0; j < nm_; ++j) minActivation_[j] = passive_->spec(j).minimumActivation;
         hi.head(nm_).array() -= minActivation_.array();
-        lengths_ = Eigen::VectorXd::Zero(paths_.size());
-        speeds_ = Eigen::VectorXd::Zero(paths_.size());
-        R_ = Eigen::MatrixXd::Zero(paths_.size(), model_->nu());
         aEst_ = Eigen::VectorXd::Zero(nm_);
         ePrev_ = Eigen::VectorXd::Zero(nm_);
         initialize(*model_);
     }
     lo.tail(nr_).setConstant(-1e9);
     hi.tail(nr_).setConstant(1e9);
-    rows_ = pathRows;
+    // The trial counts the passive muscles' forces at activation 0 as known, from the same
+    // lengths, speeds and moment arms as its frame.
     trial_ = std::make_unique<StaticOptimizationTrial>(
         *model_, paths_, std::move(pathRows), std::move(maxIsometricForce), std::move(physiology),
-        reserves(reserveCoordinates, reserveOptimalForce), lo, hi);
+        reserves(reserveCoordinates, reserveOptimalForce), lo, hi, passive_);
     x_ = Eigen::VectorXd::Zero(nm_ + nr_);
     force_ = Eigen::VectorXd::Zero(nm_ + nr_);
-    tauPassive_ = Eigen::VectorXd::Zero(model_->nu());
-    tauActive_ = Eigen::VectorXd::Zero(model_->nu());
 }
 
 void StaticOptimizationAllocation::initialize(const Model& /*model*/) {
@@ -130,27 +126,7 @@ double StaticOptimizationAllocation::leadExcitation(int j, double target) const 
 void StaticOptimizationAllocation::allocate(const ControllerInput& in,
                                             const Eigen::VectorXd& tauDesired,
                                             ControllerOutput& out) {
-    if (passive_) {
-        // R^T F_P at the current state (v = -R u; locked coordinates have u = 0 here).
-        Data& data = *in.data;
-        paths_.computeLengthsAndMomentArms(*model_, data, lengths_, R_);
-        if (model_->nq() == model_->nu())
-            speeds_.noalias() = -R_ * data.u;
-        else
-            paths_.computeSpeeds(*model_, data, speeds_);
-        tauPassive_.setZero();
-        for (int j = 0; j < nm_; ++j) {
-            const int row = rows_[j];
-            // At activation 0 the model clamps to its minimum activation: passive elastic and
-            // damping force plus the minimum activation's active force.
-            const MuscleState m = passive_->state(j, 0.0, lengths_[row], speeds_[row], 0.0);
-            tauPassive_ += R_.row(row).transpose() * m.tendonForce;
-        }
-        tauActive_ = tauDesired - tauPassive_;
-        report_ = trial_->solveTorque(*in.data, tauActive_, x_, force_);
-    } else {
-        report_ = trial_->solveTorque(*in.data, tauDesired, x_, force_);
-    }
+    report_ = trial_->solveTorque(*in.data, tauDesired, x_, force_);
     ++steps_;
     if (report_.status != BoundedQPResult::Status::Optimal) ++failures_;
     maxResidual_ = std::fmax(maxResidual_, report_.torqueResidual);
@@ -173,7 +149,7 @@ void StaticOptimizationAllocation::allocate(const ControllerInput& in,
         out.tau.noalias() = trial_->A().rightCols(nr_) * x_.tail(nr_);
     } else {
         out.tau.noalias() = trial_->A() * x_;
-        if (passive_) out.tau += tauPassive_;
+        if (passive_) out.tau += trial_->knownTorque();
     }
 }
 

@@ -15,12 +15,14 @@ StaticOptimizationTrial::StaticOptimizationTrial(const Model& model, const PathS
                                                  Eigen::VectorXd maxIsometricForce,
                                                  std::optional<InextensibleTendonForce> physiology,
                                                  std::vector<SOActuatorSpec> actuators,
-                                                 Eigen::VectorXd lo, Eigen::VectorXd hi)
+                                                 Eigen::VectorXd lo, Eigen::VectorXd hi,
+                                                 std::optional<MuscleSet> knownForces)
     : model_(model),
       paths_(paths),
       rows_(std::move(pathRows)),
       fmax_(std::move(maxIsometricForce)),
       physiology_(std::move(physiology)),
+      known_(std::move(knownForces)),
       actuators_(std::move(actuators)),
       lo_(std::move(lo)),
       hi_(std::move(hi)),
@@ -39,6 +41,10 @@ StaticOptimizationTrial::StaticOptimizationTrial(const Model& model, const PathS
     if (physiology_ && physiology_->size() != nm_)
         fail("static optimization: physiology has ", physiology_->size(), " muscles, expected ",
              nm_);
+    if (known_ && !physiology_)
+        fail("static optimization: known muscle forces need the muscles' physiology");
+    if (known_ && known_->size() != nm_)
+        fail("static optimization: known forces of ", known_->size(), " muscles, expected ", nm_);
     for (const SOActuatorSpec& a : actuators_) {
         if (a.kind == SOActuatorSpec::Kind::Coordinate && (a.coordinate < 0 || a.coordinate >= nu_))
             failIndex("actuator coordinate ", a.coordinate, " out of range [0, ", nu_, ")");
@@ -54,6 +60,8 @@ StaticOptimizationTrial::StaticOptimizationTrial(const Model& model, const PathS
     vm_.setZero(nm_);
     fopt_ = fmax_;
     tau_.setZero(nu_);
+    tauKnown_.setZero(nu_);
+    rhs_.setZero(nu_);
     w_.setOnes(n);
     mu_.setZero(n);
     external_.setZero(model.numBodies(), 6);
@@ -113,6 +121,13 @@ SOFrameReport StaticOptimizationTrial::solveForTau(Data& data, Eigen::Ref<Eigen:
             vm_[j] = speeds_[rows_[j]];
         }
         physiology_->calc(lm_, vm_, fopt_);
+        if (known_) {
+            // At activation 0 the model clamps to its minimum activation.
+            tauKnown_.setZero();
+            for (int j = 0; j < nm_; ++j)
+                tauKnown_ += R_.row(rows_[j]).transpose() *
+                             known_->state(j, 0.0, lm_[j], vm_[j], 0.0).tendonForce;
+        }
     } else {
         paths_.computeMomentArms(model_, data, R_);
     }
@@ -144,7 +159,8 @@ SOFrameReport StaticOptimizationTrial::solveForTau(Data& data, Eigen::Ref<Eigen:
         col = g;
     }
     SOFrameReport rep;
-    const BoundedQPResult res = qp_.solve(A_, tau_, w_, lo_, hi_, x);
+    rhs_ = tau_ - tauKnown_;
+    const BoundedQPResult res = qp_.solve(A_, rhs_, w_, lo_, hi_, x);
     rep.status = res.status;
     rep.iterations = res.iterations;
     rep.torqueResidual = res.equalityResidual;  // max |A x - tau| at this x, as the QP left it

@@ -67,7 +67,7 @@ class StaticOptimizationAllocation : public TorqueAllocation {
     const Eigen::VectorXd& activationEstimate() const { return aEst_; }
     /// The muscles' generalized force at activation 0, R^T F_0, of the last step [nu] (zero
     /// without passive muscles) [N m or N].
-    const Eigen::VectorXd& passiveTorque() const { return tauPassive_; }
+    const Eigen::VectorXd& passiveTorque() const { return trial_->knownTorque(); }
     void allocate(const ControllerInput& in, const Eigen::VectorXd& tauDesired,
                   ControllerOutput& out) override;
 
@@ -86,15 +86,13 @@ class StaticOptimizationAllocation : public TorqueAllocation {
     ModelPtr model_;
     PathSet paths_;
     std::unique_ptr<StaticOptimizationTrial> trial_;
-    std::vector<int> rows_;
     std::optional<MuscleSet> passive_;
-    Eigen::VectorXd lengths_, speeds_, tauPassive_, tauActive_, minActivation_;
+    Eigen::VectorXd minActivation_;
     double lead_ = 0.0, tPrev_ = 0.0;
     bool started_ = false;
     Eigen::VectorXd aEst_, ePrev_, aInitial_;
     void propagateActivations(double dt);
     double leadExcitation(int j, double target) const;
-    Eigen::MatrixXd R_;
     int nm_, nr_;
     Eigen::VectorXd x_, force_;
     SOFrameReport report_;

@@ -18,6 +18,7 @@
 #include "neuromech/multibody/model.hpp"
 #include "neuromech/muscle/geometry_path.hpp"
 #include "neuromech/muscle/inextensible_tendon_force.hpp"
+#include "neuromech/muscle/muscle_equilibrium.hpp"
 #include "neuromech/optim/bounded_qp.hpp"
 
 namespace neuromech {
@@ -50,12 +51,17 @@ class StaticOptimizationTrial {
   public:
     /// pathRows[j]: the PathSet index of muscle j; maxIsometricForce [muscles]; physiology:
     /// force per unit activation of the muscles in the same order (none: the maximum isometric
-    /// force); lo/hi: bounds of (a, c) [muscles + actuators]. Keeps references to model and paths.
+    /// force); lo/hi: bounds of (a, c) [muscles + actuators]; knownForces (needs physiology): the
+    /// muscles, in the same order and with rigid tendons, whose forces at activation 0 (passive
+    /// fiber force, damping, the minimum activation's force) at the frame's lengths and speeds
+    /// are known: A x = tau - R^T F_0 (Anderson & Pandy 2001). Keeps references to model and
+    /// paths.
     StaticOptimizationTrial(const Model& model, const PathSet& paths, std::vector<int> pathRows,
                             Eigen::VectorXd maxIsometricForce,
                             std::optional<InextensibleTendonForce> physiology,
                             std::vector<SOActuatorSpec> actuators, Eigen::VectorXd lo,
-                            Eigen::VectorXd hi);
+                            Eigen::VectorXd hi,
+                            std::optional<MuscleSet> knownForces = std::nullopt);
 
     int numMuscles() const { return nm_; }
     int numActuators() const { return na_; }
@@ -84,6 +90,8 @@ class StaticOptimizationTrial {
     const Eigen::VectorXd& lower() const { return lo_; }
     const Eigen::VectorXd& upper() const { return hi_; }
     const BoundedQP& qp() const { return qp_; }
+    /// The last frame's known muscle generalized force R^T F_0 [nu] (zero without knownForces).
+    const Eigen::VectorXd& knownTorque() const { return tauKnown_; }
 
   private:
     SOFrameReport frame(Data& data, const BodyForces* external,
@@ -96,13 +104,14 @@ class StaticOptimizationTrial {
     std::vector<int> rows_;
     Eigen::VectorXd fmax_;
     std::optional<InextensibleTendonForce> physiology_;
+    std::optional<MuscleSet> known_;
     std::vector<SOActuatorSpec> actuators_;
     Eigen::VectorXd lo_, hi_;
     int nu_, nm_, na_;
     BoundedQP qp_;
     Eigen::MatrixXd R_, A_;
     BodyForces external_;
-    Eigen::VectorXd lengths_, speeds_, lm_, vm_, fopt_, tau_, w_, mu_;
+    Eigen::VectorXd lengths_, speeds_, lm_, vm_, fopt_, tau_, w_, mu_, tauKnown_, rhs_;
 };
 
 }  // namespace neuromech
