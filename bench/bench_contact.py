@@ -19,7 +19,6 @@ real-time factor (simulated / wall time); results go to ``bench/results/bench_co
 
 from __future__ import annotations
 
-import json
 import os
 import platform
 import sys
@@ -33,9 +32,10 @@ ROOT = HERE.parent
 sys.path.insert(0, str(ROOT / "tests" / "python"))
 from opensim_oracle import (  # noqa: E402
     add_contact_spheres,
+    ask_bench_worker,
     bench_main_arguments,
-    call_script,
     init_state_at_rest,
+    save_bench_results,
     serve_bench_worker,
 )
 
@@ -152,22 +152,18 @@ def main() -> int:
     nm_res = run_neuromech(args.duration, args.repeats)
     os_res = None
     if not args.no_opensim:
-        try:
-            ans = call_script(
-                Path(__file__),
-                {
-                    **nm_res,
-                    "model": str(model_path()),
-                    "duration": args.duration,
-                    "repeats": args.repeats,
-                },
-                "OpenSim standing worker",
-                None,
-                prefix="nm_bench_contact_",
-                args=("--opensim-worker",),
-            )
-        except RuntimeError as e:
-            print(e, file=sys.stderr)
+        ans = ask_bench_worker(
+            Path(__file__),
+            {
+                **nm_res,
+                "model": str(model_path()),
+                "duration": args.duration,
+                "repeats": args.repeats,
+            },
+            "OpenSim standing worker",
+            "nm_bench_contact_",
+        )
+        if ans is None:
             return 1
         os_res = {
             "wall": ans["wall"].tolist(),
@@ -192,11 +188,7 @@ def main() -> int:
         )
         print(f"  ratio OpenSim/neuromech wall time: {os_med / nm_med:.1f}")
         out["opensim"] = os_res
-    res = HERE / "results"
-    res.mkdir(exist_ok=True)
-    (res / f"bench_contact-{time.strftime('%Y%m%d-%H%M%S')}.json").write_text(
-        json.dumps(out, indent=1)
-    )
+    save_bench_results(HERE, "bench_contact", out)
     return 0
 
 

@@ -30,7 +30,6 @@ to ``bench/results/bench_muscle_standing-*.json``.
 
 from __future__ import annotations
 
-import json
 import platform
 import sys
 import tempfile
@@ -44,10 +43,11 @@ ROOT = HERE.parent
 sys.path.insert(0, str(ROOT / "tests" / "python"))
 from opensim_oracle import (  # noqa: E402
     add_contact_spheres,
+    ask_bench_worker,
     bench_main_arguments,
-    call_script,
     init_state_at_rest,
     muscles_only_with_constant_excitations,
+    save_bench_results,
     serve_bench_worker,
 )
 
@@ -192,25 +192,21 @@ def main() -> int:
         nm_res = run_neuromech(osim_path, T, args.repeats)
         os_res = None
         if not args.no_opensim:
-            try:
-                ans = call_script(
-                    Path(__file__),
-                    {
-                        "model": str(osim_path),
-                        "q0": nm_res["q0"],
-                        "spheres": nm_res["spheres"],
-                        "excitations": nm_res["excitations"],
-                        "duration": T,
-                        "report_times": nm_res["open_loop"]["times"],
-                        "repeats": args.repeats,
-                    },
-                    "OpenSim muscle-driven standing worker",
-                    None,
-                    prefix="nm_bench_muscle_os_",
-                    args=("--opensim-worker",),
-                )
-            except RuntimeError as e:
-                print(e, file=sys.stderr)
+            ans = ask_bench_worker(
+                Path(__file__),
+                {
+                    "model": str(osim_path),
+                    "q0": nm_res["q0"],
+                    "spheres": nm_res["spheres"],
+                    "excitations": nm_res["excitations"],
+                    "duration": T,
+                    "report_times": nm_res["open_loop"]["times"],
+                    "repeats": args.repeats,
+                },
+                "OpenSim muscle-driven standing worker",
+                "nm_bench_muscle_os_",
+            )
+            if ans is None:
                 return 1
             os_res = {k: np.asarray(v).tolist() for k, v in ans.items()}
     print(
@@ -244,11 +240,7 @@ def main() -> int:
             )
         print(f"  ratio OpenSim/neuromech wall time (open loop): {os_med / nm_med:.1f}")
         out["opensim"] = os_res
-    res = HERE / "results"
-    res.mkdir(exist_ok=True)
-    (res / f"bench_muscle_standing-{time.strftime('%Y%m%d-%H%M%S')}.json").write_text(
-        json.dumps(out, indent=1)
-    )
+    save_bench_results(HERE, "bench_muscle_standing", out)
     return 0
 
 

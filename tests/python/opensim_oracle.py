@@ -657,6 +657,29 @@ def serve_bench_worker(args, worker) -> bool:
     return True
 
 
+def ask_bench_worker(script: Path, request: dict, label: str, prefix: str):
+    """Runs ``script``'s OpenSim worker (``serve_bench_worker``) on ``request``; returns its
+    answer, or None after printing why it failed to stderr."""
+    import sys
+
+    try:
+        return call_script(script, request, label, None, prefix=prefix, args=("--opensim-worker",))
+    except RuntimeError as e:
+        print(e, file=sys.stderr)
+        return None
+
+
+def save_bench_results(bench_dir: Path, name: str, out: dict) -> Path:
+    """Writes a benchmark's results to ``bench_dir/results/<name>-<time>.json``."""
+    import time
+
+    res = Path(bench_dir) / "results"
+    res.mkdir(exist_ok=True)
+    path = res / f"{name}-{time.strftime('%Y%m%d-%H%M%S')}.json"
+    path.write_text(json.dumps(out, indent=1))
+    return path
+
+
 def _muscle_derivative(payload: dict[str, Any]) -> dict[str, np.ndarray]:
     import opensim as osim
 
