@@ -40,6 +40,19 @@ BODIES = [
 ]
 
 
+def _lumped(parts, pct, second_moments) -> tuple[float, np.ndarray, np.ndarray]:
+    """One rigid body from segments (name, mass centre [m], length [m]): mass fraction, mass
+    centre, and second moments about its mass centre per axis (each part's own,
+    ``second_moments(name, fraction, length)``, plus the parallel-axis terms), all per unit body
+    mass."""
+    m = sum(pct(s) for s, _, _ in parts)
+    c = sum(pct(s) * cc for s, cc, _ in parts) / m
+    S = np.zeros(3)
+    for s, cc, ln in parts:
+        S += second_moments(s, pct(s), ln) + pct(s) * (cc - c) ** 2
+    return m, c, S
+
+
 def data_dir() -> Path:
     """The folder of the default model's tables (installed copy first, then the source tree)."""
     here = Path(__file__).resolve()
@@ -277,12 +290,7 @@ def _reference(
                 (s, np.array([x_axis, y - seg[s]["com_pct"] / 100 * ln, side * sjc_z]), ln)
             )
             y -= ln
-    m_t = sum(pct(s) for s, _, _ in parts)
-    c_t = sum(pct(s) * c for s, c, _ in parts) / m_t
-    s_t = np.zeros(3)
-    for s, c, ln in parts:
-        s_t += radii(s, pct(s), ln) + pct(s) * (c - c_t) ** 2
-    frac["torso"], com["torso"], S["torso"] = m_t, c_t, s_t
+    frac["torso"], com["torso"], S["torso"] = _lumped(parts, pct, radii)
     ref["torso_parts"] = [s for s, _, _ in parts]
 
     # Thigh and shank.
@@ -406,12 +414,7 @@ def _dumas_inertials(geom: dict, sex: str):
         for s in ("arm", "forearm", "hand"):
             parts.append((s, o + c(s, L(s), side), L(s)))
             o = o - np.array([0.0, L(s), 0.0])
-    m_t = sum(pct(s) for s, _, _ in parts)
-    c_t = sum(pct(s) * cc for s, cc, _ in parts) / m_t
-    s_t = np.zeros(3)
-    for s, cc, ln in parts:
-        s_t += moments(s, pct(s), ln) + pct(s) * (cc - c_t) ** 2
-    frac["torso"], com["torso"], S["torso"] = m_t, c_t, s_t
+    frac["torso"], com["torso"], S["torso"] = _lumped(parts, pct, moments)
     # Thigh and leg (right side; the left is mirrored by the caller).
     for body, s, ln in (("femur", "thigh", geom["thigh"]), ("tibia", "leg", geom["shank"])):
         frac[body] = pct(s)
