@@ -6,6 +6,7 @@ translation at 1 s) under the C++ BalanceController at 1 kHz, with the split by 
 Usage::
 
     .venv/bin/python bench/bench_balance.py [--duration T] [--repeats N] [--muscles | --muscle-driven]
+        [--integrator rosenbrock2 | dormand_prince45] [--accuracy TOL]
 
 Stages: the controller's own timers (references = task updates and surrogate evaluation;
 pid = the three PIDs, delay line and posture PD; operational_space = the support-consistent
@@ -40,7 +41,19 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--duration", type=float, default=3.0)
     ap.add_argument("--repeats", type=int, default=3)
-    ap.add_argument("--accuracy", type=float, default=1e-6, help="integrator accuracy")
+    ap.add_argument(
+        "--integrator",
+        choices=("rosenbrock2", "dormand_prince45"),
+        default="rosenbrock2",
+        help="rosenbrock2 (balance.INTEGRATION, the default) or the explicit dormand_prince45",
+    )
+    ap.add_argument(
+        "--accuracy",
+        type=float,
+        default=None,
+        help="relative and absolute integrator tolerance (default: 1e-3 for rosenbrock2, "
+        "1e-6 and 1e-8 for dormand_prince45)",
+    )
     ap.add_argument("--muscles", action="store_true", help="static optimization every step")
     ap.add_argument(
         "--muscle-driven",
@@ -53,6 +66,14 @@ def main() -> int:
     import neuromech as nm
     from neuromech import balance, experiment
 
+    if args.accuracy is None:
+        tol = (1e-3, 1e-3) if args.integrator == "rosenbrock2" else (1e-6, 1e-8)
+    else:
+        tol = (
+            args.accuracy,
+            args.accuracy if args.integrator == "rosenbrock2" else 1e-2 * args.accuracy,
+        )
+    args.accuracy = tol[0]
     setup = balance.single_leg_setup(balance.SUBJECT_1, translation=0.06, onset=1.0)
     runs = []
     for _ in range(args.repeats):
@@ -68,7 +89,9 @@ def main() -> int:
             ctrl,
             duration=args.duration,
             record_every=10,
-            accuracy=args.accuracy,
+            integrator=args.integrator,
+            accuracy=tol[0],
+            absolute_tolerance=tol[1],
             **(experiment.MUSCLE_DRIVEN if args.muscle_driven else {}),
         )
         wall = time.perf_counter() - t0
@@ -125,7 +148,7 @@ def main() -> int:
     )
     print(
         f"balance closed loop{mode}, {args.duration} s "
-        f"simulated, accuracy {args.accuracy:g}, {args.repeats} runs, status "
+        f"simulated, {args.integrator} at {tol[0]:g} / {tol[1]:g}, {args.repeats} runs, status "
         f"{[x['status'] for x in runs]}"
     )
     print(f"  wall {med['wall']:.3f} s median, real-time factor {med['rtf']:.2f}")
@@ -151,6 +174,8 @@ def main() -> int:
         "runs": runs,
         "duration": args.duration,
         "accuracy": args.accuracy,
+        "integrator": args.integrator,
+        "absolute_tolerance": tol[1],
         "machine": platform.platform(),
     }
     res = HERE / "results"

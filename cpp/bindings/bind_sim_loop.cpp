@@ -104,6 +104,21 @@ void bindSimLoop(py::module_& m) {
         .def_property(
             "max_step", [](const ClosedLoopSettings& s) { return s.integrator.maxStep; },
             [](ClosedLoopSettings& s, double v) { s.integrator.maxStep = v; })
+        .def_property(
+            "integrator",
+            [](const ClosedLoopSettings& s) { return integrationMethodName(s.method); },
+            [](ClosedLoopSettings& s, const std::string& v) {
+                if (v == "dormand_prince45")
+                    s.method = IntegrationMethod::DormandPrince45;
+                else if (v == "rosenbrock2")
+                    s.method = IntegrationMethod::Rosenbrock2;
+                else
+                    fail("ClosedLoopSettings.integrator: expected 'dormand_prince45' or "
+                         "'rosenbrock2', got '",
+                         v, "'");
+            },
+            "'dormand_prince45' (explicit, error-controlled) or 'rosenbrock2' (linearly "
+            "implicit in the contact forces: steps not limited by contact stiffness)")
         .def_readwrite("fall_body", &ClosedLoopSettings::fallBody)
         .def_readwrite("fall_height", &ClosedLoopSettings::fallHeight);
     py::class_<ClosedLoopResult>(m, "ClosedLoopResult", "Recorded columns and how the run ended.")

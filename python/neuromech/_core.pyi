@@ -1314,6 +1314,14 @@ class ClosedLoopSettings:
     def fall_height(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def integrator(self) -> str:
+        """
+        'dormand_prince45' (explicit, error-controlled) or 'rosenbrock2' (linearly implicit in the contact forces: steps not limited by contact stiffness)
+        """
+    @integrator.setter
+    def integrator(self, arg1: str) -> None:
+        ...
+    @property
     def max_step(self) -> float:
         ...
     @max_step.setter

@@ -107,6 +107,7 @@ def simulate(
     accuracy: float = 1e-6,
     absolute_tolerance: float = 1e-8,
     max_step: float = 0.01,
+    integrator: str = "dormand_prince45",
     fall_body: str = "",
     fall_height: float = 0.0,
     loads: Sequence[BodyLoad] = (),
@@ -130,6 +131,9 @@ def simulate(
         control_rate: controller calls per second [Hz].
         record_every: record every n-th control tick.
         accuracy, absolute_tolerance, max_step: integrator error control.
+        integrator: ``"dormand_prince45"`` (explicit 5(4); on stiff foot contacts its steps
+            are ~35 us) or ``"rosenbrock2"`` (ROS2, linearly implicit in the contact forces,
+            second order: steps set by accuracy, not by the contact stiffness).
         fall_body, fall_height: stop with status "fell" when this body's origin is lower
             than ``fall_height`` [m] (e.g. "pelvis", 0.6).
         loads: body loads applied throughout (e.g. ``PointTrackingSpringDamper``).
@@ -160,6 +164,7 @@ def simulate(
     s.accuracy = float(accuracy)
     s.absolute_tolerance = float(absolute_tolerance)
     s.max_step = float(max_step)
+    s.integrator = integrator
     s.fall_body = fall_body
     s.fall_height = float(fall_height)
     if muscles:

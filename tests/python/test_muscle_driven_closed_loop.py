@@ -334,8 +334,16 @@ def test_muscle_driven_balance_with_activation_dynamics() -> None:
     )
     alloc.set_initial_activations(a0)
     ctrl = balance.make_controller(setup, cfg, allocation=alloc)
+    # Tight explicit integration: the estimate is checked against the integrated activations.
     r = balance.run(
-        setup, ctrl, duration=duration, activations0=a0, **experiment.MUSCLE_DRIVEN_ACTIVATION
+        setup,
+        ctrl,
+        duration=duration,
+        activations0=a0,
+        integrator="dormand_prince45",
+        accuracy=1e-6,
+        absolute_tolerance=1e-8,
+        **experiment.MUSCLE_DRIVEN_ACTIVATION,
     )
     muscles = list(_core.PathSet(setup.model).names)
     first = r.data.iloc[0]
@@ -360,3 +368,38 @@ def test_muscle_driven_balance_with_activation_dynamics() -> None:
         alloc.set_activation_lead(-1.0)
     with pytest.raises(ValueError, match="passive"):
         balance.muscle_allocation(setup.model, activation_lead=0.01)
+
+
+def test_implicit_integration_of_the_balance_loop_equals_the_explicit_one() -> None:
+    """balance.run's default integrator (ROS2, linearly implicit in the foot contacts, 1e-3) on
+    the muscle-driven loop through a 6 cm translation follows the explicit Dormand-Prince run at
+    1e-6, whose steps the stance foot's stick friction limits, with far fewer evaluations."""
+    from neuromech import experiment
+
+    onset, duration = 0.3, 0.6
+    setup = balance.single_leg_setup(balance.SUBJECT_1, translation=0.06, onset=onset)
+    runs = {}
+    for name, kw in [
+        ("rosenbrock2", {}),
+        (
+            "dormand_prince45",
+            {"integrator": "dormand_prince45", "accuracy": 1e-6, "absolute_tolerance": 1e-8},
+        ),
+    ]:
+        alloc = balance.muscle_allocation(setup.model, passive=True)
+        ctrl = balance.make_controller(setup, experiment.EXPERIMENT_CONFIG, allocation=alloc)
+        t0 = time.perf_counter()
+        r = balance.run(setup, ctrl, duration=duration, **kw, **experiment.MUSCLE_DRIVEN)
+        runs[name] = (r, time.perf_counter() - t0)
+        assert r.status == "completed", r.message
+    (ri, si), (re, se) = runs["rosenbrock2"], runs["dormand_prince45"]
+    q = list(setup.model.coordinate_names)
+    dq = float(np.abs(ri.data[q].to_numpy() - re.data[q].to_numpy()).max())
+    com = ["com_x", "com_y", "com_z"]
+    dcom = float(np.abs(ri.data[com].to_numpy() - re.data[com].to_numpy()).max())
+    print(
+        f"ROS2 {ri.evaluations} evaluations in {si:.2f} s, Dormand-Prince {re.evaluations} in "
+        f"{se:.2f} s; max |dq| {dq:.2e}, max |dCoM| {dcom * 1e6:.1f} um"
+    )
+    assert dcom < 1e-4 and dq < 1e-3
+    assert 10 * ri.evaluations < re.evaluations

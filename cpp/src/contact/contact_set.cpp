@@ -311,6 +311,36 @@ ContactData ContactSet::makeData() const {
     return d;
 }
 
+SphereHalfSpaceGeometry ContactSet::calcGeometry(const Data& data, int force,
+                                                 const SupportSurfaceKinematics& surface) const {
+    const Pair& p = pairs_.at(force);
+    const RigidBodyTreeData& k = data.tree;
+    SphereHalfSpaceGeometry g;
+    g.center = k.p[p.sphereBody] + k.R[p.sphereBody] * p.sphereCenter;
+    g.radius = p.radius;
+    g.planePoint = k.p[p.halfSpaceBody] + k.R[p.halfSpaceBody] * p.planeOrigin;
+    g.normal = k.R[p.halfSpaceBody] * p.planeNormal;
+    g.sphereMotion.origin = k.p[p.sphereBody];
+    g.sphereMotion.velocity = stationVelocity(k, p.sphereBody, Eigen::Vector3d::Zero());
+    g.sphereMotion.angularVelocity = k.v[p.sphereBody].head<3>();
+    g.halfSpaceMotion.origin = k.p[p.halfSpaceBody];
+    if (p.halfSpaceBody != 0) {
+        g.halfSpaceMotion.velocity = stationVelocity(k, p.halfSpaceBody, Eigen::Vector3d::Zero());
+        g.halfSpaceMotion.angularVelocity = k.v[p.halfSpaceBody].head<3>();
+    }
+    if (p.onSurface) {
+        g.planePoint += surface.position;
+        g.halfSpaceMotion.velocity += surface.velocity;
+    }
+    return g;
+}
+
+PointContactForce ContactSet::calcForce(int force, const SphereHalfSpaceGeometry& g) const {
+    const Pair& p = pairs_.at(force);
+    return p.model == ContactForceModel::HuntCrossley ? calcHuntCrossleyForce(p.hc, g)
+                                                      : calcSmoothSphereHalfSpaceForce(p.smooth, g);
+}
+
 void ContactSet::computeForces(const Model& model, const Data& data, double t, ContactData& out,
                                BodyForces* forces) const {
     if (static_cast<int>(out.contacts.size()) != numForces() ||
@@ -331,27 +361,8 @@ void ContactSet::computeForces(const Model& model, const Data& data, double t, C
     const RigidBodyTreeData& k = data.tree;
     for (size_t i = 0; i < pairs_.size(); ++i) {
         const Pair& p = pairs_[i];
-        SphereHalfSpaceGeometry g;
-        g.center = k.p[p.sphereBody] + k.R[p.sphereBody] * p.sphereCenter;
-        g.radius = p.radius;
-        g.planePoint = k.p[p.halfSpaceBody] + k.R[p.halfSpaceBody] * p.planeOrigin;
-        g.normal = k.R[p.halfSpaceBody] * p.planeNormal;
-        g.sphereMotion.origin = k.p[p.sphereBody];
-        g.sphereMotion.velocity = stationVelocity(k, p.sphereBody, Eigen::Vector3d::Zero());
-        g.sphereMotion.angularVelocity = k.v[p.sphereBody].head<3>();
-        g.halfSpaceMotion.origin = k.p[p.halfSpaceBody];
-        if (p.halfSpaceBody != 0) {
-            g.halfSpaceMotion.velocity =
-                stationVelocity(k, p.halfSpaceBody, Eigen::Vector3d::Zero());
-            g.halfSpaceMotion.angularVelocity = k.v[p.halfSpaceBody].head<3>();
-        }
-        if (p.onSurface) {
-            g.planePoint += out.surface.position;
-            g.halfSpaceMotion.velocity += out.surface.velocity;
-        }
-        PointContactForce& c = out.contacts[i] = p.model == ContactForceModel::HuntCrossley
-                                                     ? calcHuntCrossleyForce(p.hc, g)
-                                                     : calcSmoothSphereHalfSpaceForce(p.smooth, g);
+        const SphereHalfSpaceGeometry g = calcGeometry(data, static_cast<int>(i), out.surface);
+        PointContactForce& c = out.contacts[i] = calcForce(static_cast<int>(i), g);
         if (!c.active) continue;
         out.potentialEnergy += c.potentialEnergy;
         out.groupForce.row(p.group) += c.force.transpose();

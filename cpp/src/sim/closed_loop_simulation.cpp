@@ -1,8 +1,11 @@
 #include "neuromech/sim/closed_loop_simulation.hpp"
 
 #include <cmath>
+#include <optional>
 
 #include "neuromech/core/error.hpp"
+#include "neuromech/multibody/dynamics.hpp"
+#include "neuromech/sim/rosenbrock2.hpp"
 
 namespace neuromech {
 
@@ -22,13 +25,24 @@ const char* simulationStatusName(SimulationStatus s) {
     return "?";
 }
 
+const char* integrationMethodName(IntegrationMethod m) {
+    switch (m) {
+        case IntegrationMethod::DormandPrince45:
+            return "dormand_prince45";
+        case IntegrationMethod::Rosenbrock2:
+            return "rosenbrock2";
+    }
+    return "?";
+}
+
 ClosedLoopSimulation::ClosedLoopSimulation(ModelPtr model,
                                            std::shared_ptr<const ContactSet> contact,
                                            std::shared_ptr<Controller> controller)
     : model_(std::move(model)),
       contact_(std::move(contact)),
       controller_(std::move(controller)),
-      data_(*model_) {
+      data_(*model_),
+      contactJacobian_(*model_) {
     for (const JointSpec& j : model_->spec().joints)
         if (j.type == JointType::Ball || j.type == JointType::Free)
             fail("closed-loop simulation: joint '", j.name, "' of model '", model_->name(),
@@ -42,6 +56,67 @@ ClosedLoopSimulation::ClosedLoopSimulation(ModelPtr model,
         contactData_ = contact_->makeData();
     }
     bodyForces_ = BodyForces::Zero(model_->numBodies(), 6);
+    const int nu = model_->nu();
+    for (auto* mat : {&implicitM_, &implicitMLocked_, &dQdq_, &dQdu_, &implicitS_})
+        mat->setZero(nu, nu);
+    implicitLU_ = Eigen::PartialPivLU<Eigen::MatrixXd>(nu);
+    implicitLLT_ = Eigen::LLT<Eigen::MatrixXd>(nu);
+    implicitRhs_.setZero(nu);
+    implicitKu_.setZero(nu);
+    dQdt_.setZero(nu);
+}
+
+const std::vector<int>& ClosedLoopSimulation::lockedCoordinates() const {
+    static const std::vector<int> none;
+    return none;
+}
+
+void ClosedLoopSimulation::prepareImplicit(double t, const Eigen::VectorXd& y, double gh,
+                                           Eigen::VectorXd& ft) {
+    const int nq = model_->nq(), nu = model_->nu();
+    setState(*model_, data_, y.head(nq), y.segment(nq, nu));
+    computeMassMatrix(*model_, data_);
+    implicitM_ = data_.M;
+    implicitGH_ = gh;
+    implicitS_ = implicitM_;
+    if (contact_) {
+        computeContactForceJacobian(*model_, data_, *contact_, t, contactJacobian_, dQdq_, dQdu_,
+                                    &dQdt_);
+        implicitS_ -= gh * dQdu_ + (gh * gh) * dQdq_;
+        // df/dt of the speeds: M^-1 dQ/dt over the free coordinates (locked ones stay at rest).
+        implicitMLocked_ = implicitM_;
+        for (int i : lockedCoordinates()) {
+            implicitMLocked_.row(i).setZero();
+            implicitMLocked_.col(i).setZero();
+            implicitMLocked_(i, i) = 1.0;
+            dQdt_[i] = 0.0;
+        }
+        implicitLLT_.compute(implicitMLocked_);
+        implicitKu_ = implicitLLT_.solve(dQdt_);
+        ft.segment(nq, nu) = implicitKu_;
+    } else {
+        dQdq_.setZero();
+        dQdu_.setZero();
+    }
+    // Locked coordinates keep zero speed: their rows and columns are the identity.
+    for (int i : lockedCoordinates()) {
+        implicitS_.row(i).setZero();
+        implicitS_.col(i).setZero();
+        implicitS_(i, i) = 1.0;
+    }
+    implicitLU_.compute(implicitS_);
+}
+
+void ClosedLoopSimulation::solveImplicit(Eigen::VectorXd& r) {
+    const int nq = model_->nq(), nu = model_->nu();
+    // (I - gh W) k = r with qdot = u: (M - gh dQ/du - gh^2 dQ/dq) k_u = M r_u + gh dQ/dq r_q,
+    // then k_q = r_q + gh k_u; the other states explicit (k = r).
+    implicitRhs_.noalias() = implicitM_ * r.segment(nq, nu);
+    implicitRhs_.noalias() += implicitGH_ * (dQdq_ * r.head(nq));
+    for (int i : lockedCoordinates()) implicitRhs_[i] = r[nq + i];
+    implicitKu_ = implicitLU_.solve(implicitRhs_);
+    r.segment(nq, nu) = implicitKu_;
+    r.head(nq) += implicitGH_ * implicitKu_;
 }
 
 void ClosedLoopSimulation::addLoad(std::shared_ptr<const BodyLoad> load) {
@@ -157,7 +232,18 @@ ClosedLoopResult ClosedLoopSimulation::runFrom(const Eigen::VectorXd& y0,
     controls.tau = Eigen::VectorXd::Zero(nu);
     controls.excitations = Eigen::VectorXd::Zero(ne);
     Eigen::VectorXd qk(nq), uk(nu);
-    DormandPrince45 integrator(n, s.integrator);
+    const bool implicit = s.method == IntegrationMethod::Rosenbrock2;
+    std::optional<DormandPrince45> explicitIntegrator;
+    std::optional<Rosenbrock2> implicitIntegrator;
+    if (implicit)
+        implicitIntegrator.emplace(n, s.integrator);
+    else
+        explicitIntegrator.emplace(n, s.integrator);
+    const LinearlyImplicitSystem implicitSystem{
+        [this](double tt, const Eigen::VectorXd& yy, double gh, Eigen::VectorXd& ft) {
+            prepareImplicit(tt, yy, gh, ft);
+        },
+        [this](Eigen::VectorXd& rr) { solveImplicit(rr); }};
     std::vector<double> reportTimes(1);
 
     auto record = [&](double t) {
@@ -263,35 +349,44 @@ ClosedLoopResult ClosedLoopSimulation::runFrom(const Eigen::VectorXd& y0,
         if (k == ticks) break;
         const double tNext = k + 1 == ticks ? s.duration : (k + 1) * dt;
         reportTimes[0] = tNext;
+        const OdeFunction derivative = [&](double tt, const Eigen::VectorXd& yy, Eigen::VectorXd& yd) {
+            computeStateDerivative(tt, yy, controls, yd);
+        };
+        auto noReport = [](double, const Eigen::VectorXd&) {};
+        const IntegratorStats& st =
+            implicit ? implicitIntegrator->stats() : explicitIntegrator->stats();
         try {
-            integrator.integrate(
-                [&](double tt, const Eigen::VectorXd& yy, Eigen::VectorXd& yd) {
-                    computeStateDerivative(tt, yy, controls, yd);
-                },
-                t, y, reportTimes, [](double, const Eigen::VectorXd&) {}, names);
+            if (implicit)
+                implicitIntegrator->integrate(derivative, implicitSystem, t, y, reportTimes,
+                                              noReport, names);
+            else
+                explicitIntegrator->integrate(derivative, t, y, reportTimes, noReport, names);
         } catch (const SimulationError& e) {
-            r.steps += integrator.stats().accepted;
-            r.rejected += integrator.stats().rejected;
-            r.evaluations += integrator.stats().evaluations;
+            r.steps += st.accepted;
+            r.rejected += st.rejected;
+            r.evaluations += st.evaluations;
             return finish(
                 e.index() >= 0 ? SimulationStatus::BlewUp : SimulationStatus::IntegrationFailed,
                 e.what(), t);
         } catch (const std::exception& e) {
             // A kernel refused the state (e.g. non-finite contact forces): the run blew up.
-            r.steps += integrator.stats().accepted;
-            r.rejected += integrator.stats().rejected;
-            r.evaluations += integrator.stats().evaluations;
+            r.steps += st.accepted;
+            r.rejected += st.rejected;
+            r.evaluations += st.evaluations;
             return finish(
                 SimulationStatus::BlewUp,
                 message("simulation blew up between t = ", t, " s and ", tNext, " s: ", e.what()),
                 t);
         }
-        const IntegratorStats& st = integrator.stats();
         r.steps += st.accepted;
         r.rejected += st.rejected;
         r.evaluations += st.evaluations;
         // Resume with the last accepted step (capped: a landing step can be short).
-        integrator.setInitialStep(std::max(st.lastStep, s.integrator.initialStep));
+        const double resume = std::max(st.lastStep, s.integrator.initialStep);
+        if (implicit)
+            implicitIntegrator->setInitialStep(resume);
+        else
+            explicitIntegrator->setInitialStep(resume);
     }
     return finish(SimulationStatus::Completed, "", s.duration);
 }

@@ -213,3 +213,51 @@ TEST(ClosedLoopSimulation, SpringDamperToAPointIsADampedOscillator) {
                                            Eigen::VectorXd::Zero(1), Eigen::RowVector3d(0, 0, 0)),
                  std::invalid_argument);
 }
+
+TEST(ClosedLoopSimulation, Rosenbrock2MatchesDormandPrinceOnStiffFrictionWithFarFewerSteps) {
+    // The block of BlockRidesTheMovingPlatform with a 0.1 mm/s friction transition velocity
+    // (stick friction mu N / v_t = 8e5 N s/m on 10 kg, as stiff as a loaded foot's: the explicit
+    // step is stability-limited to ~40 us): the linearly implicit ROS2 at a loose tolerance
+    // follows the tight Dormand-Prince run.
+    const std::string spheres = test::sphereXml("a", "body", "-0.1 -0.05 0", 0.02) +
+                                test::sphereXml("b", "body", "0.1 -0.05 0", 0.02);
+    const ModelSpec spec = readOsimString(test::planarBodyOsim(
+        10.0, 0.05, 0.0689, spheres,
+        test::huntCrossleyXml("hc", "a b floor", 2e7, 5.0, 0.8, 0.8, 0, 1e-4)));
+    const auto model = Model::build(spec);
+    ContactSpec cs = readContactSpec(spec);
+    cs.halfSpaces[0].onSupportSurface = true;
+    TrapezoidalTranslation m;
+    m.distance = 0.06;
+    m.peakSpeed = 0.4;
+    m.acceleration = 4.0;
+    m.onsetTime = 0.2;
+    auto contact = std::make_shared<const ContactSet>(*model, cs, SupportSurface(m));
+    ClosedLoopSimulation sim(model, contact, nullptr);
+    ClosedLoopSettings s;
+    s.duration = 0.8;
+    s.controlRate = 200;
+    s.integrator.accuracy = 1e-8;
+    s.integrator.absoluteTolerance = 1e-10;
+    const Eigen::VectorXd u0 = Eigen::VectorXd::Zero(3);
+    const ClosedLoopResult ref = sim.run(model->defaultQ(), u0, s);
+    s.method = IntegrationMethod::Rosenbrock2;
+    s.integrator.accuracy = 1e-3;
+    s.integrator.absoluteTolerance = 1e-3;
+    const ClosedLoopResult r = sim.run(model->defaultQ(), u0, s);
+    ASSERT_EQ(ref.status, SimulationStatus::Completed) << ref.message;
+    ASSERT_EQ(r.status, SimulationStatus::Completed) << r.message;
+    ASSERT_EQ(r.values.rows(), ref.values.rows());
+    const int tx = column(r, "tx"), ty = column(r, "ty"), vx = column(r, "tx_u");
+    double dx = 0, dv = 0;
+    for (int i = 0; i < r.values.rows(); ++i) {
+        dx = std::max({dx, std::abs(r.values(i, tx) - ref.values(i, tx)),
+                       std::abs(r.values(i, ty) - ref.values(i, ty))});
+        dv = std::max(dv, std::abs(r.values(i, vx) - ref.values(i, vx)));
+    }
+    EXPECT_LT(dx, 1e-4) << "position [m]";
+    EXPECT_LT(dv, 5e-3) << "speed [m/s]";
+    EXPECT_LT(10 * r.evaluations, ref.evaluations)
+        << "ROS2 " << r.evaluations << " evaluations, DP45 " << ref.evaluations;
+    EXPECT_STREQ(integrationMethodName(s.method), "rosenbrock2");
+}

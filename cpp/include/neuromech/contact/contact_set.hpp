@@ -125,6 +125,15 @@ class ContactSet {
     int sphereBody(int force) const { return pairs_.at(force).sphereBody; }
     /// Body index of force i's half-space (0 = ground or the support surface).
     int halfSpaceBody(int force) const { return pairs_.at(force).halfSpaceBody; }
+    /// Whether force i's half-space is carried by the support surface.
+    bool onSupportSurface(int force) const { return pairs_.at(force).onSurface; }
+
+    /// The geometry and motion of force `force`'s sphere and half-space at the state in `data`
+    /// (after setState) and the support surface's kinematics `surface` (calcKinematics(t)).
+    SphereHalfSpaceGeometry calcGeometry(const Data& data, int force,
+                                         const SupportSurfaceKinematics& surface) const;
+    /// Force `force`'s contact model evaluated on geometry `g` (force on the sphere).
+    PointContactForce calcForce(int force, const SphereHalfSpaceGeometry& g) const;
 
     /// Computes every contact at time t [s] and the state in `data` (after setState), into
     /// `out`; adds the body forces to `forces` [nb x 6] when non-null (the support surface

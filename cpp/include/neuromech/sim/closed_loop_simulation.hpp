@@ -6,11 +6,14 @@
 /// outputs and the mass center are recorded as named columns; a run ends with a status (done,
 /// fell, blew up, controller failed) and keeps what it recorded.
 #include <Eigen/Core>
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "neuromech/contact/body_load.hpp"
+#include "neuromech/contact/contact_force_jacobian.hpp"
 #include "neuromech/contact/contact_set.hpp"
 #include "neuromech/control/controller.hpp"
 #include "neuromech/sim/integrator.hpp"
@@ -28,12 +31,25 @@ enum class SimulationStatus {
 /// "completed", "fell", "blew_up", "integration_failed", "controller_failed".
 const char* simulationStatusName(SimulationStatus s);
 
+/// How a closed-loop run advances the state between control ticks.
+enum class IntegrationMethod {
+    /// Explicit Dormand-Prince 5(4) (integrator.hpp); on stiff contacts its step is
+    /// stability-limited (~35 us for a foot in stick friction).
+    DormandPrince45,
+    /// ROS2 (rosenbrock2.hpp), linearly implicit in the contact forces (their Jacobian,
+    /// contact_force_jacobian.hpp, with the mass matrix); the rest of the dynamics explicit.
+    Rosenbrock2,
+};
+/// "dormand_prince45", "rosenbrock2".
+const char* integrationMethodName(IntegrationMethod m);
+
 /// Settings of a closed-loop run.
 struct ClosedLoopSettings {
     double duration = 1.0;          ///< [s], > 0
     double controlRate = 1000.0;    ///< controller calls per second [Hz], > 0
     int recordEvery = 1;            ///< record every n-th control tick (and the last), >= 1
     IntegratorSettings integrator;  ///< error control within each control period
+    IntegrationMethod method = IntegrationMethod::DormandPrince45;  ///< the integrator
     /// Fall detection: the run stops when the origin of `fallBody` is lower than `fallHeight`
     /// [m] along -gravity. Disabled when fallBody is empty.
     std::string fallBody;
@@ -93,6 +109,10 @@ class ClosedLoopSimulation {
     virtual void computeStateDerivative(double t, const Eigen::VectorXd& y,
                                         const ControllerOutput& controls, Eigen::VectorXd& ydot);
 
+    /// Coordinates held at zero speed by the dynamics (none here; the muscle-driven model's
+    /// locked coordinates), sorted.
+    virtual const std::vector<int>& lockedCoordinates() const;
+
     /// Adds a load applied at every derivative evaluation (measured external loads, a
     /// spring-damper to a trajectory). Throws std::invalid_argument if null.
     void addLoad(std::shared_ptr<const BodyLoad> load);
@@ -101,6 +121,14 @@ class ClosedLoopSimulation {
     const ContactSet* contact() const { return contact_.get(); }
 
   protected:
+    /// The linear system of the Rosenbrock2 method at state y and gamma h = gh [s]: forms and
+    /// factors M - gh dQ/du - gh^2 dQ/dq (contact forces' Jacobian; locked rows identity), and
+    /// fills ft [stateSize()] with df/dt: zero but for M^-1 dQ/dt (the support surface's motion).
+    void prepareImplicit(double t, const Eigen::VectorXd& y, double gh, Eigen::VectorXd& ft);
+    /// Overwrites r [stateSize()] with (I - gh W)^-1 r for the W of prepareImplicit: W has the
+    /// blocks dqdot/du = I, dudot/dq = M^-1 dQ/dq, dudot/du = M^-1 dQ/du, and zero elsewhere.
+    void solveImplicit(Eigen::VectorXd& r);
+
     ModelPtr model_;
     std::shared_ptr<const ContactSet> contact_;
     std::shared_ptr<Controller> controller_;
@@ -108,6 +136,13 @@ class ClosedLoopSimulation {
     Data data_;
     ContactData contactData_;
     BodyForces bodyForces_;
+    // Rosenbrock2 workspace.
+    ContactForceJacobianData contactJacobian_;
+    Eigen::MatrixXd implicitM_, implicitMLocked_, dQdq_, dQdu_, implicitS_;
+    Eigen::PartialPivLU<Eigen::MatrixXd> implicitLU_;
+    Eigen::LLT<Eigen::MatrixXd> implicitLLT_;
+    Eigen::VectorXd implicitRhs_, implicitKu_, dQdt_;
+    double implicitGH_ = 0.0;
 };
 
 }  // namespace neuromech

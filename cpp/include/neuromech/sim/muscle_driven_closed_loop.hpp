@@ -33,6 +33,10 @@ class MuscleDrivenClosedLoop : public ClosedLoopSimulation {
     /// The model's legacy state names (<coordinate>, <coordinate>_u, <muscle>.activation, ...).
     std::vector<std::string> stateNames() const override;
     int numExcitations() const override { return muscles_->numMuscles(); }
+    /// The muscle-driven model's locked coordinates (their speeds stay zero).
+    const std::vector<int>& lockedCoordinates() const override {
+        return muscles_->lockedCoordinates();
+    }
     /// "<muscle>.excitation" per muscle.
     std::vector<std::string> excitationNames() const override;
     /// initialState(q0, u0, {}): the muscles at their default activations.

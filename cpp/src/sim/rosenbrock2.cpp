@@ -1,0 +1,161 @@
+#include "neuromech/sim/rosenbrock2.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "neuromech/core/error.hpp"
+
+namespace neuromech {
+
+namespace {
+std::string componentName(const std::vector<std::string>& names, int i) {
+    return i >= 0 && i < static_cast<int>(names.size()) ? names[i] : message("y[", i, "]");
+}
+// First non-finite component or one above the threshold, or -1.
+int firstBad(const Eigen::VectorXd& v, double threshold) {
+    for (int i = 0; i < v.size(); ++i)
+        if (!std::isfinite(v[i]) || std::abs(v[i]) > threshold) return i;
+    return -1;
+}
+}  // namespace
+
+Rosenbrock2::Rosenbrock2(int n, IntegratorSettings s) : settings_(s) {
+    if (n <= 0) fail("Rosenbrock2: state size must be positive, got ", n);
+    if (!(s.accuracy > 0)) fail("Rosenbrock2: accuracy must be > 0, got ", s.accuracy);
+    if (!(s.absoluteTolerance > 0))
+        fail("Rosenbrock2: absoluteTolerance must be > 0, got ", s.absoluteTolerance);
+    if (!(s.minStep > 0) || !(s.maxStep >= s.minStep))
+        fail("Rosenbrock2: need 0 < minStep <= maxStep, got ", s.minStep, " and ", s.maxStep);
+    if (!(s.initialStep > 0)) fail("Rosenbrock2: initialStep must be > 0, got ", s.initialStep);
+    for (auto* v : {&f0_, &ft_, &k1_, &k2_, &ytmp_, &ynew_}) v->setZero(n);
+}
+
+void Rosenbrock2::setInitialStep(double h) {
+    if (!(h > 0)) fail("Rosenbrock2: initialStep must be > 0, got ", h);
+    settings_.initialStep = h;
+}
+
+void Rosenbrock2::integrate(const OdeFunction& f, const LinearlyImplicitSystem& system, double t0,
+                            Eigen::VectorXd& y, const std::vector<double>& reportTimes,
+                            const ReportFunction& report, const std::vector<std::string>& names) {
+    const int n = static_cast<int>(k1_.size());
+    checkSize("y", y.size(), n);
+    if (!names.empty()) checkSize("names", static_cast<long>(names.size()), n);
+    if (!system.prepare || !system.solve)
+        fail("Rosenbrock2: the linearly implicit system needs both prepare and solve");
+    for (size_t i = 0; i < reportTimes.size(); ++i)
+        if (!std::isfinite(reportTimes[i]) || reportTimes[i] < t0 ||
+            (i > 0 && !(reportTimes[i] > reportTimes[i - 1])))
+            fail("Rosenbrock2: report times must be finite, >= t0 = ", t0,
+                 " and strictly increasing; entry ", i, " is ", reportTimes[i]);
+    stats_ = {};
+    const IntegratorSettings& s = settings_;
+    const double inf = std::numeric_limits<double>::infinity();
+    int bad = firstBad(y, s.blowupThreshold);
+    if (bad >= 0)
+        throw SimulationError(message("simulation cannot start at t = ", t0, " s: '",
+                                      componentName(names, bad), "' is ", y[bad]),
+                              t0, bad, componentName(names, bad));
+    double t = t0, h = std::min(s.initialStep, s.maxStep);
+    bool f0Valid = false;  // f0_ = f(t, y)
+    size_t next = 0;
+    while (next < reportTimes.size() && reportTimes[next] <= t0) report(reportTimes[next++], y);
+    while (next < reportTimes.size()) {
+        if (stats_.accepted + stats_.rejected >= s.maxSteps)
+            throw SimulationError(message("simulation stopped at t = ", t, " s after ", s.maxSteps,
+                                          " steps (maxSteps)"),
+                                  t, -1, "");
+        const double target = reportTimes[next];
+        bool landing = false;
+        double step = std::min(h, s.maxStep);
+        if (t + step >= target - 1e-14 * std::max(1.0, std::abs(target))) {
+            step = target - t;
+            landing = true;
+        }
+        // Stage 1: (I - gamma h W) k1 = f(t, y); f(t, y) is evaluated once per accepted state.
+        if (!f0Valid) {
+            f(t, y, f0_);
+            ++stats_.evaluations;
+            bad = firstBad(f0_, inf);
+            if (bad >= 0)
+                throw SimulationError(
+                    message("simulation failed at t = ", t, " s: the derivative of '",
+                            componentName(names, bad), "' is ", f0_[bad]),
+                    t, bad, componentName(names, bad));
+            f0Valid = true;
+        }
+        ft_.setZero();
+        system.prepare(t, y, gamma * step, ft_);
+        const double gh = gamma * step;
+        k1_ = f0_ + gh * ft_;
+        system.solve(k1_);
+        // Stage 2: (I - gamma h W) k2 = f(t + h, y + h k1) - 2 k1.
+        ytmp_ = y + step * k1_;
+        f(t + step, ytmp_, k2_);
+        ++stats_.evaluations;
+        const int badStage = firstBad(k2_, inf);
+        if (badStage >= 0) {
+            // A trial state outside the model's domain: retry with a quarter of the step.
+            ++stats_.rejected;
+            h = 0.25 * step;
+            if (h < s.minStep)
+                throw SimulationError(
+                    message("simulation failed at t = ", t + step, " s: the derivative of '",
+                            componentName(names, badStage), "' is ", k2_[badStage],
+                            " (steps down to minStep = ", s.minStep, " s did not avoid it)"),
+                    t + step, badStage, componentName(names, badStage));
+            continue;
+        }
+        k2_ -= 2.0 * k1_ + gh * ft_;
+        system.solve(k2_);
+        ynew_ = y + (1.5 * step) * k1_ + (0.5 * step) * k2_;
+        // Error against the embedded first-order solution y + h k1: h (k1 + k2) / 2.
+        double norm = 0.0, worstError = -1.0;
+        int worst = -1;
+        for (int i = 0; i < n; ++i) {
+            const double e = 0.5 * step * (k1_[i] + k2_[i]);
+            const double sc =
+                s.absoluteTolerance + s.accuracy * std::max(std::abs(y[i]), std::abs(ynew_[i]));
+            const double r = (e / sc) * (e / sc);
+            norm += r;
+            if (r > worstError) {
+                worstError = r;
+                worst = i;
+            }
+        }
+        norm = std::sqrt(norm / n);
+        if (!std::isfinite(norm)) norm = inf;
+        // The error estimate is O(h^2): exponent 1/2.
+        const double factor =
+            norm == 0.0 ? 5.0 : std::clamp(0.9 / std::sqrt(std::max(norm, 1e-300)), 0.2, 5.0);
+        if (norm <= 1.0) {
+            ++stats_.accepted;
+            stats_.lastStep = step;
+            t = landing ? target : t + step;
+            y = ynew_;
+            f0Valid = false;
+            bad = firstBad(y, s.blowupThreshold);
+            if (bad >= 0)
+                throw SimulationError(
+                    message("simulation blew up at t = ", t, " s: '", componentName(names, bad),
+                            "' is ", y[bad], " (threshold ", s.blowupThreshold, ")"),
+                    t, bad, componentName(names, bad));
+            while (next < reportTimes.size() &&
+                   reportTimes[next] <= t + 1e-14 * std::max(1.0, std::abs(t)))
+                report(reportTimes[next++], y);
+            h = landing ? std::max(h, step * factor) : step * factor;
+        } else {
+            ++stats_.rejected;
+            h = step * factor;
+            if (h < s.minStep)
+                throw SimulationError(
+                    message("simulation failed at t = ", t, " s: the step fell below minStep = ",
+                            s.minStep, " s (error norm ", norm, ", largest in '",
+                            componentName(names, worst), "' = ", ynew_[worst], ")"),
+                    t, worst, componentName(names, worst));
+        }
+    }
+}
+
+}  // namespace neuromech
