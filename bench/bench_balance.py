@@ -18,10 +18,11 @@ and the rest of the run (integration of the multibody dynamics with contact, rec
 evaluation, split out as evaluations x (muscle-driven derivative - rigid-body forward dynamics)
 timed per call at the initial state.
 Medians over N runs; results go to ``bench/results/bench_balance-*.json``. Measured on the shared
-2-core box (load ~3): real-time factor 1.01 torque-driven (controller 51 us/tick, of which the
-operational-space stage 48 us), 0.92 with SO of the 92 muscles every step (controller 107 us/tick,
-SO 56 us); the stiff single-foot contact costs ~29 integrator steps per ms (2.8 s of the 3.0 s
-wall). Under heavier load (~7) the same runs gave 0.30 / 0.38.
+2-core box (load ~1.5), ROS2 (the default, balance.INTEGRATION): real-time factor 11.9
+torque-driven, 8.43 with SO of the 92 muscles every step (controller 60 us/tick, SO 29 us), 2.46
+muscle-driven (controller 97 us/tick; the muscles 28 us per evaluation, 16.7k evaluations).
+``--integrator dormand_prince45`` (1e-6): 1.06 with SO, 0.16 muscle-driven; its ~29 steps per ms
+are stability-limited by the stance foot's stick friction (86k steps).
 """
 
 from __future__ import annotations
