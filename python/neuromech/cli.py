@@ -23,8 +23,11 @@ def _experiment(args: argparse.Namespace) -> int:
     def say(line: str) -> None:
         print(line, flush=True)
 
+    from . import balance
+
     res = run_balance_experiment(
         args.out,
+        subject=balance.SUBJECT_2 if args.subject == 2 else balance.SUBJECT_1,
         directions=args.directions,
         n_trials=args.trials,
         duration=args.duration,
@@ -206,6 +209,14 @@ def main(argv: list[str] | None = None) -> int:
         action="store_true",
         help="muscle-driven with the muscles' activation dynamics (excitations by computed "
         "muscle control's law, 5 ms lead)",
+    )
+    e.add_argument(
+        "--subject",
+        type=int,
+        choices=[1, 2],
+        default=1,
+        help="subject of the paper: 1 (1.72 m, 68 kg, foot 26 cm) or 2 (1.79 m, 84.5 kg, foot "
+        "25.5 cm) (default: %(default)s)",
     )
     e.add_argument("--no-figures", action="store_true", help="tables only")
     m = d.add_argument_group("model demo (with MODEL)")

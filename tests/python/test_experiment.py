@@ -232,6 +232,21 @@ def test_cli_help_and_errors(capsys, tmp_path) -> None:
     assert "--duration: must be > 0, got -1" in capsys.readouterr().err
     assert cli.main(["demo", "--trials", "1", "--out", str(tmp_path)]) == 2
     assert "n_trials = 1: need >= 2" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as e:
+        cli.main(["demo", "--subject", "3"])
+    assert e.value.code == 2
+    assert "--subject: invalid choice: 3" in capsys.readouterr().err
+
+
+def test_cli_runs_the_experiment_on_subject_2(capsys, tmp_path) -> None:
+    """``neuromech demo --subject 2`` scales the default model to the paper's subject 2."""
+    argv = ["demo", "--subject", "2", "--trials", "2", "--directions", "anterior"]
+    argv += ["--duration", "0.5", "--onset", "0.2", "--no-figures", "--out", str(tmp_path)]
+    assert cli.main(argv) in (0, 1)  # 1: a closed loop or reference trial did not complete
+    out = capsys.readouterr().out
+    assert "subject 1.79 m / 84.5 kg" in out
+    status = pd.read_csv(tmp_path / "status.csv", index_col=0)
+    assert list(status.index) == ["anterior"]
 
 
 def test_tables_I_and_II_on_the_closed_loop(run) -> None:
