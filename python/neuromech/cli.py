@@ -133,6 +133,8 @@ trials' mean +- SD. Writes to OUT (Markdown + CSV tables, PNG figures):
   table_I_joint_angles the paper's Table I on the closed loop: virtual markers -> synthetic and
                        noisy .trc (OUT/markers) -> IK -> joint-angle RMS [deg]
   table_II_positions   Table II: CoM, torso, left-calcaneus position RMS [m] of the same IK
+  priority_orders      the closed loop under the 4 task priority orders with another primary
+                       task than the CoM: status, max CoM / torque difference to the default
 The default configuration takes about 10 s on 2 cores (measured 10.5 s; the closed loops are
 integrated by ROS2, linearly implicit in the foot contacts, neuromech.balance.INTEGRATION).
 Exit status: 0 if every closed loop completed, 1 if one failed (partial results are written),

@@ -12,6 +12,9 @@
    muscle-driven (``muscle_driven=True``): the activations drive the 92 muscles (rigid tendons,
    activation = excitation; :data:`MUSCLE_DRIVEN`), whose forces, with the passive forces the
    optimization accounts for, move the model;
+   3b. runs it again under the 4 priority orders of the three tasks whose primary task is not
+   the CoM (``priority_orders=True``; the paper's swap made its model fall; here the tasks are
+   compatible and every order gives the same run to rounding, table ``priority_orders``);
 4. compares it with the other trials (mean +- SD, aligned at the perturbation onset): CoM
    displacement relative to the base of support (the right calcaneus origin, which rides the
    platform) with the RMS and maximum of its ground-plane Euclidean distance from the start; the
@@ -41,7 +44,7 @@ from __future__ import annotations
 import time
 import traceback
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -129,6 +132,8 @@ class ExperimentResult:
     displacements (``x``, ``y``, ``z`` [m]). ``q`` / ``q_trials``: coordinates (model units).
     ``activations[direction]``: time x model muscles of the eight measured muscles.
     ``validation[direction]``: (Table I, Table II) of :func:`marker_validation` on the closed loop.
+    ``priority_orders[direction]``: the closed loop under the other task priority orders
+    (:func:`_priority_orders`).
     ``tables``: name -> DataFrame (each also written as ``name.md`` / ``name.csv``);
     ``figures``: name -> PNG path (``figure_objects``: name -> the matplotlib Figure); ``timings``: step -> wall seconds.
     """
@@ -144,6 +149,7 @@ class ExperimentResult:
     activations: dict[str, pd.DataFrame] = field(default_factory=dict)
     activation_check: dict[str, float] = field(default_factory=dict)
     validation: dict[str, tuple[pd.DataFrame, pd.DataFrame]] = field(default_factory=dict)
+    priority_orders: dict[str, pd.DataFrame] = field(default_factory=dict)
     surrogates: dict = field(default_factory=dict)
     tables: dict[str, pd.DataFrame] = field(default_factory=dict)
     figures: dict[str, Path] = field(default_factory=dict)
@@ -243,6 +249,7 @@ def run_balance_experiment(
     progress: Callable[[str], object] | None = print,
     config: balance.BalanceConfig | None = None,
     validate: bool = True,
+    priority_orders: bool = True,
 ) -> ExperimentResult:
     """Runs the experiment (module documentation) and writes it to ``out_dir``.
 
@@ -256,8 +263,10 @@ def run_balance_experiment(
     dynamics (:data:`MUSCLE_DRIVEN_ACTIVATION`, excitations by :data:`ACTIVATION_LEAD`); ``seed``: trial seeds seed + 100 d + k. ``progress``: called
     with one line per step (``None``: silent). ``config``: the controller of the trials and the
     closed loop, default :data:`EXPERIMENT_CONFIG`; ``validate``: Tables I and II on the closed loop
-    (:func:`marker_validation`, noise seed ``seed + d``). Returns an :class:`ExperimentResult`; raises
-    ValueError for bad arguments (nothing run).
+    (:func:`marker_validation`, noise seed ``seed + d``); ``priority_orders``: the closed loop again
+    under the 4 priority orders of the three tasks with another primary task than ``config``'s
+    (table ``priority_orders``, see :func:`_priority_orders`). Returns an :class:`ExperimentResult`; raises ValueError for bad
+    arguments (nothing run).
     """
     unknown = [d for d in directions if d not in DIRECTIONS]
     if unknown or not directions:
@@ -367,37 +376,55 @@ def run_balance_experiment(
                 t0 = time.perf_counter()
                 setup = balance.single_leg_setup(subject, translation=DIRECTIONS[d], onset=onset)
                 lead = ACTIVATION_LEAD if muscle_driven and activation_dynamics else 0.0
-                alloc = (
-                    balance.muscle_allocation(
-                        setup.model, passive=muscle_driven, activation_lead=lead
+
+                def closed_loop(run_cfg: balance.BalanceConfig, setup=setup, lead=lead, s=s):
+                    alloc = (
+                        balance.muscle_allocation(
+                            setup.model, passive=muscle_driven, activation_lead=lead
+                        )
+                        if muscles
+                        else None
                     )
-                    if muscles
-                    else None
-                )
-                ctrl = balance.make_controller(
-                    setup, cfg, surrogate=balance.surrogate_matrix(s), allocation=alloc
-                )
-                start = {}
-                if activation_dynamics:  # from the activations of the first tick's torques
-                    a0 = balance.starting_activations(setup, cfg, balance.surrogate_matrix(s))
-                    alloc.set_initial_activations(a0)
-                    start = {"activations0": a0}
-                r = balance.run(
-                    setup,
-                    ctrl,
-                    duration=duration,
-                    record_every=10,
-                    **start,
-                    **(
-                        (MUSCLE_DRIVEN_ACTIVATION if activation_dynamics else MUSCLE_DRIVEN)
-                        if muscle_driven
-                        else {}
-                    ),
-                )
+                    ctrl = balance.make_controller(
+                        setup, run_cfg, surrogate=balance.surrogate_matrix(s), allocation=alloc
+                    )
+                    start = {}
+                    if activation_dynamics:  # from the activations of the first tick's torques
+                        a0 = balance.starting_activations(
+                            setup, run_cfg, balance.surrogate_matrix(s)
+                        )
+                        alloc.set_initial_activations(a0)
+                        start = {"activations0": a0}
+                    run = balance.run(
+                        setup,
+                        ctrl,
+                        duration=duration,
+                        record_every=10,
+                        **start,
+                        **(
+                            (MUSCLE_DRIVEN_ACTIVATION if activation_dynamics else MUSCLE_DRIVEN)
+                            if muscle_driven
+                            else {}
+                        ),
+                    )
+                    return run, alloc
+
+                r, alloc = closed_loop(cfg)
                 timed(f"{d} closed loop", t0)
                 res.status[d] = r.status
                 msg = f" ({r.message})" if r.message else ""
                 say(f"{d}: closed loop {r.status} at {r.end_time:.2f} s{msg}")
+                if priority_orders:
+                    # 3b. The same loop under every other priority order of the three tasks.
+                    t0 = time.perf_counter()
+                    res.priority_orders[d] = _priority_orders(r, cfg, closed_loop)
+                    timed(f"{d} priority orders", t0)
+                    po = res.priority_orders[d]
+                    say(
+                        f"{d}: the {len(po)} priority orders with another primary task: "
+                        f"{', '.join(sorted(set(po['status'])))}; CoM vs the default order max "
+                        f"{po['max CoM difference'].max():.1e} m"
+                    )
                 qdf = r.data.set_index("time")[list(model.coordinate_names)]
                 c, tk = displacements(setup.model, qdf, onset)
                 res.com[d], res.tasks[d] = c, tk
@@ -467,6 +494,43 @@ def run_balance_experiment(
     return res
 
 
+def _priority_orders(reference, cfg: balance.BalanceConfig, closed_loop) -> pd.DataFrame:
+    """The closed loop under each priority order of the three tasks whose primary task is not
+    ``cfg.priority``'s (the CoM's by default: the seed paper's swap; 4 orders;
+    ``closed_loop(config) -> (result, allocation)``), against ``reference`` (the run under
+    ``cfg``): status, end time [s], max |CoM - reference CoM| [m] and max |tau - reference tau|
+    [N m] over the common records. The seed paper reports that moving the CoM task off the top
+    makes its model fall. Here the three 3-D tasks (9 coordinates) fit in the 13 DoF the support
+    leaves, so the prioritized solution satisfies every task whatever the order and the runs
+    equal the reference to rounding (measured 1e-15 m, 2e-13 N m, 2.5 s muscle-driven): the
+    order matters only when tasks conflict."""
+    import itertools
+
+    com = ["com_x", "com_y", "com_z"]
+    tau = [c for c in reference.data.columns if c.endswith("_tau")]
+    rows = {}
+    for order in itertools.permutations(balance.TASKS):
+        if order[0] == cfg.priority[0]:
+            continue
+        r, _ = closed_loop(replace(cfg, priority=tuple(order)))
+        n = min(len(r.data), len(reference.data))
+        rows[" > ".join(order)] = {
+            "status": r.status,
+            "end time": float(r.end_time),
+            "max CoM difference": float(
+                np.abs(r.data[com].to_numpy()[:n] - reference.data[com].to_numpy()[:n]).max()
+            ),
+            "max torque difference": float(
+                np.abs(r.data[tau].to_numpy()[:n] - reference.data[tau].to_numpy()[:n]).max()
+            ),
+        }
+    t = pd.DataFrame(rows).T
+    t.index.name = "priority"
+    for c in ("end time", "max CoM difference", "max torque difference"):
+        t[c] = t[c].astype(float)
+    return t
+
+
 def marker_validation(
     model,
     q: pd.DataFrame,
@@ -520,6 +584,17 @@ def _write_outputs(res: ExperimentResult, model, out: Path, figures: bool, say) 
     )
     st.index.name = "direction"
     res.tables["status"] = st
+    # The closed loop under the other task priority orders.
+    if res.priority_orders:
+        cols = {}
+        for d, t in res.priority_orders.items():
+            cols[f"{d} status"] = t["status"]
+            cols[f"{d} end time [s]"] = t["end time"]
+            cols[f"{d} max CoM difference [m]"] = t["max CoM difference"]
+            cols[f"{d} max torque difference [N m]"] = t["max torque difference"]
+        po = pd.DataFrame(cols)
+        po.index.name = "priority"
+        res.tables["priority_orders"] = po
     # CoM displacement relative to the base of support: RMS and max of the distance.
     rows = {}
     for d in dirs:
