@@ -178,6 +178,42 @@ def test_opensim_equality_paths(variant: str, request: pytest.FixtureRequest) ->
     assert e_l < LENGTH_TOL and e_s < LENGTH_TOL and e_r < MOMENT_ARM_TOL
 
 
+def test_path_lengths_are_continuous(subject) -> None:
+    """Every muscle-tendon length is a continuous function of each coordinate over its range (the
+    other coordinates at the default pose and at two seeded random poses): over 241 steps per
+    coordinate, each length change equals -(moment arm) x step by the trapezoid rule to 0.5 mm. A
+    path that leaves a wrap surface or jumps around it shows as a step of a millimetre or more (the
+    hip cylinder iliacus and psoas had: 24 cm at 48 deg hip abduction); a kink where a path turns
+    sharply at a via point stays well inside (largest: vas_med as the patella passes its femoral
+    point in knee hyperextension, 0.13 mm)."""
+    _, model = subject
+    paths = _core.PathSet(model)
+    lo, hi = np.asarray(model.range_min), np.asarray(model.range_max)
+    names = list(model.coordinate_names)
+    joints = [i for i, c in enumerate(names) if not c.startswith("pelvis")]
+    rng = np.random.default_rng(11)
+    starts = [np.array(model.default_q)]
+    for _ in range(2):
+        q = np.array(model.default_q)
+        q[joints] = rng.uniform(lo[joints], hi[joints])
+        starts.append(q)
+    worst = 0.0
+    for q0 in starts:
+        for j in joints:
+            grid = np.linspace(lo[j], hi[j], 242)
+            L, R = [], []
+            for v in grid:
+                q = q0.copy()
+                q[j] = v
+                L.append(paths.lengths(model, q))
+                R.append(paths.moment_arms(model, q)[:, j])
+            L, R = np.array(L), np.array(R)
+            predicted = -0.5 * (R[1:] + R[:-1]) * np.diff(grid)[:, None]
+            worst = max(worst, float(np.abs(np.diff(L, axis=0) - predicted).max()))
+    print(f"default model path lengths: max |dL + r dq| per step {worst:.1e} m")
+    assert worst < 5e-4
+
+
 def test_fourbar_knee_keeps_the_cruciate_lengths(fourbar_subject) -> None:
     """Four-bar knee: over the knee's range the distance between each cruciate ligament's femoral
     and tibial attachment, from the loaded model's body transforms (the exported translation
@@ -673,10 +709,10 @@ MIN_SEGMENTS_WITHIN_10 = {
     "deleva1996": (1, ("torso",)),
     "dumas2007_female": (3, ("pelvis", "torso", "shank")),
 }
-MIN_ARMS_WITHIN_30 = 84
-MIN_ARMS_SAME_SIGN = 88
+MIN_ARMS_WITHIN_30 = 88
+MIN_ARMS_SAME_SIGN = 90
 MIN_ISOMETRIC_WITHIN_30 = 14
-MIN_FOURBAR_ARMS_WITHIN_30 = 78
+MIN_FOURBAR_ARMS_WITHIN_30 = 82
 MIN_FOURBAR_ISOMETRIC_WITHIN_30 = 13
 
 

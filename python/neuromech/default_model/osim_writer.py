@@ -293,35 +293,14 @@ def _joints(p: DefaultModelParameters) -> str:
     return "".join(out)
 
 
-#: Muscles wrapping over the hip cylinder (pelvis), by muscle base name.
-HIP_WRAP = ("iliacus", "psoas")
-
-
-def _hip_wraps(p: DefaultModelParameters) -> str:
-    """Cylinders about the hip flexion axes (pelvis frame, centred at the hip joint centres) that
-    keep iliacus and psoas anterior to the femoral head; quadrant +x: wrapping on the anterior side."""
-    out = []
-    for side in ("r", "l"):
-        c = _mirror_point(p.ref["hip_r"], side) * p.scale["pelvis"]
-        r = p.ref["hip_wrap_radius"] * p.scale["pelvis"][0]
-        length = p.ref["hip_wrap_length"] * p.scale["pelvis"][2]
-        out.append(
-            f'<WrapCylinder name="hip_wrap_{side}"><active>true</active>'
-            f"<xyz_body_rotation>0 0 0</xyz_body_rotation><translation>{_v(c)}</translation>"
-            f"<quadrant>+x</quadrant><radius>{_f(r)}</radius><length>{_f(length)}</length></WrapCylinder>"
-        )
-    return f"<WrapObjectSet><objects>{''.join(out)}</objects></WrapObjectSet>"
-
-
 def _bodies(p: DefaultModelParameters) -> str:
     out = []
     for b in BODIES:
         com = p.body_com[b] * p.scale[b]
         inertia = p.inertia(b)
-        wraps = _hip_wraps(p) if b == "pelvis" else ""
         out.append(
             f'<Body name="{b}"><mass>{_f(p.body_mass[b])}</mass><mass_center>{_v(com)}</mass_center>'
-            f"<inertia>{_v(inertia)} 0 0 0</inertia>{wraps}</Body>"
+            f"<inertia>{_v(inertia)} 0 0 0</inertia></Body>"
         )
     return "".join(out)
 
@@ -431,17 +410,11 @@ def _muscles(p: DefaultModelParameters) -> str:
         name = f"{m}_{side}"
         props = {**table[name], **THELEN}
         body = "".join(f"<{k}>{_f(v)}</{k}>" for k, v in props.items())
-        wrap = (
-            f'<PathWrap name="{name}-hip_wrap"><wrap_object>hip_wrap_{side}</wrap_object>'
-            "<method>hybrid</method><range>-1 -1</range></PathWrap>"
-            if m in HIP_WRAP
-            else ""
-        )
         out.append(
             f'<Thelen2003Muscle name="{name}"><appliesForce>true</appliesForce>'
             f'<GeometryPath name="path"><PathPointSet><objects>'
             f"{_path_points(p, name, paths[m], side)}</objects></PathPointSet>"
-            f"<PathWrapSet><objects>{wrap}</objects></PathWrapSet></GeometryPath>"
+            "<PathWrapSet><objects></objects></PathWrapSet></GeometryPath>"
             f"<optimal_force>1</optimal_force>{body}</Thelen2003Muscle>"
         )
     return "".join(out)

@@ -239,8 +239,6 @@ def _reference(
         "ankle_axis": ankle_axis,
         "subtalar_axis": subtalar_axis,
         "mtp_axis": mtp_axis,
-        "hip_wrap_radius": dim["hip_wrap_radius"],
-        "hip_wrap_length": dim["hip_wrap_length"],
         "contact_heel_radius": dim["contact_heel_radius"] * foot_len,
         "contact_front_radius": dim["contact_front_radius"] * foot_len,
     }
