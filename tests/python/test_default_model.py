@@ -424,6 +424,27 @@ def test_overrides_and_bad_input() -> None:
         dm.make_parameters(1.72, 68.0, segment_table="winter2009")
 
 
+def test_tendon_slack_rules() -> None:
+    """tendon_slack="mid_range": the muscles whose slack_rule is "published" (the obliques) keep the
+    table's slack length x stature / 1.8 m; the others get the mid-range value of their own path,
+    at which the fiber is at its optimal length at mid-range of the muscle-tendon length."""
+    height = 1.72
+    mid = dm.make_parameters(height, 68.0)
+    table = dm.make_parameters(height, 68.0, tendon_slack="delp1990")
+    rows = {r["muscle"]: r for r in dm.parameters.read_table("muscles_delp1990.csv")}
+    assert {m for m, r in rows.items() if r["slack_rule"] == "published"} == {"intobl", "extobl"}
+    a, b = dm.muscle_table(mid), dm.muscle_table(table)
+    for m, r in rows.items():
+        for side in "rl":
+            n = f"{m}_{side}"
+            lts = float(r["tendon_slack_length_cm"]) / 100.0 * height / 1.80
+            assert b[n]["tendon_slack_length"] == pytest.approx(lts, rel=1e-12)
+            if r["slack_rule"] == "published":
+                assert a[n]["tendon_slack_length"] == pytest.approx(lts, rel=1e-12), n
+            else:
+                assert a[n]["tendon_slack_length"] != pytest.approx(lts, rel=1e-6), n
+
+
 def test_dumas_segment_table() -> None:
     """segment_table="dumas2007": the masses are Dumas et al. 2007's male fractions (Table 2,
     normalised from their sum 100.2% to 100%), the thigh's mass centre and radii of gyration are
@@ -711,9 +732,9 @@ MIN_SEGMENTS_WITHIN_10 = {
 }
 MIN_ARMS_WITHIN_30 = 90
 MIN_ARMS_SAME_SIGN = 92
-MIN_ISOMETRIC_WITHIN_30 = 14
+MIN_ISOMETRIC_WITHIN_30 = 16
 MIN_FOURBAR_ARMS_WITHIN_30 = 84
-MIN_FOURBAR_ISOMETRIC_WITHIN_30 = 13
+MIN_FOURBAR_ISOMETRIC_WITHIN_30 = 15
 
 
 def test_cli_export_and_model_demo_use_the_default_model(tmp_path: Path) -> None:

@@ -41,6 +41,7 @@ from .parameters import (
     DefaultModelParameters,
     data_dir,
     default_parameters,
+    read_table,
 )
 from .variations import (
     VARIATIONS,
@@ -82,8 +83,9 @@ def make_parameters(
             own paths so that the fiber is at its optimal length (pennation as at optimum) at the
             middle of the muscle-tendon length range over the ranges of the joints it crosses
             (the rationale of Manal & Buchanan 2004, J Appl Biomech 20:195: tendon slack lengths
-            belong to a path geometry, and Delp's belong to Delp's). ``"delp1990"``: Delp et al.
-            1990's published values scaled with stature.
+            belong to a path geometry, and Delp's belong to Delp's); the obliques keep their
+            published values (``slack_rule`` in ``muscles_delp1990.csv``). ``"delp1990"``: Delp
+            et al. 1990's (trunk: Anderson & Pandy 1999's) published values scaled with stature.
         segment_table: the segment inertia parameters (masses, mass centres, radii of gyration):
             ``"dumas2007"`` (Dumas, Cheze & Verriest 2007, males), ``"dumas2007_female"`` (their
             females) or ``"deleva1996"`` (de Leva 1996, males); see ``SEGMENT_TABLES``.
@@ -147,7 +149,8 @@ def calibrate_tendon_slack(p: DefaultModelParameters) -> DefaultModelParameters:
     its muscle-tendon length range (see ``make_parameters``); the range is sampled over every
     coordinate the muscle crosses (non-zero moment arm in the neutral pose), one at a time over its
     range with the others at zero (pelvis coordinates excluded). Tendons are at least 10% of the
-    optimal fiber length."""
+    optimal fiber length. Muscles whose ``slack_rule`` in ``muscles_delp1990.csv`` is
+    ``"published"`` (the obliques) keep the table's slack length."""
     from .. import _core
 
     model = build_model(p)
@@ -169,7 +172,12 @@ def calibrate_tendon_slack(p: DefaultModelParameters) -> DefaultModelParameters:
         lengths[j] = np.array(L)  # (grid, muscles)
     q = p.copy()
     table = muscle_table(p)
+    published = {
+        r["muscle"] for r in read_table("muscles_delp1990.csv") if r["slack_rule"] == "published"
+    }
     for i, n in enumerate(names):
+        if n[:-2] in published:
+            continue
         crossed = [j for j in lengths if abs(R0[i, j]) > 1e-6]
         samples = np.concatenate([lengths[j][:, i] for j in crossed])
         mid = 0.5 * (samples.min() + samples.max())
