@@ -178,6 +178,42 @@ def test_opensim_equality_paths(variant: str, request: pytest.FixtureRequest) ->
     assert e_l < LENGTH_TOL and e_s < LENGTH_TOL and e_r < MOMENT_ARM_TOL
 
 
+def test_path_lengths_are_continuous(subject) -> None:
+    """Every muscle-tendon length is a continuous function of each coordinate over its range (the
+    other coordinates at the default pose and at two seeded random poses): over 241 steps per
+    coordinate, each length change equals -(moment arm) x step by the trapezoid rule to 0.5 mm. A
+    path that leaves a wrap surface or jumps around it shows as a step of a millimetre or more (the
+    hip cylinder iliacus and psoas had: 24 cm at 48 deg hip abduction); a kink where a path turns
+    sharply at a via point stays well inside (largest: vas_med as the patella passes its femoral
+    point in knee hyperextension, 0.13 mm)."""
+    _, model = subject
+    paths = _core.PathSet(model)
+    lo, hi = np.asarray(model.range_min), np.asarray(model.range_max)
+    names = list(model.coordinate_names)
+    joints = [i for i, c in enumerate(names) if not c.startswith("pelvis")]
+    rng = np.random.default_rng(11)
+    starts = [np.array(model.default_q)]
+    for _ in range(2):
+        q = np.array(model.default_q)
+        q[joints] = rng.uniform(lo[joints], hi[joints])
+        starts.append(q)
+    worst = 0.0
+    for q0 in starts:
+        for j in joints:
+            grid = np.linspace(lo[j], hi[j], 242)
+            L, R = [], []
+            for v in grid:
+                q = q0.copy()
+                q[j] = v
+                L.append(paths.lengths(model, q))
+                R.append(paths.moment_arms(model, q)[:, j])
+            L, R = np.array(L), np.array(R)
+            predicted = -0.5 * (R[1:] + R[:-1]) * np.diff(grid)[:, None]
+            worst = max(worst, float(np.abs(np.diff(L, axis=0) - predicted).max()))
+    print(f"default model path lengths: max |dL + r dq| per step {worst:.1e} m")
+    assert worst < 5e-4
+
+
 def test_fourbar_knee_keeps_the_cruciate_lengths(fourbar_subject) -> None:
     """Four-bar knee: over the knee's range the distance between each cruciate ligament's femoral
     and tibial attachment, from the loaded model's body transforms (the exported translation
@@ -386,6 +422,27 @@ def test_overrides_and_bad_input() -> None:
         dm.make_parameters(1.72, 68.0, tendon_slack="guess")
     with pytest.raises(ValueError, match="segment_table"):
         dm.make_parameters(1.72, 68.0, segment_table="winter2009")
+
+
+def test_tendon_slack_rules() -> None:
+    """tendon_slack="mid_range": the muscles whose slack_rule is "published" (the obliques) keep the
+    table's slack length x stature / 1.8 m; the others get the mid-range value of their own path,
+    at which the fiber is at its optimal length at mid-range of the muscle-tendon length."""
+    height = 1.72
+    mid = dm.make_parameters(height, 68.0)
+    table = dm.make_parameters(height, 68.0, tendon_slack="delp1990")
+    rows = {r["muscle"]: r for r in dm.parameters.read_table("muscles_delp1990.csv")}
+    assert {m for m, r in rows.items() if r["slack_rule"] == "published"} == {"intobl", "extobl"}
+    a, b = dm.muscle_table(mid), dm.muscle_table(table)
+    for m, r in rows.items():
+        for side in "rl":
+            n = f"{m}_{side}"
+            lts = float(r["tendon_slack_length_cm"]) / 100.0 * height / 1.80
+            assert b[n]["tendon_slack_length"] == pytest.approx(lts, rel=1e-12)
+            if r["slack_rule"] == "published":
+                assert a[n]["tendon_slack_length"] == pytest.approx(lts, rel=1e-12), n
+            else:
+                assert a[n]["tendon_slack_length"] != pytest.approx(lts, rel=1e-6), n
 
 
 def test_dumas_segment_table() -> None:
@@ -673,11 +730,11 @@ MIN_SEGMENTS_WITHIN_10 = {
     "deleva1996": (1, ("torso",)),
     "dumas2007_female": (3, ("pelvis", "torso", "shank")),
 }
-MIN_ARMS_WITHIN_30 = 84
-MIN_ARMS_SAME_SIGN = 88
-MIN_ISOMETRIC_WITHIN_30 = 14
-MIN_FOURBAR_ARMS_WITHIN_30 = 78
-MIN_FOURBAR_ISOMETRIC_WITHIN_30 = 13
+MIN_ARMS_WITHIN_30 = 90
+MIN_ARMS_SAME_SIGN = 92
+MIN_ISOMETRIC_WITHIN_30 = 16
+MIN_FOURBAR_ARMS_WITHIN_30 = 84
+MIN_FOURBAR_ISOMETRIC_WITHIN_30 = 15
 
 
 def test_cli_export_and_model_demo_use_the_default_model(tmp_path: Path) -> None:
