@@ -256,3 +256,48 @@ def test_measured_loads_and_spring_damper_enter_the_dynamics(opensim_data: Path)
     np.testing.assert_allclose(r.final_u / T, qdd, rtol=1e-3, atol=1e-3)
     free = np.asarray(model.forward_dynamics(q0, np.zeros(model.nu), np.zeros(model.nu)))
     assert np.abs(free - qdd).max() > 1.0
+
+
+def test_rosenbrock2_follows_dormand_prince_on_gait2392_riding_the_platform(
+    opensim_data: Path,
+) -> None:
+    """gait2392 (19 DoF, ten Hunt-Crossley spheres) standing under a posture PD through a 6 cm
+    translation: ROS2, linearly implicit in the contacts, at 1e-3 follows the explicit
+    Dormand-Prince run at 1e-6 (whose steps the stick friction limits) with far fewer
+    evaluations; an unknown integrator name is a ValueError naming the choices."""
+    model = nm.load_model(opensim_data / "gait2392" / "gait2392_thelen2003muscle.osim", lock=LOCK)
+    surface = nm.SupportSurface(
+        nm.TrapezoidalTranslation(0.06, 0.4, 5.0, np.array([1.0, 0, 0]), 0.2)
+    )
+    contact = nm.contact.foot_contact_set(model, surface)
+    q0 = standing_pose(model, contact)
+    runs = {}
+    for name, tol in (("dormand_prince45", (1e-6, 1e-8)), ("rosenbrock2", (1e-3, 1e-3))):
+        runs[name] = nm.simulate(
+            model,
+            posture_controller(model, q0),
+            duration=0.8,
+            q0=q0,
+            contact=contact,
+            record_every=10,
+            integrator=name,
+            accuracy=tol[0],
+            absolute_tolerance=tol[1],
+        )
+        assert runs[name].status == "completed", runs[name].message
+    e, i = runs["dormand_prince45"], runs["rosenbrock2"]
+    q = list(model.coordinate_names)
+    dq = np.abs(e.data[q].to_numpy() - i.data[q].to_numpy()).max()
+    dcom = np.abs(
+        e.data[["com_x", "com_y", "com_z"]].to_numpy()
+        - i.data[["com_x", "com_y", "com_z"]].to_numpy()
+    ).max()
+    print(
+        f"gait2392 platform: DP45 {e.evaluations} evaluations, ROS2 {i.evaluations}; max |dq| {dq:.1e}, max |dCoM| {dcom:.1e} m"
+    )
+    assert dcom < 1e-4 and dq < 1e-3
+    assert 10 * i.evaluations < e.evaluations
+    with pytest.raises(
+        ValueError, match="expected 'dormand_prince45' or 'rosenbrock2', got 'euler'"
+    ):
+        nm.simulate(model, None, duration=0.01, q0=q0, integrator="euler")

@@ -245,6 +245,11 @@ ClosedLoopResult ClosedLoopSimulation::runFrom(const Eigen::VectorXd& y0,
         },
         [this](Eigen::VectorXd& rr) { solveImplicit(rr); }};
     std::vector<double> reportTimes(1);
+    // Made once: a std::function built per tick would allocate in the loop.
+    const OdeFunction derivative = [&](double tt, const Eigen::VectorXd& yy, Eigen::VectorXd& yd) {
+        computeStateDerivative(tt, yy, controls, yd);
+    };
+    const ReportFunction noReport = [](double, const Eigen::VectorXd&) {};
 
     auto record = [&](double t) {
         auto row = r.values.row(nrec);
@@ -349,10 +354,6 @@ ClosedLoopResult ClosedLoopSimulation::runFrom(const Eigen::VectorXd& y0,
         if (k == ticks) break;
         const double tNext = k + 1 == ticks ? s.duration : (k + 1) * dt;
         reportTimes[0] = tNext;
-        const OdeFunction derivative = [&](double tt, const Eigen::VectorXd& yy, Eigen::VectorXd& yd) {
-            computeStateDerivative(tt, yy, controls, yd);
-        };
-        auto noReport = [](double, const Eigen::VectorXd&) {};
         const IntegratorStats& st =
             implicit ? implicitIntegrator->stats() : explicitIntegrator->stats();
         try {
