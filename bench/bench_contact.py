@@ -7,7 +7,8 @@ Usage::
     .venv/bin/python bench/bench_contact.py [--duration T] [--repeats N] [--no-opensim]
 
 neuromech: ``nm.simulate`` with ``JointPDController`` at 1 kHz (zero-order hold), contact on,
-Dormand-Prince 5(4) at accuracy 1e-6. OpenSim (PyPI opensim, in a subprocess of the same
+Dormand-Prince 5(4) at accuracy 1e-6, and again with ROS2 (linearly implicit in the contacts,
+the balance loop's integrator) at 1e-3. OpenSim (PyPI opensim, in a subprocess of the same
 interpreter: it bundles its own Simbody and must not share a process with neuromech._core):
 the same model file with the same four coordinates locked (OpenSim keeps them as locked
 coordinates), its ForceSet replaced by the same ten spheres with one HuntCrossleyForce each
@@ -56,7 +57,9 @@ def model_path() -> Path:
     return data / "opensim" / "gait2392" / "gait2392_thelen2003muscle.osim"
 
 
-def run_neuromech(duration: float, repeats: int) -> dict:
+def run_neuromech(
+    duration: float, repeats: int, integrator: str = "dormand_prince45", tol=(1e-6, 1e-8)
+) -> dict:
     import neuromech as nm
 
     model = nm.load_model(model_path(), lock=LOCK)
@@ -78,7 +81,17 @@ def run_neuromech(duration: float, repeats: int) -> dict:
     times, r = [], None
     for _ in range(repeats):
         t0 = time.perf_counter()
-        r = nm.simulate(model, ctrl, duration=duration, q0=q0, contact=contact, control_rate=1000.0)
+        r = nm.simulate(
+            model,
+            ctrl,
+            duration=duration,
+            q0=q0,
+            contact=contact,
+            control_rate=1000.0,
+            integrator=integrator,
+            accuracy=tol[0],
+            absolute_tolerance=tol[1],
+        )
         times.append(time.perf_counter() - t0)
         assert r.completed, r.message
     spheres = [
@@ -150,6 +163,8 @@ def main() -> int:
     if serve_bench_worker(args, opensim_worker):
         return 0
     nm_res = run_neuromech(args.duration, args.repeats)
+    # ROS2, linearly implicit in the contacts (the balance loop's integrator), at 1e-3.
+    nm_ros = run_neuromech(args.duration, args.repeats, "rosenbrock2", (1e-3, 1e-3))
     os_res = None
     if not args.no_opensim:
         ans = ask_bench_worker(
@@ -179,7 +194,19 @@ def main() -> int:
         f"{nm_res['steps']} steps, {nm_res['evaluations']} evaluations, "
         f"final pelvis_ty {nm_res['final_pelvis_ty']:.4f} m"
     )
-    out = {"neuromech": nm_res, "duration": T, "machine": platform.platform()}
+    ros_med = float(np.median(nm_ros["wall"]))
+    dcom = float(np.abs(np.subtract(nm_ros["final_com"], nm_res["final_com"])).max())
+    print(
+        f"  neuromech, rosenbrock2 at 1e-3: median {ros_med:.3f} s wall, real-time factor "
+        f"{T / ros_med:.2f}, {nm_ros['steps']} steps, {nm_ros['evaluations']} evaluations, "
+        f"final CoM within {dcom:.1e} m of Dormand-Prince's"
+    )
+    out = {
+        "neuromech": nm_res,
+        "neuromech_rosenbrock2": nm_ros,
+        "duration": T,
+        "machine": platform.platform(),
+    }
     if os_res:
         os_med = float(np.median(os_res["wall"]))
         print(
@@ -187,6 +214,11 @@ def main() -> int:
             f"final pelvis_ty {os_res['final_pelvis_ty']:.4f} m"
         )
         print(f"  ratio OpenSim/neuromech wall time: {os_med / nm_med:.1f}")
+        dos = float(np.abs(np.subtract(nm_ros["final_com"], os_res["final_com"])).max())
+        print(
+            f"  ratio OpenSim/neuromech rosenbrock2 wall time: {os_med / ros_med:.1f} "
+            f"(final CoM within {dos:.1e} m of OpenSim's)"
+        )
         out["opensim"] = os_res
     save_bench_results(HERE, "bench_contact", out)
     return 0
