@@ -67,7 +67,9 @@ __all__ = [
 #: Measured (subject 1, 6 cm, onset 0.3 s, 3 s, muscle-driven, SO every tick) against
 #: Dormand-Prince at 1e-6: CoM within 24 um (anterior) and 29 um (posterior), wall time 1.0 s
 #: instead of 23.8 s and 0.9 s instead of 33.2 s. Pass ``integrator="dormand_prince45",
-#: accuracy=1e-6, absolute_tolerance=1e-8`` for the explicit reference.
+#: accuracy=1e-6, absolute_tolerance=1e-8`` for the explicit reference. Compliant tendons
+#: (``rigid_tendon=False``) need a tighter tolerance: on a 0.5 s muscle-driven collapse ROS2 at
+#: 1e-3 drifted 12 mm from Dormand-Prince, at 1e-5 0.51 mm (bench/bench_muscle_standing.py).
 INTEGRATION = {"integrator": "rosenbrock2", "accuracy": 1e-3, "absolute_tolerance": 1e-3}
 
 #: Task names in BalanceController index order (priority lists use these or the indices).
