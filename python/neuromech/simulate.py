@@ -134,8 +134,9 @@ def simulate(
         integrator: ``"dormand_prince45"`` (explicit 5(4); on stiff foot contacts its steps
             are ~35 us) or ``"rosenbrock2"`` (ROS2, linearly implicit in the contact forces,
             second order: steps set by accuracy, not by the contact stiffness; it estimates the
-            error of its embedded first-order solution, so it needs a tighter accuracy than Dormand-Prince for the same
-            error, e.g. 1e-5 on a compliant-tendon muscle-driven run for sub-mm).
+            error of its embedded first-order solution, so it needs a tighter accuracy than
+            Dormand-Prince for the same error, e.g. 1e-5 on a compliant-tendon muscle-driven
+            run for sub-mm).
         fall_body, fall_height: stop with status "fell" when this body's origin is lower
             than ``fall_height`` [m] (e.g. "pelvis", 0.6).
         loads: body loads applied throughout (e.g. ``PointTrackingSpringDamper``).
