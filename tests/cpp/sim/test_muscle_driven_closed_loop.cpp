@@ -121,6 +121,23 @@ TEST(MuscleDrivenClosedLoop, LockedCoordinateStaysWhileTheRestFollowsTheWeldedMo
                     rb.values(k, column(rb, "BIClong.fiber_length")), 1e-8);
     }
     EXPECT_GT(std::abs(ra.finalQ[1] - qa[1]), 0.05);
+    // ROS2 keeps the locked coordinate exactly still too (identity rows of its linear system)
+    // and follows the same motion.
+    ClosedLoopSettings s2 = settings(0.2);
+    s2.method = IntegrationMethod::Rosenbrock2;
+    s2.integrator.accuracy = 1e-6;
+    s2.integrator.absoluteTolerance = 1e-8;
+    const ClosedLoopResult r2 = a.run(qa, ua, s2);
+    ASSERT_EQ(r2.status, SimulationStatus::Completed) << r2.message;
+    ASSERT_EQ(r2.values.rows(), rb.values.rows());
+    double de = 0.0;
+    for (int k = 0; k < r2.values.rows(); ++k) {
+        EXPECT_EQ(r2.values(k, column(r2, "r_shoulder_elev")), 0.4);
+        EXPECT_EQ(r2.values(k, column(r2, "r_shoulder_elev_u")), 0.0);
+        de = std::max(de, std::abs(r2.values(k, column(r2, "r_elbow_flex")) -
+                                   rb.values(k, column(rb, "r_elbow_flex"))));
+    }
+    EXPECT_LT(de, 1e-4);
 }
 
 TEST(MuscleDrivenClosedLoop, NonFiniteExcitationEndsTheRunNamingTheMuscle) {
