@@ -28,6 +28,11 @@ def _experiment(args: argparse.Namespace) -> int:
     res = run_balance_experiment(
         args.out,
         subject=balance.SUBJECT_2 if args.subject == 2 else balance.SUBJECT_1,
+        integration=(
+            balance.INTEGRATION
+            if args.integrator == "rosenbrock2"
+            else {"integrator": "dormand_prince45", "accuracy": 1e-6, "absolute_tolerance": 1e-8}
+        ),
         directions=args.directions,
         n_trials=args.trials,
         duration=args.duration,
@@ -219,6 +224,14 @@ def main(argv: list[str] | None = None) -> int:
         default=1,
         help="subject of the paper: 1 (1.72 m, 68 kg, foot 26 cm) or 2 (1.79 m, 84.5 kg, foot "
         "25.5 cm) (default: %(default)s)",
+    )
+    e.add_argument(
+        "--integrator",
+        choices=["rosenbrock2", "dormand_prince45"],
+        default="rosenbrock2",
+        help="rosenbrock2: linearly implicit in the foot contacts, 1e-3 (balance.INTEGRATION); "
+        "dormand_prince45: the explicit reference at 1e-6, about 15x slower (default: "
+        "%(default)s)",
     )
     e.add_argument("--no-figures", action="store_true", help="tables only")
     m = d.add_argument_group("model demo (with MODEL)")

@@ -250,6 +250,7 @@ def run_balance_experiment(
     config: balance.BalanceConfig | None = None,
     validate: bool = True,
     priority_orders: bool = True,
+    integration: dict | None = None,
 ) -> ExperimentResult:
     """Runs the experiment (module documentation) and writes it to ``out_dir``.
 
@@ -265,7 +266,9 @@ def run_balance_experiment(
     closed loop, default :data:`EXPERIMENT_CONFIG`; ``validate``: Tables I and II on the closed loop
     (:func:`marker_validation`, noise seed ``seed + d``); ``priority_orders``: the closed loop again
     under the 4 priority orders of the three tasks with another primary task than ``config``'s
-    (table ``priority_orders``, see :func:`_priority_orders`). Returns an :class:`ExperimentResult`; raises ValueError for bad
+    (table ``priority_orders``, see :func:`_priority_orders`); ``integration``: how the trials
+    and closed loops are integrated (:func:`neuromech.simulate` keywords; default
+    :data:`neuromech.balance.INTEGRATION`, ROS2 at 1e-3). Returns an :class:`ExperimentResult`; raises ValueError for bad
     arguments (nothing run).
     """
     unknown = [d for d in directions if d not in DIRECTIONS]
@@ -290,6 +293,7 @@ def run_balance_experiment(
         res.timings[key] = time.perf_counter() - t0
 
     after = duration - onset
+    integ = dict(balance.INTEGRATION if integration is None else integration)
     mode = (
         "muscle-driven (92 muscles, static optimization at every step)"
         if muscle_driven
@@ -300,7 +304,7 @@ def run_balance_experiment(
     say(
         f"balance experiment: subject {subject.height:g} m / {subject.mass:g} kg, "
         f"{list(directions)}, {n_trials} trials each, {duration:g} s runs, "
-        f"{mode} -> {out}"
+        f"{mode}, integrator {integ.get('integrator', 'dormand_prince45')} -> {out}"
     )
     model = balance.single_leg_setup(subject).model  # same model for every run of this subject
     cfg = EXPERIMENT_CONFIG if config is None else config
@@ -322,6 +326,7 @@ def run_balance_experiment(
                         onset_range=(onset, onset + 0.2),
                         after=after,
                         config=cfg,
+                        integration=integ,
                     )
                     timed(f"{d} trial {k + 1}", t0)
                     say(
@@ -400,6 +405,7 @@ def run_balance_experiment(
                         ctrl,
                         duration=duration,
                         record_every=10,
+                        **integ,
                         **start,
                         **(
                             (MUSCLE_DRIVEN_ACTIVATION if activation_dynamics else MUSCLE_DRIVEN)

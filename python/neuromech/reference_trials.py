@@ -58,8 +58,11 @@ def generate_trial(
     spread: float = 0.2,
     rate: float = 100.0,
     config: balance.BalanceConfig | None = None,
+    integration: dict | None = None,
 ) -> ReferenceTrial:
-    """Simulates and writes one trial; ``duration`` default: onset + ``after`` seconds."""
+    """Simulates and writes one trial; ``duration`` default: onset + ``after`` seconds;
+    ``integration``: :func:`neuromech.simulate` keywords (default
+    :data:`neuromech.balance.INTEGRATION`)."""
     rng = np.random.default_rng(seed)
     onset = float(rng.uniform(*onset_range))
     base = config or balance.BalanceConfig()
@@ -71,7 +74,7 @@ def generate_trial(
     if abs(every * rate - cfg.control_rate) > 1e-9:
         raise ValueError(f"rate {rate} Hz must divide the control rate {cfg.control_rate} Hz")
     T = onset + after if duration is None else duration
-    r = balance.run(setup, ctrl, duration=T, record_every=every)
+    r = balance.run(setup, ctrl, duration=T, record_every=every, **(integration or {}))
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     d = r.data

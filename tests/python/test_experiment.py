@@ -239,12 +239,14 @@ def test_cli_help_and_errors(capsys, tmp_path) -> None:
 
 
 def test_cli_runs_the_experiment_on_subject_2(capsys, tmp_path) -> None:
-    """``neuromech demo --subject 2`` scales the default model to the paper's subject 2."""
+    """``neuromech demo --subject 2`` scales the default model to the paper's subject 2;
+    ``--integrator dormand_prince45`` integrates with the explicit reference."""
     argv = ["demo", "--subject", "2", "--trials", "2", "--directions", "anterior"]
+    argv += ["--integrator", "dormand_prince45"]
     argv += ["--duration", "0.5", "--onset", "0.2", "--no-figures", "--out", str(tmp_path)]
     assert cli.main(argv) in (0, 1)  # 1: a closed loop or reference trial did not complete
     out = capsys.readouterr().out
-    assert "subject 1.79 m / 84.5 kg" in out
+    assert "subject 1.79 m / 84.5 kg" in out and "integrator dormand_prince45" in out
     status = pd.read_csv(tmp_path / "status.csv", index_col=0)
     assert list(status.index) == ["anterior"]
 
