@@ -7,27 +7,42 @@
 
 namespace neuromech {
 
-DormandPrince45::DormandPrince45(int n, IntegratorSettings s) : settings_(s) {
-    if (n <= 0) fail("integrator: state size must be positive, got ", n);
-    if (!(s.accuracy > 0)) fail("integrator: accuracy must be > 0, got ", s.accuracy);
-    if (!(s.absoluteTolerance > 0)) fail("integrator: absoluteTolerance must be > 0, got ", s.absoluteTolerance);
+void checkIntegratorSettings(const IntegratorSettings& s, int n, const char* who) {
+    if (n <= 0) fail(who, ": state size must be positive, got ", n);
+    if (!(s.accuracy > 0)) fail(who, ": accuracy must be > 0, got ", s.accuracy);
+    if (!(s.absoluteTolerance > 0))
+        fail(who, ": absoluteTolerance must be > 0, got ", s.absoluteTolerance);
     if (!(s.minStep > 0) || !(s.maxStep >= s.minStep))
-        fail("integrator: need 0 < minStep <= maxStep, got ", s.minStep, " and ", s.maxStep);
-    if (!(s.initialStep > 0)) fail("integrator: initialStep must be > 0, got ", s.initialStep);
-    for (auto* v : {&k1_, &k2_, &k3_, &k4_, &k5_, &k6_, &k7_, &ytmp_, &ynew_, &err_}) v->setZero(n);
+        fail(who, ": need 0 < minStep <= maxStep, got ", s.minStep, " and ", s.maxStep);
+    if (!(s.initialStep > 0)) fail(who, ": initialStep must be > 0, got ", s.initialStep);
 }
 
-namespace {
-std::string nameOf(const std::vector<std::string>& names, int i) {
+void checkIntegrationArguments(int n, const Eigen::VectorXd& y, double t0,
+                               const std::vector<double>& reportTimes,
+                               const std::vector<std::string>& names, const char* who) {
+    checkSize("y", y.size(), n);
+    if (!names.empty()) checkSize("names", static_cast<long>(names.size()), n);
+    for (size_t i = 0; i < reportTimes.size(); ++i)
+        if (!std::isfinite(reportTimes[i]) || reportTimes[i] < t0 ||
+            (i > 0 && !(reportTimes[i] > reportTimes[i - 1])))
+            fail(who, ": report times must be finite, >= t0 = ", t0,
+                 " and strictly increasing; entry ", i, " is ", reportTimes[i]);
+}
+
+std::string stateComponentName(const std::vector<std::string>& names, int i) {
     return i >= 0 && i < static_cast<int>(names.size()) ? names[i] : message("y[", i, "]");
 }
-// First non-finite or too large component, or -1.
-int badComponent(const Eigen::VectorXd& v, double threshold) {
+
+int firstBadComponent(const Eigen::VectorXd& v, double threshold) {
     for (int i = 0; i < v.size(); ++i)
         if (!std::isfinite(v[i]) || std::abs(v[i]) > threshold) return i;
     return -1;
 }
-}  // namespace
+
+DormandPrince45::DormandPrince45(int n, IntegratorSettings s) : settings_(s) {
+    checkIntegratorSettings(s, n, "integrator");
+    for (auto* v : {&k1_, &k2_, &k3_, &k4_, &k5_, &k6_, &k7_, &ytmp_, &ynew_, &err_}) v->setZero(n);
+}
 
 void DormandPrince45::setInitialStep(double h) {
     if (!(h > 0)) fail("integrator: initialStep must be > 0, got ", h);
@@ -38,14 +53,7 @@ void DormandPrince45::integrate(const OdeFunction& f, double t0, Eigen::VectorXd
                                 const std::vector<double>& reportTimes, const ReportFunction& report,
                                 const std::vector<std::string>& names) {
     const int n = static_cast<int>(k1_.size());
-    checkSize("y", y.size(), n);
-    if (!names.empty()) checkSize("names", static_cast<long>(names.size()), n);
-    for (size_t i = 0; i < reportTimes.size(); ++i) {
-        if (!std::isfinite(reportTimes[i]) || reportTimes[i] < t0 ||
-            (i > 0 && !(reportTimes[i] > reportTimes[i - 1])))
-            fail("integrator: report times must be finite, >= t0 = ", t0,
-                 " and strictly increasing; entry ", i, " is ", reportTimes[i]);
-    }
+    checkIntegrationArguments(n, y, t0, reportTimes, names, "integrator");
     stats_ = {};
     const IntegratorSettings& s = settings_;
     // Dormand & Prince (1980) coefficients.
@@ -66,18 +74,18 @@ void DormandPrince45::integrate(const OdeFunction& f, double t0, Eigen::VectorXd
     auto eval = [&](double t, const Eigen::VectorXd& yy, Eigen::VectorXd& k) {
         f(t, yy, k);
         ++stats_.evaluations;
-        return badComponent(k, std::numeric_limits<double>::infinity());
+        return firstBadComponent(k, std::numeric_limits<double>::infinity());
     };
     auto derivativeError = [&](double t, int bad, const Eigen::VectorXd& k, const char* why) {
         return SimulationError(message("simulation failed at t = ", t, " s: the derivative of '",
-                                       nameOf(names, bad), "' is ", k[bad], why),
-                               t, bad, nameOf(names, bad));
+                                       stateComponentName(names, bad), "' is ", k[bad], why),
+                               t, bad, stateComponentName(names, bad));
     };
-    int bad = badComponent(y, s.blowupThreshold);
+    int bad = firstBadComponent(y, s.blowupThreshold);
     if (bad >= 0)
-        throw SimulationError(message("simulation cannot start at t = ", t0, " s: '", nameOf(names, bad),
+        throw SimulationError(message("simulation cannot start at t = ", t0, " s: '", stateComponentName(names, bad),
                                       "' is ", y[bad]),
-                              t0, bad, nameOf(names, bad));
+                              t0, bad, stateComponentName(names, bad));
     double t = t0, h = std::min(s.initialStep, s.maxStep);
     size_t next = 0;
     while (next < reportTimes.size() && reportTimes[next] <= t0) report(reportTimes[next++], y);
@@ -151,11 +159,11 @@ void DormandPrince45::integrate(const OdeFunction& f, double t0, Eigen::VectorXd
             t = landing ? target : t + step;
             y = ynew_;
             k1_ = k7_;  // first same as last
-            bad = badComponent(y, s.blowupThreshold);
+            bad = firstBadComponent(y, s.blowupThreshold);
             if (bad >= 0)
-                throw SimulationError(message("simulation blew up at t = ", t, " s: '", nameOf(names, bad),
+                throw SimulationError(message("simulation blew up at t = ", t, " s: '", stateComponentName(names, bad),
                                               "' is ", y[bad], " (threshold ", s.blowupThreshold, ")"),
-                                      t, bad, nameOf(names, bad));
+                                      t, bad, stateComponentName(names, bad));
             while (next < reportTimes.size() && reportTimes[next] <= t + 1e-14 * std::max(1.0, std::abs(t)))
                 report(reportTimes[next++], y);
             // Keep the proposed size after a landing step that was cut short.
@@ -166,8 +174,8 @@ void DormandPrince45::integrate(const OdeFunction& f, double t0, Eigen::VectorXd
             if (h < s.minStep)
                 throw SimulationError(message("simulation failed at t = ", t, " s: the step fell below minStep = ",
                                               s.minStep, " s (error norm ", norm, ", largest in '",
-                                              nameOf(names, worst), "' = ", ynew_[worst], ")"),
-                                      t, worst, nameOf(names, worst));
+                                              stateComponentName(names, worst), "' = ", ynew_[worst], ")"),
+                                      t, worst, stateComponentName(names, worst));
         }
     }
 }

@@ -8,26 +8,8 @@
 
 namespace neuromech {
 
-namespace {
-std::string componentName(const std::vector<std::string>& names, int i) {
-    return i >= 0 && i < static_cast<int>(names.size()) ? names[i] : message("y[", i, "]");
-}
-// First non-finite component or one above the threshold, or -1.
-int firstBad(const Eigen::VectorXd& v, double threshold) {
-    for (int i = 0; i < v.size(); ++i)
-        if (!std::isfinite(v[i]) || std::abs(v[i]) > threshold) return i;
-    return -1;
-}
-}  // namespace
-
 Rosenbrock2::Rosenbrock2(int n, IntegratorSettings s) : settings_(s) {
-    if (n <= 0) fail("Rosenbrock2: state size must be positive, got ", n);
-    if (!(s.accuracy > 0)) fail("Rosenbrock2: accuracy must be > 0, got ", s.accuracy);
-    if (!(s.absoluteTolerance > 0))
-        fail("Rosenbrock2: absoluteTolerance must be > 0, got ", s.absoluteTolerance);
-    if (!(s.minStep > 0) || !(s.maxStep >= s.minStep))
-        fail("Rosenbrock2: need 0 < minStep <= maxStep, got ", s.minStep, " and ", s.maxStep);
-    if (!(s.initialStep > 0)) fail("Rosenbrock2: initialStep must be > 0, got ", s.initialStep);
+    checkIntegratorSettings(s, n, "Rosenbrock2");
     for (auto* v : {&f0_, &ft_, &k1_, &k2_, &ytmp_, &ynew_}) v->setZero(n);
 }
 
@@ -40,23 +22,17 @@ void Rosenbrock2::integrate(const OdeFunction& f, const LinearlyImplicitSystem& 
                             Eigen::VectorXd& y, const std::vector<double>& reportTimes,
                             const ReportFunction& report, const std::vector<std::string>& names) {
     const int n = static_cast<int>(k1_.size());
-    checkSize("y", y.size(), n);
-    if (!names.empty()) checkSize("names", static_cast<long>(names.size()), n);
+    checkIntegrationArguments(n, y, t0, reportTimes, names, "Rosenbrock2");
     if (!system.prepare || !system.solve)
         fail("Rosenbrock2: the linearly implicit system needs both prepare and solve");
-    for (size_t i = 0; i < reportTimes.size(); ++i)
-        if (!std::isfinite(reportTimes[i]) || reportTimes[i] < t0 ||
-            (i > 0 && !(reportTimes[i] > reportTimes[i - 1])))
-            fail("Rosenbrock2: report times must be finite, >= t0 = ", t0,
-                 " and strictly increasing; entry ", i, " is ", reportTimes[i]);
     stats_ = {};
     const IntegratorSettings& s = settings_;
     const double inf = std::numeric_limits<double>::infinity();
-    int bad = firstBad(y, s.blowupThreshold);
+    int bad = firstBadComponent(y, s.blowupThreshold);
     if (bad >= 0)
         throw SimulationError(message("simulation cannot start at t = ", t0, " s: '",
-                                      componentName(names, bad), "' is ", y[bad]),
-                              t0, bad, componentName(names, bad));
+                                      stateComponentName(names, bad), "' is ", y[bad]),
+                              t0, bad, stateComponentName(names, bad));
     double t = t0, h = std::min(s.initialStep, s.maxStep);
     bool f0Valid = false;  // f0_ = f(t, y)
     size_t next = 0;
@@ -77,12 +53,12 @@ void Rosenbrock2::integrate(const OdeFunction& f, const LinearlyImplicitSystem& 
         if (!f0Valid) {
             f(t, y, f0_);
             ++stats_.evaluations;
-            bad = firstBad(f0_, inf);
+            bad = firstBadComponent(f0_, inf);
             if (bad >= 0)
                 throw SimulationError(
                     message("simulation failed at t = ", t, " s: the derivative of '",
-                            componentName(names, bad), "' is ", f0_[bad]),
-                    t, bad, componentName(names, bad));
+                            stateComponentName(names, bad), "' is ", f0_[bad]),
+                    t, bad, stateComponentName(names, bad));
             f0Valid = true;
         }
         ft_.setZero();
@@ -94,7 +70,7 @@ void Rosenbrock2::integrate(const OdeFunction& f, const LinearlyImplicitSystem& 
         ytmp_ = y + step * k1_;
         f(t + step, ytmp_, k2_);
         ++stats_.evaluations;
-        const int badStage = firstBad(k2_, inf);
+        const int badStage = firstBadComponent(k2_, inf);
         if (badStage >= 0) {
             // A trial state outside the model's domain: retry with a quarter of the step.
             ++stats_.rejected;
@@ -102,9 +78,9 @@ void Rosenbrock2::integrate(const OdeFunction& f, const LinearlyImplicitSystem& 
             if (h < s.minStep)
                 throw SimulationError(
                     message("simulation failed at t = ", t + step, " s: the derivative of '",
-                            componentName(names, badStage), "' is ", k2_[badStage],
+                            stateComponentName(names, badStage), "' is ", k2_[badStage],
                             " (steps down to minStep = ", s.minStep, " s did not avoid it)"),
-                    t + step, badStage, componentName(names, badStage));
+                    t + step, badStage, stateComponentName(names, badStage));
             continue;
         }
         k2_ -= 2.0 * k1_ + gh * ft_;
@@ -135,12 +111,12 @@ void Rosenbrock2::integrate(const OdeFunction& f, const LinearlyImplicitSystem& 
             t = landing ? target : t + step;
             y = ynew_;
             f0Valid = false;
-            bad = firstBad(y, s.blowupThreshold);
+            bad = firstBadComponent(y, s.blowupThreshold);
             if (bad >= 0)
                 throw SimulationError(
-                    message("simulation blew up at t = ", t, " s: '", componentName(names, bad),
+                    message("simulation blew up at t = ", t, " s: '", stateComponentName(names, bad),
                             "' is ", y[bad], " (threshold ", s.blowupThreshold, ")"),
-                    t, bad, componentName(names, bad));
+                    t, bad, stateComponentName(names, bad));
             while (next < reportTimes.size() &&
                    reportTimes[next] <= t + 1e-14 * std::max(1.0, std::abs(t)))
                 report(reportTimes[next++], y);
@@ -152,8 +128,8 @@ void Rosenbrock2::integrate(const OdeFunction& f, const LinearlyImplicitSystem& 
                 throw SimulationError(
                     message("simulation failed at t = ", t, " s: the step fell below minStep = ",
                             s.minStep, " s (error norm ", norm, ", largest in '",
-                            componentName(names, worst), "' = ", ynew_[worst], ")"),
-                    t, worst, componentName(names, worst));
+                            stateComponentName(names, worst), "' = ", ynew_[worst], ")"),
+                    t, worst, stateComponentName(names, worst));
         }
     }
 }

@@ -43,6 +43,30 @@ class NaNController : public Controller {
     }
 };
 
+// A 10 kg planar block on two spheres (friction 0.8, transition velocity vt [m/s]) on a
+// platform that moves 6 cm at 40 cm/s from 0.2 s.
+struct BlockOnPlatform {
+    std::shared_ptr<const Model> model;
+    std::shared_ptr<const ContactSet> contact;
+};
+BlockOnPlatform blockOnPlatform(double vt) {
+    const std::string spheres = test::sphereXml("a", "body", "-0.1 -0.05 0", 0.02) +
+                                test::sphereXml("b", "body", "0.1 -0.05 0", 0.02);
+    const ModelSpec spec = readOsimString(test::planarBodyOsim(
+        10.0, 0.05, 0.0689, spheres,
+        test::huntCrossleyXml("hc", "a b floor", 2e7, 5.0, 0.8, 0.8, 0, vt)));
+    auto model = Model::build(spec);
+    ContactSpec cs = readContactSpec(spec);
+    cs.halfSpaces[0].onSupportSurface = true;
+    TrapezoidalTranslation m;
+    m.distance = 0.06;
+    m.peakSpeed = 0.4;
+    m.acceleration = 4.0;
+    m.onsetTime = 0.2;
+    auto contact = std::make_shared<const ContactSet>(*model, cs, SupportSurface(m));
+    return {model, contact};
+}
+
 }  // namespace
 
 TEST(ClosedLoopSimulation, BouncingBallConservesEnergy) {
@@ -86,20 +110,7 @@ TEST(ClosedLoopSimulation, BouncingBallConservesEnergy) {
 
 TEST(ClosedLoopSimulation, BlockRidesTheMovingPlatform) {
     // A 10 kg block on two spheres (planar), friction 0.8, the platform moves 6 cm at 40 cm/s.
-    const std::string spheres = test::sphereXml("a", "body", "-0.1 -0.05 0", 0.02) +
-                                test::sphereXml("b", "body", "0.1 -0.05 0", 0.02);
-    const ModelSpec spec = readOsimString(test::planarBodyOsim(
-        10.0, 0.05, 0.0689, spheres,
-        test::huntCrossleyXml("hc", "a b floor", 2e7, 5.0, 0.8, 0.8, 0, 0.01)));
-    const auto model = Model::build(spec);
-    ContactSpec cs = readContactSpec(spec);
-    cs.halfSpaces[0].onSupportSurface = true;
-    TrapezoidalTranslation m;
-    m.distance = 0.06;
-    m.peakSpeed = 0.4;
-    m.acceleration = 4.0;
-    m.onsetTime = 0.2;
-    auto contact = std::make_shared<const ContactSet>(*model, cs, SupportSurface(m));
+    const auto [model, contact] = blockOnPlatform(0.01);
     ClosedLoopSimulation sim(model, contact, nullptr);
     ClosedLoopSettings s;
     s.duration = 0.8;
@@ -219,20 +230,7 @@ TEST(ClosedLoopSimulation, Rosenbrock2MatchesDormandPrinceOnStiffFrictionWithFar
     // (stick friction mu N / v_t = 8e5 N s/m on 10 kg, as stiff as a loaded foot's: the explicit
     // step is stability-limited to ~40 us): the linearly implicit ROS2 at a loose tolerance
     // follows the tight Dormand-Prince run.
-    const std::string spheres = test::sphereXml("a", "body", "-0.1 -0.05 0", 0.02) +
-                                test::sphereXml("b", "body", "0.1 -0.05 0", 0.02);
-    const ModelSpec spec = readOsimString(test::planarBodyOsim(
-        10.0, 0.05, 0.0689, spheres,
-        test::huntCrossleyXml("hc", "a b floor", 2e7, 5.0, 0.8, 0.8, 0, 1e-4)));
-    const auto model = Model::build(spec);
-    ContactSpec cs = readContactSpec(spec);
-    cs.halfSpaces[0].onSupportSurface = true;
-    TrapezoidalTranslation m;
-    m.distance = 0.06;
-    m.peakSpeed = 0.4;
-    m.acceleration = 4.0;
-    m.onsetTime = 0.2;
-    auto contact = std::make_shared<const ContactSet>(*model, cs, SupportSurface(m));
+    const auto [model, contact] = blockOnPlatform(1e-4);
     ClosedLoopSimulation sim(model, contact, nullptr);
     ClosedLoopSettings s;
     s.duration = 0.8;

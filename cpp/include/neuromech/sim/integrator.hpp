@@ -43,6 +43,19 @@ using OdeFunction = std::function<void(double t, const Eigen::VectorXd& y, Eigen
 /// Called at each report time with the state there.
 using ReportFunction = std::function<void(double t, const Eigen::VectorXd& y)>;
 
+/// Throws std::invalid_argument (messages prefixed by `who`) unless n > 0 and the settings are
+/// usable (tolerances > 0, 0 < minStep <= maxStep, initialStep > 0).
+void checkIntegratorSettings(const IntegratorSettings& s, int n, const char* who);
+/// Throws std::invalid_argument unless y has n entries, `names` n or none, and the report times
+/// are finite, >= t0 and strictly increasing.
+void checkIntegrationArguments(int n, const Eigen::VectorXd& y, double t0,
+                               const std::vector<double>& reportTimes,
+                               const std::vector<std::string>& names, const char* who);
+/// names[i] when there is one, else "y[i]".
+std::string stateComponentName(const std::vector<std::string>& names, int i);
+/// The first component of v that is not finite or exceeds `threshold` in magnitude, or -1.
+int firstBadComponent(const Eigen::VectorXd& v, double threshold);
+
 /// Counters of one integration.
 struct IntegratorStats {
     long accepted = 0, rejected = 0, evaluations = 0;
