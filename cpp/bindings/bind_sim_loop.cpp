@@ -120,7 +120,11 @@ void bindSimLoop(py::module_& m) {
             "'dormand_prince45' (explicit, error-controlled) or 'rosenbrock2' (linearly "
             "implicit in the contact forces: steps not limited by contact stiffness)")
         .def_readwrite("fall_body", &ClosedLoopSettings::fallBody)
-        .def_readwrite("fall_height", &ClosedLoopSettings::fallHeight);
+        .def_readwrite("fall_height", &ClosedLoopSettings::fallHeight)
+        .def_readwrite("fall_contact_group", &ClosedLoopSettings::fallContactGroup,
+                       "stop with 'fell' when this contact group carries no load for "
+                       "fall_contact_time s; '' disables")
+        .def_readwrite("fall_contact_time", &ClosedLoopSettings::fallContactTime);
     py::class_<ClosedLoopResult>(m, "ClosedLoopResult", "Recorded columns and how the run ended.")
         .def_property_readonly(
             "status", [](const ClosedLoopResult& r) { return simulationStatusName(r.status); })

@@ -1308,6 +1308,20 @@ class ClosedLoopSettings:
     def duration(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def fall_contact_group(self) -> str:
+        """
+        stop with 'fell' when this contact group carries no load for fall_contact_time s; '' disables
+        """
+    @fall_contact_group.setter
+    def fall_contact_group(self, arg0: str) -> None:
+        ...
+    @property
+    def fall_contact_time(self) -> float:
+        ...
+    @fall_contact_time.setter
+    def fall_contact_time(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def fall_height(self) -> float:
         ...
     @fall_height.setter

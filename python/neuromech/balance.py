@@ -547,10 +547,12 @@ def run(
     duration: float,
     record_every: int = 5,
     fall_height: float = 0.6,
+    fall_contact_group: str = "foot_r",
     **kwargs,
 ) -> SimulationResult:
     """Runs the closed loop from ``setup.q0`` at rest; a fall is the pelvis origin below
-    ``fall_height`` [m]. Integrated as :data:`INTEGRATION` says unless ``kwargs`` (passed to
+    ``fall_height`` [m] or the support foot (contact group ``fall_contact_group``, "" to
+    disable) carrying no load for 50 ms. Integrated as :data:`INTEGRATION` says unless ``kwargs`` (passed to
     :func:`neuromech.simulate`) say otherwise."""
     kwargs = {**INTEGRATION, **kwargs}
     return simulate(
@@ -563,6 +565,7 @@ def run(
         record_every=record_every,
         fall_body="pelvis",
         fall_height=fall_height,
+        fall_contact_group=fall_contact_group,
         **kwargs,
     )
 

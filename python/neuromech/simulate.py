@@ -110,6 +110,8 @@ def simulate(
     integrator: str = "dormand_prince45",
     fall_body: str = "",
     fall_height: float = 0.0,
+    fall_contact_group: str = "",
+    fall_contact_time: float = 0.05,
     loads: Sequence[BodyLoad] = (),
     external_loads: tuple[ExternalLoadsSpec, TimeSeriesTable] | None = None,
     muscles: bool = False,
@@ -139,6 +141,8 @@ def simulate(
             run for sub-mm).
         fall_body, fall_height: stop with status "fell" when this body's origin is lower
             than ``fall_height`` [m] (e.g. "pelvis", 0.6).
+        fall_contact_group, fall_contact_time: stop with status "fell" when this contact group
+            (e.g. the support foot, "foot_r") has carried no load for ``fall_contact_time`` [s].
         loads: body loads applied throughout (e.g. ``PointTrackingSpringDamper``).
         external_loads: measured loads, (``read_external_loads(...)``, its data table).
         muscles: muscle-driven (all the model's muscles; the controller returns excitations)
@@ -169,6 +173,8 @@ def simulate(
     s.max_step = float(max_step)
     s.integrator = integrator
     s.fall_body = fall_body
+    s.fall_contact_group = fall_contact_group
+    s.fall_contact_time = float(fall_contact_time)
     s.fall_height = float(fall_height)
     if muscles:
         sim = MuscleDrivenClosedLoop(

@@ -162,3 +162,21 @@ def test_standing_pd_feed_forward_holds_the_double_stance_pose() -> None:
     forces = contact.compute(model, q0, zero)["body_forces"]
     udot = np.asarray(model.forward_dynamics(q0, zero, tau_ff, body_forces=forces))
     assert np.abs(udot).max() < 1e-8, udot
+
+
+def test_a_12cm_translation_ends_when_the_support_foot_leaves_the_ground() -> None:
+    """12 cm at 0.4 m/s exceeds what the ankle strategy of this controller can absorb (the CoP
+    reaches the heel, the foot rotates and lifts off; documented in the issue notes): the run
+    stops as 'fell' 50 ms after the right foot's last loaded tick, before the pelvis drops."""
+    setup = balance.single_leg_setup(balance.SUBJECT_1, translation=0.12, onset=0.3)
+    ctrl = balance.make_controller(
+        setup, balance.BalanceConfig(com_follows_support=True, com_follow_time=1.0)
+    )
+    r = balance.run(setup, ctrl, duration=3.0, record_every=1)
+    assert r.status == "fell", r.message
+    assert "contact group 'foot_r' has carried no load since t = " in r.message
+    d = r.data
+    last = d[d.time >= r.end_time - 0.05]
+    assert (last.foot_r_force_y < 1.0).all()
+    assert d.pelvis_ty.iloc[-1] > 0.6  # the pelvis criterion would have fired later
+    assert 0.5 < r.end_time < 1.0

@@ -186,6 +186,24 @@ ClosedLoopResult ClosedLoopSimulation::runFrom(const Eigen::VectorXd& y0,
         fail("closed-loop simulation: recordEvery must be >= 1, got ", s.recordEvery);
     int fallBody = -1;
     if (!s.fallBody.empty()) fallBody = m.bodyIndex(s.fallBody);
+    int fallGroup = -1;
+    if (!s.fallContactGroup.empty()) {
+        if (!contact_)
+            fail("closed-loop simulation: fallContactGroup '", s.fallContactGroup,
+                 "' needs a contact set");
+        const auto& groups = contact_->groupNames();
+        for (size_t g = 0; g < groups.size(); ++g)
+            if (groups[g] == s.fallContactGroup) fallGroup = static_cast<int>(g);
+        if (fallGroup < 0) {
+            std::string known;
+            for (const auto& g : groups) known += (known.empty() ? "'" : ", '") + g + "'";
+            fail("closed-loop simulation: fallContactGroup '", s.fallContactGroup,
+                 "' is not a contact group; the groups are ", known);
+        }
+        if (!(s.fallContactTime > 0) || !std::isfinite(s.fallContactTime))
+            fail("closed-loop simulation: fallContactTime must be > 0 s, got ", s.fallContactTime);
+    }
+    double unloadedSince = -1.0;  // time since when the fall contact group carries no load
     const Eigen::Vector3d up = m.gravity().norm() > 0 ? Eigen::Vector3d(-m.gravity().normalized())
                                                       : Eigen::Vector3d::UnitY();
     const std::string ctrlName = controller_ ? controller_->name() : "none";
@@ -343,6 +361,20 @@ ClosedLoopResult ClosedLoopSimulation::runFrom(const Eigen::VectorXd& y0,
                                   t);
         }
         if (k % s.recordEvery == 0 || k == ticks) record(t);
+        if (fallGroup >= 0) {
+            const Eigen::Vector3d f = contactData_.groupForce.row(fallGroup).transpose();
+            if (up.dot(f) < 1.0) {
+                if (unloadedSince < 0) unloadedSince = t;
+                if (t - unloadedSince >= s.fallContactTime - 1e-12)
+                    return finish(SimulationStatus::Fell,
+                                  message("contact group '", s.fallContactGroup,
+                                          "' has carried no load since t = ", unloadedSince,
+                                          " s (", t - unloadedSince, " s at t = ", t, " s)"),
+                                  t);
+            } else {
+                unloadedSince = -1.0;
+            }
+        }
         if (fallBody >= 0) {
             const double h = up.dot(data_.tree.p[fallBody]);
             if (h < s.fallHeight)

@@ -192,6 +192,52 @@ TEST(ClosedLoopSimulation, FallAndBadSettings) {
     }
 }
 
+TEST(ClosedLoopSimulation, FallWhenTheSupportContactCarriesNoLoad) {
+    // The block on the platform: standing, its group "body" carries the weight (no fall); lifted
+    // by an upward push of 2 m g from 0.3 s, it leaves the ground and the run ends 50 ms after
+    // the last loaded tick.
+    const auto [model, contact] = blockOnPlatform(0.01);
+    ClosedLoopSimulation sim(model, contact, nullptr);
+    ClosedLoopSettings s;
+    s.duration = 0.5;
+    s.controlRate = 1000;
+    s.fallContactGroup = "body";
+    const ClosedLoopResult still = sim.run(model->defaultQ(), Eigen::VectorXd::Zero(3), s);
+    EXPECT_EQ(still.status, SimulationStatus::Completed) << still.message;
+    Eigen::VectorXd push = Eigen::VectorXd::Zero(3);
+    push[2] = 2.0 * 10.0 * 9.80665;  // ty
+    struct Lift : Controller {
+        Eigen::VectorXd tau;
+        std::string name() const override { return "lift"; }
+        void compute(const ControllerInput& in, ControllerOutput& out) override {
+            if (in.time >= 0.3) out.tau = tau;
+        }
+    };
+    auto lift = std::make_shared<Lift>();
+    lift->tau = push;
+    ClosedLoopSimulation lifted(model, contact, lift);
+    const ClosedLoopResult r = lifted.run(model->defaultQ(), Eigen::VectorXd::Zero(3), s);
+    EXPECT_EQ(r.status, SimulationStatus::Fell);
+    EXPECT_NE(r.message.find("contact group 'body' has carried no load since t = "),
+              std::string::npos)
+        << r.message;
+    EXPECT_GT(r.endTime, 0.35);
+    EXPECT_LT(r.endTime, 0.40);
+    // Bad settings name the groups.
+    s.fallContactGroup = "foot_r";
+    try {
+        sim.run(model->defaultQ(), Eigen::VectorXd::Zero(3), s);
+        FAIL() << "no error";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("'foot_r' is not a contact group; the groups are 'body'"),
+                  std::string::npos)
+            << e.what();
+    }
+    s.fallContactGroup = "body";
+    s.fallContactTime = 0.0;
+    EXPECT_THROW(sim.run(model->defaultQ(), Eigen::VectorXd::Zero(3), s), std::invalid_argument);
+}
+
 TEST(ClosedLoopSimulation, SpringDamperToAPointIsADampedOscillator) {
     const ModelSpec spec = readOsimString(test::planarBodyOsim(2.0, 0.01, 0.3, "", ""));
     const auto model = Model::build(spec);

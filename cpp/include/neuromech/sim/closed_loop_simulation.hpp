@@ -54,6 +54,11 @@ struct ClosedLoopSettings {
     /// [m] along -gravity. Disabled when fallBody is empty.
     std::string fallBody;
     double fallHeight = 0.0;
+    /// Fall detection by contact: the run stops when contact group `fallContactGroup` (e.g. the
+    /// support foot, "foot_r") has carried no load along -gravity (below 1 N) at every control
+    /// tick for `fallContactTime` [s] (> 0). Disabled when empty.
+    std::string fallContactGroup;
+    double fallContactTime = 0.05;
 };
 
 /// Recorded time series and the ending.
