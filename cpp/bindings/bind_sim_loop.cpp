@@ -113,9 +113,10 @@ void bindSimLoop(py::module_& m) {
                 else if (v == "rosenbrock2")
                     s.method = IntegrationMethod::Rosenbrock2;
                 else
-                    fail("ClosedLoopSettings.integrator: expected 'dormand_prince45' or "
-                         "'rosenbrock2', got '",
-                         v, "'");
+                    fail(
+                        "ClosedLoopSettings.integrator: expected 'dormand_prince45' or "
+                        "'rosenbrock2', got '",
+                        v, "'");
             },
             "'dormand_prince45' (explicit, error-controlled) or 'rosenbrock2' (linearly "
             "implicit in the contact forces: steps not limited by contact stiffness)")

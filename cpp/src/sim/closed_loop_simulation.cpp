@@ -368,8 +368,8 @@ ClosedLoopResult ClosedLoopSimulation::runFrom(const Eigen::VectorXd& y0,
                 if (t - unloadedSince >= s.fallContactTime - 1e-12)
                     return finish(SimulationStatus::Fell,
                                   message("contact group '", s.fallContactGroup,
-                                          "' has carried no load since t = ", unloadedSince,
-                                          " s (", t - unloadedSince, " s at t = ", t, " s)"),
+                                          "' has carried no load since t = ", unloadedSince, " s (",
+                                          t - unloadedSince, " s at t = ", t, " s)"),
                                   t);
             } else {
                 unloadedSince = -1.0;

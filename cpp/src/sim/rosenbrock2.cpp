@@ -113,10 +113,10 @@ void Rosenbrock2::integrate(const OdeFunction& f, const LinearlyImplicitSystem& 
             f0Valid = false;
             bad = firstBadComponent(y, s.blowupThreshold);
             if (bad >= 0)
-                throw SimulationError(
-                    message("simulation blew up at t = ", t, " s: '", stateComponentName(names, bad),
-                            "' is ", y[bad], " (threshold ", s.blowupThreshold, ")"),
-                    t, bad, stateComponentName(names, bad));
+                throw SimulationError(message("simulation blew up at t = ", t, " s: '",
+                                              stateComponentName(names, bad), "' is ", y[bad],
+                                              " (threshold ", s.blowupThreshold, ")"),
+                                      t, bad, stateComponentName(names, bad));
             while (next < reportTimes.size() &&
                    reportTimes[next] <= t + 1e-14 * std::max(1.0, std::abs(t)))
                 report(reportTimes[next++], y);

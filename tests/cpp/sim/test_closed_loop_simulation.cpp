@@ -52,9 +52,9 @@ struct BlockOnPlatform {
 BlockOnPlatform blockOnPlatform(double vt) {
     const std::string spheres = test::sphereXml("a", "body", "-0.1 -0.05 0", 0.02) +
                                 test::sphereXml("b", "body", "0.1 -0.05 0", 0.02);
-    const ModelSpec spec = readOsimString(test::planarBodyOsim(
-        10.0, 0.05, 0.0689, spheres,
-        test::huntCrossleyXml("hc", "a b floor", 2e7, 5.0, 0.8, 0.8, 0, vt)));
+    const ModelSpec spec = readOsimString(
+        test::planarBodyOsim(10.0, 0.05, 0.0689, spheres,
+                             test::huntCrossleyXml("hc", "a b floor", 2e7, 5.0, 0.8, 0.8, 0, vt)));
     auto model = Model::build(spec);
     ContactSpec cs = readContactSpec(spec);
     cs.halfSpaces[0].onSupportSurface = true;
@@ -229,8 +229,9 @@ TEST(ClosedLoopSimulation, FallWhenTheSupportContactCarriesNoLoad) {
         sim.run(model->defaultQ(), Eigen::VectorXd::Zero(3), s);
         FAIL() << "no error";
     } catch (const std::invalid_argument& e) {
-        EXPECT_NE(std::string(e.what()).find("'foot_r' is not a contact group; the groups are 'body'"),
-                  std::string::npos)
+        EXPECT_NE(
+            std::string(e.what()).find("'foot_r' is not a contact group; the groups are 'body'"),
+            std::string::npos)
             << e.what();
     }
     s.fallContactGroup = "body";

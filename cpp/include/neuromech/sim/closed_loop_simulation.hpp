@@ -5,8 +5,8 @@
 /// (integrator.hpp) advances the multibody state with contact; states, controls, contact
 /// outputs and the mass center are recorded as named columns; a run ends with a status (done,
 /// fell, blew up, controller failed) and keeps what it recorded.
-#include <Eigen/Core>
 #include <Eigen/Cholesky>
+#include <Eigen/Core>
 #include <Eigen/LU>
 #include <memory>
 #include <string>
