@@ -39,6 +39,38 @@ int firstBadComponent(const Eigen::VectorXd& v, double threshold) {
     return -1;
 }
 
+double calcErrorNorm(const Eigen::VectorXd& err, const Eigen::VectorXd& y,
+                     const Eigen::VectorXd& ynew, const IntegratorSettings& s, int& worst) {
+    double norm = 0.0, worstError = -1.0;
+    worst = -1;
+    for (int i = 0; i < err.size(); ++i) {
+        const double sc =
+            s.absoluteTolerance + s.accuracy * std::max(std::abs(y[i]), std::abs(ynew[i]));
+        const double e = (err[i] / sc) * (err[i] / sc);
+        norm += e;
+        if (e > worstError) {
+            worstError = e;
+            worst = i;
+        }
+    }
+    return std::sqrt(norm / static_cast<double>(err.size()));
+}
+
+double calcNextStep(const IntegratorSettings& s, const IntegratorStats& stats, double t, double h,
+                    double target, bool& landing) {
+    if (stats.accepted + stats.rejected >= s.maxSteps)
+        throw SimulationError(
+            message("simulation stopped at t = ", t, " s after ", s.maxSteps, " steps (maxSteps)"),
+            t, -1, "");
+    landing = false;
+    double step = std::min(h, s.maxStep);
+    if (t + step >= target - 1e-14 * std::max(1.0, std::abs(target))) {
+        step = target - t;
+        landing = true;
+    }
+    return step;
+}
+
 DormandPrince45::DormandPrince45(int n, IntegratorSettings s) : settings_(s) {
     checkIntegratorSettings(s, n, "integrator");
     for (auto* v : {&k1_, &k2_, &k3_, &k4_, &k5_, &k6_, &k7_, &ytmp_, &ynew_, &err_}) v->setZero(n);
@@ -93,17 +125,9 @@ void DormandPrince45::integrate(const OdeFunction& f, double t0, Eigen::VectorXd
     bad = eval(t, y, k1_);
     if (bad >= 0) throw derivativeError(t, bad, k1_, "");
     while (next < reportTimes.size()) {
-        if (stats_.accepted + stats_.rejected >= s.maxSteps)
-            throw SimulationError(message("simulation stopped at t = ", t, " s after ", s.maxSteps,
-                                          " steps (maxSteps)"),
-                                  t, -1, "");
         const double target = reportTimes[next];
         bool landing = false;
-        double step = std::min(h, s.maxStep);
-        if (t + step >= target - 1e-14 * std::max(1.0, std::abs(target))) {
-            step = target - t;
-            landing = true;
-        }
+        const double step = calcNextStep(s, stats_, t, h, target, landing);
         // A stage whose derivative is not finite (e.g. a trial state outside a muscle model's
         // domain) rejects the step: retry with a quarter of it, down to minStep.
         int badStage = -1;
@@ -139,19 +163,8 @@ void DormandPrince45::integrate(const OdeFunction& f, double t0, Eigen::VectorXd
             continue;
         }
         err_ = step * (e1 * k1_ + e3 * k3_ + e4 * k4_ + e5 * k5_ + e6 * k6_ + e7 * k7_);
-        // Hairer's RMS error norm against the mixed tolerance.
-        double norm = 0.0, worstError = -1.0;
         int worst = -1;  // the component with the largest scaled error
-        for (int i = 0; i < n; ++i) {
-            const double sc = s.absoluteTolerance + s.accuracy * std::max(std::abs(y[i]), std::abs(ynew_[i]));
-            const double e = (err_[i] / sc) * (err_[i] / sc);
-            norm += e;
-            if (e > worstError) {
-                worstError = e;
-                worst = i;
-            }
-        }
-        norm = std::sqrt(norm / n);
+        const double norm = calcErrorNorm(err_, y, ynew_, s, worst);
         const double factor = norm == 0.0 ? 5.0 : std::clamp(0.9 * std::pow(norm, -0.2), 0.2, 5.0);
         if (norm <= 1.0) {
             ++stats_.accepted;

@@ -10,7 +10,7 @@ namespace neuromech {
 
 Rosenbrock2::Rosenbrock2(int n, IntegratorSettings s) : settings_(s) {
     checkIntegratorSettings(s, n, "Rosenbrock2");
-    for (auto* v : {&f0_, &ft_, &k1_, &k2_, &ytmp_, &ynew_}) v->setZero(n);
+    for (auto* v : {&f0_, &ft_, &k1_, &k2_, &ytmp_, &ynew_, &err_}) v->setZero(n);
 }
 
 void Rosenbrock2::setInitialStep(double h) {
@@ -38,17 +38,9 @@ void Rosenbrock2::integrate(const OdeFunction& f, const LinearlyImplicitSystem& 
     size_t next = 0;
     while (next < reportTimes.size() && reportTimes[next] <= t0) report(reportTimes[next++], y);
     while (next < reportTimes.size()) {
-        if (stats_.accepted + stats_.rejected >= s.maxSteps)
-            throw SimulationError(message("simulation stopped at t = ", t, " s after ", s.maxSteps,
-                                          " steps (maxSteps)"),
-                                  t, -1, "");
         const double target = reportTimes[next];
         bool landing = false;
-        double step = std::min(h, s.maxStep);
-        if (t + step >= target - 1e-14 * std::max(1.0, std::abs(target))) {
-            step = target - t;
-            landing = true;
-        }
+        const double step = calcNextStep(s, stats_, t, h, target, landing);
         // Stage 1: (I - gamma h W) k1 = f(t, y); f(t, y) is evaluated once per accepted state.
         if (!f0Valid) {
             f(t, y, f0_);
@@ -87,20 +79,9 @@ void Rosenbrock2::integrate(const OdeFunction& f, const LinearlyImplicitSystem& 
         system.solve(k2_);
         ynew_ = y + (1.5 * step) * k1_ + (0.5 * step) * k2_;
         // Error against the embedded first-order solution y + h k1: h (k1 + k2) / 2.
-        double norm = 0.0, worstError = -1.0;
+        err_ = (0.5 * step) * (k1_ + k2_);
         int worst = -1;
-        for (int i = 0; i < n; ++i) {
-            const double e = 0.5 * step * (k1_[i] + k2_[i]);
-            const double sc =
-                s.absoluteTolerance + s.accuracy * std::max(std::abs(y[i]), std::abs(ynew_[i]));
-            const double r = (e / sc) * (e / sc);
-            norm += r;
-            if (r > worstError) {
-                worstError = r;
-                worst = i;
-            }
-        }
-        norm = std::sqrt(norm / n);
+        double norm = calcErrorNorm(err_, y, ynew_, s, worst);
         if (!std::isfinite(norm)) norm = inf;
         // The error estimate is O(h^2): exponent 1/2.
         const double factor =

@@ -62,6 +62,16 @@ struct IntegratorStats {
     double lastStep = 0.0;
 };
 
+/// Hairer's RMS norm of the error estimate `err` against the mixed tolerance of `s` at the
+/// states y and ynew (scale absoluteTolerance + accuracy max(|y_i|, |ynew_i|)); `worst`
+/// receives the component with the largest scaled error.
+double calcErrorNorm(const Eigen::VectorXd& err, const Eigen::VectorXd& y,
+                     const Eigen::VectorXd& ynew, const IntegratorSettings& s, int& worst);
+/// The next step [s] from t toward `target`: min(h, maxStep), cut to land exactly on the
+/// target (then `landing` is true). Throws SimulationError once `stats` counts maxSteps.
+double calcNextStep(const IntegratorSettings& s, const IntegratorStats& stats, double t, double h,
+                    double target, bool& landing);
+
 /// Dormand-Prince 5(4) with FSAL and Hairer's error norm; workspace sized once for n states.
 class DormandPrince45 {
 public:

@@ -52,7 +52,7 @@ class Rosenbrock2 {
   private:
     IntegratorSettings settings_;
     IntegratorStats stats_;
-    Eigen::VectorXd f0_, ft_, k1_, k2_, ytmp_, ynew_;
+    Eigen::VectorXd f0_, ft_, k1_, k2_, ytmp_, ynew_, err_;
 };
 
 }  // namespace neuromech
