@@ -68,7 +68,12 @@ def main() -> int:
     from neuromech import balance, experiment
 
     if args.accuracy is None:
-        tol = (1e-3, 1e-3) if args.integrator == "rosenbrock2" else (1e-6, 1e-8)
+        integ = (
+            balance.INTEGRATION
+            if args.integrator == "rosenbrock2"
+            else balance.REFERENCE_INTEGRATION
+        )
+        tol = (integ["accuracy"], integ["absolute_tolerance"])
     else:
         tol = (
             args.accuracy,

@@ -164,7 +164,14 @@ def main() -> int:
         return 0
     nm_res = run_neuromech(args.duration, args.repeats)
     # ROS2, linearly implicit in the contacts (the balance loop's integrator), at 1e-3.
-    nm_ros = run_neuromech(args.duration, args.repeats, "rosenbrock2", (1e-3, 1e-3))
+    from neuromech.balance import INTEGRATION
+
+    nm_ros = run_neuromech(
+        args.duration,
+        args.repeats,
+        "rosenbrock2",
+        (INTEGRATION["accuracy"], INTEGRATION["absolute_tolerance"]),
+    )
     os_res = None
     if not args.no_opensim:
         ans = ask_bench_worker(

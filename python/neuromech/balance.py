@@ -41,6 +41,7 @@ from .simulate import SimulationResult, simulate
 
 __all__ = [
     "INTEGRATION",
+    "REFERENCE_INTEGRATION",
     "STANDING_GAINS",
     "SUBJECT_1",
     "SUBJECT_2",
@@ -66,11 +67,19 @@ __all__ = [
 #: friction (mu N / v_t ~ 7e4 N s/m) to ~29 steps per ms whatever its tolerance; ROS2 takes ~2.8.
 #: Measured (subject 1, 6 cm, onset 0.3 s, 3 s, muscle-driven, SO every tick) against
 #: Dormand-Prince at 1e-6: CoM within 24 um (anterior) and 29 um (posterior), wall time 1.0 s
-#: instead of 23.8 s and 0.9 s instead of 33.2 s. Pass ``integrator="dormand_prince45",
-#: accuracy=1e-6, absolute_tolerance=1e-8`` for the explicit reference. Compliant tendons
+#: instead of 23.8 s and 0.9 s instead of 33.2 s. Pass :data:`REFERENCE_INTEGRATION` for the
+#: explicit reference. Compliant tendons
 #: (``rigid_tendon=False``) need a tighter tolerance: on a 0.5 s muscle-driven collapse ROS2 at
 #: 1e-3 drifted 12 mm from Dormand-Prince, at 1e-5 0.51 mm (bench/bench_muscle_standing.py).
 INTEGRATION = {"integrator": "rosenbrock2", "accuracy": 1e-3, "absolute_tolerance": 1e-3}
+
+#: The explicit reference the ROS2 figures above are measured against: Dormand-Prince 5(4) at
+#: 1e-6 relative and 1e-8 absolute tolerance (``balance.run(..., **REFERENCE_INTEGRATION)``).
+REFERENCE_INTEGRATION = {
+    "integrator": "dormand_prince45",
+    "accuracy": 1e-6,
+    "absolute_tolerance": 1e-8,
+}
 
 #: Task names in BalanceController index order (priority lists use these or the indices).
 TASKS = ("com", "swing_foot", "torso")

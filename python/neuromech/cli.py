@@ -31,7 +31,7 @@ def _experiment(args: argparse.Namespace) -> int:
         integration=(
             balance.INTEGRATION
             if args.integrator == "rosenbrock2"
-            else {"integrator": "dormand_prince45", "accuracy": 1e-6, "absolute_tolerance": 1e-8}
+            else balance.REFERENCE_INTEGRATION
         ),
         directions=args.directions,
         n_trials=args.trials,

@@ -340,9 +340,7 @@ def test_muscle_driven_balance_with_activation_dynamics() -> None:
         ctrl,
         duration=duration,
         activations0=a0,
-        integrator="dormand_prince45",
-        accuracy=1e-6,
-        absolute_tolerance=1e-8,
+        **balance.REFERENCE_INTEGRATION,
         **experiment.MUSCLE_DRIVEN_ACTIVATION,
     )
     muscles = list(_core.PathSet(setup.model).names)
@@ -383,7 +381,7 @@ def test_implicit_integration_of_the_balance_loop_equals_the_explicit_one() -> N
         ("rosenbrock2", {}),
         (
             "dormand_prince45",
-            {"integrator": "dormand_prince45", "accuracy": 1e-6, "absolute_tolerance": 1e-8},
+            balance.REFERENCE_INTEGRATION,
         ),
     ]:
         alloc = balance.muscle_allocation(setup.model, passive=True)
