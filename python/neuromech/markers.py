@@ -18,11 +18,18 @@ Noise model (:class:`SkinArtifactModel`; every marker, every axis of ground x/y/
   about the centroid (rather than a common translation) is what makes the joint angles err by
   about a degree while the segments' positions, fitted by IK through the joints, stay within
   about a millimetre: the paper's Tables I and II (0.7-3.0 deg, 0.4-0.95 mm). With the defaults
-  and the default model on a 2.5 s single-leg closed loop (three seeds): angles 0.25-1.37 deg
-  (median 0.74-0.88), CoM / torso / left calcaneus 0.67-0.76 / 0.97-1.06 / 0.72-0.87 mm. A
-  common translation of the segment's markers (the earlier default, rho = 0.5 with 2-6 mm)
-  gave 0.8-2.0 deg but 3.2-3.5 mm.
-- ``c_seg`` (one per segment and axis), ``i_marker`` (one per marker and axis) and theta_b are
+  and the default model on a 2.5 s single-leg closed loop (anterior, seeds 0-8): angles from
+  0.13-0.28 deg (smallest: the swing knee) to 0.96-1.37 deg (median 0.53-0.77), CoM / torso /
+  left calcaneus 0.45-0.75 / 0.73-1.09 / 0.58-0.84 mm. A common translation of the segment's
+  markers (the earlier default, rho = 0.5 with 2-6 mm) gave 0.8-2.0 deg but 3.2-3.5 mm.
+- Both tables at once are out of reach with this marker set and independent noise per body:
+  a linear programme over the measured error variances of 61 unit sources (rotation and
+  translation of each body's cluster about and along each ground axis, and white noise) gives at
+  most 0.49 deg on the smallest coordinate with every 3-D position at or below 0.85 mm (0.67 deg
+  with the positions per axis). The swing knee's angle follows from the hip-to-ankle distance,
+  which the pelvis and foot markers pin to about a millimetre.
+- ``c_seg`` (one per body and axis: a common translation of the body's markers, weighted by the
+  segment's ``rho``), ``i_marker`` (one per marker and axis) and theta_b are
   independent unit-variance stationary Gaussian processes: white noise low-passed by a zero-lag
   Butterworth filter (``order``, ``cutoff_hz``), scaled by the filter's exact noise gain.
   Soft-tissue artifact moves the skin relative to the bone at the frequencies of the movement
@@ -130,8 +137,9 @@ class SkinArtifactModel:
     """Parameters of the noise model (module documentation): non-rigid amplitudes ``rms`` [m] RMS
     per axis by segment (``default_rms`` for segments not listed), rigid cluster rotations
     ``rotation_deg`` [deg] RMS per axis by segment (``default_rotation_deg``), band-limit
-    ``cutoff_hz`` and filter ``order`` of the artifact, within-segment correlation ``rho`` in
-    [0, 1] of the non-rigid part, white ``measurement_sd`` [m]."""
+    ``cutoff_hz`` and filter ``order`` of the artifact, within-body correlation ``rho`` in [0, 1]
+    of the non-rigid part (one number, or by segment class with 0 for segments not listed),
+    white ``measurement_sd`` [m]."""
 
     rms: Mapping[str, float] = field(default_factory=lambda: dict(DEFAULT_ARTIFACT_RMS))
     default_rms: float = 0.001
@@ -139,12 +147,18 @@ class SkinArtifactModel:
     default_rotation_deg: float = 1.0
     cutoff_hz: float = 2.0
     order: int = 2
-    rho: float = 0.0
+    rho: float | Mapping[str, float] = 0.0
     measurement_sd: float = 0.0003
 
     def amplitude(self, segment: str) -> float:
         """Non-rigid artifact RMS per axis [m] of a segment class."""
         return float(self.rms.get(segment, self.default_rms))
+
+    def correlation(self, segment: str) -> float:
+        """Within-segment correlation in [0, 1] of the non-rigid part of a segment class."""
+        if isinstance(self.rho, Mapping):
+            return float(self.rho.get(segment, 0.0))
+        return float(self.rho)
 
     def rotation(self, segment: str) -> float:
         """Rigid cluster rotation RMS per axis [rad] of a segment class."""
@@ -245,8 +259,6 @@ def noisy_markers(
     the same seed gives the same noise. NaN samples stay NaN.
     """
     model = model or SkinArtifactModel()
-    if not 0.0 <= model.rho <= 1.0:
-        raise ValueError(f"rho must be in [0, 1], got {model.rho}")
     names = _marker_list(markers)
     t = np.asarray(markers.index, dtype=float)
     if t.size < 2 or np.any(np.diff(t) <= 0):
@@ -259,26 +271,30 @@ def noisy_markers(
         raise ValueError(f"artifact cut-off {model.cutoff_hz} Hz must be below Nyquist {fs / 2} Hz")
     bodies = dict(marker_bodies or markers.attrs.get("marker_bodies") or {})
     segs = {m: segment_of_body(bodies[m]) if m in bodies else "other" for m in names}
-    seg_names = sorted(set(segs.values()))
+    for seg in sorted(set(segs.values())):
+        if not 0.0 <= model.correlation(seg) <= 1.0:
+            raise ValueError(
+                f"rho of segment '{seg}' must be in [0, 1], got {model.correlation(seg)}"
+            )
+    # Clusters: the markers of one body (a marker without a body is its own cluster).
+    clusters: dict[str, list[int]] = {}
+    for j, m in enumerate(names):
+        clusters.setdefault(bodies.get(m, f"marker:{m}"), []).append(j)
+    cluster_of = {j: k for k, idx in enumerate(clusters.values()) for j in idx}
     rng = np.random.default_rng(seed)
     n = t.size
-    common = _unit_lowpass_noise(rng, n, (len(seg_names), 3), fs, model)
+    common = _unit_lowpass_noise(rng, n, (len(clusters), 3), fs, model)
     own = _unit_lowpass_noise(rng, n, (len(names), 3), fs, model)
     white = model.measurement_sd * rng.standard_normal((n, len(names), 3))
     art = np.empty((n, len(names), 3))
     for j, m in enumerate(names):
-        s = seg_names.index(segs[m])
-        a = model.amplitude(segs[m])
-        art[:, j] = a * (np.sqrt(model.rho) * common[:, s] + np.sqrt(1 - model.rho) * own[:, j])
+        a, r = model.amplitude(segs[m]), model.correlation(segs[m])
+        art[:, j] = a * (np.sqrt(r) * common[:, cluster_of[j]] + np.sqrt(1 - r) * own[:, j])
     cols = pd.MultiIndex.from_product([names, ["x", "y", "z"]], names=["marker", "axis"])
     truth = markers[cols].to_numpy(float)
-    # Rigid part: each body's markers rotated about their centroid (markers without a body are
-    # their own cluster: a rotation about itself moves nothing).
+    # Rigid part: each cluster rotated about its centroid (a single marker's rotation moves nothing).
     xyz = truth.reshape(n, len(names), 3)
     rigid = np.zeros_like(xyz)
-    clusters: dict[str, list[int]] = {}
-    for j, m in enumerate(names):
-        clusters.setdefault(bodies.get(m, f"marker:{m}"), []).append(j)
     theta = _unit_lowpass_noise(rng, n, (len(clusters), 3), fs, model)
     for k, idx in enumerate(clusters.values()):
         th = model.rotation(segs[names[idx[0]]]) * theta[:, k]  # (n, 3) [rad]

@@ -161,6 +161,32 @@ def test_seeded_and_custom_amplitudes() -> None:
         mk.noisy_markers(pd.DataFrame({"a": [1.0, 2.0]}))
 
 
+def test_per_segment_correlation_is_per_body() -> None:
+    """``rho`` by segment class: rho = 1 moves a body's markers together (their non-rigid parts are
+    equal), bodies of the same class (left and right thigh) move independently, and a segment
+    left out of the mapping gets independent per-marker noise (rho = 0)."""
+    bodies = {
+        **{f"R{i}": "femur_r" for i in range(3)},
+        **{f"L{i}": "femur_l" for i in range(3)},
+        **{f"S{i}": "tibia_r" for i in range(3)},
+    }
+    model = mk.SkinArtifactModel(
+        rho={"thigh": 1.0}, rotation_deg={}, default_rotation_deg=0.0, measurement_sd=0.0
+    )
+    assert model.correlation("thigh") == 1.0 and model.correlation("shank") == 0.0
+    n = 20000
+    out = mk.noisy_markers(still_markers(n, bodies), model, seed=5)
+    art = out.artifact
+    for side in "RL":
+        np.testing.assert_array_equal(art[f"{side}1"].to_numpy(), art[f"{side}0"].to_numpy())
+    se = np.sqrt(float(np.sum(process_autocorrelation(model) ** 2)) / n)
+    for a, b in (("R0", "L0"), ("S0", "S1"), ("R0", "S0")):
+        r = np.corrcoef(art[(a, "x")], art[(b, "x")])[0, 1]
+        assert abs(r) < 4.5 * se, (a, b, r)
+    with pytest.raises(ValueError, match="segment 'shank'"):
+        mk.noisy_markers(still_markers(10, bodies), mk.SkinArtifactModel(rho={"shank": -0.1}))
+
+
 def test_virtual_markers_and_trc_round_trip(opensim_data: Path, tmp_path: Path) -> None:
     d = opensim_data / "gait2392"
     model = nm.load_model(d / "subject01_simbody.osim")
