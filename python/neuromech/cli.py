@@ -53,7 +53,7 @@ def _experiment(args: argparse.Namespace) -> int:
             units = res.tables[name].attrs.get("units")
             print(f"\n{name}" + (f" [{units}]:" if units else ":"))
             print(to_markdown(res.tables[name], ".4g"), end="")
-    print(f"\nwrote {len(res.tables)} tables (.md, .csv) and {len(res.figures)} figures (.png)")
+    print(f"\nwrote {len(res.tables)} tables (.md, .csv, .tex) and {len(res.figures)} figures (.png)")
     print(f"to {args.out}/ in {res.timings['total']:.1f} s")
     return 0 if res.ok else 1
 
@@ -124,7 +124,7 @@ right foot on a platform that translates 6 cm (0.4 m/s) anterior and posterior. 
 surrogates fitted from the first, the task-level closed loop (60 ms delay, prioritized
 operational-space torques, static optimization of the 92 muscles at every step, whose
 activations drive the muscles: rigid tendons, activation = excitation), compared with the other
-trials' mean +- SD. Writes to OUT (Markdown + CSV tables, PNG figures):
+trials' mean +- SD. Writes to OUT (Markdown + CSV + LaTeX tables, PNG figures):
   status               closed-loop status and wall time per direction
   com_displacement     CoM displacement relative to the base of support: RMS / max distance [m],
                        simulated and trials (mean, SD); figure com_displacement.png

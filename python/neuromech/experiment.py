@@ -73,6 +73,7 @@ __all__ = [
     "MUSCLE_DRIVEN",
     "MUSCLE_DRIVEN_ACTIVATION",
     "PAPER_RESULTS",
+    "TABLE_CAPTIONS",
     "ExperimentResult",
     "displacements",
     "marker_validation",
@@ -134,6 +135,21 @@ TABLE_II_POINTS = {"CoM": None, "torso": ("torso", None), "left calcaneus": ("ca
 
 #: Comparison labels of Tables I and II.
 VALIDATION_COPIES = ("simulated-to-synthetic", "simulated-to-noisy")
+
+#: LaTeX captions of the tables the experiment writes (``<name>.tex`` beside ``.md`` and ``.csv``).
+TABLE_CAPTIONS: dict[str, str] = {
+    "status": "Status of the closed loop per perturbation direction",
+    "com_displacement": "CoM displacement relative to the base of support: simulated vs trial mean",
+    "task_position_rms": "Swing-foot and torso position RMS, simulated vs trial mean",
+    "paper_comparison": "Simulated vs trial mean beside the paper's figures",
+    "joint_angle_rms": "Joint-angle RMS, simulated vs trial mean",
+    "activations": "Simulated activations of the 8 measured muscles",
+    "activation_emg": "Simulated activations vs the trials' EMG linear envelopes",
+    "priority_orders": "The closed loop under the task priority orders whose primary task is not the CoM",
+    "surrogate": "Surrogate response surfaces: coefficients and fit quality",
+    "table_I_joint_angles": "Table I: joint-angle RMS of inverse kinematics on synthetic and noisy markers",
+    "table_II_positions": "Table II: CoM, torso and left-calcaneus position RMS on synthetic and noisy markers",
+}
 
 
 @dataclass
@@ -828,7 +844,12 @@ def _write_outputs(res: ExperimentResult, model, out: Path, figures: bool, say) 
             t.attrs["units"] = units
             res.tables[name] = t
     for name, df in res.tables.items():
-        tables.write_table(df, out / name, formats=("md", "csv"), floatfmt=".4g")
+        caption = TABLE_CAPTIONS.get(
+            name.rsplit("_", 1)[0] if name.startswith("surrogate_") else name
+        )
+        tables.write_table(
+            df, out / name, caption=caption or name.replace("_", " "), floatfmt=".4g"
+        )
     for d in dirs:
         res.com[d].to_csv(out / f"com_displacement_{d}.csv", float_format="%.17g")
     if not figures:

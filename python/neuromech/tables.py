@@ -201,22 +201,27 @@ def to_markdown(df: pd.DataFrame, floatfmt: str = ".3g") -> str:
 
 
 def _tex(s: str) -> str:
-    for a, b in (
-        ("\\", r"\textbackslash{}"),
-        ("_", r"\_"),
-        ("%", r"\%"),
-        ("&", r"\&"),
-        ("#", r"\#"),
-    ):
-        s = s.replace(a, b)
-    return s
+    """Escapes LaTeX's special characters (a newline becomes a space)."""
+    out = []
+    for ch in s.replace("\n", " "):
+        if ch == "\\":
+            out.append(r"\textbackslash{}")
+        elif ch in "_%&#${}":
+            out.append("\\" + ch)
+        elif ch == "~":
+            out.append(r"\textasciitilde{}")
+        elif ch == "^":
+            out.append(r"\textasciicircum{}")
+        else:
+            out.append(ch)
+    return "".join(out)
 
 
 def to_latex(df: pd.DataFrame, caption: str = "", label: str = "", floatfmt: str = ".3g") -> str:
     """A ``table`` environment with a booktabs ``tabular`` (no extra dependency)."""
     head = [_tex(str(df.index.name or ""))] + [_tex(c) for c in _flat_columns(df)]
     body = [
-        " & ".join([_tex(str(idx))] + [_fmt(v, floatfmt) for v in row]) + r" \\"
+        " & ".join([_tex(str(idx))] + [_tex(_fmt(v, floatfmt)) for v in row]) + r" \\"
         for idx, row in df.iterrows()
     ]
     units = df.attrs.get("units")

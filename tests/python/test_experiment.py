@@ -98,12 +98,21 @@ def test_every_table_csv_equals_the_returned_frame(run) -> None:
         assert name in res.tables, name
     for name, df in res.tables.items():
         assert (out / f"{name}.md").is_file()
+        tex = (out / f"{name}.tex").read_text()
+        assert tex.count(r"\\") == len(df) + 1, name  # header and one row per index entry
         header = [0, 1] if isinstance(df.columns, pd.MultiIndex) else 0
         csv = pd.read_csv(out / f"{name}.csv", index_col=0, header=header)
         num = df.select_dtypes("number")
         np.testing.assert_allclose(
             csv[num.columns].to_numpy(float), num.to_numpy(float), rtol=1e-15, err_msg=name
         )
+    # The paper's tables in LaTeX: captioned, each coordinate's noisy RMS as in the frame.
+    tex = (out / "table_I_joint_angles.tex").read_text()
+    assert r"\caption{Table I" in tex and "(deg)" in tex
+    t1 = res.tables["table_I_joint_angles"]
+    for coord in ("pelvis_tilt", "knee_angle_r", "lumbar_rotation"):
+        row = next(line for line in tex.splitlines() if line.startswith(coord.replace("_", r"\_")))
+        assert format(t1.loc[coord].iloc[1], ".4g") in row, (coord, row)
     # Joint angles vs the trial mean: finite, degrees, small against the 6 cm perturbation.
     ja = res.tables["joint_angle_rms"]
     assert ja.shape[0] == 16 and np.all(np.isfinite(ja.to_numpy()))

@@ -92,6 +92,20 @@ def test_formats(tmp_path: Path) -> None:
         tb.write_table(t, tmp_path / "x", formats=["xlsx"])
 
 
+def test_latex_escapes_text_cells() -> None:
+    """Strings in the index, header and cells (status messages, file names) are escaped, so the
+    file compiles: each LaTeX special character becomes its escaped form."""
+    df = pd.DataFrame(
+        {"status": ["fell: contact group 'foot_r' 100% off {t > 1}", "ok"], "a_b": [1.5, 2.0]},
+        index=pd.Index(["s1_ant#1", "x&y"], name="trial_name"),
+    )
+    tex = tb.to_latex(df, caption="50% $x$")
+    assert r"\caption{50\% \$x\$}" in tex
+    assert r"trial\_name & status & a\_b \\" in tex
+    assert r"s1\_ant\#1 & fell: contact group 'foot\_r' 100\% off \{t > 1\} & 1.5 \\" in tex
+    assert r"x\&y & ok & 2 \\" in tex
+
+
 def test_tables_I_II_through_trc_and_ik(opensim_data: Path, tmp_path: Path) -> None:
     """Simulated motion = 50 frames of subject01 walking on the scaled gait2392: virtual markers,
     synthetic and noisy copies through .trc files, IK on each, Tables I and II."""
