@@ -12,7 +12,8 @@ Quick start::
     M = model.mass_matrix(q)
 
 Analysis modules (pure Python; imported on first use so ``import neuromech`` stays fast):
-``balance`` (single-leg balance platform), ``reference_trials`` (synthetic trials), ``emg`` (EMG
+``balance`` (single-leg balance platform), ``config`` (its controller configuration as a TOML
+file), ``reference_trials`` (synthetic trials), ``emg`` (EMG
 envelopes, onsets), ``surrogate`` (eq. 1 response surfaces), ``markers`` (synthetic and noisy
 marker copies), ``tables`` (Tables I/II), ``plots`` (the paper's figures), ``experiment`` (the
 balance experiment end to end: ``neuromech demo``).
@@ -62,6 +63,7 @@ __version__ = "0.1.0"
 # Submodules and names loaded on first access (PEP 562): SciPy and matplotlib cost seconds to import.
 _LAZY_MODULES = (
     "balance",
+    "config",
     "emg",
     "experiment",
     "markers",

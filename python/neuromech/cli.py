@@ -23,7 +23,25 @@ def _experiment(args: argparse.Namespace) -> int:
     def say(line: str) -> None:
         print(line, flush=True)
 
-    from . import balance
+    from . import balance, config
+    from .experiment import EXPERIMENT_CONFIG
+
+    if args.write_config:
+        path = config.write_config(
+            EXPERIMENT_CONFIG,
+            args.write_config,
+            header="neuromech balance controller (neuromech demo --config FILE reads this file)",
+        )
+        print(f"wrote the experiment's controller configuration to {path}")
+        return 0
+    cfg = None
+    if args.config:
+        try:
+            cfg = config.read_config(args.config)
+        except (OSError, ValueError) as e:
+            print(f"neuromech demo: error: {e}", file=sys.stderr)
+            return 2
+        print(f"controller configuration from {args.config}", flush=True)
 
     res = run_balance_experiment(
         args.out,
@@ -45,6 +63,7 @@ def _experiment(args: argparse.Namespace) -> int:
         seed=args.seed,
         figures=not args.no_figures,
         progress=say,
+        config=cfg,
     )
     for name in ("status", "com_displacement", "task_position_rms", "paper_comparison"):
         if name in res.tables:
@@ -53,7 +72,9 @@ def _experiment(args: argparse.Namespace) -> int:
             units = res.tables[name].attrs.get("units")
             print(f"\n{name}" + (f" [{units}]:" if units else ":"))
             print(to_markdown(res.tables[name], ".4g"), end="")
-    print(f"\nwrote {len(res.tables)} tables (.md, .csv, .tex) and {len(res.figures)} figures (.png)")
+    print(
+        f"\nwrote {len(res.tables)} tables (.md, .csv, .tex) and {len(res.figures)} figures (.png)"
+    )
     print(f"to {args.out}/ in {res.timings['total']:.1f} s")
     return 0 if res.ok else 1
 
@@ -252,6 +273,21 @@ def main(argv: list[str] | None = None) -> int:
         help="rosenbrock2: linearly implicit in the foot contacts, 1e-3 (balance.INTEGRATION); "
         "dormand_prince45: the explicit reference at 1e-6, about 15x slower (default: "
         "%(default)s)",
+    )
+    e.add_argument(
+        "--config",
+        default=None,
+        metavar="FILE",
+        help="the controller's configuration, a TOML file with a [controller] table of "
+        "neuromech.balance.BalanceConfig's fields (gains, delay, priority, ...); keys left out "
+        "keep the experiment's values (see --write-config)",
+    )
+    e.add_argument(
+        "--write-config",
+        default=None,
+        metavar="FILE",
+        help="write the experiment's controller configuration (every field, with units) to FILE "
+        "and exit",
     )
     e.add_argument("--no-figures", action="store_true", help="tables only")
     m = d.add_argument_group("model demo (with MODEL)")
