@@ -402,6 +402,12 @@ def run_balance_experiment(
     )
     model = balance.single_leg_setup(subject).model  # same model for every run of this subject
     cfg = EXPERIMENT_CONFIG if config is None else config
+    # The controller's configuration beside the results (neuromech demo --config reads it back).
+    from . import config as _config
+
+    _config.write_config(
+        cfg, out / "controller.toml", header="the controller configuration of this run"
+    )
     failures: dict[str, str] = {}
     listed: list[dict] = []  # the generated trials, for the manifest
     try:

@@ -85,6 +85,15 @@ def test_com_displacement_is_relative_to_the_support_foot(run) -> None:
     np.testing.assert_allclose(series.to_numpy(), res.com["anterior"].to_numpy(), rtol=1e-15)
 
 
+def test_the_run_keeps_its_controller_configuration(run) -> None:
+    """controller.toml in the output folder reads back to the configuration the run used."""
+    from neuromech import balance, config
+
+    _, out, _ = run
+    back = config.read_config(out / "controller.toml", base=balance.BalanceConfig())
+    assert back == experiment.EXPERIMENT_CONFIG
+
+
 def test_every_table_csv_equals_the_returned_frame(run) -> None:
     res, out, _ = run
     for name in (
