@@ -165,6 +165,8 @@ trials' mean +- SD. Writes to OUT (Markdown + CSV + LaTeX tables, PNG figures):
   table_I_joint_angles the paper's Table I on the closed loop: virtual markers -> synthetic and
                        noisy .trc (OUT/markers) -> IK -> joint-angle RMS [deg]
   table_II_positions   Table II: CoM, torso, left-calcaneus position RMS [m] of the same IK
+  validation_flowchart the validation flowchart's numbers: marker RMS of each copy, IK marker
+                       errors, Tables I and II's extremes
   priority_orders      the closed loop under the 4 task priority orders with another primary
                        task than the CoM: status, max CoM / torque difference to the default
   controller.toml      the controller configuration of the run (--config reads it back)

@@ -59,6 +59,7 @@ import pandas as pd
 
 from . import balance, plots, reference_trials, tables
 from . import emg as _emg
+from . import io as _nio
 from . import markers as _markers
 from ._core import MuscleSet, PathSet
 from .balance import posthoc_activations
@@ -69,6 +70,7 @@ __all__ = [
     "DIRECTIONS",
     "TrialFailed",
     "EXPERIMENT_CONFIG",
+    "FLOWCHART_ROWS",
     "ACTIVATION_LEAD",
     "MUSCLE_DRIVEN",
     "MUSCLE_DRIVEN_ACTIVATION",
@@ -136,6 +138,18 @@ TABLE_II_POINTS = {"CoM": None, "torso": ("torso", None), "left calcaneus": ("ca
 #: Comparison labels of Tables I and II.
 VALIDATION_COPIES = ("simulated-to-synthetic", "simulated-to-noisy")
 
+#: Rows of the validation flowchart's table (:func:`marker_validation` with ``flowchart=True``):
+#: simulated markers -> copy (.trc) -> inverse kinematics -> joint angles and task positions.
+FLOWCHART_ROWS = (
+    "markers: copy vs simulated, RMS [mm]",
+    "IK: marker error, median of the frames' RMS [mm]",
+    "IK: marker error, max [mm]",
+    "joint angles (Table I): smallest RMS [deg]",
+    "joint angles (Table I): largest RMS [deg]",
+    "task positions (Table II): smallest RMS [mm]",
+    "task positions (Table II): largest RMS [mm]",
+)
+
 #: LaTeX captions of the tables the experiment writes (``<name>.tex`` beside ``.md`` and ``.csv``).
 TABLE_CAPTIONS: dict[str, str] = {
     "status": "Status of the closed loop per perturbation direction",
@@ -149,6 +163,7 @@ TABLE_CAPTIONS: dict[str, str] = {
     "surrogate": "Surrogate response surfaces: coefficients and fit quality",
     "table_I_joint_angles": "Table I: joint-angle RMS of inverse kinematics on synthetic and noisy markers",
     "table_II_positions": "Table II: CoM, torso and left-calcaneus position RMS on synthetic and noisy markers",
+    "validation_flowchart": "The validation flowchart's numbers: simulated markers, their copies, IK, Tables I and II",
 }
 
 
@@ -166,7 +181,8 @@ class ExperimentResult:
     from onset x channels, normalised by :func:`neuromech.emg.envelope_reference` so that full
     activation is 1); ``emg_comparison[direction]``: per muscle the comparison of the simulated
     activation with it (:func:`_emg_comparison`).
-    ``validation[direction]``: (Table I, Table II) of :func:`marker_validation` on the closed loop.
+    ``validation[direction]``: (Table I, Table II) of :func:`marker_validation` on the closed loop;
+    ``validation_flowchart[direction]``: the validation flowchart's numbers (:data:`FLOWCHART_ROWS`).
     ``priority_orders[direction]``: the closed loop under the other task priority orders
     (:func:`_priority_orders`).
     ``tables``: name -> DataFrame (each also written as ``name.md`` / ``name.csv``);
@@ -186,6 +202,7 @@ class ExperimentResult:
     emg: dict[str, pd.DataFrame] = field(default_factory=dict)
     emg_comparison: dict[str, pd.DataFrame] = field(default_factory=dict)
     validation: dict[str, tuple[pd.DataFrame, pd.DataFrame]] = field(default_factory=dict)
+    validation_flowchart: dict[str, pd.DataFrame] = field(default_factory=dict)
     priority_orders: dict[str, pd.DataFrame] = field(default_factory=dict)
     surrogates: dict = field(default_factory=dict)
     tables: dict[str, pd.DataFrame] = field(default_factory=dict)
@@ -614,10 +631,16 @@ def run_balance_experiment(
                     )
                 if validate:
                     t0 = time.perf_counter()
-                    t1, t2 = marker_validation(
-                        setup.model, qdf, out / "markers", stem=f"closed_loop_{d}", seed=seed + di
+                    t1, t2, flow = marker_validation(
+                        setup.model,
+                        qdf,
+                        out / "markers",
+                        stem=f"closed_loop_{d}",
+                        seed=seed + di,
+                        flowchart=True,
                     )
                     res.validation[d] = (t1, t2)
+                    res.validation_flowchart[d] = flow
                     timed(f"{d} validation", t0)
                     say(
                         f"{d}: markers -> IK: joint angles synthetic <= "
@@ -686,30 +709,58 @@ def marker_validation(
     stem: str = "markers",
     seed: int = 0,
     noise: _markers.SkinArtifactModel | None = None,
-) -> tuple[pd.DataFrame, pd.DataFrame]:
+    flowchart: bool = False,
+):
     """The validation of the paper's Tables I and II on a simulated motion ``q`` (time x
     coordinates, model units, index time [s]): the model's virtual markers, a synthetic and a
     noisy copy (``noise``, default :class:`neuromech.markers.SkinArtifactModel`, seeded) written
     to ``folder/{stem}_synthetic.trc`` / ``_noisy.trc``, inverse kinematics on each file, and
     Table I: RMS [deg] per rotational coordinate, Table II: RMS [m] of the 3-D distance of the CoM,
     torso and left-calcaneus positions (:data:`TABLE_II_POINTS`), columns
-    :data:`VALIDATION_COPIES`."""
+    :data:`VALIDATION_COPIES`. Returns (Table I, Table II), and with ``flowchart`` also the
+    validation flowchart's numbers (:data:`FLOWCHART_ROWS`, one column per copy): how far each
+    copy's markers, as read back from its file, are from the simulated ones (RMS of the 3-D
+    distance over markers and frames), the IK's marker errors on it, and the ranges of Tables I and
+    II."""
     from . import tools
 
-    files = _markers.write_marker_copies(
-        _markers.virtual_markers(model, q), folder, model=noise, seed=seed, stem=stem
-    )
-    ik = {
-        c: tools.run_inverse_kinematics(model, files[c.split("-")[-1]])[0]
-        for c in VALIDATION_COPIES
-    }
+    virtual = _markers.virtual_markers(model, q)
+    files = _markers.write_marker_copies(virtual, folder, model=noise, seed=seed, stem=stem)
+    ik, ik_err, marker_rms = {}, {}, {}
+    names = list(dict.fromkeys(virtual.columns.get_level_values(0)))
+    for c in VALIDATION_COPIES:
+        path = files[c.split("-")[-1]]
+        ik[c], ik_err[c] = tools.run_inverse_kinematics(model, path)
+        if flowchart:
+            back = _nio.read_trc(path)
+            d = back[virtual.columns].to_numpy(float) - virtual.to_numpy(float)
+            d = d.reshape(len(d), len(names), 3)
+            marker_rms[c] = float(np.sqrt(np.mean(np.sum(d * d, axis=2))))
     rot = [n for n, r in zip(model.coordinate_names, model.coordinate_is_rotational) if r]
     t1 = tables.joint_angle_rms_table(q, ik, coordinates=rot)
     ref = tables.task_positions(model, q, TABLE_II_POINTS)
     t2 = tables.position_rms_table(
         ref, {c: tables.task_positions(model, v, TABLE_II_POINTS) for c, v in ik.items()}
     )
-    return t1, t2
+    if not flowchart:
+        return t1, t2
+    rows = FLOWCHART_ROWS
+    flow = pd.DataFrame(
+        {
+            c: [
+                1e3 * marker_rms[c],
+                1e3 * float(ik_err[c]["rms_error"].median()),
+                1e3 * float(ik_err[c]["max_error"].max()),
+                float(t1[c].min()),
+                float(t1[c].max()),
+                1e3 * float(t2[c].min()),
+                1e3 * float(t2[c].max()),
+            ]
+            for c in VALIDATION_COPIES
+        },
+        index=pd.Index(rows, name="stage"),
+    )
+    return t1, t2, flow
 
 
 def _save(res: ExperimentResult, name: str, fig, path: Path) -> None:
@@ -849,6 +900,10 @@ def _write_outputs(res: ExperimentResult, model, out: Path, figures: bool, say) 
             t.index.name = "coordinate" if k == 0 else "task"
             t.attrs["units"] = units
             res.tables[name] = t
+    if res.validation_flowchart:
+        t = pd.concat(res.validation_flowchart, axis=1, names=["direction", "comparison"])
+        t.columns = [f"{d} {c}" for d, c in t.columns]
+        res.tables["validation_flowchart"] = t
     for name, df in res.tables.items():
         caption = TABLE_CAPTIONS.get(
             name.rsplit("_", 1)[0] if name.startswith("surrogate_") else name

@@ -509,6 +509,40 @@ def test_tables_I_and_II_on_the_closed_loop(run) -> None:
     ]
 
 
+def test_validation_flowchart_numbers(run) -> None:
+    """The flowchart's table: the noisy copy's marker RMS equals that of the noise model drawn
+    again with the same seed (to the file's rounding), the synthetic copy's is at file precision,
+    IK fits the synthetic markers exactly and the noisy ones to millimetres, and the angle and
+    position rows are Tables I and II's extremes."""
+    res, _, _ = run
+    from neuromech import balance
+    from neuromech import markers as mk
+
+    model = balance.single_leg_setup(balance.SUBJECT_1).model
+    syn, noisy = experiment.VALIDATION_COPIES
+    rows = experiment.FLOWCHART_ROWS
+    for di, d in enumerate(("anterior", "posterior")):
+        flow = res.validation_flowchart[d]
+        assert list(flow.index) == list(rows)
+        v = mk.virtual_markers(model, res.q[d][list(model.coordinate_names)])
+        drawn = mk.noisy_markers(v, seed=di).markers.to_numpy() - v.to_numpy()
+        want = 1e3 * np.sqrt(np.mean(np.sum(drawn.reshape(len(v), -1, 3) ** 2, axis=2)))
+        assert flow.loc[rows[0], noisy] == pytest.approx(want, rel=1e-6)
+        assert 1.0 < want < 5.0  # mm: the documented model's scale
+        assert flow.loc[rows[0], syn] < 1e-3
+        assert flow.loc[rows[1], syn] < 1e-3 and flow.loc[rows[2], syn] < 1e-3
+        assert 0.3 < flow.loc[rows[1], noisy] < flow.loc[rows[2], noisy] < 20.0
+        t1, t2 = res.validation[d]
+        for c in (syn, noisy):
+            assert flow.loc[rows[3], c] == t1[c].min() and flow.loc[rows[4], c] == t1[c].max()
+            assert flow.loc[rows[5], c] == 1e3 * t2[c].min()
+            assert flow.loc[rows[6], c] == 1e3 * t2[c].max()
+    tab = res.tables["validation_flowchart"]
+    assert list(tab.columns) == [
+        f"{d} {c}" for d in ("anterior", "posterior") for c in experiment.VALIDATION_COPIES
+    ]
+
+
 def test_paper_comparison_table(run) -> None:
     """Our headline figures beside the paper's: CoM mean ground-plane distance to the trial mean
     (here the one comparison trial), subtask RMS = the task table's, in mm."""
