@@ -25,9 +25,11 @@ Noise model (:class:`SkinArtifactModel`; every marker, every axis of ground x/y/
 - Both tables at once are out of reach with this marker set and independent noise per body:
   a linear programme over the measured error variances of 61 unit sources (rotation and
   translation of each body's cluster about and along each ground axis, and white noise) gives at
-  most 0.49 deg on the smallest coordinate with every 3-D position at or below 0.85 mm (0.67 deg
-  with the positions per axis). The swing knee's angle follows from the hip-to-ankle distance,
-  which the pelvis and foot markers pin to about a millimetre.
+  most 0.48 deg on the smallest coordinate with every 3-D position at or below 0.85 mm (0.66 deg
+  with the positions per axis; ``scripts/marker_noise_budget.py`` reproduces it). The swing
+  knee's angle follows from the hip-to-ankle distance, which the pelvis and foot markers pin to
+  about a millimetre (at its 86 deg of flexion a degree of knee angle changes that distance
+  the most, by about 5 mm).
 - ``c_seg`` (one per body and axis: a common translation of the body's markers, weighted by the
   segment's ``rho``), ``i_marker`` (one per marker and axis) and theta_b are
   independent unit-variance stationary Gaussian processes: white noise low-passed by a zero-lag
