@@ -170,6 +170,7 @@ trials' mean +- SD. Writes to OUT (Markdown + CSV + LaTeX tables, PNG figures):
   priority_orders      the closed loop under the 4 task priority orders with another primary
                        task than the CoM: status, max CoM / torque difference to the default
   controller.toml      the controller configuration of the run (--config reads it back)
+  run.json             versions, arguments, start and end, status and timings of the run
 The default configuration takes about 20 s on 2 cores (measured 17.7 s; the runs are
 integrated by ROS2, linearly implicit in the foot contacts, neuromech.balance.INTEGRATION).
 Exit status: 0 if every closed loop completed, 1 if one failed (partial results are written),

@@ -47,11 +47,15 @@ table and the progress lines; everything computed until then is still written.
 
 from __future__ import annotations
 
+import json
 import os
+import platform
+import sys
 import time
 import traceback
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field, replace
+from dataclasses import asdict, dataclass, field, replace
+from datetime import datetime, timezone
 from pathlib import Path
 
 import numpy as np
@@ -425,6 +429,31 @@ def run_balance_experiment(
     _config.write_config(
         cfg, out / "controller.toml", header="the controller configuration of this run"
     )
+    # What was run, beside the results (rewritten at the end with the outcome).
+    run_info = {
+        "neuromech": _version(),
+        "python": sys.version.split()[0],
+        "platform": platform.platform(),
+        "started": datetime.now(timezone.utc).isoformat(timespec="seconds"),
+        "arguments": {
+            "subject": asdict(subject),
+            "directions": list(directions),
+            "n_trials": int(n_trials),
+            "duration": float(duration),
+            "onset": float(onset),
+            "muscles": bool(muscles),
+            "muscle_driven": bool(muscle_driven),
+            "activation_dynamics": bool(activation_dynamics),
+            "seed": int(seed),
+            "validate": bool(validate),
+            "priority_orders": bool(priority_orders),
+            "integration": integ,
+            "translation": float(translation),
+            "trials_dir": None if trials_dir is None else str(trials_dir),
+            "config": "controller.toml",
+        },
+    }
+    _write_run_info(out, run_info)
     failures: dict[str, str] = {}
     listed: list[dict] = []  # the generated trials, for the manifest
     try:
@@ -660,8 +689,28 @@ def run_balance_experiment(
         _write_outputs(res, model, out, figures, say)
         timed("outputs", t0)
         res.timings["total"] = time.perf_counter() - t_start
+        run_info.update(
+            finished=datetime.now(timezone.utc).isoformat(timespec="seconds"),
+            status=dict(res.status),
+            timings={k: round(v, 3) for k, v in res.timings.items()},
+            tables=sorted(res.tables),
+            figures=sorted(res.figures),
+        )
+        _write_run_info(out, run_info)
         say(f"done: {len(res.tables)} tables, {len(res.figures)} figures in {out}")
     return res
+
+
+def _version() -> str:
+    from . import __version__
+
+    return __version__
+
+
+def _write_run_info(out: Path, info: dict) -> None:
+    """``out/run.json``: versions, start and end time, the arguments, and (at the end) the status
+    per direction, the timings and what was written."""
+    (out / "run.json").write_text(json.dumps(info, indent=2, default=str) + "\n", encoding="utf-8")
 
 
 def _priority_orders(reference, cfg: balance.BalanceConfig, closed_loop) -> pd.DataFrame:

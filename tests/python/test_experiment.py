@@ -86,12 +86,27 @@ def test_com_displacement_is_relative_to_the_support_foot(run) -> None:
 
 
 def test_the_run_keeps_its_controller_configuration(run) -> None:
-    """controller.toml in the output folder reads back to the configuration the run used."""
+    """controller.toml in the output folder reads back to the configuration the run used, and
+    run.json holds the versions, the arguments and the outcome."""
     from neuromech import balance, config
 
     _, out, _ = run
     back = config.read_config(out / "controller.toml", base=balance.BalanceConfig())
     assert back == experiment.EXPERIMENT_CONFIG
+    # run.json: what was run and how it ended.
+    import json
+
+    import neuromech
+
+    res = run[0]
+    info = json.loads((out / "run.json").read_text())
+    assert info["neuromech"] == neuromech.__version__
+    assert info["arguments"]["n_trials"] == 2 and info["arguments"]["duration"] == DURATION
+    assert info["arguments"]["subject"] == {"height": 1.72, "mass": 68.0, "foot_length": 0.26}
+    assert info["arguments"]["integration"] == balance.INTEGRATION
+    assert info["status"] == res.status and info["tables"] == sorted(res.tables)
+    assert info["timings"]["total"] == pytest.approx(res.timings["total"], abs=1e-3)
+    assert info["finished"] >= info["started"]
 
 
 def test_every_table_csv_equals_the_returned_frame(run) -> None:
