@@ -9,6 +9,7 @@
 #include <memory>
 #include <optional>
 
+#include "neuromech/control/angular_momentum_task.hpp"
 #include "neuromech/control/com_task.hpp"
 #include "neuromech/control/operational_space.hpp"
 #include "neuromech/control/orientation_task.hpp"
@@ -163,6 +164,21 @@ void bindControl(py::module_& m) {
                                                         "Whole-body mass center in ground [m].")
         .def(py::init([](const PyModel& pm) { return std::make_shared<ComTask>(pm.M()); }),
              py::arg("model"));
+    py::class_<AngularMomentumTask, Task, std::shared_ptr<AngularMomentumTask>>(
+        m, "AngularMomentumTask",
+        "Whole-body angular momentum about the mass centre in ground [kg m^2/s] (Orin, Goswami & "
+        "Lee 2013): velocity = L = J u, jdot_u = dL/dt at udot = 0 [N m], position = L too.")
+        .def(py::init(
+                 [](const PyModel& pm) { return std::make_shared<AngularMomentumTask>(pm.M()); }),
+             py::arg("model"))
+        .def_property_readonly(
+            "linear_momentum",
+            [](const AngularMomentumTask& t) { return Eigen::Vector3d(t.linearMomentum()); },
+            "P = m cdot [kg m/s] at the last update")
+        .def_property_readonly(
+            "center_of_mass",
+            [](const AngularMomentumTask& t) { return Eigen::Vector3d(t.centerOfMass()); },
+            "mass centre c [m] at the last update");
     py::class_<StationTask, Task, std::shared_ptr<StationTask>>(
         m, "StationTask", "A point fixed on a body (body frame [m]); position in ground [m].")
         .def(py::init([](const PyModel& pm, const py::object& body, const Eigen::Vector3d& s) {

@@ -7,7 +7,7 @@ import numpy
 import numpy.typing
 import typing
 muscle_curves: typing.Any  # submodule of curve functions (see neuromech._core.muscle_curves.__doc__)
-__all__: list[str] = ['AllocatedController', 'BalanceController', 'BalanceControllerSettings', 'BodyLoad', 'BodySpec', 'BoundedQP', 'BoundedQPResult', 'ClosedLoopResult', 'ClosedLoopSettings', 'ClosedLoopSimulation', 'ComTask', 'ContactForceSpec', 'ContactHalfSpaceSpec', 'ContactSet', 'ContactSpec', 'ContactSphereSpec', 'ControlLinear', 'ControlSet', 'Controller', 'CoordinateSpec', 'DelayLine', 'EQUILIBRIUM_STATUS', 'ExternalForceSpec', 'ExternalLoads', 'ExternalLoadsSpec', 'FootSpheresPlacement', 'HuntCrossleyMaterial', 'HuntCrossleyParameters', 'InextensibleTendonForce', 'IntegratorSettings', 'InverseKinematicsReport', 'InverseKinematicsSolver', 'IpoptSOResult', 'IpoptSOStatus', 'JointPDController', 'JointSpec', 'MarkerSpec', 'MarkerTable', 'Model', 'ModelSpec', 'MuscleDrivenClosedLoop', 'MuscleDrivenModel', 'MuscleSet', 'NaturalCubicSpline', 'OrientationTask', 'PathSet', 'Pid', 'PidGains', 'PointTrackingSpringDamper', 'PostureTask', 'PrioritizedControl', 'QPStatus', 'RawElementSpec', 'SimulationError', 'SmoothSphereHalfSpaceParameters', 'SmoothingSpline', 'StaticOptimizationAllocation', 'StaticOptimizationIpopt', 'StaticOptimizationTrial', 'StationTask', 'SupportConsistentControl', 'SupportSurface', 'Task', 'TimeSeriesTable', 'TorqueAllocation', 'TrapezoidalTranslation', 'add_foot_contact_spheres', 'floating_base_dofs', 'muscle_curves', 'operational_space', 'orientation_error', 'psd_inverse', 'read_contact_spec', 'read_controls', 'read_controls_string', 'read_external_loads', 'read_osim', 'read_osim_string', 'read_storage', 'read_storage_string', 'read_trc', 'read_trc_string', 'uniform_report_times', 'write_storage', 'write_trc']
+__all__: list[str] = ['AllocatedController', 'AngularMomentumTask', 'BalanceController', 'BalanceControllerSettings', 'BodyLoad', 'BodySpec', 'BoundedQP', 'BoundedQPResult', 'ClosedLoopResult', 'ClosedLoopSettings', 'ClosedLoopSimulation', 'ComTask', 'ContactForceSpec', 'ContactHalfSpaceSpec', 'ContactSet', 'ContactSpec', 'ContactSphereSpec', 'ControlLinear', 'ControlSet', 'Controller', 'CoordinateSpec', 'DelayLine', 'EQUILIBRIUM_STATUS', 'ExternalForceSpec', 'ExternalLoads', 'ExternalLoadsSpec', 'FootSpheresPlacement', 'HuntCrossleyMaterial', 'HuntCrossleyParameters', 'InextensibleTendonForce', 'IntegratorSettings', 'InverseKinematicsReport', 'InverseKinematicsSolver', 'IpoptSOResult', 'IpoptSOStatus', 'JointPDController', 'JointSpec', 'MarkerSpec', 'MarkerTable', 'Model', 'ModelSpec', 'MuscleDrivenClosedLoop', 'MuscleDrivenModel', 'MuscleSet', 'NaturalCubicSpline', 'OrientationTask', 'PathSet', 'Pid', 'PidGains', 'PointTrackingSpringDamper', 'PostureTask', 'PrioritizedControl', 'QPStatus', 'RawElementSpec', 'SimulationError', 'SmoothSphereHalfSpaceParameters', 'SmoothingSpline', 'StaticOptimizationAllocation', 'StaticOptimizationIpopt', 'StaticOptimizationTrial', 'StationTask', 'SupportConsistentControl', 'SupportSurface', 'Task', 'TimeSeriesTable', 'TorqueAllocation', 'TrapezoidalTranslation', 'add_foot_contact_spheres', 'floating_base_dofs', 'muscle_curves', 'operational_space', 'orientation_error', 'psd_inverse', 'read_contact_spec', 'read_controls', 'read_controls_string', 'read_external_loads', 'read_osim', 'read_osim_string', 'read_storage', 'read_storage_string', 'read_trc', 'read_trc_string', 'uniform_report_times', 'write_storage', 'write_trc']
 class NaturalCubicSpline:
     """
     Interpolating natural cubic spline of several columns.
@@ -1598,6 +1598,22 @@ class ComTask(Task):
     """
     def __init__(self, model: Model) -> None:
         ...
+class AngularMomentumTask(Task):
+    """
+    Whole-body angular momentum about the mass centre in ground [kg m^2/s] (Orin, Goswami & Lee 2013): velocity = L = J u, jdot_u = dL/dt at udot = 0 [N m], position = L too.
+    """
+    def __init__(self, model: Model) -> None:
+        ...
+    @property
+    def center_of_mass(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        mass centre c [m] at the last update
+        """
+    @property
+    def linear_momentum(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        P = m cdot [kg m/s] at the last update
+        """
 class StationTask(Task):
     """
     A point fixed on a body (body frame [m]); position in ground [m].

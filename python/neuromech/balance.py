@@ -50,6 +50,7 @@ __all__ = [
     "BalanceConfig",
     "BalanceSetup",
     "Subject",
+    "angular_momentum",
     "com_excursion",
     "double_stance_pose",
     "make_controller",
@@ -605,6 +606,47 @@ def com_excursion(result: SimulationResult, setup: BalanceSetup) -> dict:
         "rms": float(np.sqrt(np.mean(dist**2))),
         "height_drop": float(com[0, 1] - com[:, 1].min()),
     }
+
+
+def angular_momentum(model, q: pd.DataFrame, u: pd.DataFrame | None = None) -> pd.DataFrame:
+    """Whole-body angular momentum about the mass centre in ground, L = sum_i I_i w_i +
+    m_i (c_i - c) x v_i [kg m^2/s] (Orin, Goswami & Lee 2013; a standard balance measure, e.g.
+    Herr & Popovic 2008), along a motion. ``q``: rows of the model's coordinates (model units):
+    a ``balance.run(...).data`` record (its ``<coordinate>_u`` speed columns are used, exact) or a
+    trial's coordinates indexed by time [s] (or with a ``time`` column). ``u``: the speeds (columns
+    named as the coordinates); without it and without speed columns, the time derivative of
+    ``q`` (second-order central differences, one-sided at the ends). Returns (x, y, z) with
+    ``q``'s index."""
+    from ._core import AngularMomentumTask
+
+    names = list(model.coordinate_names)
+    missing = [n for n in names if n not in q.columns]
+    if missing:
+        raise ValueError(f"angular_momentum: q lacks coordinates {missing}")
+    Q = q[names].to_numpy(float)
+    speed_cols = [f"{n}_u" for n in names]
+    if u is not None:
+        lacking = [n for n in names if n not in u.columns]
+        if lacking or len(u) != len(q):
+            raise ValueError(
+                f"angular_momentum: u must have the rows of q and the coordinates; lacks {lacking}"
+            )
+        U = u[names].to_numpy(float)
+    elif all(c in q.columns for c in speed_cols):
+        U = q[speed_cols].to_numpy(float)
+    else:
+        t = np.asarray(q["time"] if "time" in q.columns else q.index, dtype=float)
+        if len(t) < 3 or np.any(np.diff(t) <= 0):
+            raise ValueError(
+                "angular_momentum: q needs >= 3 rows at increasing times to differentiate"
+            )
+        U = np.gradient(Q, t, axis=0, edge_order=2)
+    task = AngularMomentumTask(model)
+    L = np.empty((len(Q), 3))
+    for k, (qk, uk) in enumerate(zip(Q, U)):
+        task.update(model, qk, uk)
+        L[k] = task.velocity
+    return pd.DataFrame(L, index=q.index, columns=["x", "y", "z"])
 
 
 def posthoc_activations(

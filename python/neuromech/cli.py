@@ -155,6 +155,8 @@ trials' mean +- SD. Writes to OUT (Markdown + CSV + LaTeX tables, PNG figures):
                        trial mean (paper: 7 anterior, 13 posterior), swing foot / torso RMS
                        (paper: within 20)
   joint_angle_rms      joint angles vs the trial mean (RMS, deg)
+  angular_momentum     whole-body angular momentum about the mass centre after the onset
+                       (peak and RMS of |L| [kg m^2/s]), simulated and trials' mean, SD
   surrogate_<dir>      surrogate coefficients, R^2, RMS (+ .json, surrogate_<dir>.png surfaces)
   activations          mean and peak activation of the 8 measured muscles (with muscles;
                        time series activations_<dir>.csv, figures activations_<dir>.png with

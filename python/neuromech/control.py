@@ -16,6 +16,7 @@ Example (19-DoF gait2392 standing on the right foot)::
 from __future__ import annotations
 
 from ._core import (
+    AngularMomentumTask,
     ComTask,
     OrientationTask,
     PostureTask,
@@ -30,6 +31,7 @@ from ._core import (
 )
 
 __all__ = [
+    "AngularMomentumTask",
     "ComTask",
     "OrientationTask",
     "PostureTask",

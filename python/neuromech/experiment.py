@@ -161,6 +161,7 @@ TABLE_CAPTIONS: dict[str, str] = {
     "task_position_rms": "Swing-foot and torso position RMS, simulated vs trial mean",
     "paper_comparison": "Simulated vs trial mean beside the paper's figures",
     "joint_angle_rms": "Joint-angle RMS, simulated vs trial mean",
+    "angular_momentum": "Whole-body angular momentum about the mass centre after the onset",
     "activations": "Simulated activations of the 8 measured muscles",
     "activation_emg": "Simulated activations vs the trials' EMG linear envelopes",
     "priority_orders": "The closed loop under the task priority orders whose primary task is not the CoM",
@@ -187,6 +188,9 @@ class ExperimentResult:
     activation with it (:func:`_emg_comparison`).
     ``validation[direction]``: (Table I, Table II) of :func:`marker_validation` on the closed loop;
     ``validation_flowchart[direction]``: the validation flowchart's numbers (:data:`FLOWCHART_ROWS`).
+    ``angular_momentum[direction]`` / ``angular_momentum_trials[direction]``: the whole-body
+    angular momentum about the mass centre (:func:`neuromech.balance.angular_momentum`, time from
+    onset x ``x``, ``y``, ``z`` [kg m^2/s]) of the closed loop and of each comparison trial.
     ``priority_orders[direction]``: the closed loop under the other task priority orders
     (:func:`_priority_orders`).
     ``tables``: name -> DataFrame (each also written as ``name.md`` / ``name.csv``);
@@ -207,6 +211,8 @@ class ExperimentResult:
     emg_comparison: dict[str, pd.DataFrame] = field(default_factory=dict)
     validation: dict[str, tuple[pd.DataFrame, pd.DataFrame]] = field(default_factory=dict)
     validation_flowchart: dict[str, pd.DataFrame] = field(default_factory=dict)
+    angular_momentum: dict[str, pd.DataFrame] = field(default_factory=dict)
+    angular_momentum_trials: dict[str, list[pd.DataFrame]] = field(default_factory=dict)
     priority_orders: dict[str, pd.DataFrame] = field(default_factory=dict)
     surrogates: dict = field(default_factory=dict)
     tables: dict[str, pd.DataFrame] = field(default_factory=dict)
@@ -912,6 +918,24 @@ def _write_outputs(res: ExperimentResult, model, out: Path, figures: bool, say) 
         ja.index.name = "coordinate"
         ja.attrs["units"] = "deg"
         res.tables["joint_angle_rms"] = ja
+        # Whole-body angular momentum about the mass centre (u from the recorded q), after onset.
+        am = {}
+        for d in dirs:
+            res.angular_momentum[d] = balance.angular_momentum(model, res.q[d])
+            res.angular_momentum_trials[d] = [
+                balance.angular_momentum(model, qt) for qt in res.q_trials[d]
+            ]
+            sim = _momentum_stats(res.angular_momentum[d])
+            trials = [_momentum_stats(x) for x in res.angular_momentum_trials[d]]
+            for k, label in enumerate(("peak of |L| after onset", "RMS of |L| after onset")):
+                row = am.setdefault(label, {})
+                row[f"{d} simulated"] = sim[k]
+                row[f"{d} trials mean"] = float(np.mean([x[k] for x in trials]))
+                row[f"{d} trials SD"] = _sd([x[k] for x in trials])
+        amt = pd.DataFrame(am).T
+        amt.index.name = "quantity"
+        amt.attrs["units"] = "kg m^2/s"
+        res.tables["angular_momentum"] = amt
     if res.activations:
         summ = {}
         for d, a in res.activations.items():
@@ -985,6 +1009,12 @@ def _write_outputs(res: ExperimentResult, model, out: Path, figures: bool, say) 
             _save(res, f"activations_{d}", fig, out / f"activations_{d}.png")
     except Exception as e:
         say(f"figures: FAILED {type(e).__name__}: {e}")
+
+
+def _momentum_stats(L: pd.DataFrame) -> tuple[float, float]:
+    """Peak and RMS of |L| [kg m^2/s] from the onset (time 0) on."""
+    n = np.linalg.norm(L.to_numpy(), axis=1)[np.asarray(L.index, float) >= 0]
+    return float(n.max()), float(np.sqrt(np.mean(n**2)))
 
 
 def _sd(x: list[float]) -> float:

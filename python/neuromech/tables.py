@@ -191,12 +191,19 @@ def _flat_columns(df: pd.DataFrame) -> list[str]:
     return [str(c) for c in df.columns]
 
 
+def _md(s: str) -> str:
+    """A Markdown table cell: pipes escaped, newlines as spaces."""
+    return s.replace("|", "\\|").replace("\n", " ")
+
+
 def to_markdown(df: pd.DataFrame, floatfmt: str = ".3g") -> str:
-    """GitHub-flavoured Markdown table (index as the first column; no extra dependency)."""
-    head = [str(df.index.name or "")] + _flat_columns(df)
+    """GitHub-flavoured Markdown table (index as the first column; no extra dependency). Pipes in
+    the index, header and text cells are escaped."""
+    head = [_md(str(df.index.name or ""))] + [_md(c) for c in _flat_columns(df)]
     lines = ["| " + " | ".join(head) + " |", "|" + "|".join(["---"] + ["---:"] * df.shape[1]) + "|"]
     for idx, row in df.iterrows():
-        lines.append("| " + " | ".join([str(idx)] + [_fmt(v, floatfmt) for v in row]) + " |")
+        cells = [_md(str(idx))] + [_md(_fmt(v, floatfmt)) for v in row]
+        lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 
 

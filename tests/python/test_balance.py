@@ -6,6 +6,7 @@ translation, CoM held in space with the pelvis unactuated."""
 from __future__ import annotations
 
 import numpy as np
+import pandas as pd
 import pytest
 
 import neuromech as nm
@@ -180,3 +181,50 @@ def test_a_12cm_translation_ends_when_the_support_foot_leaves_the_ground() -> No
     assert (last.foot_r_force_y < 1.0).all()
     assert d.pelvis_ty.iloc[-1] > 0.6  # the pelvis criterion would have fired later
     assert 0.5 < r.end_time < 1.0
+
+
+def test_angular_momentum_against_its_definition(still: balance.BalanceSetup) -> None:
+    """balance.angular_momentum against the sum over bodies of R I R^T w + m (c_i - c) x v_i,
+    built here from the spec's inertias and the model's body Jacobians (1e-12), and with u
+    from central differences of a smooth motion against the exact u (second order in h)."""
+    model = still.model
+    names = list(model.coordinate_names)
+    rng = np.random.default_rng(3)
+    t = np.linspace(0.0, 0.5, 201)
+    amp, w = 0.1 * rng.standard_normal(len(names)), 2 * np.pi * rng.uniform(0.5, 2.0, len(names))
+    q = pd.DataFrame(still.q0 + amp * np.sin(np.outer(t, w)), index=t, columns=names)
+    u = pd.DataFrame(amp * w * np.cos(np.outer(t, w)), index=t, columns=names)
+    L = balance.angular_momentum(model, q, u)
+    mass = sum(b.mass for b in model.spec.bodies)
+    for k in (0, 77, 200):
+        qk, uk = q.iloc[k].to_numpy(), u.iloc[k].to_numpy()
+        c = np.asarray(model.center_of_mass(qk)).ravel()
+        want = np.zeros(3)
+        for b in model.spec.bodies:
+            if b.mass == 0:
+                continue
+            R = np.asarray(model.body_transform(qk, b.name))[:3, :3]
+            ixx, iyy, izz, ixy, ixz, iyz = np.asarray(b.inertia)
+            inertia = np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
+            omega = np.asarray(model.frame_jacobian(qk, b.name))[:3] @ uk
+            com = np.asarray(b.mass_center, float)
+            ci = np.asarray(model.station_position(qk, b.name, com)).ravel()
+            vi = np.asarray(model.station_jacobian(qk, b.name, com)) @ uk
+            want += R @ inertia @ R.T @ omega + b.mass * np.cross(ci - c, vi)
+        assert np.abs(L.iloc[k].to_numpy() - want).max() < 1e-12 * max(1.0, np.abs(want).max())
+    assert mass == pytest.approx(model.total_mass, rel=1e-12)
+    # u by differences (h = 2.5 ms): second order, within 1e-3 of the peak here.
+    Ld = balance.angular_momentum(model, q)
+    assert np.abs(Ld - L).to_numpy().max() < 1e-3 * np.abs(L).to_numpy().max()
+    # A run's record: its speed columns, exactly; its time column when differentiating.
+    rec = q.reset_index(names="time").join(u.add_suffix("_u").reset_index(drop=True))
+    pd.testing.assert_frame_equal(
+        balance.angular_momentum(model, rec), L.reset_index(drop=True), rtol=0, atol=0
+    )
+    pd.testing.assert_frame_equal(
+        balance.angular_momentum(model, rec[["time", *names]]), Ld.reset_index(drop=True)
+    )
+    with pytest.raises(ValueError, match="lacks coordinates"):
+        balance.angular_momentum(model, q.drop(columns=names[0]))
+    with pytest.raises(ValueError, match=">= 3 rows"):
+        balance.angular_momentum(model, q.iloc[:2])

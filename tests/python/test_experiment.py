@@ -558,6 +558,34 @@ def test_validation_flowchart_numbers(run) -> None:
     ]
 
 
+def test_angular_momentum_table(run) -> None:
+    """Whole-body angular momentum of the closed loop and the trials, from their coordinates:
+    the table's peak and RMS of |L| after onset recomputed from the returned series, the series
+    equal to balance.angular_momentum on res.q, and of the size of a 6 cm perturbation."""
+    res, out, _ = run
+    from neuromech import balance
+
+    model = balance.single_leg_setup(balance.SUBJECT_1).model
+    tab = res.tables["angular_momentum"]
+    for d in ("anterior", "posterior"):
+        L = res.angular_momentum[d]
+        pd.testing.assert_frame_equal(L, balance.angular_momentum(model, res.q[d]))
+        n = np.linalg.norm(L.to_numpy(), axis=1)[np.asarray(L.index) >= 0]
+        assert tab.loc["peak of |L| after onset", f"{d} simulated"] == pytest.approx(n.max())
+        assert tab.loc["RMS of |L| after onset", f"{d} simulated"] == pytest.approx(
+            np.sqrt(np.mean(n**2))
+        )
+        peaks = [
+            np.linalg.norm(x.to_numpy(), axis=1)[np.asarray(x.index) >= 0].max()
+            for x in res.angular_momentum_trials[d]
+        ]
+        assert tab.loc["peak of |L| after onset", f"{d} trials mean"] == pytest.approx(
+            np.mean(peaks)
+        )
+        assert 0.05 < n.max() < 20.0  # kg m^2/s
+    assert "peak of \\|L\\| after onset" in (out / "angular_momentum.md").read_text()
+
+
 def test_paper_comparison_table(run) -> None:
     """Our headline figures beside the paper's: CoM mean ground-plane distance to the trial mean
     (here the one comparison trial), subtask RMS = the task table's, in mm."""

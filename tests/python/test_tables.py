@@ -92,6 +92,15 @@ def test_formats(tmp_path: Path) -> None:
         tb.write_table(t, tmp_path / "x", formats=["xlsx"])
 
 
+def test_markdown_escapes_pipes() -> None:
+    df = pd.DataFrame({"a|b": ["x | y", "z\nw"]}, index=pd.Index(["|L|", "ok"], name="q|r"))
+    md = tb.to_markdown(df).splitlines()
+    assert md[0] == r"| q\|r | a\|b |"
+    assert md[2] == r"| \|L\| | x \| y |" and md[3] == "| ok | z w |"
+    # Every row still has the header's number of cells.
+    assert {len(line.replace(r"\|", "").split("|")) for line in md} == {4}
+
+
 def test_latex_escapes_text_cells() -> None:
     """Strings in the index, header and cells (status messages, file names) are escaped, so the
     file compiles: each LaTeX special character becomes its escaped form."""
