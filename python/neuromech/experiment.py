@@ -429,6 +429,14 @@ def run_balance_experiment(
     )
     model = balance.single_leg_setup(subject).model  # same model for every run of this subject
     cfg = EXPERIMENT_CONFIG if config is None else config
+    bodies = list(model.body_names)
+    for key in ("swing_body", "torso_body"):
+        if getattr(cfg, key) not in bodies:
+            raise ValueError(
+                f"config.{key} = {getattr(cfg, key)!r} is not a body of the model; bodies: "
+                + ", ".join(bodies)
+            )
+    cfg.priority_indices()  # a bad task name is a ValueError naming the tasks, before any run
     # The controller's configuration beside the results (neuromech demo --config reads it back).
     from . import config as _config
 

@@ -103,3 +103,15 @@ def test_command_line_writes_and_reads_the_configuration(
     assert cli.main(["demo", "--config", str(path)]) == 2
     assert "line 2: 'kd' must be a number >= 0, got -1" in capsys.readouterr().err
     assert not seen
+
+
+def test_a_body_the_model_lacks_stops_the_experiment_before_any_run(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = tmp_path / "c.toml"
+    path.write_text('[controller]\nswing_body = "calcn_x"\n')
+    out = tmp_path / "out"
+    assert cli.main(["demo", "--config", str(path), "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "config.swing_body = 'calcn_x' is not a body of the model; bodies: ground, pelvis" in err
+    assert not (out / "trials").exists()
