@@ -156,7 +156,8 @@ trials' mean +- SD. Writes to OUT (Markdown + CSV + LaTeX tables, PNG figures):
                        (paper: within 20)
   joint_angle_rms      joint angles vs the trial mean (RMS, deg)
   angular_momentum     whole-body angular momentum about the mass centre after the onset
-                       (peak and RMS of |L| [kg m^2/s]), simulated and trials' mean, SD
+                       (peak and RMS of |L| [kg m^2/s]), simulated and trials' mean, SD;
+                       figure angular_momentum.png
   surrogate_<dir>      surrogate coefficients, R^2, RMS (+ .json, surrogate_<dir>.png surfaces)
   activations          mean and peak activation of the 8 measured muscles (with muscles;
                        time series activations_<dir>.csv, figures activations_<dir>.png with
@@ -173,7 +174,7 @@ trials' mean +- SD. Writes to OUT (Markdown + CSV + LaTeX tables, PNG figures):
                        task than the CoM: status, max CoM / torque difference to the default
   controller.toml      the controller configuration of the run (--config reads it back)
   run.json             versions, arguments, start and end, status and timings of the run
-The default configuration takes about 20 s on 2 cores (measured 17.7 s; the runs are
+The default configuration takes about 20 s on 2 cores (measured 18.9 s; the runs are
 integrated by ROS2, linearly implicit in the foot contacts, neuromech.balance.INTEGRATION).
 Exit status: 0 if every closed loop completed, 1 if one failed (partial results are written),
 2 for bad arguments.

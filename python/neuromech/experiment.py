@@ -1008,6 +1008,16 @@ def _write_outputs(res: ExperimentResult, model, out: Path, figures: bool, say) 
             fig = plots.task_displacement_figure(res.tasks[d], res.tasks_trials[d])
             fig.suptitle(f"Task displacements relative to the base of support ({d})")
             _save(res, f"task_displacement_{d}", fig, out / f"task_displacement_{d}.png")
+        am = [d for d in dirs if d in res.angular_momentum]
+        if am:
+            fig = plots.mean_sd_figure(
+                {d: _with_norm(res.angular_momentum[d]) for d in am},
+                {d: [_with_norm(x) for x in res.angular_momentum_trials[d]] for d in am},
+                components=["x", "y", "z", "|L|"],
+                unit="kg m²/s",
+                title="Whole-body angular momentum about the mass centre (time from onset)",
+            )
+            _save(res, "angular_momentum", fig, out / "angular_momentum.png")
         for d, a in res.activations.items():
             fig = plots.activation_emg_figure(a, res.emg.get(d))
             fig.suptitle(
@@ -1017,6 +1027,11 @@ def _write_outputs(res: ExperimentResult, model, out: Path, figures: bool, say) 
             _save(res, f"activations_{d}", fig, out / f"activations_{d}.png")
     except Exception as e:
         say(f"figures: FAILED {type(e).__name__}: {e}")
+
+
+def _with_norm(L: pd.DataFrame) -> pd.DataFrame:
+    """L (x, y, z) with its magnitude as a column ``|L|``."""
+    return L.assign(**{"|L|": np.linalg.norm(L[["x", "y", "z"]].to_numpy(), axis=1)})
 
 
 def _momentum_stats(L: pd.DataFrame) -> tuple[float, float]:

@@ -184,6 +184,17 @@ def test_figures_plot_the_results(run) -> None:
     ym = {ln.get_label(): ln for ln in ax.lines}["trial mean"].get_ydata()
     np.testing.assert_allclose(ym, 100 * mean[:, 0], equal_nan=True)
     assert np.isfinite(ym).sum() >= len(ym) - 1
+    # Angular momentum figure: rows x, y, z, |L|; columns the directions.
+    lfig = res.figure_objects["angular_momentum"]
+    ax = np.array(lfig.axes).reshape(4, 2)
+    for j, d in enumerate(("anterior", "posterior")):
+        L = res.angular_momentum[d]
+        lines = {ln.get_label(): ln for ln in ax[3, j].lines}
+        np.testing.assert_allclose(
+            lines["simulated"].get_ydata(), np.linalg.norm(L.to_numpy(), axis=1)
+        )
+        lines = {ln.get_label(): ln for ln in ax[1, j].lines}
+        np.testing.assert_allclose(lines["simulated"].get_ydata(), L.y.to_numpy())
     # Activations figure: gluteus maximus panel = mean of its three model muscles.
     afig = res.figure_objects["activations_anterior"]
     a = res.activations["anterior"]
