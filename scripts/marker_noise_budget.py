@@ -11,15 +11,19 @@ a cap. Sources: for each body, a rigid rotation of its marker cluster about its 
 each ground axis (1 deg RMS) and a common translation along each axis (1 mm RMS), 2 Hz
 band-limited as in :mod:`neuromech.markers`, plus white noise per marker (1 mm).
 
-Usage (about 20 s)::
+Usage (about 20 s; 30 s with --check)::
 
     .venv/bin/python scripts/marker_noise_budget.py [--cap-mm 0.85] [--seeds 3] [--per-axis]
+        [--max-amplitude 5] [--check]
 
-Measured (subject 1, 6 cm, 2.5 s muscle-driven closed loop, 3 seeds): at most 0.48 deg on the
-smallest coordinate with every 3-D position <= 0.85 mm (0.54 deg at 0.95 mm; 0.66 deg with the
-cap per axis), so the paper's two tables at once are out of reach with this marker set. The
-optimum leans on a 39 deg rotation of the two knee markers about the vertical, far outside the
-small-noise range where variances add, so even that bound is optimistic.
+Measured (subject 1, 6 cm, 2.5 s muscle-driven closed loop, 3 seeds), the largest smallest
+joint-angle RMS with every 3-D position <= 0.85 mm: 0.48 deg (0.54 at 0.95 mm; 0.66 with the cap
+per axis). That optimum leans on a 39 deg rotation of the two knee markers about the vertical,
+outside the small-noise range where the variances add; with every source at most 5 deg or 5 mm
+(``--max-amplitude 5``) it is 0.43 deg (0.48 at 0.95 mm, 0.57 per axis). ``--check`` draws the
+optimal mixture itself through IK (6 seeds): 0.40 deg (no limit) and 0.35 deg (limit 5) on the
+smallest coordinate, every position under the cap. So the paper's two tables at once are out of
+reach with this marker set.
 """
 
 from __future__ import annotations
@@ -111,8 +115,45 @@ def budget(model, q: pd.DataFrame, seeds: int, folder: Path) -> pd.DataFrame:
     return pd.DataFrame(out)
 
 
-def best_mixture(A: pd.DataFrame, cap_mm: float, per_axis: bool, angle_cap: float = 3.0):
-    """Max over mixtures x >= 0 of min_angle (A x), with positions <= cap and angles <= angle_cap."""
+def realize(model, q: pd.DataFrame, amplitudes: pd.Series, seeds: int, folder: Path):
+    """Tables I and II (deg, mm) of the mixture itself: every source drawn independently at its
+    amplitude, summed, through .trc and IK; the mean over seeds of the squared errors, rooted."""
+    names, sources, draw = unit_sources(model)
+    label = {f"{b} {k} {'xyz'[a] if a >= 0 else ''}".strip(): (b, k, a) for b, k, a in sources}
+    rot = [n for n, r in zip(model.coordinate_names, model.coordinate_is_rotational) if r]
+    ref = tables.task_positions(model, q, experiment.TABLE_II_POINTS)
+    v = mk.virtual_markers(model, q)
+    cols = pd.MultiIndex.from_product([names, list("xyz")], names=["marker", "axis"])
+    xyz = v[cols].to_numpy().reshape(len(v), len(names), 3)
+    fs = 1.0 / np.mean(np.diff(v.index.to_numpy()))
+    rows = []
+    for seed in range(seeds):
+        rng = np.random.default_rng(1000 + seed)
+        noisy = xyz.copy()
+        for name, a in amplitudes.items():
+            if a > 0:
+                noisy += a * draw(label[name], xyz, fs, rng)
+        df = pd.DataFrame(noisy.reshape(len(v), -1), index=v.index, columns=cols)
+        path = folder / "mixture.trc"
+        io.write_trc(df, path, units="mm")
+        ik = tools.run_inverse_kinematics(model, path)[0]
+        t1 = tables.joint_angle_rms_table(q, {"n": ik}, coordinates=rot)["n"]
+        pos = tables.task_positions(model, ik, experiment.TABLE_II_POINTS)
+        t2 = tables.position_rms_table(ref, {"n": pos})["n"] * 1e3
+        rows.append(pd.concat([t1, t2]) ** 2)
+    return np.sqrt(pd.concat(rows, axis=1).mean(axis=1))
+
+
+def best_mixture(
+    A: pd.DataFrame,
+    cap_mm: float,
+    per_axis: bool,
+    angle_cap: float = 3.0,
+    max_amplitude: float | None = None,
+):
+    """Max over mixtures x >= 0 of min_angle (A x), with positions <= cap and angles <= angle_cap;
+    ``max_amplitude``: each source's RMS at most that many units (keeps the mixture in the
+    small-noise range where the variances add)."""
     pos = [i for i in A.index if ":" in i and (not i.endswith("3-D")) == per_axis]
     ang = [i for i in A.index if ":" not in i]
     n = A.shape[1]
@@ -125,7 +166,8 @@ def best_mixture(A: pd.DataFrame, cap_mm: float, per_axis: bool, angle_cap: floa
     for i in pos:
         ub.append(np.r_[A.loc[i].to_numpy(), 0.0])
         b.append(cap_mm**2)
-    r = linprog(c, A_ub=np.array(ub), b_ub=np.array(b), bounds=[(0, None)] * (n + 1))
+    top = None if max_amplitude is None else max_amplitude**2
+    r = linprog(c, A_ub=np.array(ub), b_ub=np.array(b), bounds=[(0, top)] * n + [(0, None)])
     if not r.success:
         raise RuntimeError(f"linear programme failed: {r.message}")
     x = r.x[:-1]
@@ -145,6 +187,17 @@ def main() -> None:
     p.add_argument(
         "--per-axis", action="store_true", help="cap each position axis, not the 3-D RMS"
     )
+    p.add_argument(
+        "--max-amplitude",
+        type=float,
+        default=None,
+        help="largest RMS of each source, in its units (deg or mm; default: no limit)",
+    )
+    p.add_argument(
+        "--check",
+        action="store_true",
+        help="also draw the optimal mixture itself through IK and print its Tables I and II",
+    )
     args = p.parse_args()
     model = balance.single_leg_setup(balance.SUBJECT_1).model
     with tempfile.TemporaryDirectory() as tmp:
@@ -153,14 +206,31 @@ def main() -> None:
         q = closed_loop_q(model, folder / "run")
         print("unit sources through IK ...", flush=True)
         A = budget(model, q, args.seeds, folder)
-    best, amp, err = best_mixture(A, args.cap_mm, args.per_axis)
-    print(f"largest smallest joint-angle RMS with positions <= {args.cap_mm} mm: {best:.3f} deg")
-    print("mixture (RMS per unit source):", {k: round(v, 2) for k, v in amp.items() if v > 1e-3})
-    print("errors [deg | mm]:", err.round(2).to_dict())
-    print(
-        "(linear in the variances: the largest amplitudes are outside the small-noise range, so the"
-        " bound is optimistic)"
-    )
+        best, amp, err = best_mixture(
+            A, args.cap_mm, args.per_axis, max_amplitude=args.max_amplitude
+        )
+        print(
+            f"largest smallest joint-angle RMS with positions <= {args.cap_mm} mm: {best:.3f} deg"
+        )
+        print(
+            "mixture (RMS per unit source):", {k: round(v, 2) for k, v in amp.items() if v > 1e-3}
+        )
+        print("errors [deg | mm]:", err.round(2).to_dict())
+        big = amp[amp > 5.0]
+        if len(big):
+            print(
+                f"(sources above 5 units: {dict(big.round(1))}: outside the small-noise range where "
+                "the variances add; --max-amplitude 5 keeps the mixture inside it)"
+            )
+        if args.check:
+            real = realize(model, q, amp, 6, folder)
+            ang = real[[i for i in real.index if i not in experiment.TABLE_II_POINTS]]
+            print(
+                f"the mixture drawn (6 seeds): joint angles {ang.min():.3f}-{ang.max():.3f} deg, "
+                "positions "
+                + ", ".join(f"{k} {real[k]:.2f}" for k in experiment.TABLE_II_POINTS)
+                + " mm"
+            )
 
 
 if __name__ == "__main__":

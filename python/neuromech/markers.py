@@ -26,7 +26,8 @@ Noise model (:class:`SkinArtifactModel`; every marker, every axis of ground x/y/
   a linear programme over the measured error variances of 61 unit sources (rotation and
   translation of each body's cluster about and along each ground axis, and white noise) gives at
   most 0.48 deg on the smallest coordinate with every 3-D position at or below 0.85 mm (0.66 deg
-  with the positions per axis; ``scripts/marker_noise_budget.py`` reproduces it). The swing
+  with the positions per axis), and the optimal mixture itself, drawn through IK, 0.40 deg
+  (``scripts/marker_noise_budget.py --check`` reproduces both). The swing
   knee's angle follows from the hip-to-ankle distance, which the pelvis and foot markers pin to
   about a millimetre (at its 86 deg of flexion a degree of knee angle changes that distance
   the most, by about 5 mm).
