@@ -84,63 +84,71 @@ def unit_sources(model):
     return names, sources, draw
 
 
+def _label(src) -> str:
+    b, kind, ax = src
+    return f"{b} {kind} {'xyz'[ax] if ax >= 0 else ''}".strip()
+
+
+class _Errors:
+    """Tables I and II of marker sets along the simulated motion ``q``: the virtual markers
+    (``xyz``, frames x markers x 3), and errors() of a noisy copy through .trc and IK."""
+
+    def __init__(self, model, q: pd.DataFrame, folder: Path):
+        self.model, self.q, self.path = model, q, folder / "noisy.trc"
+        names = list(model.marker_names)
+        self.rot = [n for n, r in zip(model.coordinate_names, model.coordinate_is_rotational) if r]
+        self.ref = tables.task_positions(model, q, experiment.TABLE_II_POINTS)
+        self.virtual = mk.virtual_markers(model, q)
+        self.cols = pd.MultiIndex.from_product([names, list("xyz")], names=["marker", "axis"])
+        v = self.virtual
+        self.xyz = v[self.cols].to_numpy().reshape(len(v), len(names), 3)
+        self.fs = 1.0 / np.mean(np.diff(v.index.to_numpy()))
+
+    def errors(self, noisy: np.ndarray) -> pd.Series:
+        """RMS per rotational coordinate [deg] and per task position ``task:3-D``, ``task:x``..
+        [mm] of the noisy markers (frames x markers x 3) after IK."""
+        v = self.virtual
+        df = pd.DataFrame(noisy.reshape(len(v), -1), index=v.index, columns=self.cols)
+        io.write_trc(df, self.path, units="mm")
+        ik = tools.run_inverse_kinematics(self.model, self.path)[0]
+        t1 = tables.joint_angle_rms_table(self.q, {"n": ik}, coordinates=self.rot)["n"]
+        pos = tables.task_positions(self.model, ik, experiment.TABLE_II_POINTS)
+        t2 = tables.position_rms_table(self.ref, {"n": pos}, per_axis=True)["n"].stack() * 1e3
+        t2.index = [f"{a}:{c}" for a, c in t2.index]
+        return pd.concat([t1, t2])
+
+
 def budget(model, q: pd.DataFrame, seeds: int, folder: Path) -> pd.DataFrame:
     """Error variance [deg^2 or mm^2] per unit source (columns) and error (rows)."""
-    names, sources, draw = unit_sources(model)
-    rot = [n for n, r in zip(model.coordinate_names, model.coordinate_is_rotational) if r]
-    ref = tables.task_positions(model, q, experiment.TABLE_II_POINTS)
-    v = mk.virtual_markers(model, q)
-    cols = pd.MultiIndex.from_product([names, list("xyz")], names=["marker", "axis"])
-    xyz = v[cols].to_numpy().reshape(len(v), len(names), 3)
-    fs = 1.0 / np.mean(np.diff(v.index.to_numpy()))
+    _, sources, draw = unit_sources(model)
+    e = _Errors(model, q, folder)
     out = {}
     for k, src in enumerate(sources):
-        rows = []
-        for seed in range(seeds):
-            noisy = xyz + draw(src, xyz, fs, np.random.default_rng(seed))
-            df = pd.DataFrame(noisy.reshape(len(v), -1), index=v.index, columns=cols)
-            path = folder / "noisy.trc"
-            io.write_trc(df, path, units="mm")
-            ik = tools.run_inverse_kinematics(model, path)[0]
-            t1 = tables.joint_angle_rms_table(q, {"n": ik}, coordinates=rot)["n"]
-            pos = tables.task_positions(model, ik, experiment.TABLE_II_POINTS)
-            t2 = tables.position_rms_table(ref, {"n": pos}, per_axis=True)["n"].stack() * 1e3
-            t2.index = [f"{a}:{c}" for a, c in t2.index]
-            rows.append(pd.concat([t1, t2]) ** 2)
-        out[f"{src[0]} {src[1]} {'xyz'[src[2]] if src[2] >= 0 else ''}".strip()] = pd.concat(
-            rows, axis=1
-        ).mean(axis=1)
+        rows = [
+            e.errors(e.xyz + draw(src, e.xyz, e.fs, np.random.default_rng(seed))) ** 2
+            for seed in range(seeds)
+        ]
+        out[_label(src)] = pd.concat(rows, axis=1).mean(axis=1)
         print(f"  source {k + 1}/{len(sources)}", end="\r", flush=True)
     print()
     return pd.DataFrame(out)
 
 
 def realize(model, q: pd.DataFrame, amplitudes: pd.Series, seeds: int, folder: Path):
-    """Tables I and II (deg, mm) of the mixture itself: every source drawn independently at its
-    amplitude, summed, through .trc and IK; the mean over seeds of the squared errors, rooted."""
-    names, sources, draw = unit_sources(model)
-    label = {f"{b} {k} {'xyz'[a] if a >= 0 else ''}".strip(): (b, k, a) for b, k, a in sources}
-    rot = [n for n, r in zip(model.coordinate_names, model.coordinate_is_rotational) if r]
-    ref = tables.task_positions(model, q, experiment.TABLE_II_POINTS)
-    v = mk.virtual_markers(model, q)
-    cols = pd.MultiIndex.from_product([names, list("xyz")], names=["marker", "axis"])
-    xyz = v[cols].to_numpy().reshape(len(v), len(names), 3)
-    fs = 1.0 / np.mean(np.diff(v.index.to_numpy()))
+    """Tables I and II (deg, mm; as budget's rows) of the mixture itself: every source drawn
+    independently at its amplitude, summed, through .trc and IK; the mean over seeds of the
+    squared errors, rooted."""
+    _, sources, draw = unit_sources(model)
+    by_label = {_label(src): src for src in sources}
+    e = _Errors(model, q, folder)
     rows = []
     for seed in range(seeds):
         rng = np.random.default_rng(1000 + seed)
-        noisy = xyz.copy()
+        noisy = e.xyz.copy()
         for name, a in amplitudes.items():
             if a > 0:
-                noisy += a * draw(label[name], xyz, fs, rng)
-        df = pd.DataFrame(noisy.reshape(len(v), -1), index=v.index, columns=cols)
-        path = folder / "mixture.trc"
-        io.write_trc(df, path, units="mm")
-        ik = tools.run_inverse_kinematics(model, path)[0]
-        t1 = tables.joint_angle_rms_table(q, {"n": ik}, coordinates=rot)["n"]
-        pos = tables.task_positions(model, ik, experiment.TABLE_II_POINTS)
-        t2 = tables.position_rms_table(ref, {"n": pos})["n"] * 1e3
-        rows.append(pd.concat([t1, t2]) ** 2)
+                noisy += a * draw(by_label[name], e.xyz, e.fs, rng)
+        rows.append(e.errors(noisy) ** 2)
     return np.sqrt(pd.concat(rows, axis=1).mean(axis=1))
 
 
@@ -224,11 +232,11 @@ def main() -> None:
             )
         if args.check:
             real = realize(model, q, amp, 6, folder)
-            ang = real[[i for i in real.index if i not in experiment.TABLE_II_POINTS]]
+            ang = real[[i for i in real.index if ":" not in i]]
             print(
                 f"the mixture drawn (6 seeds): joint angles {ang.min():.3f}-{ang.max():.3f} deg, "
                 "positions "
-                + ", ".join(f"{k} {real[k]:.2f}" for k in experiment.TABLE_II_POINTS)
+                + ", ".join(f"{k} {real[f'{k}:3-D']:.2f}" for k in experiment.TABLE_II_POINTS)
                 + " mm"
             )
 
