@@ -35,12 +35,8 @@ def _experiment(args: argparse.Namespace) -> int:
         print(f"wrote the experiment's controller configuration to {path}")
         return 0
     cfg = None
-    if args.config:
-        try:
-            cfg = config.read_config(args.config)
-        except (OSError, ValueError) as e:
-            print(f"neuromech demo: error: {e}", file=sys.stderr)
-            return 2
+    if args.config:  # a bad file: ValueError / FileNotFoundError, reported by main (exit 2)
+        cfg = config.read_config(args.config)
         print(f"controller configuration from {args.config}", flush=True)
 
     res = run_balance_experiment(

@@ -59,7 +59,16 @@ UNITS: dict[str, str] = {
 
 _FIELDS = {f.name: f for f in dataclasses.fields(balance.BalanceConfig)}
 _HINTS = typing.get_type_hints(balance.BalanceConfig)
-_NONNEGATIVE = ("kp", "ki", "kd", "integral_limit", "delay", "posture_kp", "posture_kd")
+_NONNEGATIVE = (
+    "kp",
+    "ki",
+    "kd",
+    "integral_limit",
+    "delay",
+    "posture_kp",
+    "posture_kd",
+    "com_follow_time",
+)
 _POSITIVE = ("control_rate", "torque_limit")
 
 
@@ -99,8 +108,6 @@ def _convert(name: str, value, where: str):
             raise bad("a number >= 0")
         if name in _POSITIVE and not v > 0:
             raise bad("a number > 0")
-        if name == "com_follow_time" and v < 0:
-            raise bad("a number >= 0")
         return v
     if hint is str:
         if not isinstance(value, str) or not value:

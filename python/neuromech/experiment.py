@@ -62,6 +62,7 @@ import numpy as np
 import pandas as pd
 
 from . import balance, plots, reference_trials, tables
+from . import config as _config
 from . import emg as _emg
 from . import io as _nio
 from . import markers as _markers
@@ -438,8 +439,6 @@ def run_balance_experiment(
             )
     cfg.priority_indices()  # a bad task name is a ValueError naming the tasks, before any run
     # The controller's configuration beside the results (neuromech demo --config reads it back).
-    from . import config as _config
-
     _config.write_config(
         cfg, out / "controller.toml", header="the controller configuration of this run"
     )
