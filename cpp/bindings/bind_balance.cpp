@@ -185,6 +185,11 @@ void bindBalance(py::module_& m) {
         .def_property_readonly("control_rate",
                                [](const BalanceController& c) { return c.settings().controlRate; })
         .def_property_readonly("delay_samples", &BalanceController::delaySamples)
+        .def_property_readonly(
+            "cop_demand", [](const BalanceController& c) { return Eigen::Vector2d(c.copDemand()); },
+            "(x, z) [m, ground] of the last tick's demanded centre of pressure (NaN: no push)")
+        .def_property_readonly("cop_margin", &BalanceController::copMargin,
+                               "[m] its distance inside the support's bounding box (< 0: outside)")
         .def_property_readonly("references", &BalanceController::references)
         .def_property_readonly("task_positions", &BalanceController::taskPositions)
         .def_property_readonly("commanded_accelerations",

@@ -1962,6 +1962,16 @@ class BalanceController(Controller):
     def control_rate(self) -> float:
         ...
     @property
+    def cop_demand(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
+        """
+        (x, z) [m, ground] of the last tick's demanded centre of pressure (NaN: no push)
+        """
+    @property
+    def cop_margin(self) -> float:
+        """
+        [m] its distance inside the support's bounding box (< 0: outside)
+        """
+    @property
     def delay_samples(self) -> int:
         ...
     @property

@@ -60,6 +60,7 @@ __all__ = [
     "single_leg_pose",
     "single_leg_setup",
     "standing_pd",
+    "support_margin",
     "surrogate_matrix",
     "tracking_surrogate",
 ]
@@ -585,6 +586,25 @@ def run(
 def controller_rate(controller: BalanceController) -> float:
     """The control rate the controller was built for [Hz]."""
     return float(controller.control_rate)
+
+
+def support_margin(result: SimulationResult | pd.DataFrame) -> dict:
+    """How close the controller came to asking more than the support foot can give: of a
+    BalanceController run's recorded ``cop_margin`` (the distance of the centre of pressure that
+    its operational-space solution assumes inside the support points' ground bounding box [m]),
+    ``min_margin`` [m] (negative: that CoP left the foot) and ``exit_time`` [s], the first
+    recorded time it was outside (NaN if never); sampled at the run's recording rate. A foot
+    held as if welded can be asked for a pull or a moment that its unilateral contact cannot
+    give; from then on it tips, as the 12 cm translations show."""
+    d = result.data if isinstance(result, SimulationResult) else result
+    if "cop_margin" not in d.columns:
+        raise ValueError("no 'cop_margin' column: not a BalanceController run's record")
+    m = d["cop_margin"].to_numpy(dtype=float)
+    out = np.flatnonzero(~(m >= 0))  # NaN (no push) counts as outside
+    return {
+        "min_margin": float(np.nanmin(np.where(np.isfinite(m), m, -np.inf))),
+        "exit_time": float(d["time"].iloc[out[0]]) if out.size else float("nan"),
+    }
 
 
 def com_excursion(result: SimulationResult, setup: BalanceSetup) -> dict:

@@ -157,7 +157,11 @@ FLOWCHART_ROWS = (
 
 #: LaTeX captions of the tables the experiment writes (``<name>.tex`` beside ``.md`` and ``.csv``).
 TABLE_CAPTIONS: dict[str, str] = {
-    "status": "Status of the closed loop per perturbation direction",
+    "status": (
+        "Status of the closed loop per perturbation direction, its wall time, and how far inside"
+        " the support foot the centre of pressure its controller demanded stayed (smallest"
+        " margin [m]; when it first left the foot [s])"
+    ),
     "com_displacement": "CoM displacement relative to the base of support: simulated vs trial mean",
     "task_position_rms": "Swing-foot and torso position RMS, simulated vs trial mean",
     "paper_comparison": "Simulated vs trial mean beside the paper's figures",
@@ -193,7 +197,9 @@ class ExperimentResult:
     angular momentum about the mass centre (:func:`neuromech.balance.angular_momentum`, time from
     onset x ``x``, ``y``, ``z`` [kg m^2/s]) of the closed loop and of each comparison trial.
     ``priority_orders[direction]``: the closed loop under the other task priority orders
-    (:func:`_priority_orders`).
+    (:func:`_priority_orders`). ``support_margin[direction]``: the closed loop's
+    :func:`neuromech.balance.support_margin` (how far inside the support foot the controller's
+    demanded centre of pressure stayed, and when it first left it).
     ``tables``: name -> DataFrame (each also written as ``name.md`` / ``name.csv``);
     ``figures``: name -> PNG path (``figure_objects``: name -> the matplotlib Figure); ``timings``: step -> wall seconds.
     """
@@ -215,6 +221,7 @@ class ExperimentResult:
     angular_momentum: dict[str, pd.DataFrame] = field(default_factory=dict)
     angular_momentum_trials: dict[str, list[pd.DataFrame]] = field(default_factory=dict)
     priority_orders: dict[str, pd.DataFrame] = field(default_factory=dict)
+    support_margin: dict[str, dict] = field(default_factory=dict)
     surrogates: dict = field(default_factory=dict)
     tables: dict[str, pd.DataFrame] = field(default_factory=dict)
     figures: dict[str, Path] = field(default_factory=dict)
@@ -597,7 +604,13 @@ def run_balance_experiment(
                 r, alloc = closed_loop(cfg)
                 timed(f"{d} closed loop", t0)
                 res.status[d] = r.status
+                res.support_margin[d] = sm = balance.support_margin(r)
                 msg = f" ({r.message})" if r.message else ""
+                if r.status != "completed" and np.isfinite(sm["exit_time"]):
+                    msg += (
+                        f"; its demanded centre of pressure left the support foot at "
+                        f"{sm['exit_time']:.3f} s"
+                    )
                 say(f"{d}: closed loop {r.status} at {r.end_time:.2f} s{msg}")
                 if priority_orders:
                     # 3b. The same loop under every other priority order of the three tasks.
@@ -839,6 +852,14 @@ def _write_outputs(res: ExperimentResult, model, out: Path, figures: bool, say) 
             "status": pd.Series(res.status, dtype=object),
             "closed_loop_s": pd.Series(
                 {d: res.timings.get(f"{d} closed loop", np.nan) for d in res.status}, dtype=float
+            ),
+            "min_cop_margin_m": pd.Series(
+                {d: res.support_margin.get(d, {}).get("min_margin", np.nan) for d in res.status},
+                dtype=float,
+            ),
+            "cop_exit_s": pd.Series(
+                {d: res.support_margin.get(d, {}).get("exit_time", np.nan) for d in res.status},
+                dtype=float,
             ),
         }
     )

@@ -91,6 +91,11 @@ class ReferenceTrial:
     activations: pd.DataFrame | None = None
     #: The EMG's full-activation envelope level [V] (neuromech.emg.envelope_reference), or None.
     emg_reference: float | None = None
+    #: :func:`neuromech.balance.support_margin` of the run: the smallest margin [m] of the CoP its
+    #: controller demanded inside the support foot, and when that CoP first left it [s] (NaN:
+    #: never).
+    min_cop_margin: float = float("nan")
+    cop_exit_time: float = float("nan")
 
 
 def generate_trial(
@@ -126,6 +131,13 @@ def generate_trial(
         raise ValueError(f"rate {rate} Hz must divide the control rate {cfg.control_rate} Hz")
     T = onset + after if duration is None else duration
     r = balance.run(setup, ctrl, duration=T, record_every=every, **(integration or {}))
+    margin = balance.support_margin(r)
+    message = r.message
+    if r.status != "completed" and np.isfinite(margin["exit_time"]):
+        message += (
+            f"; the controller's demanded centre of pressure left the support foot at "
+            f"{margin['exit_time']:.3f} s"
+        )
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     d = r.data
@@ -179,7 +191,9 @@ def generate_trial(
         gains=(cfg.kp, cfg.ki, cfg.kd),
         status=r.status,
         end_time=float(r.end_time),
-        message=r.message,
+        message=message,
+        min_cop_margin=margin["min_margin"],
+        cop_exit_time=margin["exit_time"],
         activations=paper,
         emg_reference=None if paper is None else _emg.envelope_reference(emg_model),
         **paths,

@@ -8,7 +8,9 @@ contact group ``<group>_force_x``.. ``_moment_`` .. ``_cop_``, ``surface_positio
 ``surface_velocity_*``, ``surface_acceleration_*``, ``com_x``, ``com_y``, ``com_z``, then the
 controller's own signals: for :class:`neuromech.BalanceController` the task positions
 ``task_<t>_x..z``, references ``ref_<t>_x..z`` [m] and applied (delayed) task accelerations
-``acc_<t>_x..z`` [m/s^2] of t = ``com``, ``swing_foot``, ``torso``).
+``acc_<t>_x..z`` [m/s^2] of t = ``com``, ``swing_foot``, ``torso``, and the centre of pressure
+its solution assumes, ``cop_demand_x``, ``cop_demand_z`` [m], with its margin inside the support
+``cop_margin`` [m]: :func:`neuromech.balance.support_margin`).
 
 With ``muscles=True`` the model is muscle-driven (:class:`neuromech.MuscleDrivenClosedLoop`): the
 controller's excitations (one per muscle, e.g. an :class:`neuromech.AllocatedController` whose

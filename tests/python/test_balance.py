@@ -109,8 +109,17 @@ def test_recovers_single_leg_balance_after_translation(translation: float) -> No
     mean_acc = np.diff(t.to_numpy()) * 0.5 * (acc.to_numpy()[1:] + acc.to_numpy()[:-1])
     steady = acc.to_numpy()[1:] == acc.to_numpy()[:-1]  # both ends of a row pair in one phase
     np.testing.assert_allclose(dv[steady], mean_acc[steady], atol=1e-12)
+    # The centre of pressure the controller's rigid-support solution assumes is where the
+    # compliant spheres really press (measured: median 0.04-1.5 mm, max 2-9 mm apart), and it
+    # stays inside the foot (measured: >= 1.8 cm from the sphere centres' bounding box).
+    dx = (d.cop_demand_x - d.foot_r_cop_x).abs()
+    dz = (d.cop_demand_z - d.foot_r_cop_z).abs()
+    assert dx.median() < 2e-3 and dz.median() < 2e-3, (dx.median(), dz.median())
+    assert dx.max() < 0.01 and dz.max() < 0.01, (dx.max(), dz.max())
+    sm = balance.support_margin(r)
+    assert sm["min_margin"] > 0.01 and np.isnan(sm["exit_time"]), sm
     ex = balance.com_excursion(r, setup)
-    print(f"translation {translation:+.2f} m: CoM excursion {ex}")
+    print(f"translation {translation:+.2f} m: CoM excursion {ex}, support margin {sm}")
     # The CoM held in space (the foot carried under it by the full 6 cm), height kept.
     assert ex["max_ground"] < 0.01
     assert ex["max"] == pytest.approx(0.06, abs=0.01)
@@ -181,6 +190,15 @@ def test_a_12cm_translation_ends_when_the_support_foot_leaves_the_ground() -> No
     assert (last.foot_r_force_y < 1.0).all()
     assert d.pelvis_ty.iloc[-1] > 0.6  # the pelvis criterion would have fired later
     assert 0.5 < r.end_time < 1.0
+    # The controller asked for a centre of pressure outside the foot before the foot lost its
+    # load (measured: at 0.603 s; no load from 0.628 s): the fall starts as a demand that the
+    # unilateral contact cannot meet.
+    sm = balance.support_margin(r)
+    unloaded = float(r.message.split("since t = ")[1].split(" s")[0])
+    assert 0.3 < sm["exit_time"] < unloaded, (sm, unloaded)
+    assert sm["min_margin"] < 0
+    with pytest.raises(ValueError, match="cop_margin"):
+        balance.support_margin(d.drop(columns=["cop_margin"]))
 
 
 def test_angular_momentum_against_its_definition(still: balance.BalanceSetup) -> None:

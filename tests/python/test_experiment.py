@@ -46,6 +46,13 @@ def test_runs_and_reports_progress(run) -> None:
             for suffix in (".trc", "_kinematics.mot", "_grf.mot", "_emg.mot"):
                 assert (out / "trials" / f"s1_{tag}_0{k}{suffix}").is_file()
         assert (out / f"surrogate_{d}.json").is_file()
+    # The status table: the closed loops' demanded centre of pressure stayed inside the foot.
+    st = pd.read_csv(out / "status.csv", index_col=0)
+    for d in ("anterior", "posterior"):
+        assert st.loc[d, "min_cop_margin_m"] == pytest.approx(
+            res.support_margin[d]["min_margin"], rel=1e-6
+        )
+        assert st.loc[d, "min_cop_margin_m"] > 0.01 and np.isnan(st.loc[d, "cop_exit_s"])
 
 
 def test_com_displacement_is_relative_to_the_support_foot(run) -> None:
@@ -444,6 +451,10 @@ def test_12cm_translation_reports_the_falling_trials(capsys, tmp_path) -> None:
         msg = st.loc[d, "status"]
         assert msg.startswith(f"failed: TrialFailed: reference trial s1_{tag}_01 ended 'fell' at ")
         assert "contact group 'foot_r' has carried no load since" in msg
+        # ... after its controller's demanded centre of pressure had left the foot.
+        fell = float(msg.split("ended 'fell' at ")[1].split(" s")[0])
+        left = float(msg.split("centre of pressure left the support foot at ")[1].split(" s")[0])
+        assert 0.3 < left < fell, msg
         assert f"{d}: FAILED TrialFailed" in out
         # The trial itself was written up to the fall (1 s after the 0.3-0.5 s onset at most).
         q = io.read_storage(tmp_path / "trials" / f"s1_{tag}_01_kinematics.mot")

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include "neuromech/core/error.hpp"
 #include "neuromech/multibody/kinematics.hpp"
@@ -106,6 +107,7 @@ std::vector<std::string> BalanceController::signalNames() const {
         for (const char* t : {"com", "swing_foot", "torso"})
             for (const char* a : {"x", "y", "z"})
                 names.push_back(std::string(kind) + "_" + t + "_" + a);
+    for (const char* n : {"cop_demand_x", "cop_demand_z", "cop_margin"}) names.push_back(n);
     return names;
 }
 
@@ -113,6 +115,34 @@ void BalanceController::signals(Eigen::Ref<Eigen::VectorXd> out) const {
     out.segment<9>(0) = pos_;
     out.segment<9>(9) = ref_;
     out.segment<9>(18) = applied_;
+    out.segment<2>(27) = copDemand_;
+    out[29] = copMargin_;
+}
+
+void BalanceController::computeCopDemand(const Model& m, Data& data) {
+    // Vertical-force weighted positions of the support points (ground y up), and the distance of
+    // that CoP inside the points' (x, z) bounding box.
+    const Eigen::VectorXd& f = osc_->contactForces();
+    double fy = 0, px = 0, pz = 0;
+    double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
+    for (size_t k = 0; k < s_.supportPoints.size(); ++k) {
+        const ContactPoint& p = s_.supportPoints[k];
+        const Eigen::Vector3d x = calcStationPosition(m, data, p.body, p.station);
+        lo[0] = std::min(lo[0], x[0]), hi[0] = std::max(hi[0], x[0]);
+        lo[1] = std::min(lo[1], x[2]), hi[1] = std::max(hi[1], x[2]);
+        const double fk = f[3 * static_cast<int>(k) + 1];
+        fy += fk;
+        px += fk * x[0];
+        pz += fk * x[2];
+    }
+    if (!(fy > 0)) {
+        copDemand_.setConstant(std::numeric_limits<double>::quiet_NaN());
+        copMargin_ = -std::numeric_limits<double>::infinity();
+        return;
+    }
+    copDemand_ << px / fy, pz / fy;
+    copMargin_ = std::min({copDemand_[0] - lo[0], hi[0] - copDemand_[0], copDemand_[1] - lo[1],
+                           hi[1] - copDemand_[1]});
 }
 
 Eigen::Matrix<double, 6, 1> BalanceController::evaluateSurrogate(double X, double Y) const {
@@ -182,6 +212,7 @@ void BalanceController::compute(const ControllerInput& in, ControllerOutput& out
     // (d) support-consistent prioritized operational-space torques.
     osc_->compute(m, data, tasks_, xdd_);
     tauDesired_ = osc_->torque();
+    computeCopDemand(m, data);
     const double lim = s_.torqueLimit;
     tauDesired_ = tauDesired_.cwiseMax(-lim).cwiseMin(lim);
     const auto t3 = Clock::now();

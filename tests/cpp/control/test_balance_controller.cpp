@@ -181,6 +181,74 @@ TEST(BalanceController, CoMTargetFollowsASupportStepAsACriticallyDampedSystem) {
     EXPECT_THROW(BalanceController(model, s), std::invalid_argument);
 }
 
+TEST(BalanceController, DemandedCentreOfPressureIsUnderTheCoMInStaticEquilibrium) {
+    // At rest with every task and the full posture task asking zero acceleration (gains zero),
+    // qdd = 0, so the support forces balance gravity alone (statics): sum f = m |g| up and
+    // sum (p - c) x f = 0 about the mass centre c. Their force-weighted CoP then sits under c up
+    // to the moment of the horizontal components, x_cop - c_x = sum f_x (y - c_y) / F_y (and
+    // likewise in z), which is tiny for a level foot (< 1 mm) and exact for any tilt. Support
+    // points moved 0.4 m ahead of the foot put the CoM behind them all: negative margin.
+    NM_REQUIRE_BALANCE_MODEL(model);
+    BalanceControllerSettings s0 = settingsFor(*model, 1000.0);
+    s0.delay = 0.0;
+    s0.gains = PidGains{0.0, 0.0, 0.0, 0.05};
+    s0.postureReference = model->defaultQ();
+    s0.postureKp = s0.postureKd = 0.0;
+    Data data(*model);
+    const Eigen::VectorXd u = Eigen::VectorXd::Zero(model->nu());
+    for (double tilt : {0.0, 0.15, -0.15}) {
+        for (double ahead : {0.0, 0.4}) {
+            BalanceControllerSettings s = s0;
+            for (auto& p : s.supportPoints) p.station[0] += ahead;
+            // The support foot tilted by the ankle (the rest of the model as it is).
+            Eigen::VectorXd q = model->defaultQ();
+            q[model->coordinateIndex("knee_angle_l")] = -0.8;
+            q[model->coordinateIndex("ankle_angle_r")] = tilt;
+            setState(*model, data, q, u);
+            BalanceController c(model, s);
+            ControllerOutput out{Eigen::VectorXd::Zero(model->nu()), Eigen::VectorXd()};
+            ControllerInput in{0.0, model.get(), &data, &q, &u, nullptr};
+            c.compute(in, out);
+            EXPECT_LT(c.operationalSpace().accelerations().norm(), 1e-8) << tilt;
+            computeCenterOfMass(*model, data, false);
+            const Eigen::Vector3d com = data.com;
+            const Eigen::VectorXd& f = c.operationalSpace().contactForces();
+            Eigen::Vector3d F = Eigen::Vector3d::Zero(), Mc = Eigen::Vector3d::Zero();
+            double mx = 0, mz = 0, lo = 1e9, hi = -1e9, zlo = 1e9, zhi = -1e9;
+            for (size_t k = 0; k < s.supportPoints.size(); ++k) {
+                const Eigen::Vector3d x = calcStationPosition(*model, data, s.supportPoints[k].body,
+                                                              s.supportPoints[k].station);
+                const Eigen::Vector3d fk = f.segment<3>(3 * k);
+                F += fk;
+                Mc += (x - com).cross(fk);
+                mx += fk[0] * (x[1] - com[1]);
+                mz += fk[2] * (x[1] - com[1]);
+                lo = std::min(lo, x[0]), hi = std::max(hi, x[0]);
+                zlo = std::min(zlo, x[2]), zhi = std::max(zhi, x[2]);
+            }
+            const double W = model->totalMass() * model->gravity().norm();
+            EXPECT_LT((F - Eigen::Vector3d(0, W, 0)).norm(), 1e-8 * W) << tilt;
+            EXPECT_LT(Mc.norm(), 1e-8 * W) << tilt;
+            EXPECT_NEAR(c.copDemand()[0] - com[0], mx / F[1], 1e-10) << tilt;
+            EXPECT_NEAR(c.copDemand()[1] - com[2], mz / F[1], 1e-10) << tilt;
+            if (tilt == 0.0 && ahead == 0.0) {
+                EXPECT_NEAR(c.copDemand()[0], com[0], 1e-3);
+                EXPECT_NEAR(c.copDemand()[1], com[2], 1e-3);
+            }
+            const double px = c.copDemand()[0], pz = c.copDemand()[1];
+            EXPECT_NEAR(c.copMargin(), std::min({px - lo, hi - px, pz - zlo, zhi - pz}), 1e-14);
+            if (ahead > 0) EXPECT_LT(c.copMargin(), -0.1) << tilt;
+            // The recorded signals carry them.
+            Eigen::VectorXd sig(c.signalNames().size());
+            c.signals(sig);
+            ASSERT_EQ(c.signalNames()[27], "cop_demand_x");
+            EXPECT_EQ(sig[27], px);
+            EXPECT_EQ(sig[28], pz);
+            EXPECT_EQ(sig[29], c.copMargin());
+        }
+    }
+}
+
 TEST(BalanceController, StepWithStaticOptimizationOfTheMusclesDoesNotAllocate) {
     // The whole control step (references, PIDs, delay, prioritized support-consistent torques,
     // static optimization of gait2392's 92 muscles with rigid-tendon physiology and reserves)

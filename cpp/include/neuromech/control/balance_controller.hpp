@@ -105,7 +105,12 @@ class BalanceController : public Controller {
     void initialize(const Model& model) override;
     void compute(const ControllerInput& in, ControllerOutput& out) override;
     /// task_<t>_x..z (positions), ref_<t>_x..z (references) for t = com, swing_foot, torso
-    /// (ground [m]), and acc_<t>_x..z (the applied, delayed task accelerations [m/s^2]).
+    /// (ground [m]), acc_<t>_x..z (the applied, delayed task accelerations [m/s^2]), and
+    /// cop_demand_x, cop_demand_z, cop_margin: the centre of pressure of the support forces that
+    /// the operational-space solution assumes (ground [m]; NaN when they do not push) and its
+    /// signed distance inside the support points' ground (x, z) bounding box [m] (negative: the
+    /// solution needs a pull or a moment that the foot's unilateral contact cannot give, so the
+    /// foot will tip).
     std::vector<std::string> signalNames() const override;
     void signals(Eigen::Ref<Eigen::VectorXd> out) const override;
 
@@ -128,6 +133,10 @@ class BalanceController : public Controller {
     const Eigen::VectorXd& appliedAccelerations() const { return applied_; }
     const Eigen::VectorXd& desiredTorque() const { return tauDesired_; }
     const BalanceStageTimes& stageTimes() const { return times_; }
+    /// Of the last tick: the demanded centre of pressure (x, z) [m, ground] and its margin inside
+    /// the support's bounding box [m] (see signalNames()).
+    const Eigen::Vector2d& copDemand() const { return copDemand_; }
+    double copMargin() const { return copMargin_; }
     const SupportConsistentControl& operationalSpace() const { return *osc_; }
     int delaySamples() const { return delay_.delaySamples(); }
 
@@ -149,6 +158,10 @@ class BalanceController : public Controller {
     Eigen::Vector2d follow_ = Eigen::Vector2d::Zero(), followRate_ = Eigen::Vector2d::Zero();
     bool haveCentroid_ = false;
     BalanceStageTimes times_;
+    Eigen::Vector2d copDemand_ = Eigen::Vector2d::Zero();
+    double copMargin_ = 0.0;
+    /// The demanded CoP and its margin from the operational-space contact forces.
+    void computeCopDemand(const Model& m, Data& data);
 };
 
 }  // namespace neuromech
