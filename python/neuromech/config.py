@@ -8,7 +8,7 @@ the values of the configuration the file is read over (``base``; by default the 
     [controller]
     kp = 12.0                             # 1/s^2, the three tasks' PID
     delay = 0.08                          # s
-    priority = ["swing_foot", "com", "torso"]
+    priority = ["swing_foot", "com", "torso"]   # or their indices, [1, 0, 2]
 
 :func:`write_config` writes every field with its units (``neuromech demo --write-config FILE``);
 :func:`read_config` reads one (``neuromech demo --config FILE``). Every error names the file and,
@@ -45,7 +45,7 @@ UNITS: dict[str, str] = {
     "integral_limit": "m s, bound on each integral",
     "delay": "s, neural delay of the task accelerations",
     "control_rate": "Hz",
-    "priority": "task order, highest first: com, swing_foot, torso",
+    "priority": "task order, highest first: com, swing_foot, torso (or their indices 0, 1, 2)",
     "swing_body": "body of the swing-foot task",
     "swing_station": "m, task point in that body's frame",
     "torso_body": "body of the torso task",
@@ -114,13 +114,27 @@ def _convert(name: str, value, where: str):
             raise bad("a non-empty string")
         return value
     if name == "priority":
+        # Task names or their indices (BalanceController's), stored as names.
+        tasks = balance.TASKS
+        names = value
+        if isinstance(value, list):
+            names = [
+                tasks[v]
+                if isinstance(v, int) and not isinstance(v, bool) and 0 <= v < len(tasks)
+                else v
+                for v in value
+            ]
         if (
-            not isinstance(value, list)
-            or len(value) != len(balance.TASKS)
-            or sorted(map(str, value)) != sorted(balance.TASKS)
+            not isinstance(names, list)
+            or len(names) != len(tasks)
+            or not all(isinstance(n, str) for n in names)
+            or sorted(names) != sorted(tasks)
         ):
-            raise bad(f"a list of the tasks {list(balance.TASKS)} in some order")
-        return tuple(value)
+            raise bad(
+                f"a list of the tasks {list(tasks)} (names, or indices 0-{len(tasks) - 1}) in "
+                "some order"
+            )
+        return tuple(names)
     if name.endswith("_station"):
         if (
             not isinstance(value, list)

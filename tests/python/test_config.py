@@ -44,6 +44,12 @@ def test_partial_file_keeps_the_base(tmp_path: Path) -> None:
     )
     assert got == want and isinstance(got.kp, float)
     assert got.priority_indices() == [1, 0, 2]
+    # The tasks' indices (as BalanceConfig and BalanceController take them) mean the same, and
+    # are stored as names.
+    path.write_text("[controller]\nkp = 12\npriority = [1, 0, 2]\n")
+    assert config.read_config(path) == want
+    path.write_text('[controller]\npriority = [2, "com", 1]\n')
+    assert config.read_config(path).priority == ("torso", "com", "swing_foot")
     # An empty file (or an empty table) is the base itself.
     path.write_text("# nothing\n")
     assert config.read_config(path, base=balance.BalanceConfig()) == balance.BalanceConfig()
@@ -61,6 +67,9 @@ def test_partial_file_keeps_the_base(tmp_path: Path) -> None:
         ("[controller]\ncom_follows_support = 1\n", r"'com_follows_support' must be true or"),
         ('[controller]\npriority = ["com", "torso"]\n', r"'priority' must be a list of the tasks"),
         ('[controller]\npriority = ["com", "com", "torso"]\n', r"'priority' must be a list"),
+        ("[controller]\npriority = [0, 1, 3]\n", r"names, or indices 0-2\) in some order, got"),
+        ("[controller]\npriority = [0, 1, true]\n", r"'priority' must be a list of the tasks"),
+        ("[controller]\npriority = [0, 1, 1.0]\n", r"'priority' must be a list of the tasks"),
         ("[controller]\ntorso_station = [0, 0.3]\n", r"'torso_station' must be a list of 3"),
         ('[controller]\nswing_body = ""\n', r"'swing_body' must be a non-empty string"),
         ("[controller]\nkp = \n", r"c\.toml: not valid TOML: .*line 2"),
