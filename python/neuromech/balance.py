@@ -51,6 +51,7 @@ __all__ = [
     "BalanceSetup",
     "Subject",
     "angular_momentum",
+    "centre_of_pressure",
     "com_excursion",
     "double_stance_pose",
     "make_controller",
@@ -605,6 +606,42 @@ def support_margin(result: SimulationResult | pd.DataFrame) -> dict:
         "min_margin": float(np.nanmin(np.where(np.isfinite(m), m, -np.inf))),
         "exit_time": float(d["time"].iloc[out[0]]) if out.size else float("nan"),
     }
+
+
+def centre_of_pressure(setup: BalanceSetup, result: SimulationResult) -> pd.DataFrame:
+    """The support foot's centre of pressure in a BalanceController run, relative to the centroid
+    of its support points (ground axes, x anterior, z right) [m], time-indexed: ``demand_x``,
+    ``demand_z`` (where the controller's rigid-support solution puts it), ``measured_x``,
+    ``measured_z`` (of the spheres' forces; NaN without load), and the points' extent ``lo_x``,
+    ``hi_x``, ``lo_z``, ``hi_z`` (the bounding box of :func:`support_margin`)."""
+    d = result.data
+    missing = [c for c in ("cop_demand_x", "cop_demand_z") if c not in d.columns]
+    if missing:
+        raise ValueError(f"no {missing} columns: not a BalanceController run's record")
+    model = setup.model
+    names = list(model.coordinate_names)
+    bodies = [model.body_names[b] for b, _ in setup.support_points]
+    out = np.empty((len(d), 8))
+    for k, q in enumerate(d[names].to_numpy(dtype=float)):
+        p = np.array(
+            [model.station_position(q, b, st) for b, (_, st) in zip(bodies, setup.support_points)]
+        )
+        c = p.mean(axis=0)
+        row = d.iloc[k]
+        out[k, :4] = [
+            row["cop_demand_x"] - c[0],
+            row["cop_demand_z"] - c[2],
+            row["foot_r_cop_x"] - c[0],
+            row["foot_r_cop_z"] - c[2],
+        ]
+        out[k, 4:] = [
+            p[:, 0].min() - c[0],
+            p[:, 0].max() - c[0],
+            p[:, 2].min() - c[2],
+            p[:, 2].max() - c[2],
+        ]
+    cols = ["demand_x", "demand_z", "measured_x", "measured_z", "lo_x", "hi_x", "lo_z", "hi_z"]
+    return pd.DataFrame(out, columns=cols, index=pd.Index(d["time"].to_numpy(), name="time"))
 
 
 def com_excursion(result: SimulationResult, setup: BalanceSetup) -> dict:

@@ -142,7 +142,10 @@ surrogates fitted from the first, the task-level closed loop (60 ms delay, prior
 operational-space torques, static optimization of the 92 muscles at every step, whose
 activations drive the muscles: rigid tendons, activation = excitation), compared with the other
 trials' mean +- SD. Writes to OUT (Markdown + CSV + LaTeX tables, PNG figures):
-  status               closed-loop status and wall time per direction
+  status               closed-loop status and wall time per direction, the smallest margin [m] of
+                       the centre of pressure its controller demanded inside the support foot
+                       and when it left it; figure centre_of_pressure.png (demanded and
+                       measured CoP relative to the foot's sphere centres)
   com_displacement     CoM displacement relative to the base of support: RMS / max distance [m],
                        simulated and trials (mean, SD); figure com_displacement.png
   task_position_rms    CoM, swing-foot and torso displacement vs the trial mean (RMS 3-D, m);
@@ -170,7 +173,7 @@ trials' mean +- SD. Writes to OUT (Markdown + CSV + LaTeX tables, PNG figures):
                        task than the CoM: status, max CoM / torque difference to the default
   controller.toml      the controller configuration of the run (--config reads it back)
   run.json             versions, arguments, start and end, status and timings of the run
-The default configuration takes about 20 s on 2 cores (measured 18.9 s; the runs are
+The default configuration takes about 20 s on 2 cores (measured 17.4-18.9 s; the runs are
 integrated by ROS2, linearly implicit in the foot contacts, neuromech.balance.INTEGRATION).
 Exit status: 0 if every closed loop completed, 1 if one failed (partial results are written),
 2 for bad arguments.

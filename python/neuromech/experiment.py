@@ -199,7 +199,8 @@ class ExperimentResult:
     ``priority_orders[direction]``: the closed loop under the other task priority orders
     (:func:`_priority_orders`). ``support_margin[direction]``: the closed loop's
     :func:`neuromech.balance.support_margin` (how far inside the support foot the controller's
-    demanded centre of pressure stayed, and when it first left it).
+    demanded centre of pressure stayed, and when it first left it); ``cop[direction]``: the
+    closed loop's :func:`neuromech.balance.centre_of_pressure` (time from onset).
     ``tables``: name -> DataFrame (each also written as ``name.md`` / ``name.csv``);
     ``figures``: name -> PNG path (``figure_objects``: name -> the matplotlib Figure); ``timings``: step -> wall seconds.
     """
@@ -222,6 +223,7 @@ class ExperimentResult:
     angular_momentum_trials: dict[str, list[pd.DataFrame]] = field(default_factory=dict)
     priority_orders: dict[str, pd.DataFrame] = field(default_factory=dict)
     support_margin: dict[str, dict] = field(default_factory=dict)
+    cop: dict[str, pd.DataFrame] = field(default_factory=dict)
     surrogates: dict = field(default_factory=dict)
     tables: dict[str, pd.DataFrame] = field(default_factory=dict)
     figures: dict[str, Path] = field(default_factory=dict)
@@ -605,6 +607,8 @@ def run_balance_experiment(
                 timed(f"{d} closed loop", t0)
                 res.status[d] = r.status
                 res.support_margin[d] = sm = balance.support_margin(r)
+                cp = balance.centre_of_pressure(setup, r)
+                res.cop[d] = cp.set_axis(np.asarray(cp.index, float) - onset, axis=0)
                 msg = f" ({r.message})" if r.message else ""
                 if r.status != "completed" and np.isfinite(sm["exit_time"]):
                     msg += (
@@ -1038,6 +1042,12 @@ def _write_outputs(res: ExperimentResult, model, out: Path, figures: bool, say) 
                 title="Whole-body angular momentum about the mass centre (time from onset)",
             )
             _save(res, "angular_momentum", fig, out / "angular_momentum.png")
+        if res.cop:
+            fig = plots.centre_of_pressure_figure(res.cop)
+            fig.suptitle(
+                "Centre of pressure relative to the support foot's points (time from onset)"
+            )
+            _save(res, "centre_of_pressure", fig, out / "centre_of_pressure.png")
         for d, a in res.activations.items():
             fig = plots.activation_emg_figure(a, res.emg.get(d))
             fig.suptitle(

@@ -25,6 +25,7 @@ from .emg import PAPER_MUSCLES
 
 __all__ = [
     "activation_emg_figure",
+    "centre_of_pressure_figure",
     "com_displacement_figure",
     "emg_envelopes_figure",
     "mean_sd_figure",
@@ -139,6 +140,35 @@ def com_displacement_figure(
         unit=unit,
         title="CoM displacement relative to the base of support",
     )
+
+
+def centre_of_pressure_figure(cop: Mapping[str, pd.DataFrame], *, scale: float = 100.0) -> Figure:
+    """The support foot's centre of pressure relative to its support points' centroid, per
+    direction (columns) and axis (rows: x anterior, z right): where the controller's solution
+    puts it (``demand``), where the spheres press (``measured``), and the points' extent (shaded).
+    ``cop[direction]``: :func:`neuromech.balance.centre_of_pressure` (time, e.g. from the onset
+    [s]; [m]); plotted in cm by default."""
+    dirs = list(cop)
+    fig = Figure(figsize=(5.0 * len(dirs), 5.6), layout="constrained")
+    axes = fig.subplots(2, len(dirs), sharex="col", squeeze=False)
+    for j, d in enumerate(dirs):
+        c = cop[d]
+        t = np.asarray(c.index, dtype=float)
+        for i, (a, label) in enumerate((("x", "anterior"), ("z", "right"))):
+            ax = axes[i, j]
+            ax.fill_between(
+                t, scale * c[f"lo_{a}"], scale * c[f"hi_{a}"], color="0.9", label="support points"
+            )
+            ax.plot(t, scale * c[f"measured_{a}"], color="C0", label="measured")
+            ax.plot(t, scale * c[f"demand_{a}"], color="C3", ls="--", label="demand")
+            ax.set_ylabel(f"{a} ({label}) [cm]" if scale == 100.0 else f"{a} ({label})")
+            if i == 0:
+                ax.set_title(d)
+            if i == 1:
+                ax.set_xlabel("time [s]")
+            ax.legend(fontsize=8, loc="best")
+    fig.suptitle("Centre of pressure relative to the support foot's points")
+    return fig
 
 
 def task_displacement_figure(

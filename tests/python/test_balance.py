@@ -118,6 +118,40 @@ def test_recovers_single_leg_balance_after_translation(translation: float) -> No
     assert dx.max() < 0.01 and dz.max() < 0.01, (dx.max(), dz.max())
     sm = balance.support_margin(r)
     assert sm["min_margin"] > 0.01 and np.isnan(sm["exit_time"]), sm
+    # centre_of_pressure: the same CoPs relative to the support spheres' centroid, here rebuilt
+    # from the foot bodies' 4x4 transforms (R s + o) instead of station positions.
+    cp = balance.centre_of_pressure(setup, r)
+    for k in (0, len(d) // 2, len(d) - 1):
+        row = d.iloc[k]
+        qk = row[list(model.coordinate_names)].to_numpy(float)
+        pts = []
+        for b, st in setup.support_points:
+            T = np.asarray(model.body_transform(qk, model.body_names[b]))
+            pts.append(T[:3, :3] @ st + T[:3, 3])
+        pts = np.array(pts)
+        c = pts.mean(axis=0)
+        got = cp.iloc[k]
+        np.testing.assert_allclose(
+            [
+                got.demand_x + c[0],
+                got.demand_z + c[2],
+                got.measured_x + c[0],
+                got.measured_z + c[2],
+            ],
+            [row.cop_demand_x, row.cop_demand_z, row.foot_r_cop_x, row.foot_r_cop_z],
+            atol=1e-12,
+        )
+        np.testing.assert_allclose(
+            [got.lo_x, got.hi_x, got.lo_z, got.hi_z],
+            [
+                pts[:, 0].min() - c[0],
+                pts[:, 0].max() - c[0],
+                pts[:, 2].min() - c[2],
+                pts[:, 2].max() - c[2],
+            ],
+            atol=1e-12,
+        )
+    assert cp.index[0] == d.time.iloc[0] and len(cp) == len(d)
     ex = balance.com_excursion(r, setup)
     print(f"translation {translation:+.2f} m: CoM excursion {ex}, support margin {sm}")
     # The CoM held in space (the foot carried under it by the full 6 cm), height kept.

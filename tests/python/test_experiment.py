@@ -180,6 +180,24 @@ def test_figures_plot_the_results(run) -> None:
             ok = np.isfinite(ym)  # NaN only where the trial ends a rounding error early
             assert ok.sum() >= len(ym) - 1
             np.testing.assert_allclose(ym[ok], 100 * want[ok], atol=1e-9)
+    # The centre of pressure: measured and demanded, relative to the support points' centroid.
+    cfig = res.figure_objects["centre_of_pressure"]
+    cax = np.array(cfig.axes).reshape(2, 2)
+    for j, d in enumerate(("anterior", "posterior")):
+        c = res.cop[d]
+        for i, a in enumerate("xz"):
+            lines = {ln.get_label(): ln for ln in cax[i, j].lines}
+            t, y = lines["demand"].get_data()
+            np.testing.assert_allclose(t, c.index)
+            np.testing.assert_allclose(y, 100 * c[f"demand_{a}"].to_numpy())
+            np.testing.assert_allclose(
+                lines["measured"].get_ydata(), 100 * c[f"measured_{a}"].to_numpy()
+            )
+            # Inside the points' extent, the demand within 1 cm of the measured CoP.
+            assert (c[f"lo_{a}"] < c[f"demand_{a}"]).all() and (
+                c[f"demand_{a}"] < c[f"hi_{a}"]
+            ).all()
+            assert (c[f"demand_{a}"] - c[f"measured_{a}"]).abs().max() < 0.01
     tfig = res.figure_objects["task_displacement_posterior"]
     ax = np.array(tfig.axes).reshape(3, 2)[1, 0]  # swing foot, y
     y = {ln.get_label(): ln for ln in ax.lines}["simulated"].get_ydata()
