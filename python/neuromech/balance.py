@@ -51,6 +51,7 @@ __all__ = [
     "BalanceSetup",
     "Subject",
     "angular_momentum",
+    "ankle_strategy_margin",
     "centre_of_pressure",
     "com_excursion",
     "double_stance_pose",
@@ -642,6 +643,84 @@ def centre_of_pressure(setup: BalanceSetup, result: SimulationResult) -> pd.Data
         ]
     cols = ["demand_x", "demand_z", "measured_x", "measured_z", "lo_x", "hi_x", "lo_z", "hi_z"]
     return pd.DataFrame(out, columns=cols, index=pd.Index(d["time"].to_numpy(), name="time"))
+
+
+def ankle_strategy_margin(
+    setup: BalanceSetup,
+    *,
+    translation: float | None = None,
+    delay: float = 0.060,
+    peak_speed: float = 0.4,
+    acceleration: float = 5.0,
+) -> dict:
+    """The best an ankle strategy can do against ``setup``'s platform translation (or
+    ``translation`` [m], > 0 anterior), on the linear inverted pendulum: the CoM at height h over
+    a point CoP p that may go anywhere between the support spheres' heel and toe, x'' = w^2 (x -
+    p) - a(t) relative to the foot (a: the platform's trapezoidal acceleration, ``peak_speed``,
+    ``acceleration`` as :func:`single_leg_setup`), w = sqrt(|g| / h). Its capture point xi = x +
+    x'/w (Hof, Gazendam & Sinke 2005) obeys xi' = w (xi - p) - a / w, so the final xi is monotone
+    in p(t): with the CoP kept under the CoM until ``delay`` [s] after the onset and then at the
+    heel (or toe) it reaches its largest (smallest) value, and some CoP policy within the foot
+    recovers balance exactly when that interval of final xi meets [heel, toe] once the platform
+    stops. Solved in closed form per constant-acceleration piece. Returns ``omega`` [1/s],
+    ``height``, ``heel``, ``toe`` (relative to the CoM's start, ground x) [m], ``xi_min``,
+    ``xi_max`` [m] and ``margin`` = min(xi_max - heel, toe - xi_min) [m] (negative: no ankle
+    strategy recovers; a hip strategy or a step is needed)."""
+    model, q0 = setup.model, setup.q0
+    d = setup.translation if translation is None else float(translation)
+    if not (peak_speed > 0 and acceleration > 0 and delay >= 0):
+        raise ValueError(
+            f"peak_speed {peak_speed} and acceleration {acceleration} must be > 0, delay {delay} "
+            ">= 0"
+        )
+    com = np.asarray(model.center_of_mass(q0))
+    xs = np.array(
+        [model.station_position(q0, model.body_names[b], p)[0] for b, p in setup.support_points]
+    )
+    heel, toe = float(xs.min() - com[0]), float(xs.max() - com[0])
+    h = float(com[1])  # above the platform's plane y = 0
+    w = float(np.sqrt(np.linalg.norm(model.gravity) / h))
+    # The platform's acceleration pieces (duration, acceleration) from the onset.
+    dist, sign = abs(d), float(np.sign(d))
+    if dist == 0:
+        pieces = []
+    elif dist >= peak_speed**2 / acceleration:  # reaches the peak speed
+        ta = peak_speed / acceleration
+        pieces = [
+            (ta, sign * acceleration),
+            ((dist - peak_speed * ta) / peak_speed, 0.0),
+            (ta, -sign * acceleration),
+        ]
+    else:
+        ta = float(np.sqrt(dist / acceleration))
+        pieces = [(ta, sign * acceleration), (ta, -sign * acceleration)]
+    # Split at the delay: before it the CoP stays under the CoM's start (x = 0).
+    timeline, t = [], 0.0
+    for dur, a in pieces:
+        if t < delay < t + dur:
+            timeline += [(delay - t, a, False), (t + dur - delay, a, True)]
+        else:
+            timeline.append((dur, a, t >= delay))
+        t += dur
+
+    def final_xi(p_after: float) -> float:
+        xi = 0.0
+        for dur, a, acting in timeline:
+            p = p_after if acting else 0.0
+            c = p + a / w**2  # the piece's fixed point
+            xi = c + (xi - c) * np.exp(w * dur)
+        return float(xi)
+
+    xi_max, xi_min = final_xi(heel), final_xi(toe)
+    return {
+        "omega": w,
+        "height": h,
+        "heel": heel,
+        "toe": toe,
+        "xi_min": xi_min,
+        "xi_max": xi_max,
+        "margin": float(min(xi_max - heel, toe - xi_min)),
+    }
 
 
 def com_excursion(result: SimulationResult, setup: BalanceSetup) -> dict:

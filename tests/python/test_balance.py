@@ -280,3 +280,49 @@ def test_angular_momentum_against_its_definition(still: balance.BalanceSetup) ->
         balance.angular_momentum(model, q.drop(columns=names[0]))
     with pytest.raises(ValueError, match=">= 3 rows"):
         balance.angular_momentum(model, q.iloc[:2])
+
+
+def test_ankle_strategy_margin_against_the_pendulum_integrated(still: balance.BalanceSetup) -> None:
+    """balance.ankle_strategy_margin's closed form against the linear inverted pendulum
+    x'' = w^2 (x - p) - a(t) integrated by RK4 (dt = 1e-5 s) with the platform acceleration taken
+    from neuromech's own SupportSurface (TrapezoidalTranslation), the CoP under the CoM's start until
+    the delay and at the heel (toe) after, the steps ending on the pieces' boundaries: the final
+    capture points agree to 1e-9 m. Without a
+    translation xi stays at 0, so the margin is the nearer sphere edge."""
+    from neuromech import SupportSurface, TrapezoidalTranslation
+
+    m0 = balance.ankle_strategy_margin(still, translation=0.0)
+    assert m0["xi_min"] == m0["xi_max"] == 0.0
+    assert m0["margin"] == pytest.approx(min(-m0["heel"], m0["toe"]), abs=1e-15)
+    for d in (0.06, -0.12, 0.12):
+        got = balance.ankle_strategy_margin(still, translation=d)
+        w = got["omega"]
+        assert w == pytest.approx(np.sqrt(9.80665 / got["height"]), rel=1e-9)
+        onset = 0.2
+        surf = SupportSurface(
+            TrapezoidalTranslation(abs(d), 0.4, 5.0, np.array([np.sign(d), 0.0, 0.0]), onset)
+        )
+        for p_after, key in ((got["heel"], "xi_max"), (got["toe"], "xi_min")):
+
+            def f(y, p, a, w=w):
+                return np.array([y[1], w**2 * (y[0] - p) - a])
+
+            y, t, dt = np.zeros(2), onset, 1e-5
+            end = surf.end_time
+            # Steps end on the pieces' boundaries (the speed-up and slow-down phases of 0.08 s).
+            breaks = [onset + 0.060, onset + 0.08, end - 0.08, end]
+            while t < end - 1e-12:
+                nxt = min(b for b in breaks if b > t + 1e-12)
+                h = min(dt, nxt - t)
+                # CoP and platform acceleration are constant within a step: take them mid-step.
+                p = p_after if t + h / 2 >= onset + 0.060 else 0.0
+                a = surf.kinematics(t + h / 2)[2][0]
+                k1 = f(y, p, a)
+                k2 = f(y + h / 2 * k1, p, a)
+                k3 = f(y + h / 2 * k2, p, a)
+                k4 = f(y + h * k3, p, a)
+                y, t = y + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4), t + h
+            assert y[0] + y[1] / w == pytest.approx(got[key], abs=1e-9), (d, key)
+        print(f"{d:+.2f} m: {got}")
+    with pytest.raises(ValueError, match="peak_speed"):
+        balance.ankle_strategy_margin(still, peak_speed=0.0)
