@@ -144,8 +144,10 @@ activations drive the muscles: rigid tendons, activation = excitation), compared
 trials' mean +- SD. Writes to OUT (Markdown + CSV + LaTeX tables, PNG figures):
   status               closed-loop status and wall time per direction, the smallest margin [m] of
                        the centre of pressure its controller demanded inside the support foot
-                       and when it left it; figure centre_of_pressure.png (demanded and
-                       measured CoP relative to the foot's sphere centres)
+                       and when it left it, and the final capture point's margin inside the
+                       foot of an ideal ankle strategy with the same delay (linear inverted
+                       pendulum); figure centre_of_pressure.png (demanded and measured CoP
+                       relative to the foot's sphere centres)
   com_displacement     CoM displacement relative to the base of support: RMS / max distance [m],
                        simulated and trials (mean, SD); figure com_displacement.png
   task_position_rms    CoM, swing-foot and torso displacement vs the trial mean (RMS 3-D, m);

@@ -160,7 +160,9 @@ TABLE_CAPTIONS: dict[str, str] = {
     "status": (
         "Status of the closed loop per perturbation direction, its wall time, and how far inside"
         " the support foot the centre of pressure its controller demanded stayed (smallest"
-        " margin [m]; when it first left the foot [s])"
+        " margin [m]; when it first left the foot [s]), and the final capture point's margin"
+        " inside the foot of an ideal ankle strategy with the same delay (linear inverted"
+        " pendulum) [m]"
     ),
     "com_displacement": "CoM displacement relative to the base of support: simulated vs trial mean",
     "task_position_rms": "Swing-foot and torso position RMS, simulated vs trial mean",
@@ -201,6 +203,8 @@ class ExperimentResult:
     :func:`neuromech.balance.support_margin` (how far inside the support foot the controller's
     demanded centre of pressure stayed, and when it first left it); ``cop[direction]``: the
     closed loop's :func:`neuromech.balance.centre_of_pressure` (time from onset).
+    ``ankle_strategy[direction]``: :func:`neuromech.balance.ankle_strategy_margin` of the closed
+    loop's translation with the controller's delay (what an ideal ankle strategy could recover).
     ``tables``: name -> DataFrame (each also written as ``name.md`` / ``name.csv``);
     ``figures``: name -> PNG path (``figure_objects``: name -> the matplotlib Figure); ``timings``: step -> wall seconds.
     """
@@ -224,6 +228,7 @@ class ExperimentResult:
     priority_orders: dict[str, pd.DataFrame] = field(default_factory=dict)
     support_margin: dict[str, dict] = field(default_factory=dict)
     cop: dict[str, pd.DataFrame] = field(default_factory=dict)
+    ankle_strategy: dict[str, dict] = field(default_factory=dict)
     surrogates: dict = field(default_factory=dict)
     tables: dict[str, pd.DataFrame] = field(default_factory=dict)
     figures: dict[str, Path] = field(default_factory=dict)
@@ -482,6 +487,15 @@ def run_balance_experiment(
         for di, d in enumerate(directions):
             tr_q, tr_onset, tr_emg, tr_names, tr_ref = [], [], [], [], []
             try:
+                # 0. What an ideal ankle strategy with the controller's delay could recover.
+                res.ankle_strategy[d] = am = balance.ankle_strategy_margin(
+                    balance.single_leg_setup(subject), translation=shift[d], delay=cfg.delay
+                )
+                say(
+                    f"{d}: an ideal ankle strategy ({cfg.delay * 1000:.0f} ms delay) would end "
+                    f"{shift[d] * 100:+.0f} cm with its capture point {am['margin'] * 100:.1f} cm "
+                    "inside the foot" + (" (negative: outside)" if am["margin"] < 0 else "")
+                )
                 # 1. Reference trials: generated (and listed in the manifest), or the given ones.
                 given = None if manifest is None else manifest[manifest.direction == d]
                 count = n_trials if given is None else len(given)
@@ -863,6 +877,10 @@ def _write_outputs(res: ExperimentResult, model, out: Path, figures: bool, say) 
             ),
             "cop_exit_s": pd.Series(
                 {d: res.support_margin.get(d, {}).get("exit_time", np.nan) for d in res.status},
+                dtype=float,
+            ),
+            "ideal_ankle_margin_m": pd.Series(
+                {d: res.ankle_strategy.get(d, {}).get("margin", np.nan) for d in res.status},
                 dtype=float,
             ),
         }

@@ -11,7 +11,7 @@ import pandas as pd
 import pytest
 from matplotlib.image import imread
 
-from neuromech import cli, experiment, io
+from neuromech import balance, cli, experiment, io
 from neuromech.plots import trial_mean_sd
 
 ONSET, DURATION = 0.3, 0.8
@@ -53,12 +53,18 @@ def test_runs_and_reports_progress(run) -> None:
             res.support_margin[d]["min_margin"], rel=1e-6
         )
         assert st.loc[d, "min_cop_margin_m"] > 0.01 and np.isnan(st.loc[d, "cop_exit_s"])
+        # The ideal ankle strategy's margin for this 6 cm translation and the 60 ms delay.
+        shift = 0.06 if d == "anterior" else -0.06  # the experiment's default translation
+        want = balance.ankle_strategy_margin(
+            balance.single_leg_setup(balance.SUBJECT_1, translation=shift),
+            delay=experiment.EXPERIMENT_CONFIG.delay,
+        )["margin"]
+        assert st.loc[d, "ideal_ankle_margin_m"] == pytest.approx(want, rel=1e-9)
+        assert st.loc[d, "ideal_ankle_margin_m"] > 0.05
 
 
 def test_com_displacement_is_relative_to_the_support_foot(run) -> None:
     res, out, _ = run
-    from neuromech import balance
-
     model = balance.single_leg_setup(balance.SUBJECT_1).model
     for d, sign in (("anterior", 1.0), ("posterior", -1.0)):
         c = res.com[d]
@@ -478,6 +484,11 @@ def test_12cm_translation_reports_the_falling_trials(capsys, tmp_path) -> None:
         q = io.read_storage(tmp_path / "trials" / f"s1_{tag}_01_kinematics.mot")
         assert 0.3 < q.index[-1] < 1.5
     assert "Traceback" not in out  # an expected fall, not a crash
+    # The physics would allow an ideal ankle strategy to recover (linear inverted pendulum):
+    # reported before the trials, and in the status table.
+    assert "anterior: an ideal ankle strategy (60 ms delay) would end +12 cm" in out
+    assert st.loc["anterior", "ideal_ankle_margin_m"] == pytest.approx(0.104, abs=0.005)
+    assert st.loc["posterior", "ideal_ankle_margin_m"] == pytest.approx(0.019, abs=0.005)
     with pytest.raises(ValueError, match="translation"):
         experiment.run_balance_experiment(tmp_path, translation=0.5)
 
@@ -570,7 +581,6 @@ def test_validation_flowchart_numbers(run) -> None:
     IK fits the synthetic markers exactly and the noisy ones to millimetres, and the angle and
     position rows are Tables I and II's extremes."""
     res, _, _ = run
-    from neuromech import balance
     from neuromech import markers as mk
 
     model = balance.single_leg_setup(balance.SUBJECT_1).model
@@ -603,8 +613,6 @@ def test_angular_momentum_table(run) -> None:
     the table's peak and RMS of |L| after onset recomputed from the returned series, the series
     equal to balance.angular_momentum on res.q, and of the size of a 6 cm perturbation."""
     res, out, _ = run
-    from neuromech import balance
-
     model = balance.single_leg_setup(balance.SUBJECT_1).model
     tab = res.tables["angular_momentum"]
     for d in ("anterior", "posterior"):
