@@ -73,6 +73,7 @@ BalanceController::BalanceController(ModelPtr model, BalanceControllerSettings s
     for (int t = 0; t < 3; ++t) pids_.emplace_back(3, dt, s_.gains);
     ref_ = refRate_ = pos_ = vel_ = cmd_ = applied_ = Eigen::VectorXd::Zero(9);
     tauDesired_ = Eigen::VectorXd::Zero(m.nu());
+    supportPos_.assign(s_.supportPoints.size(), Eigen::Vector3d::Zero());
     if (allocation_) allocation_->initialize(m);
 }
 
@@ -119,15 +120,14 @@ void BalanceController::signals(Eigen::Ref<Eigen::VectorXd> out) const {
     out[29] = copMargin_;
 }
 
-void BalanceController::computeCopDemand(const Model& m, Data& data) {
+void BalanceController::computeCopDemand() {
     // Vertical-force weighted positions of the support points (ground y up), and the distance of
     // that CoP inside the points' (x, z) bounding box.
     const Eigen::VectorXd& f = osc_->contactForces();
     double fy = 0, px = 0, pz = 0;
     double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
-    for (size_t k = 0; k < s_.supportPoints.size(); ++k) {
-        const ContactPoint& p = s_.supportPoints[k];
-        const Eigen::Vector3d x = calcStationPosition(m, data, p.body, p.station);
+    for (size_t k = 0; k < supportPos_.size(); ++k) {
+        const Eigen::Vector3d& x = supportPos_[k];
         lo[0] = std::min(lo[0], x[0]), hi[0] = std::max(hi[0], x[0]);
         lo[1] = std::min(lo[1], x[2]), hi[1] = std::max(hi[1], x[2]);
         const double fk = f[3 * static_cast<int>(k) + 1];
@@ -161,12 +161,16 @@ void BalanceController::compute(const ControllerInput& in, ControllerOutput& out
         pos_.segment<3>(3 * t) = tasks_[t]->position();
         vel_.segment<3>(3 * t) = tasks_[t]->velocity();
     }
+    for (size_t k = 0; k < supportPos_.size(); ++k)
+        supportPos_[k] =
+            calcStationPosition(m, data, s_.supportPoints[k].body, s_.supportPoints[k].station);
     ref_.head<3>() = s_.comReference;
     refRate_.setZero();
     if (s_.comFollowsSupport) {
         Eigen::Vector3d c = Eigen::Vector3d::Zero(), cd = Eigen::Vector3d::Zero();
-        for (const ContactPoint& p : s_.supportPoints) {
-            c += calcStationPosition(m, data, p.body, p.station);
+        for (size_t k = 0; k < supportPos_.size(); ++k) {
+            const ContactPoint& p = s_.supportPoints[k];
+            c += supportPos_[k];
             cd += calcStationVelocity(m, data, p.body, p.station);
         }
         c /= static_cast<double>(s_.supportPoints.size());
@@ -212,7 +216,7 @@ void BalanceController::compute(const ControllerInput& in, ControllerOutput& out
     // (d) support-consistent prioritized operational-space torques.
     osc_->compute(m, data, tasks_, xdd_);
     tauDesired_ = osc_->torque();
-    computeCopDemand(m, data);
+    computeCopDemand();
     const double lim = s_.torqueLimit;
     tauDesired_ = tauDesired_.cwiseMax(-lim).cwiseMin(lim);
     const auto t3 = Clock::now();

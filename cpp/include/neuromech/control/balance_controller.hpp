@@ -160,8 +160,10 @@ class BalanceController : public Controller {
     BalanceStageTimes times_;
     Eigen::Vector2d copDemand_ = Eigen::Vector2d::Zero();
     double copMargin_ = 0.0;
+    // The support points' ground positions of this tick (filled once at its start).
+    std::vector<Eigen::Vector3d> supportPos_;
     /// The demanded CoP and its margin from the operational-space contact forces.
-    void computeCopDemand(const Model& m, Data& data);
+    void computeCopDemand();
 };
 
 }  // namespace neuromech
