@@ -62,6 +62,7 @@ __all__ = [
     "single_leg_pose",
     "single_leg_setup",
     "standing_pd",
+    "support_exit_note",
     "support_margin",
     "surrogate_matrix",
     "tracking_surrogate",
@@ -607,6 +608,17 @@ def support_margin(result: SimulationResult | pd.DataFrame) -> dict:
         "min_margin": float(np.nanmin(np.where(np.isfinite(m), m, -np.inf))),
         "exit_time": float(d["time"].iloc[out[0]]) if out.size else float("nan"),
     }
+
+
+def support_exit_note(result: SimulationResult, margin: dict) -> str:
+    """For a run that did not complete and whose demanded CoP left the foot (``margin`` from
+    :func:`support_margin`), the sentence saying when, for its report; otherwise ""."""
+    if result.status == "completed" or not np.isfinite(margin["exit_time"]):
+        return ""
+    return (
+        "the controller's demanded centre of pressure left the support foot at "
+        f"{margin['exit_time']:.3f} s"
+    )
 
 
 def centre_of_pressure(setup: BalanceSetup, result: SimulationResult) -> pd.DataFrame:

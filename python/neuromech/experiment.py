@@ -623,12 +623,8 @@ def run_balance_experiment(
                 res.support_margin[d] = sm = balance.support_margin(r)
                 cp = balance.centre_of_pressure(setup, r)
                 res.cop[d] = cp.set_axis(np.asarray(cp.index, float) - onset, axis=0)
-                msg = f" ({r.message})" if r.message else ""
-                if r.status != "completed" and np.isfinite(sm["exit_time"]):
-                    msg += (
-                        f"; its demanded centre of pressure left the support foot at "
-                        f"{sm['exit_time']:.3f} s"
-                    )
+                note = "; ".join(m for m in (r.message, balance.support_exit_note(r, sm)) if m)
+                msg = f" ({note})" if note else ""
                 say(f"{d}: closed loop {r.status} at {r.end_time:.2f} s{msg}")
                 if priority_orders:
                     # 3b. The same loop under every other priority order of the three tasks.

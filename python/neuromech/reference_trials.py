@@ -132,12 +132,7 @@ def generate_trial(
     T = onset + after if duration is None else duration
     r = balance.run(setup, ctrl, duration=T, record_every=every, **(integration or {}))
     margin = balance.support_margin(r)
-    message = r.message
-    if r.status != "completed" and np.isfinite(margin["exit_time"]):
-        message += (
-            f"; the controller's demanded centre of pressure left the support foot at "
-            f"{margin['exit_time']:.3f} s"
-        )
+    message = "; ".join(m for m in (r.message, balance.support_exit_note(r, margin)) if m)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     d = r.data
