@@ -6,7 +6,7 @@ translation at 1 s) under the C++ BalanceController at 1 kHz, with the split by 
 Usage::
 
     .venv/bin/python bench/bench_balance.py [--duration T] [--repeats N] [--muscles | --muscle-driven]
-        [--integrator rosenbrock2 | dormand_prince45] [--accuracy TOL]
+        [--integrator rosenbrock2 | dormand_prince45] [--accuracy TOL] [--large]
 
 Stages: the controller's own timers (references = task updates and surrogate evaluation;
 pid = the three PIDs, delay line and posture PD; operational_space = the support-consistent
@@ -61,6 +61,12 @@ def main() -> int:
         action="store_true",
         help="static optimization every step, its activations driving the muscles",
     )
+    ap.add_argument(
+        "--large",
+        action="store_true",
+        help="12 cm anterior with experiment.LARGE_TRANSLATION_CONFIG (capture-point law, "
+        "support friction limits) instead of 6 cm with the default configuration",
+    )
     args = ap.parse_args()
     args.muscles = args.muscles or args.muscle_driven
 
@@ -80,7 +86,10 @@ def main() -> int:
             args.accuracy if args.integrator == "rosenbrock2" else 1e-2 * args.accuracy,
         )
     args.accuracy = tol[0]
-    setup = balance.single_leg_setup(balance.SUBJECT_1, translation=0.06, onset=1.0)
+    setup = balance.single_leg_setup(
+        balance.SUBJECT_1, translation=0.12 if args.large else 0.06, onset=1.0
+    )
+    cfg = experiment.LARGE_TRANSLATION_CONFIG if args.large else balance.BalanceConfig()
     runs = []
     for _ in range(args.repeats):
         alloc = (
@@ -88,7 +97,7 @@ def main() -> int:
             if args.muscles
             else None
         )
-        ctrl = balance.make_controller(setup, balance.BalanceConfig(), allocation=alloc)
+        ctrl = balance.make_controller(setup, cfg, allocation=alloc)
         t0 = time.perf_counter()
         r = balance.run(
             setup,
@@ -117,6 +126,7 @@ def main() -> int:
                 "steps": r.steps,
                 "evaluations": r.evaluations,
                 "com_max_ground": balance.com_excursion(r, setup)["max_ground"],
+                "support_limited_fraction": float(r.data["support_limited"].mean()),
             }
         )
     med = {k: float(np.median([x[k] for x in runs])) for k in runs[0] if k != "status"}
@@ -175,6 +185,11 @@ def main() -> int:
             f"({med['muscles_per_evaluation_us']:.1f} us per evaluation)"
         )
     print(f"  CoM ground excursion {1e3 * med['com_max_ground']:.2f} mm")
+    if args.large:
+        print(
+            f"  support friction limits acted on {100 * med['support_limited_fraction']:.0f}% of "
+            "the recorded ticks"
+        )
     out = {
         "median": med,
         "runs": runs,

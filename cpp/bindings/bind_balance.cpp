@@ -83,7 +83,23 @@ void bindBalance(py::module_& m) {
         .def_readwrite("posture_reference", &BalanceControllerSettings::postureReference)
         .def_readwrite("posture_kp", &BalanceControllerSettings::postureKp)
         .def_readwrite("posture_kd", &BalanceControllerSettings::postureKd)
-        .def_readwrite("torque_limit", &BalanceControllerSettings::torqueLimit);
+        .def_readwrite("torque_limit", &BalanceControllerSettings::torqueLimit)
+        .def_readwrite("capture_point_gain", &BalanceControllerSettings::capturePointGain,
+                       "> 0: the horizontal CoM follows the capture-point law of this gain")
+        .def_readwrite("capture_point_cop_margin",
+                       &BalanceControllerSettings::capturePointCopMargin,
+                       "[m] the law's CoP kept this far inside the support points' box")
+        .def_readwrite("capture_point_lateral", &BalanceControllerSettings::capturePointLateral,
+                       "the law also along ground z")
+        .def_readwrite("support_limits", &BalanceControllerSettings::supportLimits,
+                       "unilateral friction limits on the support points (SupportWrenchLimits)")
+        .def_readwrite("support_friction", &BalanceControllerSettings::supportFriction,
+                       "pyramid friction coefficient of the support points")
+        .def_readwrite("support_min_load", &BalanceControllerSettings::supportMinLoad,
+                       "[N] least normal force of each support point under the limits")
+        .def_readwrite("support_limit_weights", &BalanceControllerSettings::supportLimitWeights,
+                       "4 weights of the task errors under the limits: priority ranks highest "
+                       "first, then the posture task");
 
     py::class_<TorqueAllocation, std::shared_ptr<TorqueAllocation>>(
         m, "TorqueAllocation",
@@ -190,6 +206,8 @@ void bindBalance(py::module_& m) {
             "(x, z) [m, ground] of the last tick's demanded centre of pressure (NaN: no push)")
         .def_property_readonly("cop_margin", &BalanceController::copMargin,
                                "[m] its distance inside the support's bounding box (< 0: outside)")
+        .def_property_readonly("support_limited", &BalanceController::supportLimited,
+                               "whether the support limits changed the last tick's solution")
         .def_property_readonly("references", &BalanceController::references)
         .def_property_readonly("task_positions", &BalanceController::taskPositions)
         .def_property_readonly("commanded_accelerations",

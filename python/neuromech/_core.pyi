@@ -1788,6 +1788,30 @@ class BalanceControllerSettings:
     def __init__(self) -> None:
         ...
     @property
+    def capture_point_cop_margin(self) -> float:
+        """
+        [m] the law's CoP kept this far inside the support points' box
+        """
+    @capture_point_cop_margin.setter
+    def capture_point_cop_margin(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def capture_point_gain(self) -> float:
+        """
+        > 0: the horizontal CoM follows the capture-point law of this gain
+        """
+    @capture_point_gain.setter
+    def capture_point_gain(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def capture_point_lateral(self) -> bool:
+        """
+        the law also along ground z
+        """
+    @capture_point_lateral.setter
+    def capture_point_lateral(self, arg0: bool) -> None:
+        ...
+    @property
     def com_follow_time(self) -> float:
         """
         [s] time constant of the CoM target following the support (0: at once)
@@ -1836,6 +1860,38 @@ class BalanceControllerSettings:
         ...
     @priority.setter
     def priority(self, arg0: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex]) -> None:
+        ...
+    @property
+    def support_friction(self) -> float:
+        """
+        pyramid friction coefficient of the support points
+        """
+    @support_friction.setter
+    def support_friction(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def support_limit_weights(self) -> list[float]:
+        """
+        4 weights of the task errors under the limits: priority ranks highest first, then the posture task
+        """
+    @support_limit_weights.setter
+    def support_limit_weights(self, arg0: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex]) -> None:
+        ...
+    @property
+    def support_limits(self) -> bool:
+        """
+        unilateral friction limits on the support points (SupportWrenchLimits)
+        """
+    @support_limits.setter
+    def support_limits(self, arg0: bool) -> None:
+        ...
+    @property
+    def support_min_load(self) -> float:
+        """
+        [N] least normal force of each support point under the limits
+        """
+    @support_min_load.setter
+    def support_min_load(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def support_points(self) -> list[tuple[int, typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]]]:
@@ -1989,6 +2045,11 @@ class BalanceController(Controller):
     @property
     def stage_times(self) -> dict:
         ...
+    @property
+    def support_limited(self) -> bool:
+        """
+        whether the support limits changed the last tick's solution
+        """
     @property
     def task_positions(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
         ...

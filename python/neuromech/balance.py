@@ -122,7 +122,16 @@ class BalanceConfig:
     foot at every gain set tried: it asks for the platform's 0.4 m/s at once). ``com_follow_time``
     [s] > 0 with ``com_follows_support``: the target follows the support through a critically
     damped second-order filter of that time constant instead (the experiment uses 1 s, see
-    :data:`neuromech.experiment.EXPERIMENT_CONFIG`).
+    :data:`neuromech.experiment.EXPERIMENT_CONFIG`). ``capture_point_gain`` > 0: the horizontal
+    CoM acceleration comes from the capture-point law instead of the PID (CoP p = xi - (r' + k (r
+    - xi)) / w, clamped to the support spheres' box shrunk by ``capture_point_cop_margin`` [m],
+    predicted over the delay; ``capture_point_lateral``: also across the foot).
+    ``support_limits``: when the welded-foot solution asks a support sphere to pull or to slide
+    (beyond the pyramid of coefficient ``support_friction``, or below ``support_min_load`` [N]),
+    the smallest change of the task accelerations, weighted by ``support_limit_weights`` (the
+    priority ranks highest first, then the posture task), that the spheres can carry replaces it
+    (C++ ``SupportWrenchLimits``; recorded as the signal ``support_limited``).
+    The 12 cm translations use both (:data:`neuromech.experiment.LARGE_TRANSLATION_CONFIG`).
     """
 
     kp: float = 10.0
@@ -141,6 +150,13 @@ class BalanceConfig:
     torque_limit: float = 300.0
     com_follows_support: bool = False
     com_follow_time: float = 0.0
+    capture_point_gain: float = 0.0
+    capture_point_cop_margin: float = 0.02
+    capture_point_lateral: bool = True
+    support_limits: bool = False
+    support_friction: float = 0.6
+    support_min_load: float = 0.0
+    support_limit_weights: tuple[float, float, float, float] = (1e4, 1e2, 1.0, 1e-2)
 
     def priority_indices(self) -> list[int]:
         """The priority order as BalanceController task indices."""
@@ -553,6 +569,13 @@ def make_controller(
         s.posture_kp = config.posture_kp
         s.posture_kd = config.posture_kd
     s.torque_limit = config.torque_limit
+    s.capture_point_gain = config.capture_point_gain
+    s.capture_point_cop_margin = config.capture_point_cop_margin
+    s.capture_point_lateral = config.capture_point_lateral
+    s.support_limits = config.support_limits
+    s.support_friction = config.support_friction
+    s.support_min_load = config.support_min_load
+    s.support_limit_weights = [float(w) for w in config.support_limit_weights]
     return BalanceController(model, s, allocation)
 
 

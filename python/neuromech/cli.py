@@ -24,11 +24,12 @@ def _experiment(args: argparse.Namespace) -> int:
         print(line, flush=True)
 
     from . import balance, config
-    from .experiment import EXPERIMENT_CONFIG
+    from .experiment import default_config
 
+    base = default_config(args.translation)
     if args.write_config:
         path = config.write_config(
-            EXPERIMENT_CONFIG,
+            base,
             args.write_config,
             header="neuromech balance controller (neuromech demo --config FILE reads this file)",
         )
@@ -36,7 +37,7 @@ def _experiment(args: argparse.Namespace) -> int:
         return 0
     cfg = None
     if args.config:  # a bad file: ValueError / FileNotFoundError, reported by main (exit 2)
-        cfg = config.read_config(args.config)
+        cfg = config.read_config(args.config, base=base)
         print(f"controller configuration from {args.config}", flush=True)
 
     res = run_balance_experiment(
@@ -244,8 +245,10 @@ def main(argv: list[str] | None = None) -> int:
         "--translation",
         type=_positive,
         default=0.06,
-        help="platform translation [m], 0.4 m/s peak (default: %(default)s; the paper's 0.12 "
-        "makes the reference trials fall, reported per direction)",
+        help="platform translation [m], 0.4 m/s peak (default: %(default)s); beyond 0.06 the "
+        "controller is LARGE_TRANSLATION_CONFIG (capture-point CoM law, unilateral friction "
+        "limits on the support): the paper's 0.12 recovers anterior, its posterior trials fall "
+        "(reported per direction)",
     )
     e.add_argument(
         "--no-muscles",

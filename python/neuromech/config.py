@@ -55,6 +55,14 @@ UNITS: dict[str, str] = {
     "torque_limit": "N m, bound on each joint torque",
     "com_follows_support": "true: the CoM target follows the support",
     "com_follow_time": "s, time constant of that follower (0: at once)",
+    "capture_point_gain": "1, > 0: horizontal CoM by the capture-point law of this gain (0: PID)",
+    "capture_point_cop_margin": "m, that law's CoP kept this far inside the support points",
+    "capture_point_lateral": "true: the capture-point law also along ground z",
+    "support_limits": "true: unilateral friction limits on the support points' forces",
+    "support_friction": "1, pyramid friction coefficient of the support points",
+    "support_min_load": "N, least normal force of each support point under the limits",
+    "support_limit_weights": "weights of the task errors the limits trade: priority ranks "
+    "highest first [1/(m/s^2)^2], then the posture task [1/(rad/s^2)^2]",
 }
 
 _FIELDS = {f.name: f for f in dataclasses.fields(balance.BalanceConfig)}
@@ -68,8 +76,11 @@ _NONNEGATIVE = (
     "posture_kp",
     "posture_kd",
     "com_follow_time",
+    "capture_point_gain",
+    "capture_point_cop_margin",
+    "support_min_load",
 )
-_POSITIVE = ("control_rate", "torque_limit")
+_POSITIVE = ("control_rate", "torque_limit", "support_friction")
 
 
 def _line_of(text: str, key: str) -> int | None:
@@ -143,6 +154,15 @@ def _convert(name: str, value, where: str):
             or not all(math.isfinite(float(v)) for v in value)
         ):
             raise bad("a list of 3 numbers [m]")
+        return tuple(float(v) for v in value)
+    if name == "support_limit_weights":
+        if (
+            not isinstance(value, list)
+            or len(value) != 4
+            or not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value)
+            or not all(math.isfinite(float(v)) and float(v) >= 0 for v in value)
+        ):
+            raise bad("a list of 4 numbers >= 0 (the priority ranks, then the posture task)")
         return tuple(float(v) for v in value)
     raise AssertionError(f"no TOML conversion for field {name} ({hint})")  # a new field
 

@@ -75,6 +75,8 @@ __all__ = [
     "DIRECTIONS",
     "TrialFailed",
     "EXPERIMENT_CONFIG",
+    "LARGE_TRANSLATION_CONFIG",
+    "default_config",
     "FLOWCHART_ROWS",
     "ACTIVATION_LEAD",
     "MUSCLE_DRIVEN",
@@ -104,6 +106,34 @@ DIRECTIONS = {"anterior": 0.06, "posterior": -0.06}
 #: posterior closed loop fell at 1.3 s. T = 0.5 s and 0.7 s also completed (seed 0), T = 0.3 s fell
 #: in the trials; T = 1 s completed both directions for seeds 0-3 and tracked the trial mean best.
 EXPERIMENT_CONFIG = balance.BalanceConfig(com_follows_support=True, com_follow_time=1.0)
+
+#: The controller for translations beyond 6 cm (the paper's 12 cm): EXPERIMENT_CONFIG's gains and
+#: delay with the horizontal CoM by the capture-point law (gain 1.5, the law's CoP kept 2 cm
+#: inside the support spheres' centres; Englsberger et al. 2011), the CoM target following the
+#: support at once, and the support's unilateral friction limits (SupportWrenchLimits: every
+#: sphere pushes with >= 5 N, |F_x| + |F_z| <= 0.6 F_y). EXPERIMENT_CONFIG's PID ankle strategy
+#: loses the foot at 12 cm (its demanded CoP leaves the heel 0.3 s after the onset). Measured on
+#: the reference trials' randomized gains (torque-driven, seeds 0-3, 100, 101, onsets 0.5-0.7 s):
+#: +12 cm and +-6 cm completed 18 of 18 (capture-point margins 1.5 cm: 15 of 18); -12 cm fell in
+#: every variant tried (the best, margins 0.3 cm, 2.6 s after the onset: the CoM came back over
+#: the foot and the foot then rolled onto its edge), as the ideal ankle strategy leaves it only
+#: 1.9 cm (:func:`neuromech.balance.ankle_strategy_margin`). At 6 cm it also completes but
+#: tracks the trials less well (swing foot RMS 25 mm anterior, EXPERIMENT_CONFIG 11 mm).
+LARGE_TRANSLATION_CONFIG = replace(
+    EXPERIMENT_CONFIG,
+    com_follow_time=0.0,
+    capture_point_gain=1.5,
+    capture_point_cop_margin=0.02,
+    support_limits=True,
+    support_min_load=5.0,
+)
+
+
+def default_config(translation: float) -> balance.BalanceConfig:
+    """The experiment's controller for a platform translation of ``translation`` [m] (either
+    sign): :data:`EXPERIMENT_CONFIG` up to 6 cm, :data:`LARGE_TRANSLATION_CONFIG` beyond."""
+    return EXPERIMENT_CONFIG if abs(translation) <= 0.06 + 1e-9 else LARGE_TRANSLATION_CONFIG
+
 
 #: Task points compared with the trials: name -> (body, station [m]) as the controller's tasks.
 TASK_POINTS = {"swing foot": ("calcn_l", (0.0, 0.0, 0.0)), "torso": ("torso", (0.0, 0.3, 0.0))}
@@ -373,16 +403,18 @@ def run_balance_experiment(
     torque-driven model; ``activation_dynamics`` (muscle-driven): with the muscles' activation
     dynamics (:data:`MUSCLE_DRIVEN_ACTIVATION`, excitations by :data:`ACTIVATION_LEAD`); ``seed``: trial seeds seed + 100 d + k. ``progress``: called
     with one line per step (``None``: silent). ``config``: the controller of the trials and the
-    closed loop, default :data:`EXPERIMENT_CONFIG`; ``validate``: Tables I and II on the closed loop
+    closed loop, default :func:`default_config` of the largest translation (:data:`EXPERIMENT_CONFIG`
+    up to 6 cm); ``validate``: Tables I and II on the closed loop
     (:func:`marker_validation`, noise seed ``seed + d``); ``priority_orders``: the closed loop again
     under the 4 priority orders of the three tasks with another primary task than ``config``'s
     (table ``priority_orders``, see :func:`_priority_orders`); ``integration``: how the trials
     and closed loops are integrated (:func:`neuromech.simulate` keywords; default
     :data:`neuromech.balance.INTEGRATION`, ROS2 at 1e-3); ``translation`` [m]: the platform
     translation's length (0 < translation <= 0.3; 0.4 m/s peak, 5 m/s^2, :data:`DIRECTIONS` gives
-    the signs). The paper's 12 cm translations (``translation=0.12``) make the project's reference
-    trials fall (its ankle-strategy controller cannot move the CoM with a foot that travels 12 cm;
-    see the README): the direction then stops at its first trial with the reason in ``status``.
+    the signs). Beyond 6 cm the default controller is :data:`LARGE_TRANSLATION_CONFIG`: at the
+    paper's 12 cm (``translation=0.12``) the anterior trials and closed loop recover, the posterior
+    trials fall (see the README), and a direction whose trial falls stops there with the reason in
+    ``status``.
     ``trials_dir``: use the trials listed in that folder's manifest
     (:func:`neuromech.reference_trials.read_manifest`: a user's own, or an earlier run's
     ``trials/``) instead of generating them: per direction its trials in manifest order (the first
@@ -443,7 +475,13 @@ def run_balance_experiment(
         f"{mode}, integrator {integ.get('integrator', 'dormand_prince45')} -> {out}"
     )
     model = balance.single_leg_setup(subject).model  # same model for every run of this subject
-    cfg = EXPERIMENT_CONFIG if config is None else config
+    largest = max(abs(shift[d]) for d in directions)
+    cfg = default_config(largest) if config is None else config
+    if config is None and cfg is not EXPERIMENT_CONFIG:
+        say(
+            f"translations of {largest * 100:g} cm: LARGE_TRANSLATION_CONFIG (capture-point CoM "
+            "law, unilateral friction limits on the support)"
+        )
     bodies = list(model.body_names)
     for key in ("swing_body", "torso_body"):
         if getattr(cfg, key) not in bodies:

@@ -209,8 +209,8 @@ def test_standing_pd_feed_forward_holds_the_double_stance_pose() -> None:
 
 
 def test_a_12cm_translation_ends_when_the_support_foot_leaves_the_ground() -> None:
-    """12 cm at 0.4 m/s exceeds what the ankle strategy of this controller can absorb (the CoP
-    reaches the heel, the foot rotates and lifts off; documented in the issue notes): the run
+    """12 cm at 0.4 m/s exceeds what the PID ankle strategy of EXPERIMENT_CONFIG can absorb (the
+    CoP reaches the heel, the foot rotates and lifts off; documented in the issue notes): the run
     stops as 'fell' 50 ms after the right foot's last loaded tick, before the pelvis drops."""
     setup = balance.single_leg_setup(balance.SUBJECT_1, translation=0.12, onset=0.3)
     ctrl = balance.make_controller(
@@ -233,6 +233,38 @@ def test_a_12cm_translation_ends_when_the_support_foot_leaves_the_ground() -> No
     assert sm["min_margin"] < 0
     with pytest.raises(ValueError, match="cop_margin"):
         balance.support_margin(d.drop(columns=["cop_margin"]))
+
+
+def test_the_large_translation_controller_recovers_12cm_anterior() -> None:
+    """experiment.LARGE_TRANSLATION_CONFIG (capture-point CoM law, unilateral friction limits on
+    the support spheres) recovers the 12 cm / 0.4 m/s anterior translation that the PID ankle
+    strategy above falls from. Independent references: the support limits' solution assumes a
+    CoP that the compliant spheres then really produce (the measured CoP, from the contact
+    forces, within a median 1 mm and a max 1 cm of the demand; measured 0.12 / 5.2 mm), the
+    demand never leaves the foot (measured min margin 1.0 cm), and the CoM ends over the same
+    spot of the translated foot (its target: start + the support's displacement; measured 3 mm
+    behind) with the foot carrying the body weight."""
+    from neuromech import experiment
+
+    setup = balance.single_leg_setup(balance.SUBJECT_1, translation=0.12, onset=0.3)
+    ctrl = balance.make_controller(setup, experiment.LARGE_TRANSLATION_CONFIG)
+    r = balance.run(setup, ctrl, duration=3.0, record_every=1)
+    assert r.status == "completed", r.message
+    d = r.data
+    # The limits acted (measured on 42% of the ticks) and were released once recovered.
+    assert 0.1 < d.support_limited.mean() < 0.9
+    assert d.support_limited[d.time > 2.5].sum() == 0
+    sm = balance.support_margin(r)
+    assert sm["min_margin"] > 0.002 and np.isnan(sm["exit_time"]), sm
+    cop = balance.centre_of_pressure(setup, r)
+    err = np.abs(cop.demand_x - cop.measured_x)
+    assert np.nanmedian(err) < 1e-3 and np.nanmax(err) < 1e-2
+    last = d.iloc[-1]
+    assert abs(last.ref_com_x - last.task_com_x) < 0.01
+    assert last.ref_com_x - d.ref_com_x.iloc[0] == pytest.approx(0.12, abs=2e-3)
+    weight = setup.model.total_mass * 9.80665
+    assert last.foot_r_force_y == pytest.approx(weight, rel=0.02)
+    assert last.pelvis_ty > 0.85
 
 
 def test_angular_momentum_against_its_definition(still: balance.BalanceSetup) -> None:

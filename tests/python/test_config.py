@@ -22,6 +22,10 @@ def test_round_trip_is_exact(tmp_path: Path) -> None:
         swing_station=(1e-17, -0.0, 2.0 / 3.0),
         com_follows_support=False,
         torso_body="torso",
+        capture_point_gain=1.0 / 3.0,
+        support_limits=True,
+        support_min_load=0.1 + 0.7,
+        support_limit_weights=(1e3, 1.0 / 3.0, 0.0, 1e-2),
     )
     path = config.write_config(cfg, tmp_path / "sub" / "c.toml", header="a\nb")
     text = path.read_text()
@@ -75,6 +79,12 @@ def test_partial_file_keeps_the_base(tmp_path: Path) -> None:
         ("[controller]\nkp = \n", r"c\.toml: not valid TOML: .*line 2"),
         ("[experiment]\nseed = 1\n", r"c\.toml, line 1: unknown key or table 'experiment'"),
         ("controller = 3\n", r"'controller' must be a table"),
+        ("[controller]\nsupport_friction = 0\n", r"'support_friction' must be a number > 0"),
+        ("[controller]\nsupport_min_load = -5\n", r"'support_min_load' must be a number >= 0"),
+        ("[controller]\ncapture_point_gain = -1\n", r"'capture_point_gain' must be a number >="),
+        ("[controller]\nsupport_limits = 1\n", r"'support_limits' must be true or false"),
+        ("[controller]\nsupport_limit_weights = [1, 2, 3]\n", r"a list of 4 numbers >= 0"),
+        ("[controller]\nsupport_limit_weights = [1, 2, 3, -4]\n", r"a list of 4 numbers >= 0"),
     ],
 )
 def test_errors_name_file_line_and_key(tmp_path: Path, body: str, message: str) -> None:

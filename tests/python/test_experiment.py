@@ -11,7 +11,7 @@ import pandas as pd
 import pytest
 from matplotlib.image import imread
 
-from neuromech import balance, cli, experiment, io
+from neuromech import balance, cli, config, experiment, io
 from neuromech.plots import trial_mean_sd
 
 ONSET, DURATION = 0.3, 0.8
@@ -459,36 +459,49 @@ def test_given_trials_are_checked(run, tmp_path) -> None:
         experiment.run_balance_experiment(tmp_path, trials_dir=bad)
 
 
-def test_12cm_translation_reports_the_falling_trials(capsys, tmp_path) -> None:
-    """`neuromech demo --translation 0.12` (the paper's larger translation): the project's
-    reference trials fall (the ankle-strategy controller loses the foot), so each direction stops
-    at its first trial with when and why, exit status 1, and the status table is written. The
-    fall is real: the support foot carried no load for 50 ms, while the pelvis was still up."""
+def test_12cm_translation_uses_the_large_translation_controller(capsys, tmp_path) -> None:
+    """`neuromech demo --translation 0.12` (the paper's larger translation) runs
+    LARGE_TRANSLATION_CONFIG (capture-point CoM law, unilateral friction limits on the support):
+    the anterior trials and the muscle-driven closed loop recover, with the demanded CoP inside
+    the foot throughout; swapping the CoM to the last priority makes the model fall (the paper's
+    claim), with it second it does not. The posterior reference trial still falls (the ideal ankle
+    strategy leaves 1.9 cm there): that direction stops at its first trial with when and why, exit
+    status 1, the status table written."""
     code = cli.main(
-        ["demo", "--out", str(tmp_path), "--translation", "0.12", "--trials", "2",
-         "--duration", "2.0", "--onset", "0.3", "--no-muscles", "--no-figures"]
-    )  # fmt: skip
+        ["demo", "--out", str(tmp_path), "--translation", "0.12", "--trials", "2", "--no-figures"]
+    )
     out = capsys.readouterr().out
     assert code == 1
+    assert "translations of 12 cm: LARGE_TRANSLATION_CONFIG" in out
+    written = config.read_config(tmp_path / "controller.toml")
+    assert written == experiment.LARGE_TRANSLATION_CONFIG
     st = pd.read_csv(tmp_path / "status.csv", index_col=0)
-    for d, tag in (("anterior", "ant"), ("posterior", "pos")):
-        msg = st.loc[d, "status"]
-        assert msg.startswith(f"failed: TrialFailed: reference trial s1_{tag}_01 ended 'fell' at ")
-        assert "contact group 'foot_r' has carried no load since" in msg
-        # ... after its controller's demanded centre of pressure had left the foot.
-        fell = float(msg.split("ended 'fell' at ")[1].split(" s")[0])
-        left = float(msg.split("centre of pressure left the support foot at ")[1].split(" s")[0])
-        assert 0.3 < left < fell, msg
-        assert f"{d}: FAILED TrialFailed" in out
-        # The trial itself was written up to the fall (1 s after the 0.3-0.5 s onset at most).
-        q = io.read_storage(tmp_path / "trials" / f"s1_{tag}_01_kinematics.mot")
-        assert 0.3 < q.index[-1] < 1.5
+    assert st.loc["anterior", "status"] == "completed"
+    assert st.loc["anterior", "min_cop_margin_m"] > 0.002  # measured 6.2 mm
+    assert np.isnan(st.loc["anterior", "cop_exit_s"])
+    pc = pd.read_csv(tmp_path / "paper_comparison.csv", index_col=0)
+    assert pc.loc["CoM mean distance", "anterior"] < 7.0  # the paper's figure; measured 4.8 mm
+    po = pd.read_csv(tmp_path / "priority_orders.csv", index_col=0)
+    assert po.loc["swing_foot > torso > com", "anterior status"] == "fell"
+    assert po.loc["torso > swing_foot > com", "anterior status"] == "fell"
+    assert po.loc["swing_foot > com > torso", "anterior status"] == "completed"
+    assert po.loc["torso > com > swing_foot", "anterior status"] == "completed"
+    msg = st.loc["posterior", "status"]
+    assert msg.startswith("failed: TrialFailed: reference trial s1_pos_01 ended 'fell' at ")
+    assert "contact group 'foot_r' has carried no load since" in msg
+    assert "posterior: FAILED TrialFailed" in out
+    # The trial itself was written up to the fall.
+    q = io.read_storage(tmp_path / "trials" / "s1_pos_01_kinematics.mot")
+    fell = float(msg.split("ended 'fell' at ")[1].split(" s")[0])
+    assert q.index[-1] == pytest.approx(fell, abs=0.02)
     assert "Traceback" not in out  # an expected fall, not a crash
-    # The physics would allow an ideal ankle strategy to recover (linear inverted pendulum):
-    # reported before the trials, and in the status table.
+    # The ideal ankle strategy's margins (linear inverted pendulum), before the trials and in the
+    # status table.
     assert "anterior: an ideal ankle strategy (60 ms delay) would end +12 cm" in out
     assert st.loc["anterior", "ideal_ankle_margin_m"] == pytest.approx(0.104, abs=0.005)
     assert st.loc["posterior", "ideal_ankle_margin_m"] == pytest.approx(0.019, abs=0.005)
+    assert experiment.default_config(-0.12) is experiment.LARGE_TRANSLATION_CONFIG
+    assert experiment.default_config(0.06) is experiment.EXPERIMENT_CONFIG
     with pytest.raises(ValueError, match="translation"):
         experiment.run_balance_experiment(tmp_path, translation=0.5)
 

@@ -41,6 +41,12 @@ BalanceController::BalanceController(ModelPtr model, BalanceControllerSettings s
         fail("BalanceController: surrogate coefficients and CoM reference must be finite");
     checkPidGains(s_.gains);
     if (!(s_.torqueLimit > 0)) fail("BalanceController: torqueLimit must be > 0");
+    if (!(s_.capturePointGain >= 0) || !std::isfinite(s_.capturePointGain) ||
+        !(s_.capturePointCopMargin >= 0) || !std::isfinite(s_.capturePointCopMargin))
+        fail(
+            "BalanceController: capturePointGain and capturePointCopMargin must be finite and "
+            ">= 0, got ",
+            s_.capturePointGain, " and ", s_.capturePointCopMargin);
     if (!(s_.comFollowTime >= 0) || !std::isfinite(s_.comFollowTime))
         fail("BalanceController: comFollowTime must be finite and >= 0 s, got ", s_.comFollowTime);
     checkPriorityOrder(s_.priority, 3);
@@ -68,6 +74,20 @@ BalanceController::BalanceController(ModelPtr model, BalanceControllerSettings s
     osc_ = std::make_unique<SupportConsistentControl>(m, s_.supportPoints, dims, s_.unactuated);
     for (int d : dims) xdd_.push_back(Eigen::VectorXd::Zero(d));
     order_.resize(dims.size());
+    if (s_.supportLimits) {
+        if (s_.supportLimitWeights.size() != 4)
+            fail(
+                "BalanceController: supportLimitWeights needs 4 weights (the priority ranks "
+                "highest first, then the posture task), got ",
+                s_.supportLimitWeights.size());
+        SupportWrenchLimitSettings ls;
+        ls.friction = s_.supportFriction;
+        ls.minLoad = s_.supportMinLoad;
+        ls.taskWeights.assign(dims.size(), 0.0);
+        limits_ =
+            std::make_unique<SupportWrenchLimits>(m, static_cast<int>(s_.supportPoints.size()),
+                                                  static_cast<int>(dims.size()), s_.unactuated, ls);
+    }
     setPriorityOrder(s_.priority);
     const double dt = 1.0 / s_.controlRate;
     for (int t = 0; t < 3; ++t) pids_.emplace_back(3, dt, s_.gains);
@@ -91,6 +111,10 @@ void BalanceController::setPriorityOrder(const std::vector<int>& order) {
     if (order_.size() == 4) order_[3] = 3;
     s_.priority.assign(order.begin(), order.end());
     osc_->setPriorityOrder(order_);
+    // The limits weigh each task by its priority rank.
+    if (limits_)
+        for (size_t r = 0; r < order_.size(); ++r)
+            limits_->setTaskWeight(order_[r], s_.supportLimitWeights[r]);
 }
 
 void BalanceController::reset() {
@@ -108,7 +132,8 @@ std::vector<std::string> BalanceController::signalNames() const {
         for (const char* t : {"com", "swing_foot", "torso"})
             for (const char* a : {"x", "y", "z"})
                 names.push_back(std::string(kind) + "_" + t + "_" + a);
-    for (const char* n : {"cop_demand_x", "cop_demand_z", "cop_margin"}) names.push_back(n);
+    for (const char* n : {"cop_demand_x", "cop_demand_z", "cop_margin", "support_limited"})
+        names.push_back(n);
     return names;
 }
 
@@ -118,12 +143,13 @@ void BalanceController::signals(Eigen::Ref<Eigen::VectorXd> out) const {
     out.segment<9>(18) = applied_;
     out.segment<2>(27) = copDemand_;
     out[29] = copMargin_;
+    out[30] = supportLimited() ? 1.0 : 0.0;
 }
 
 void BalanceController::computeCopDemand() {
     // Vertical-force weighted positions of the support points (ground y up), and the distance of
     // that CoP inside the points' (x, z) bounding box.
-    const Eigen::VectorXd& f = osc_->contactForces();
+    const Eigen::VectorXd& f = limits_ ? limits_->contactForces() : osc_->contactForces();
     double fy = 0, px = 0, pz = 0;
     double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
     for (size_t k = 0; k < supportPos_.size(); ++k) {
@@ -143,6 +169,40 @@ void BalanceController::computeCopDemand() {
     copDemand_ << px / fy, pz / fy;
     copMargin_ = std::min({copDemand_[0] - lo[0], hi[0] - copDemand_[0], copDemand_[1] - lo[1],
                            hi[1] - copDemand_[1]});
+}
+
+void BalanceController::applyCapturePointLaw(const Model& m, const Data& data) {
+    // Capture-point law for the horizontal CoM (Englsberger et al. 2011), predicted over the
+    // delay: the CoM with the acceleration now being applied, the support at its velocity.
+    const double tau = s_.delay;
+    Eigen::Vector3d cs = Eigen::Vector3d::Zero(), cv = Eigen::Vector3d::Zero();
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = Eigen::Vector3d::Constant(-1e300);
+    for (size_t k = 0; k < supportPos_.size(); ++k) {
+        const ContactPoint& p = s_.supportPoints[k];
+        cv += calcStationVelocity(m, data, p.body, p.station);
+        cs += supportPos_[k];
+        lo = lo.cwiseMin(supportPos_[k]);
+        hi = hi.cwiseMax(supportPos_[k]);
+    }
+    const double n = static_cast<double>(supportPos_.size());
+    cs /= n;
+    cv /= n;
+    lo += tau * cv;
+    hi += tau * cv;
+    const double h = pos_[1] - cs[1], g = m.gravity().norm();
+    if (!(h > 0) || !(g > 0)) return;  // CoM at or below the support: leave the PID's
+    const double w = std::sqrt(g / h), k = s_.capturePointGain;
+    for (int a : {0, 2}) {
+        if (a == 2 && !s_.capturePointLateral) continue;
+        const double x = pos_[a] + tau * vel_[a] + 0.5 * tau * tau * applied_[a];
+        const double v = vel_[a] + tau * applied_[a];
+        const double r = ref_[a] + tau * refRate_[a];
+        const double xi = x + v / w;
+        double p = xi - (refRate_[a] + k * (r - xi)) / w;
+        const double pl = lo[a] + s_.capturePointCopMargin, ph = hi[a] - s_.capturePointCopMargin;
+        p = pl <= ph ? std::clamp(p, pl, ph) : 0.5 * (lo[a] + hi[a]);
+        cmd_[a] = w * w * (x - p);
+    }
 }
 
 Eigen::Matrix<double, 6, 1> BalanceController::evaluateSurrogate(double X, double Y) const {
@@ -205,6 +265,7 @@ void BalanceController::compute(const ControllerInput& in, ControllerOutput& out
     for (int t = 0; t < 3; ++t)
         cmd_.segment<3>(3 * t) = pids_[t].step(ref_.segment<3>(3 * t), refRate_.segment<3>(3 * t),
                                                pos_.segment<3>(3 * t), vel_.segment<3>(3 * t));
+    if (s_.capturePointGain > 0) applyCapturePointLaw(m, data);
     applied_ = delay_.push(cmd_);
     for (int t = 0; t < 3; ++t) xdd_[t] = applied_.segment<3>(3 * t);
     if (posture_) {
@@ -215,7 +276,12 @@ void BalanceController::compute(const ControllerInput& in, ControllerOutput& out
     const auto t2 = Clock::now();
     // (d) support-consistent prioritized operational-space torques.
     osc_->compute(m, data, tasks_, xdd_);
-    tauDesired_ = osc_->torque();
+    if (limits_) {
+        limits_->compute(m, data, *osc_, tasks_);
+        tauDesired_ = limits_->torque();
+    } else {
+        tauDesired_ = osc_->torque();
+    }
     computeCopDemand();
     const double lim = s_.torqueLimit;
     tauDesired_ = tauDesired_.cwiseMax(-lim).cwiseMin(lim);

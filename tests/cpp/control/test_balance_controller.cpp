@@ -252,45 +252,56 @@ TEST(BalanceController, DemandedCentreOfPressureIsUnderTheCoMInStaticEquilibrium
 TEST(BalanceController, StepWithStaticOptimizationOfTheMusclesDoesNotAllocate) {
     // The whole control step (references, PIDs, delay, prioritized support-consistent torques,
     // static optimization of gait2392's 92 muscles with rigid-tendon physiology and reserves)
-    // at 100 states near the standing pose: every SO feasible, no heap allocation.
+    // at 100 states near the standing pose: every SO feasible, no heap allocation; also with the
+    // capture-point law and the support's friction limits (which these three points, not under
+    // the CoM, make bind at every step).
     NM_REQUIRE_BALANCE_MODEL(model);
-    BalanceControllerSettings s = settingsFor(*model, 1000.0);
-    s.surrogate.setZero();
-    s.postureReference = model->defaultQ();
-    s.postureKp = 100;
-    s.postureKd = 20;
-    const std::vector<MuscleSpec> specs = readMuscles(model->spec());
-    std::vector<PathSpec> paths;
-    std::vector<std::string> names;
-    for (const MuscleSpec& m : specs) paths.push_back(m.path), names.push_back(m.name);
-    const PathSet ps(*model, paths, names);
-    const int nm = static_cast<int>(specs.size());
-    std::vector<int> rows(nm), reserves;
-    Eigen::VectorXd fmax(nm);
-    for (int j = 0; j < nm; ++j) rows[j] = j, fmax[j] = specs[j].maxIsometricForce;
-    for (int c = 6; c < model->nu(); ++c) reserves.push_back(c);
-    auto alloc = std::make_shared<StaticOptimizationAllocation>(
-        model, ps, rows, fmax, InextensibleTendonForce(specs), reserves, 1.0);
-    BalanceController c(model, s, alloc);
-    Data data(*model);
-    ControllerOutput out{Eigen::VectorXd::Zero(model->nu()), Eigen::VectorXd::Zero(nm)};
-    std::mt19937 rng(11);
-    std::uniform_real_distribution<double> d(-0.01, 0.01);
-    Eigen::VectorXd q = model->defaultQ(), u = Eigen::VectorXd::Zero(model->nu());
-    long allocations = 0;
-    for (int k = 0; k < 110; ++k) {
-        q = model->defaultQ();
-        for (int i = 0; i < q.size(); ++i) q[i] += d(rng), u[i] = d(rng);
-        setState(*model, data, q, u);
-        ControllerInput in{k * 1e-3, model.get(), &data, &q, &u, nullptr};
-        if (k >= 10) test::startAllocationCount();  // after warm-up
-        c.compute(in, out);
-        if (k >= 10) allocations += test::stopAllocationCount();
-        ASSERT_EQ(alloc->lastReport().status, BoundedQPResult::Status::Optimal) << "step " << k;
+    for (bool limits : {false, true}) {
+        BalanceControllerSettings s = settingsFor(*model, 1000.0);
+        s.supportLimits = limits;
+        s.capturePointGain = limits ? 1.5 : 0.0;
+        s.surrogate.setZero();
+        s.postureReference = model->defaultQ();
+        s.postureKp = 100;
+        s.postureKd = 20;
+        const std::vector<MuscleSpec> specs = readMuscles(model->spec());
+        std::vector<PathSpec> paths;
+        std::vector<std::string> names;
+        for (const MuscleSpec& m : specs) paths.push_back(m.path), names.push_back(m.name);
+        const PathSet ps(*model, paths, names);
+        const int nm = static_cast<int>(specs.size());
+        std::vector<int> rows(nm), reserves;
+        Eigen::VectorXd fmax(nm);
+        for (int j = 0; j < nm; ++j) rows[j] = j, fmax[j] = specs[j].maxIsometricForce;
+        for (int c = 6; c < model->nu(); ++c) reserves.push_back(c);
+        auto alloc = std::make_shared<StaticOptimizationAllocation>(
+            model, ps, rows, fmax, InextensibleTendonForce(specs), reserves, 1.0);
+        BalanceController c(model, s, alloc);
+        Data data(*model);
+        ControllerOutput out{Eigen::VectorXd::Zero(model->nu()), Eigen::VectorXd::Zero(nm)};
+        std::mt19937 rng(11);
+        std::uniform_real_distribution<double> d(-0.01, 0.01);
+        Eigen::VectorXd q = model->defaultQ(), u = Eigen::VectorXd::Zero(model->nu());
+        long allocations = 0;
+        for (int k = 0; k < 110; ++k) {
+            q = model->defaultQ();
+            for (int i = 0; i < q.size(); ++i) q[i] += d(rng), u[i] = d(rng);
+            setState(*model, data, q, u);
+            ControllerInput in{k * 1e-3, model.get(), &data, &q, &u, nullptr};
+            if (k >= 10) test::startAllocationCount();  // after warm-up
+            c.compute(in, out);
+            if (k >= 10) allocations += test::stopAllocationCount();
+            ASSERT_EQ(alloc->lastReport().status, BoundedQPResult::Status::Optimal) << "step " << k;
+            if (limits) {
+                ASSERT_TRUE(c.supportLimited()) << "step " << k;
+                ASSERT_EQ(c.supportLimits()->result().status, BoundedQPResult::Status::Optimal);
+                EXPECT_GE(c.copMargin(), -1e-9) << "step " << k;  // demand inside the points
+            }
+        }
+        EXPECT_EQ(alloc->failures(), 0);
+        EXPECT_EQ(allocations, 0) << (limits ? "with" : "without") << " support limits";
+        EXPECT_LT(alloc->maxResidual(), 1e-6);
     }
-    EXPECT_EQ(alloc->failures(), 0);
-    EXPECT_EQ(allocations, 0);
-    EXPECT_LT(alloc->maxResidual(), 1e-6);
     // The counter sees allocations at all.
     test::startAllocationCount();
     {
@@ -298,4 +309,56 @@ TEST(BalanceController, StepWithStaticOptimizationOfTheMusclesDoesNotAllocate) {
         EXPECT_EQ(probe.sum(), 50.0);
     }
     EXPECT_GE(test::stopAllocationCount(), 1);
+}
+
+TEST(BalanceController, CapturePointLawGivesTheLinearInvertedPendulumAcceleration) {
+    // At rest with no delay the capture point is the CoM c, so the law's CoP is p = c - k (r -
+    // c) / w and the command w^2 (c - clamp(p)): inside the support box that is w k (r - c),
+    // the capture point driven to the target at rate k (Englsberger et al. 2011); outside it the
+    // CoP stops at the box shrunk by the margin. w = sqrt(|g| / h), h the CoM height above the
+    // support points' centroid.
+    NM_REQUIRE_BALANCE_MODEL(model);
+    BalanceControllerSettings s = settingsFor(*model, 1000.0);
+    s.delay = 0.0;
+    s.capturePointGain = 2.0;
+    s.capturePointCopMargin = 0.01;
+    Data data(*model);
+    Eigen::VectorXd q = model->defaultQ();
+    q[model->coordinateIndex("knee_angle_l")] = -0.8;
+    const Eigen::VectorXd u = Eigen::VectorXd::Zero(model->nu());
+    setState(*model, data, q, u);
+    computeCenterOfMass(*model, data, false);
+    const Eigen::Vector3d c = data.com;
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e9), hi = -lo, cs = Eigen::Vector3d::Zero();
+    for (const ContactPoint& p : s.supportPoints) {
+        const Eigen::Vector3d x = calcStationPosition(*model, data, p.body, p.station);
+        lo = lo.cwiseMin(x), hi = hi.cwiseMax(x), cs += x / 3.0;
+    }
+    const double w = std::sqrt(model->gravity().norm() / (c[1] - cs[1])), k = 2.0;
+    // Targets 1 and 2 cm behind the CoM in x (the CoM is near these points' heel, so the law's
+    // CoP is ahead of it, inside); in z the law's CoP lies beyond the foot (the CoM is over the
+    // midline, the right foot 8 cm to its side), so it is clamped there.
+    for (double dx : {-0.01, -0.02}) {
+        s.comReference = c + Eigen::Vector3d(dx, 0.0, 0.0);
+        BalanceController ctrl(model, s);
+        ControllerOutput out{Eigen::VectorXd::Zero(model->nu()), Eigen::VectorXd()};
+        ControllerInput in{0.0, model.get(), &data, &q, &u, nullptr};
+        ctrl.compute(in, out);
+        const double px = c[0] - k * dx / w;
+        ASSERT_GT(px, lo[0] + 0.01);
+        ASSERT_LT(px, hi[0] - 0.01);
+        EXPECT_NEAR(ctrl.commandedAccelerations()[0], w * k * dx, 1e-12);
+        const double pz = std::clamp(c[2], lo[2] + 0.01, hi[2] - 0.01);
+        ASSERT_NE(pz, c[2]);
+        EXPECT_NEAR(ctrl.commandedAccelerations()[2], w * w * (c[2] - pz), 1e-12);
+        // The vertical CoM and the other tasks keep their PIDs (the same as without the law).
+        BalanceControllerSettings s2 = s;
+        s2.capturePointGain = 0.0;
+        BalanceController pid(model, s2);
+        pid.compute(in, out);
+        EXPECT_EQ(ctrl.commandedAccelerations()[1], pid.commandedAccelerations()[1]);
+        EXPECT_EQ(ctrl.commandedAccelerations().tail<6>(), pid.commandedAccelerations().tail<6>());
+    }
+    s.capturePointCopMargin = -0.01;
+    EXPECT_THROW(BalanceController(model, s), std::invalid_argument);
 }

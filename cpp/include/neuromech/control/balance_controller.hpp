@@ -30,6 +30,7 @@
 #include "neuromech/control/posture_task.hpp"
 #include "neuromech/control/station_task.hpp"
 #include "neuromech/control/support_consistent.hpp"
+#include "neuromech/control/support_wrench_limits.hpp"
 
 namespace neuromech {
 
@@ -73,6 +74,19 @@ struct BalanceControllerSettings {
     /// re-centres over the foot within about 5 T after a translation, as standing humans do,
     /// e.g. Horak & Nashner 1986); 0: it follows at once.
     double comFollowTime = 0.0;
+    /// > 0: the horizontal CoM task's acceleration comes from the capture-point law instead of
+    /// its PID (Englsberger et al. 2011, "Bipedal walking control based on capture point
+    /// dynamics", IROS; capture point of Hof, Gazendam & Sinke 2005): xi = c + c'/w, w =
+    /// sqrt(|g|/h) with h the CoM height above the support points, the centre of pressure p = xi -
+    /// (r' + k (r - xi))/w toward the CoM target r (with gain k = capturePointGain [-]), clamped
+    /// to the support points' (x, z) bounding box shrunk by capturePointCopMargin [m], gives c'' =
+    /// w^2 (c - p). c, c' and the box are predicted over the delay (the CoM with the acceleration
+    /// being applied, the support at its velocity), so that the law acts on the state its
+    /// acceleration will meet. 0: the PID.
+    double capturePointGain = 0.0;
+    double capturePointCopMargin = 0.02;
+    /// Whether the capture-point law acts along ground z too (false: the PID there).
+    bool capturePointLateral = true;
     /// Support-foot points held still by the support-consistent projection (e.g. the five
     /// sphere centres of the right foot).
     std::vector<ContactPoint> supportPoints;
@@ -86,6 +100,18 @@ struct BalanceControllerSettings {
     double postureKp = 0.0, postureKd = 0.0;
     /// Symmetric bound on each generalized force [N m] (infinite: none).
     double torqueLimit = 1e300;
+    /// Unilateral friction limits on the support (SupportWrenchLimits): when the welded-foot
+    /// solution asks a support point to pull or to slide, the smallest change of the task
+    /// accelerations (weighted by supportLimitWeights) that the points can carry replaces it.
+    bool supportLimits = false;
+    /// Pyramid friction coefficient of the support points (|F_x| + |F_z| <= mu F_y).
+    double supportFriction = 0.6;
+    /// Least normal force of each support point [N] under the limits.
+    double supportMinLoad = 0.0;
+    /// Weights of the tasks' squared acceleration errors under the limits, by priority rank
+    /// (highest first), then the posture task's (unused without it) [1/(m/s^2)^2, posture
+    /// 1/(rad/s^2)^2].
+    std::vector<double> supportLimitWeights = {1e4, 1e2, 1.0, 1e-2};
 };
 
 /// Per-stage wall time accumulated over compute() calls [s] (for the benchmark).
@@ -137,6 +163,10 @@ class BalanceController : public Controller {
     /// the support's bounding box [m] (see signalNames()).
     const Eigen::Vector2d& copDemand() const { return copDemand_; }
     double copMargin() const { return copMargin_; }
+    /// Whether the support limits changed the last tick's solution (false when disabled).
+    bool supportLimited() const { return limits_ && limits_->limited(); }
+    /// The support limits (null when disabled).
+    const SupportWrenchLimits* supportLimits() const { return limits_.get(); }
     const SupportConsistentControl& operationalSpace() const { return *osc_; }
     int delaySamples() const { return delay_.delaySamples(); }
 
@@ -148,6 +178,7 @@ class BalanceController : public Controller {
     std::unique_ptr<StationTask> swing_, torso_;
     std::unique_ptr<PostureTask> posture_;
     std::unique_ptr<SupportConsistentControl> osc_;
+    std::unique_ptr<SupportWrenchLimits> limits_;
     std::vector<Task*> tasks_;
     std::vector<Eigen::VectorXd> xdd_;
     std::vector<int> order_;
@@ -164,6 +195,8 @@ class BalanceController : public Controller {
     std::vector<Eigen::Vector3d> supportPos_;
     /// The demanded CoP and its margin from the operational-space contact forces.
     void computeCopDemand();
+    // Replaces the horizontal CoM command by the capture-point law (capturePointGain > 0).
+    void applyCapturePointLaw(const Model& m, const Data& data);
 };
 
 }  // namespace neuromech
