@@ -475,6 +475,8 @@ def run_balance_experiment(
         f"{mode}, integrator {integ.get('integrator', 'dormand_prince45')} -> {out}"
     )
     model = balance.single_leg_setup(subject).model  # same model for every run of this subject
+    # Trial names start with the subject: s1, s2 (the paper's), or s for another.
+    subject_tag = {balance.SUBJECT_1: "s1", balance.SUBJECT_2: "s2"}.get(subject, "s")
     largest = max(abs(shift[d]) for d in directions)
     cfg = default_config(largest) if config is None else config
     if config is None and cfg is not EXPERIMENT_CONFIG:
@@ -540,7 +542,7 @@ def run_balance_experiment(
                 for k in range(count):
                     t0 = time.perf_counter()
                     if given is None:
-                        name = f"s1_{d[:3]}_{k + 1:02d}"
+                        name = f"{subject_tag}_{d[:3]}_{k + 1:02d}"
                         tr = reference_trials.generate_trial(
                             out / "trials",
                             name,

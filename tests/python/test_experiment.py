@@ -548,6 +548,9 @@ def test_cli_runs_the_experiment_on_subject_2(capsys, tmp_path) -> None:
     assert "subject 1.79 m / 84.5 kg" in out and "integrator dormand_prince45" in out
     status = pd.read_csv(tmp_path / "status.csv", index_col=0)
     assert list(status.index) == ["anterior"]
+    # The trials are named after the subject.
+    assert (tmp_path / "trials" / "s2_ant_01_kinematics.mot").is_file()
+    assert not list((tmp_path / "trials").glob("s1_*"))
 
 
 def test_tables_I_and_II_on_the_closed_loop(run) -> None:
