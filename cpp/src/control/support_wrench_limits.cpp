@@ -123,6 +123,12 @@ void SupportWrenchLimits::compute(const Model& model, const Data& data,
     }
     b_.noalias() = -JsU_ * f0;
     result_ = qp_.solve(A_, b_, w_, lo_, hi_, x_);
+    // Without an optimum (not expected: dqdd is free, so the wrench rows can always be met) keep
+    // the controller's solution rather than torques that leave the pelvis actuated.
+    if (result_.status != BoundedQPResult::Status::Optimal) {
+        limited_ = false;
+        return;
+    }
 
     // Back to accelerations, forces and torques.
     z_ = x_.head(nu_);

@@ -65,8 +65,10 @@ class SupportWrenchLimits {
 
     /// After osc.compute(model, data, tasks, ...) at the state in data: if its support forces
     /// leave the pyramids, solves the programme and stores the corrected torques, forces and
-    /// accelerations (limited() true); otherwise copies the controller's (limited() false).
-    /// Every support point must be active in osc. Allocation-free.
+    /// accelerations (limited() true); otherwise, or if the programme has no optimum (result()
+    /// says), copies the controller's (limited() false). data.M must be the mass matrix at the
+    /// state (osc.compute leaves it). Every support point must be active in osc. Allocation-free
+    /// on the optimal path.
     void compute(const Model& model, const Data& data, const SupportConsistentControl& osc,
                  const std::vector<Task*>& tasks);
 
