@@ -621,7 +621,8 @@ def support_margin(result: SimulationResult | pd.DataFrame) -> dict:
     ``min_margin`` [m] (negative: that CoP left the foot) and ``exit_time`` [s], the first
     recorded time it was outside (NaN if never); sampled at the run's recording rate. A foot
     held as if welded can be asked for a pull or a moment that its unilateral contact cannot
-    give; from then on it tips, as the 12 cm translations show."""
+    give; from then on it tips, as EXPERIMENT_CONFIG's 12 cm runs show (``support_limits``
+    keeps the demand inside)."""
     d = result.data if isinstance(result, SimulationResult) else result
     if "cop_margin" not in d.columns:
         raise ValueError("no 'cop_margin' column: not a BalanceController run's record")

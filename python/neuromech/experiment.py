@@ -113,12 +113,16 @@ EXPERIMENT_CONFIG = balance.BalanceConfig(com_follows_support=True, com_follow_t
 #: support at once, and the support's unilateral friction limits (SupportWrenchLimits: every
 #: sphere pushes with >= 5 N, |F_x| + |F_z| <= 0.6 F_y). EXPERIMENT_CONFIG's PID ankle strategy
 #: loses the foot at 12 cm (its demanded CoP leaves the heel 0.3 s after the onset). Measured on
-#: the reference trials' randomized gains (torque-driven, seeds 0-3, 100, 101, onsets 0.5-0.7 s):
-#: +12 cm and +-6 cm completed 18 of 18 (capture-point margins 1.5 cm: 15 of 18); -12 cm fell in
-#: every variant tried (the best, margins 0.3 cm, 2.6 s after the onset: the CoM came back over
-#: the foot and the foot then rolled onto its edge), as the ideal ankle strategy leaves it only
-#: 1.9 cm (:func:`neuromech.balance.ankle_strategy_margin`). At 6 cm it also completes but
-#: tracks the trials less well (swing foot RMS 25 mm anterior, EXPERIMENT_CONFIG 11 mm).
+#: the reference trials' randomized gains (torque-driven, seeds 0-3, 100, 101, onsets 0.5-0.7 s,
+#: 2 s after the onset): +12 cm and +-6 cm completed 18 of 18 (capture-point margins 1.5 cm: 15
+#: of 18); 4 s after the onset 2 of 4 +12 cm trials fell (the subtalar and lumbar joints drift in
+#: the tasks' null space until the foot rolls; the law only sagittal with no least load held 4 of
+#: 4 there, but its muscle-driven closed loop fell in 2 of 4). -12 cm fell: no variant tried
+#: completed more than 1 of 4 trials (the longest, with the law's CoP 0.3-0.6 cm from the toes,
+#: lasted 2.6-3.2 s after the onset: the CoM came back over the foot, the foot then rolled onto
+#: its edge), as the ideal ankle strategy leaves only 1.9 cm there
+#: (:func:`neuromech.balance.ankle_strategy_margin`). At 6 cm it also completes but tracks the
+#: trials less well (swing foot RMS 25 mm anterior, EXPERIMENT_CONFIG 11 mm).
 LARGE_TRANSLATION_CONFIG = replace(
     EXPERIMENT_CONFIG,
     com_follow_time=0.0,
