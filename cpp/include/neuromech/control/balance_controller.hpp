@@ -136,7 +136,8 @@ class BalanceController : public Controller {
     /// the operational-space solution assumes (ground [m]; NaN when they do not push) and its
     /// signed distance inside the support points' ground (x, z) bounding box [m] (negative: the
     /// solution needs a pull or a moment that the foot's unilateral contact cannot give, so the
-    /// foot will tip).
+    /// foot will tip), of the limited solution when supportLimits is on; support_limited: 1 when
+    /// the support limits changed that tick's solution, else 0.
     std::vector<std::string> signalNames() const override;
     void signals(Eigen::Ref<Eigen::VectorXd> out) const override;
 
