@@ -18,6 +18,7 @@
 #include "neuromech/control/psd_inverse.hpp"
 #include "neuromech/control/station_task.hpp"
 #include "neuromech/control/support_consistent.hpp"
+#include "neuromech/control/support_wrench_limits.hpp"
 #include "py_model.hpp"
 
 namespace py = pybind11;
@@ -330,6 +331,37 @@ void bindControl(py::module_& m) {
             },
             py::arg("q"), py::arg("u"), py::arg("xdd"),
             "Generalized forces [nu], zero on the unactuated DoF.")
+        .def(
+            "limit_support",
+            [](const PySupport& p, std::vector<double> weights, double friction, double minLoad) {
+                // Unilateral friction limits on the last compute's solution (SupportWrenchLimits).
+                SupportWrenchLimitSettings ls;
+                ls.friction = friction;
+                ls.minLoad = minLoad;
+                ls.taskWeights = std::move(weights);
+                const std::vector<int>& act = p.ctrl->actuated();
+                std::vector<int> un;
+                for (int i = 0; i < p.model->nu(); ++i)
+                    if (std::find(act.begin(), act.end(), i) == act.end()) un.push_back(i);
+                const int np = static_cast<int>(p.ctrl->contactForces().size() / 3);
+                SupportWrenchLimits lim(*p.model, np, static_cast<int>(p.tasks.size()), un, ls);
+                lim.compute(*p.model, *p.data, *p.ctrl, p.tasks);
+                py::dict d;
+                d["limited"] = lim.limited();
+                d["torque"] = Vec(lim.torque());
+                d["contact_forces"] = Vec(lim.contactForces());
+                d["accelerations"] = Vec(lim.accelerations());
+                d["task_cost"] = lim.taskCost();
+                d["status"] = static_cast<int>(lim.result().status);
+                return d;
+            },
+            py::arg("weights"), py::arg("friction") = 0.6, py::arg("min_load") = 0.0,
+            "After compute: the support-consistent solution within the contact points' friction "
+            "pyramids (|F_x| + |F_z| <= friction F_y, F_y >= min_load [N], ground y up), the "
+            "smallest change of the accelerations by the tasks' errors weighted by `weights` "
+            "(one per task). Returns limited (False: the solution already was), torque [nu], "
+            "contact_forces [3 per point], accelerations [nu], task_cost, status (0 optimal). "
+            "All contact points must be active.")
         .def_property_readonly("torque", [](const PySupport& p) { return Vec(p.ctrl->torque()); })
         .def_property_readonly(
             "contact_forces", [](const PySupport& p) { return Vec(p.ctrl->contactForces()); },

@@ -1688,6 +1688,10 @@ class SupportConsistentControl:
         """
         Generalized forces [nu], zero on the unactuated DoF.
         """
+    def limit_support(self, weights: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], friction: typing.SupportsFloat | typing.SupportsIndex = 0.6, min_load: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> dict:
+        """
+        After compute: the support-consistent solution within the contact points' friction pyramids (|F_x| + |F_z| <= friction F_y, F_y >= min_load [N], ground y up), the smallest change of the accelerations by the tasks' errors weighted by `weights` (one per task). Returns limited (False: the solution already was), torque [nu], contact_forces [3 per point], accelerations [nu], task_cost, status (0 optimal). All contact points must be active.
+        """
     def set_contact_active(self, active: collections.abc.Sequence[bool]) -> None:
         """
         Which contact points are in contact (one flag per point).
