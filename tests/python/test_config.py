@@ -122,6 +122,17 @@ def test_command_line_writes_and_reads_the_configuration(
     assert cli.main(["demo", "--config", str(path)]) == 2
     assert "line 2: 'kd' must be a number >= 0, got -1" in capsys.readouterr().err
     assert not seen
+    # Beyond 6 cm the base is LARGE_TRANSLATION_CONFIG: --write-config writes it, and a partial
+    # --config file edits it.
+    big = tmp_path / "big.toml"
+    assert cli.main(["demo", "--translation", "0.12", "--write-config", str(big)]) == 0
+    assert config.read_config(big) == experiment.LARGE_TRANSLATION_CONFIG
+    big.write_text("[controller]\ncapture_point_gain = 2.0\n")
+    argv = ["demo", "--translation", "0.12", "--config", str(big), "--out", str(tmp_path / "o")]
+    assert cli.main(argv) == 0
+    assert seen["config"] == dataclasses.replace(
+        experiment.LARGE_TRANSLATION_CONFIG, capture_point_gain=2.0
+    )
 
 
 def test_a_body_the_model_lacks_stops_the_experiment_before_any_run(
