@@ -151,11 +151,8 @@ void BalanceController::computeCopDemand() {
     // that CoP inside the points' (x, z) bounding box.
     const Eigen::VectorXd& f = limits_ ? limits_->contactForces() : osc_->contactForces();
     double fy = 0, px = 0, pz = 0;
-    double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
     for (size_t k = 0; k < supportPos_.size(); ++k) {
         const Eigen::Vector3d& x = supportPos_[k];
-        lo[0] = std::min(lo[0], x[0]), hi[0] = std::max(hi[0], x[0]);
-        lo[1] = std::min(lo[1], x[2]), hi[1] = std::max(hi[1], x[2]);
         const double fk = f[3 * static_cast<int>(k) + 1];
         fy += fk;
         px += fk * x[0];
@@ -167,29 +164,37 @@ void BalanceController::computeCopDemand() {
         return;
     }
     copDemand_ << px / fy, pz / fy;
-    copMargin_ = std::min({copDemand_[0] - lo[0], hi[0] - copDemand_[0], copDemand_[1] - lo[1],
-                           hi[1] - copDemand_[1]});
+    const Eigen::Vector3d &lo = supportLo_, &hi = supportHi_;
+    copMargin_ = std::min({copDemand_[0] - lo[0], hi[0] - copDemand_[0], copDemand_[1] - lo[2],
+                           hi[2] - copDemand_[1]});
 }
 
-void BalanceController::applyCapturePointLaw(const Model& m, const Data& data) {
+void BalanceController::computeSupport(const Model& m, const Data& data) {
+    const bool velocity = s_.comFollowsSupport || s_.capturePointGain > 0;
+    supportCentroid_.setZero();
+    supportVelocity_.setZero();
+    supportLo_.setConstant(1e300);
+    supportHi_.setConstant(-1e300);
+    for (size_t k = 0; k < supportPos_.size(); ++k) {
+        const ContactPoint& p = s_.supportPoints[k];
+        const Eigen::Vector3d& x = supportPos_[k] = calcStationPosition(m, data, p.body, p.station);
+        supportCentroid_ += x;
+        if (velocity) supportVelocity_ += calcStationVelocity(m, data, p.body, p.station);
+        supportLo_ = supportLo_.cwiseMin(x);
+        supportHi_ = supportHi_.cwiseMax(x);
+    }
+    const double n = static_cast<double>(supportPos_.size());
+    supportCentroid_ /= n;
+    supportVelocity_ /= n;
+}
+
+void BalanceController::applyCapturePointLaw(const Model& m) {
     // Capture-point law for the horizontal CoM (Englsberger et al. 2011), predicted over the
     // delay: the CoM with the acceleration now being applied, the support at its velocity.
     const double tau = s_.delay;
-    Eigen::Vector3d cs = Eigen::Vector3d::Zero(), cv = Eigen::Vector3d::Zero();
-    Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = Eigen::Vector3d::Constant(-1e300);
-    for (size_t k = 0; k < supportPos_.size(); ++k) {
-        const ContactPoint& p = s_.supportPoints[k];
-        cv += calcStationVelocity(m, data, p.body, p.station);
-        cs += supportPos_[k];
-        lo = lo.cwiseMin(supportPos_[k]);
-        hi = hi.cwiseMax(supportPos_[k]);
-    }
-    const double n = static_cast<double>(supportPos_.size());
-    cs /= n;
-    cv /= n;
-    lo += tau * cv;
-    hi += tau * cv;
-    const double h = pos_[1] - cs[1], g = m.gravity().norm();
+    const Eigen::Vector3d lo = supportLo_ + tau * supportVelocity_,
+                          hi = supportHi_ + tau * supportVelocity_;
+    const double h = pos_[1] - supportCentroid_[1], g = m.gravity().norm();
     if (!(h > 0) || !(g > 0)) return;  // CoM at or below the support: leave the PID's
     const double w = std::sqrt(g / h), k = s_.capturePointGain;
     for (int a : {0, 2}) {
@@ -221,20 +226,11 @@ void BalanceController::compute(const ControllerInput& in, ControllerOutput& out
         pos_.segment<3>(3 * t) = tasks_[t]->position();
         vel_.segment<3>(3 * t) = tasks_[t]->velocity();
     }
-    for (size_t k = 0; k < supportPos_.size(); ++k)
-        supportPos_[k] =
-            calcStationPosition(m, data, s_.supportPoints[k].body, s_.supportPoints[k].station);
+    computeSupport(m, data);
     ref_.head<3>() = s_.comReference;
     refRate_.setZero();
     if (s_.comFollowsSupport) {
-        Eigen::Vector3d c = Eigen::Vector3d::Zero(), cd = Eigen::Vector3d::Zero();
-        for (size_t k = 0; k < supportPos_.size(); ++k) {
-            const ContactPoint& p = s_.supportPoints[k];
-            c += supportPos_[k];
-            cd += calcStationVelocity(m, data, p.body, p.station);
-        }
-        c /= static_cast<double>(s_.supportPoints.size());
-        cd /= static_cast<double>(s_.supportPoints.size());
+        const Eigen::Vector3d &c = supportCentroid_, &cd = supportVelocity_;
         if (!haveCentroid_) {
             centroid0_ = c;
             haveCentroid_ = true;
@@ -265,7 +261,7 @@ void BalanceController::compute(const ControllerInput& in, ControllerOutput& out
     for (int t = 0; t < 3; ++t)
         cmd_.segment<3>(3 * t) = pids_[t].step(ref_.segment<3>(3 * t), refRate_.segment<3>(3 * t),
                                                pos_.segment<3>(3 * t), vel_.segment<3>(3 * t));
-    if (s_.capturePointGain > 0) applyCapturePointLaw(m, data);
+    if (s_.capturePointGain > 0) applyCapturePointLaw(m);
     applied_ = delay_.push(cmd_);
     for (int t = 0; t < 3; ++t) xdd_[t] = applied_.segment<3>(3 * t);
     if (posture_) {

@@ -192,12 +192,18 @@ class BalanceController : public Controller {
     BalanceStageTimes times_;
     Eigen::Vector2d copDemand_ = Eigen::Vector2d::Zero();
     double copMargin_ = 0.0;
-    // The support points' ground positions of this tick (filled once at its start).
+    // The support points of this tick, filled once at its start (computeSupport): ground
+    // positions, their centroid, the centroid's velocity (only when the CoM follower or the
+    // capture-point law needs it) and the positions' bounding box.
     std::vector<Eigen::Vector3d> supportPos_;
+    Eigen::Vector3d supportCentroid_ = Eigen::Vector3d::Zero();
+    Eigen::Vector3d supportVelocity_ = Eigen::Vector3d::Zero();
+    Eigen::Vector3d supportLo_ = Eigen::Vector3d::Zero(), supportHi_ = Eigen::Vector3d::Zero();
+    void computeSupport(const Model& m, const Data& data);
     /// The demanded CoP and its margin from the operational-space contact forces.
     void computeCopDemand();
     // Replaces the horizontal CoM command by the capture-point law (capturePointGain > 0).
-    void applyCapturePointLaw(const Model& m, const Data& data);
+    void applyCapturePointLaw(const Model& m);
 };
 
 }  // namespace neuromech
