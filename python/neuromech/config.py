@@ -146,24 +146,24 @@ def _convert(name: str, value, where: str):
                 "some order"
             )
         return tuple(names)
+
+    def numbers(n: int, minimum: float, expected: str) -> tuple[float, ...]:
+        # A list of n finite numbers >= minimum (booleans refused), as floats.
+        if (
+            not isinstance(value, list)
+            or len(value) != n
+            or not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value)
+            or not all(math.isfinite(float(v)) and float(v) >= minimum for v in value)
+        ):
+            raise bad(expected)
+        return tuple(float(v) for v in value)
+
     if name.endswith("_station"):
-        if (
-            not isinstance(value, list)
-            or len(value) != 3
-            or not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value)
-            or not all(math.isfinite(float(v)) for v in value)
-        ):
-            raise bad("a list of 3 numbers [m]")
-        return tuple(float(v) for v in value)
+        return numbers(3, -math.inf, "a list of 3 numbers [m]")
     if name == "support_limit_weights":
-        if (
-            not isinstance(value, list)
-            or len(value) != 4
-            or not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value)
-            or not all(math.isfinite(float(v)) and float(v) >= 0 for v in value)
-        ):
-            raise bad("a list of 4 numbers >= 0 (the priority ranks, then the posture task)")
-        return tuple(float(v) for v in value)
+        return numbers(
+            4, 0.0, "a list of 4 numbers >= 0 (the priority ranks, then the posture task)"
+        )
     raise AssertionError(f"no TOML conversion for field {name} ({hint})")  # a new field
 
 
