@@ -30,14 +30,16 @@ void bindContactModels(py::module_& m) {
         .def_readwrite("static_friction", &HuntCrossleyMaterial::staticFriction)
         .def_readwrite("dynamic_friction", &HuntCrossleyMaterial::dynamicFriction)
         .def_readwrite("viscous_friction", &HuntCrossleyMaterial::viscousFriction);
-    py::class_<HuntCrossleyParameters>(m, "HuntCrossleyParameters",
-                                       "Materials of the sphere and the half-space, transition velocity [m/s].")
+    py::class_<HuntCrossleyParameters>(
+        m, "HuntCrossleyParameters",
+        "Materials of the sphere and the half-space, transition velocity [m/s].")
         .def(py::init<>())
         .def_readwrite("sphere", &HuntCrossleyParameters::sphere)
         .def_readwrite("half_space", &HuntCrossleyParameters::halfSpace)
         .def_readwrite("transition_velocity", &HuntCrossleyParameters::transitionVelocity);
-    py::class_<SmoothSphereHalfSpaceParameters>(m, "SmoothSphereHalfSpaceParameters",
-                                                "OpenSim SmoothSphereHalfSpaceForce parameters (its defaults).")
+    py::class_<SmoothSphereHalfSpaceParameters>(
+        m, "SmoothSphereHalfSpaceParameters",
+        "OpenSim SmoothSphereHalfSpaceForce parameters (its defaults).")
         .def(py::init<>())
         .def_readwrite("stiffness", &SmoothSphereHalfSpaceParameters::stiffness)
         .def_readwrite("dissipation", &SmoothSphereHalfSpaceParameters::dissipation)
@@ -45,9 +47,11 @@ void bindContactModels(py::module_& m) {
         .def_readwrite("dynamic_friction", &SmoothSphereHalfSpaceParameters::dynamicFriction)
         .def_readwrite("viscous_friction", &SmoothSphereHalfSpaceParameters::viscousFriction)
         .def_readwrite("transition_velocity", &SmoothSphereHalfSpaceParameters::transitionVelocity)
-        .def_readwrite("derivative_smoothing", &SmoothSphereHalfSpaceParameters::constantContactForce)
+        .def_readwrite("derivative_smoothing",
+                       &SmoothSphereHalfSpaceParameters::constantContactForce)
         .def_readwrite("hertz_smoothing", &SmoothSphereHalfSpaceParameters::hertzSmoothing)
-        .def_readwrite("hunt_crossley_smoothing", &SmoothSphereHalfSpaceParameters::huntCrossleySmoothing);
+        .def_readwrite("hunt_crossley_smoothing",
+                       &SmoothSphereHalfSpaceParameters::huntCrossleySmoothing);
     py::class_<ContactSphereSpec>(m, "ContactSphereSpec", "A contact sphere fixed to a body.")
         .def(py::init([](std::string name, std::string body, Eigen::Vector3d loc, double radius) {
                  ContactSphereSpec s;
@@ -62,10 +66,11 @@ void bindContactModels(py::module_& m) {
         .def_readwrite("body", &ContactSphereSpec::body)
         .def_readwrite("location", &ContactSphereSpec::location)
         .def_readwrite("radius", &ContactSphereSpec::radius);
-    py::class_<ContactHalfSpaceSpec>(m, "ContactHalfSpaceSpec",
-                                     "A contact half-space: x > 0 of a frame on a body (outward normal -x).")
-        .def(py::init([](std::string name, std::string body, Eigen::Vector3d loc, Eigen::Vector3d ori,
-                         bool onSurface) {
+    py::class_<ContactHalfSpaceSpec>(
+        m, "ContactHalfSpaceSpec",
+        "A contact half-space: x > 0 of a frame on a body (outward normal -x).")
+        .def(py::init([](std::string name, std::string body, Eigen::Vector3d loc,
+                         Eigen::Vector3d ori, bool onSurface) {
                  ContactHalfSpaceSpec h;
                  h.name = std::move(name);
                  h.body = std::move(body);
@@ -74,7 +79,8 @@ void bindContactModels(py::module_& m) {
                  h.onSupportSurface = onSurface;
                  return h;
              }),
-             py::arg("name"), py::arg("body") = "ground", py::arg("location") = Eigen::Vector3d::Zero().eval(),
+             py::arg("name"), py::arg("body") = "ground",
+             py::arg("location") = Eigen::Vector3d::Zero().eval(),
              py::arg("orientation") = Eigen::Vector3d(0, 0, -M_PI / 2),
              py::arg("on_support_surface") = false,
              "Default orientation (0, 0, -pi/2) makes the ground plane y = 0 with normal +y.")
@@ -88,10 +94,15 @@ void bindContactModels(py::module_& m) {
                          std::string group) {
                  ContactForceSpec f;
                  f.name = std::move(name);
-                 if (model == "HuntCrossleyForce") f.model = ContactForceModel::HuntCrossley;
-                 else if (model == "SmoothSphereHalfSpaceForce") f.model = ContactForceModel::SmoothSphereHalfSpace;
-                 else fail("ContactForceSpec: model must be 'HuntCrossleyForce' or 'SmoothSphereHalfSpaceForce', got '",
-                           model, "'");
+                 if (model == "HuntCrossleyForce")
+                     f.model = ContactForceModel::HuntCrossley;
+                 else if (model == "SmoothSphereHalfSpaceForce")
+                     f.model = ContactForceModel::SmoothSphereHalfSpace;
+                 else
+                     fail(
+                         "ContactForceSpec: model must be 'HuntCrossleyForce' or "
+                         "'SmoothSphereHalfSpaceForce', got '",
+                         model, "'");
                  f.sphere = std::move(sphere);
                  f.halfSpace = std::move(hs);
                  f.group = std::move(group);
@@ -100,22 +111,28 @@ void bindContactModels(py::module_& m) {
              py::arg("name"), py::arg("model") = "HuntCrossleyForce", py::arg("sphere") = "",
              py::arg("half_space") = "", py::arg("group") = "")
         .def_readwrite("name", &ContactForceSpec::name)
-        .def_property_readonly("model", [](const ContactForceSpec& f) {
-            return f.model == ContactForceModel::HuntCrossley ? "HuntCrossleyForce" : "SmoothSphereHalfSpaceForce";
-        })
+        .def_property_readonly("model",
+                               [](const ContactForceSpec& f) {
+                                   return f.model == ContactForceModel::HuntCrossley
+                                              ? "HuntCrossleyForce"
+                                              : "SmoothSphereHalfSpaceForce";
+                               })
         .def_readwrite("sphere", &ContactForceSpec::sphere)
         .def_readwrite("half_space", &ContactForceSpec::halfSpace)
         .def_readwrite("hunt_crossley", &ContactForceSpec::huntCrossley)
         .def_readwrite("smooth", &ContactForceSpec::smooth)
         .def_readwrite("group", &ContactForceSpec::group);
-    py::class_<ContactSpec>(m, "ContactSpec", "Contact spheres, half-spaces and force elements of a model.")
+    py::class_<ContactSpec>(m, "ContactSpec",
+                            "Contact spheres, half-spaces and force elements of a model.")
         .def(py::init<>())
         .def_readwrite("spheres", &ContactSpec::spheres)
         .def_readwrite("half_spaces", &ContactSpec::halfSpaces)
         .def_readwrite("forces", &ContactSpec::forces);
     m.def("read_contact_spec", &readContactSpec, py::arg("spec"),
-          "Contact geometry and HuntCrossleyForce / SmoothSphereHalfSpaceForce elements of a ModelSpec.");
-    py::class_<FootSpheresPlacement>(m, "FootSpheresPlacement", "Where five contact spheres go under a foot.")
+          "Contact geometry and HuntCrossleyForce / SmoothSphereHalfSpaceForce elements of a "
+          "ModelSpec.");
+    py::class_<FootSpheresPlacement>(m, "FootSpheresPlacement",
+                                     "Where five contact spheres go under a foot.")
         .def(py::init<>())
         .def_readwrite("calcaneus", &FootSpheresPlacement::calcaneus)
         .def_readwrite("toes", &FootSpheresPlacement::toes)
@@ -128,15 +145,16 @@ void bindContactModels(py::module_& m) {
         .def_readwrite("right", &FootSpheresPlacement::right);
     m.def(
         "add_foot_contact_spheres",
-        [](ContactSpec& c, const FootSpheresPlacement& p, const std::string& prefix, const std::string& hs,
-           const ContactForceSpec& f, const std::string& group) {
-            addFootContactSpheres(c, p, prefix, hs, f, group);
-        },
-        py::arg("contact"), py::arg("placement"), py::arg("prefix"), py::arg("half_space"), py::arg("force"),
-        py::arg("group"), "Adds five spheres and forces under one foot to `contact` (in place).");
+        [](ContactSpec& c, const FootSpheresPlacement& p, const std::string& prefix,
+           const std::string& hs, const ContactForceSpec& f,
+           const std::string& group) { addFootContactSpheres(c, p, prefix, hs, f, group); },
+        py::arg("contact"), py::arg("placement"), py::arg("prefix"), py::arg("half_space"),
+        py::arg("force"), py::arg("group"),
+        "Adds five spheres and forces under one foot to `contact` (in place).");
 
-    py::class_<TrapezoidalTranslation>(m, "TrapezoidalTranslation",
-                                       "Point-to-point translation with a trapezoidal velocity profile.")
+    py::class_<TrapezoidalTranslation>(
+        m, "TrapezoidalTranslation",
+        "Point-to-point translation with a trapezoidal velocity profile.")
         .def(py::init([](double d, double v, double a, Eigen::Vector3d dir, double t0) {
                  return TrapezoidalTranslation{d, v, a, dir, t0};
              }),
@@ -147,7 +165,8 @@ void bindContactModels(py::module_& m) {
         .def_readwrite("acceleration", &TrapezoidalTranslation::acceleration)
         .def_readwrite("direction", &TrapezoidalTranslation::direction)
         .def_readwrite("onset_time", &TrapezoidalTranslation::onsetTime);
-    py::class_<SupportSurface>(m, "SupportSurface", "A support surface translating on a prescribed trajectory.")
+    py::class_<SupportSurface>(m, "SupportSurface",
+                               "A support surface translating on a prescribed trajectory.")
         .def(py::init<>())
         .def(py::init<const TrapezoidalTranslation&>(), py::arg("motion"))
         .def(
@@ -162,10 +181,12 @@ void bindContactModels(py::module_& m) {
 
     py::class_<ContactSet, std::shared_ptr<ContactSet>>(m, "ContactSet",
                                                         "A ContactSpec resolved against a Model.")
-        .def(py::init([](const PyModel& pm, const ContactSpec& spec, const SupportSurface& surface) {
-                 return std::make_shared<ContactSet>(pm.M(), spec, surface);
-             }),
-             py::arg("model"), py::arg("spec"), py::arg_v("support_surface", SupportSurface(), "SupportSurface()"))
+        .def(
+            py::init([](const PyModel& pm, const ContactSpec& spec, const SupportSurface& surface) {
+                return std::make_shared<ContactSet>(pm.M(), spec, surface);
+            }),
+            py::arg("model"), py::arg("spec"),
+            py::arg_v("support_surface", SupportSurface(), "SupportSurface()"))
         .def_property_readonly("force_names", &ContactSet::forceNames)
         .def_property_readonly("group_names", &ContactSet::groupNames)
         .def_property_readonly("num_forces", &ContactSet::numForces)
@@ -198,15 +219,18 @@ void bindContactModels(py::module_& m) {
                 return out;
             },
             py::arg("model"), py::arg("q"), py::arg("u"), py::arg("t") = 0.0,
-            "Contact outputs at (q, u, t): body_forces (num_bodies, 6) rows (torque about the body origin; "
-            "force) in ground; per element force on the sphere, point, depth, potential_energy; per group "
+            "Contact outputs at (q, u, t): body_forces (num_bodies, 6) rows (torque about the body "
+            "origin; "
+            "force) in ground; per element force on the sphere, point, depth, potential_energy; "
+            "per group "
             "force, moment about the ground origin and center of pressure.");
 }
 
 }  // namespace
 
 void bindContact(py::module_& m) {
-    py::class_<ExternalForceSpec>(m, "ExternalForceSpec", "One ExternalForce of an ExternalLoads file.")
+    py::class_<ExternalForceSpec>(m, "ExternalForceSpec",
+                                  "One ExternalForce of an ExternalLoads file.")
         .def_readonly("name", &ExternalForceSpec::name)
         .def_readonly("applied_to_body", &ExternalForceSpec::appliedToBody)
         .def_readonly("force_expressed_in", &ExternalForceSpec::forceExpressedIn)
@@ -220,18 +244,20 @@ void bindContact(py::module_& m) {
         .def_readonly("source_file", &ExternalLoadsSpec::sourceFile)
         .def_readonly("data_file", &ExternalLoadsSpec::dataFile)
         .def_readonly("resolved_data_file", &ExternalLoadsSpec::resolvedDataFile)
-        .def_readonly("lowpass_cutoff_for_load_kinematics", &ExternalLoadsSpec::lowpassCutoffForLoadKinematics)
+        .def_readonly("lowpass_cutoff_for_load_kinematics",
+                      &ExternalLoadsSpec::lowpassCutoffForLoadKinematics)
         .def_readonly("forces", &ExternalLoadsSpec::forces);
     m.def("read_external_loads", &readExternalLoads, py::arg("path"),
           "Reads an ExternalLoads .xml; ValueError names file, line and element.");
 
-    py::class_<ExternalLoads>(m, "ExternalLoads",
-                              "Measured loads resolved against a model: body forces at any time, "
-                              "from natural cubic splines through the data (as OpenSim's GCVSpline).")
-        .def(py::init([](const PyModel& pm, const ExternalLoadsSpec& spec, const TimeSeriesTable& data) {
-                 return ExternalLoads(pm.M(), spec, data);
-             }),
-             py::arg("model"), py::arg("spec"), py::arg("data"))
+    py::class_<ExternalLoads>(
+        m, "ExternalLoads",
+        "Measured loads resolved against a model: body forces at any time, "
+        "from natural cubic splines through the data (as OpenSim's GCVSpline).")
+        .def(
+            py::init([](const PyModel& pm, const ExternalLoadsSpec& spec,
+                        const TimeSeriesTable& data) { return ExternalLoads(pm.M(), spec, data); }),
+            py::arg("model"), py::arg("spec"), py::arg("data"))
         .def_property_readonly("num_forces", &ExternalLoads::numForces)
         .def(
             "body_forces",

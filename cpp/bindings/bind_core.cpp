@@ -23,8 +23,8 @@ void bindCore(py::module_& m) {
     py::class_<SmoothingSpline>(m, "SmoothingSpline",
                                 "Woltring's GCV spline (Simbody SplineFitter) of several columns; "
                                 "error_variance 0 interpolates, < 0 chooses smoothing by GCV.")
-        .def(py::init<int, const Eigen::VectorXd&, const Eigen::MatrixXd&, double>(), py::arg("degree"),
-             py::arg("x"), py::arg("y"), py::arg("error_variance") = 0.0)
+        .def(py::init<int, const Eigen::VectorXd&, const Eigen::MatrixXd&, double>(),
+             py::arg("degree"), py::arg("x"), py::arg("y"), py::arg("error_variance") = 0.0)
         .def(
             "__call__",
             [](const SmoothingSpline& s, double x, int order) {

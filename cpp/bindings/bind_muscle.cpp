@@ -19,7 +19,8 @@ PathSet pathsOf(const Model& model) {
     const ModelSpec& spec = model.spec();
     for (const RawElementSpec& f : spec.forces) {
         if (f.xml.find("<GeometryPath") == std::string::npos) continue;
-        paths.push_back(readPathXml(f.xml, message(spec.sourceFile, ":", f.line, ": ", f.type, " '", f.name, "'")));
+        paths.push_back(readPathXml(
+            f.xml, message(spec.sourceFile, ":", f.line, ": ", f.type, " '", f.name, "'")));
         names.push_back(f.name);
     }
     return PathSet(model, paths, names);
@@ -66,5 +67,6 @@ void bindMuscle(py::module_& m) {
                 pm.pose(q);
                 return ps.activePoints(pm.M(), pm.D(), i);
             },
-            py::arg("model"), py::arg("q"), py::arg("index"), "Ground positions of the active points.");
+            py::arg("model"), py::arg("q"), py::arg("index"),
+            "Ground positions of the active points.");
 }

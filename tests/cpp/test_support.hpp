@@ -32,7 +32,8 @@ inline std::string sharedDataDir() {
     return std::string(NEUROMECH_SOURCE_DIR) + "/../shared/data";
 }
 
-/// Full path of a file under sharedDataDir()/opensim, e.g. "gait2392/gait2392_thelen2003muscle.osim".
+/// Full path of a file under sharedDataDir()/opensim, e.g.
+/// "gait2392/gait2392_thelen2003muscle.osim".
 inline std::string opensimFile(const std::string& relative) {
     return sharedDataDir() + "/opensim/" + relative;
 }
@@ -76,21 +77,21 @@ inline std::string missingDataMessage(const std::string& relative) {
 
 /// Declares `var` = the reference ModelSpec at `relative`; skips the test (fails when CI is set)
 /// if the file is missing. Use at the top of a TEST body.
-#define NM_REQUIRE_SPEC(var, relative)                                                 \
-    auto var = ::neuromech::test::referenceSpec(relative);                            \
-    if (!var) {                                                                        \
-        if (::neuromech::test::runningInCI())                                          \
+#define NM_REQUIRE_SPEC(var, relative)                                                   \
+    auto var = ::neuromech::test::referenceSpec(relative);                               \
+    if (!var) {                                                                          \
+        if (::neuromech::test::runningInCI())                                            \
             FAIL() << ::neuromech::test::missingDataMessage(relative) << " [CI is set]"; \
-        GTEST_SKIP() << ::neuromech::test::missingDataMessage(relative);               \
+        GTEST_SKIP() << ::neuromech::test::missingDataMessage(relative);                 \
     }
 
 /// Declares `var` = the built reference Model at `relative`, as NM_REQUIRE_SPEC.
-#define NM_REQUIRE_MODEL(var, relative)                                                \
-    auto var = ::neuromech::test::referenceModel(relative);                           \
-    if (!var) {                                                                        \
-        if (::neuromech::test::runningInCI())                                          \
+#define NM_REQUIRE_MODEL(var, relative)                                                  \
+    auto var = ::neuromech::test::referenceModel(relative);                              \
+    if (!var) {                                                                          \
+        if (::neuromech::test::runningInCI())                                            \
             FAIL() << ::neuromech::test::missingDataMessage(relative) << " [CI is set]"; \
-        GTEST_SKIP() << ::neuromech::test::missingDataMessage(relative);               \
+        GTEST_SKIP() << ::neuromech::test::missingDataMessage(relative);                 \
     }
 
 inline const char* kGait2392 = "gait2392/gait2392_thelen2003muscle.osim";
@@ -121,8 +122,8 @@ inline Eigen::VectorXd randomVector(int n, std::mt19937& rng, double scale = 1.0
 /// Whether `text` contains `part` (gmock is not available: this stands in for HasSubstr).
 inline ::testing::AssertionResult contains(const std::string& text, const std::string& part) {
     if (text.find(part) != std::string::npos) return ::testing::AssertionSuccess();
-    return ::testing::AssertionFailure() << "message \"" << text << "\" does not contain \"" << part
-                                         << "\"";
+    return ::testing::AssertionFailure()
+           << "message \"" << text << "\" does not contain \"" << part << "\"";
 }
 #define EXPECT_CONTAINS(text, part) EXPECT_TRUE(::neuromech::test::contains((text), (part)))
 

@@ -24,8 +24,8 @@ ExternalLoads::ExternalLoads(const Model& model, const ExternalLoadsSpec& spec,
             for (int i = 0; i < table.numColumns(); ++i)
                 if (table.labels[i] == label) c = i;
             if (c < 0)
-                fail(where(f), " ", what, " identifier '", prefix, "': data file ", table.sourceFile,
-                     " has no column '", label, "'");
+                fail(where(f), " ", what, " identifier '", prefix, "': data file ",
+                     table.sourceFile, " has no column '", label, "'");
             columns.push_back(c);
         }
         return first;
@@ -51,7 +51,8 @@ ExternalLoads::ExternalLoads(const Model& model, const ExternalLoadsSpec& spec,
 
 void ExternalLoads::addBodyForces(const Model& model, const Data& data, double t,
                                   BodyForces& out) const {
-    if (out.rows() != model.numBodies()) fail("addBodyForces: forces has ", out.rows(), " rows, expected ", model.numBodies());
+    if (out.rows() != model.numBodies())
+        fail("addBodyForces: forces has ", out.rows(), " rows, expected ", model.numBodies());
     if (values_.size() == 0) return;
     spline_.evaluate(t, 0, values_);
     for (const Force& F : forces_) {
@@ -62,8 +63,8 @@ void ExternalLoads::addBodyForces(const Model& model, const Data& data, double t
         if (F.torque >= 0) torque = R * values_.segment<3>(F.torque);
         if (F.point >= 0) {
             // Point given in its frame -> ground -> the applied-to body's frame.
-            const Eigen::Vector3d pG =
-                calcBodyTransform(model, data, F.pointFrame) * Eigen::Vector3d(values_.segment<3>(F.point));
+            const Eigen::Vector3d pG = calcBodyTransform(model, data, F.pointFrame) *
+                                       Eigen::Vector3d(values_.segment<3>(F.point));
             pointInBody = calcBodyTransform(model, data, F.body).inverse() * pG;
         }  // no point: the body origin, as OpenSim's ExternalForce
         addPointForce(model, data, out, F.body, pointInBody, force, torque);

@@ -11,7 +11,8 @@ NaturalCubicSpline::NaturalCubicSpline(const Eigen::VectorXd& x, const Eigen::Ma
     : x_(x), y_(y) {
     const int n = static_cast<int>(x.size());
     if (n < 2) fail("NaturalCubicSpline needs at least 2 samples, got ", n);
-    if (y.rows() != n) fail("NaturalCubicSpline: ", n, " abscissae but ", y.rows(), " rows of values");
+    if (y.rows() != n)
+        fail("NaturalCubicSpline: ", n, " abscissae but ", y.rows(), " rows of values");
     for (int i = 1; i < n; ++i)
         if (!(x[i] > x[i - 1]))
             fail("NaturalCubicSpline: abscissae must increase strictly; x[", i, "] = ", x[i],
@@ -37,7 +38,8 @@ NaturalCubicSpline::NaturalCubicSpline(const Eigen::VectorXd& x, const Eigen::Ma
 
 void NaturalCubicSpline::evaluate(double x, int order, Eigen::Ref<Eigen::VectorXd> out) const {
     const int n = static_cast<int>(x_.size());
-    if (out.size() != y_.cols()) fail("NaturalCubicSpline::evaluate: out has size ", out.size(), ", expected ", y_.cols());
+    if (out.size() != y_.cols())
+        fail("NaturalCubicSpline::evaluate: out has size ", out.size(), ", expected ", y_.cols());
     auto slopeAt = [&](int k, double t) {  // derivative inside interval k at t in [0, h]
         const double h = x_[k + 1] - x_[k];
         return Eigen::VectorXd((y_.row(k + 1) - y_.row(k)).transpose() / h -
@@ -51,9 +53,12 @@ void NaturalCubicSpline::evaluate(double x, int order, Eigen::Ref<Eigen::VectorX
         const double h = x_[k + 1] - x_[k];
         const Eigen::VectorXd s = slopeAt(k, low ? 0.0 : h);
         const double dx = x - (low ? x_[0] : x_[n - 1]);
-        if (order == 0) out = (low ? y_.row(0) : y_.row(n - 1)).transpose() + dx * s;
-        else if (order == 1) out = s;
-        else out.setZero();
+        if (order == 0)
+            out = (low ? y_.row(0) : y_.row(n - 1)).transpose() + dx * s;
+        else if (order == 1)
+            out = s;
+        else
+            out.setZero();
         return;
     }
     int k = static_cast<int>(std::upper_bound(x_.data(), x_.data() + n, x) - x_.data()) - 1;
@@ -65,9 +70,14 @@ void NaturalCubicSpline::evaluate(double x, int order, Eigen::Ref<Eigen::VectorX
                    ((a * a * a - a) * m_.row(k) + (b * b * b - b) * m_.row(k + 1)) * (h * h) / 6.0)
                       .transpose();
             break;
-        case 1: out = slopeAt(k, x - x_[k]); break;
-        case 2: out = (a * m_.row(k) + b * m_.row(k + 1)).transpose(); break;
-        default: fail("NaturalCubicSpline::evaluate: order must be 0, 1 or 2, got ", order);
+        case 1:
+            out = slopeAt(k, x - x_[k]);
+            break;
+        case 2:
+            out = (a * m_.row(k) + b * m_.row(k + 1)).transpose();
+            break;
+        default:
+            fail("NaturalCubicSpline::evaluate: order must be 0, 1 or 2, got ", order);
     }
 }
 

@@ -18,10 +18,12 @@ SmoothingSpline::SmoothingSpline(int degree, const Eigen::VectorXd& x, const Eig
         fail("SmoothingSpline: degree must be 1, 3, 5 or 7, got ", degree);
     const int n = static_cast<int>(x.size());
     if (y.rows() != n) fail("SmoothingSpline: ", n, " abscissae but ", y.rows(), " rows of values");
-    if (n <= degree) fail("SmoothingSpline: degree ", degree, " needs more than ", degree, " samples, got ", n);
+    if (n <= degree)
+        fail("SmoothingSpline: degree ", degree, " needs more than ", degree, " samples, got ", n);
     for (int i = 1; i < n; ++i)
         if (!(x[i] > x[i - 1]))
-            fail("SmoothingSpline: abscissae must increase strictly; x[", i, "] = ", x[i], " after ", x[i - 1]);
+            fail("SmoothingSpline: abscissae must increase strictly; x[", i, "] = ", x[i],
+                 " after ", x[i - 1]);
     if (!y.allFinite()) fail("SmoothingSpline: the values contain NaN or infinity");
     impl_->degree = degree;
     SimTK::Vector sx(n);
@@ -29,9 +31,9 @@ SmoothingSpline::SmoothingSpline(int degree, const Eigen::VectorXd& x, const Eig
     for (int j = 0; j < y.cols(); ++j) {
         SimTK::Vector sy(n);
         for (int i = 0; i < n; ++i) sy[i] = y(i, j);
-        auto fitter = errorVariance < 0
-                          ? SimTK::SplineFitter<double>::fitFromGCV(degree, sx, sy)
-                          : SimTK::SplineFitter<double>::fitFromErrorVariance(degree, sx, sy, errorVariance);
+        auto fitter = errorVariance < 0 ? SimTK::SplineFitter<double>::fitFromGCV(degree, sx, sy)
+                                        : SimTK::SplineFitter<double>::fitFromErrorVariance(
+                                              degree, sx, sy, errorVariance);
         impl_->splines.push_back(fitter.getSpline());
     }
 }

@@ -17,25 +17,27 @@ ExternalLoadsSpec readExternalLoadsString(const std::string& xml, const std::str
     auto lineOf = [&](ptrdiff_t off) {
         return static_cast<int>(std::upper_bound(newlines.begin(), newlines.end(),
                                                  static_cast<size_t>(std::max<ptrdiff_t>(0, off))) -
-                                newlines.begin()) + 1;
+                                newlines.begin()) +
+               1;
     };
     pugi::xml_document doc;
     pugi::xml_parse_result res = doc.load_buffer(xml.data(), xml.size());
     if (!res) fail(source, ":", lineOf(res.offset), ": XML parse error: ", res.description());
     pugi::xml_node root = doc.document_element();
-    pugi::xml_node loads = std::string(root.name()) == "ExternalLoads" ? root : root.child("ExternalLoads");
+    pugi::xml_node loads =
+        std::string(root.name()) == "ExternalLoads" ? root : root.child("ExternalLoads");
     if (!loads)
-        fail(source, ":", lineOf(root.offset_debug()), ": expected an <ExternalLoads> element, found <",
-             root.name(), ">");
+        fail(source, ":", lineOf(root.offset_debug()),
+             ": expected an <ExternalLoads> element, found <", root.name(), ">");
     ExternalLoadsSpec s;
     s.sourceFile = source;
     s.name = loads.attribute("name").value();
     s.dataFile = trim(loads.child("datafile").text().get());
     s.kinematicsFile = trim(loads.child("external_loads_model_kinematics_file").text().get());
     if (pugi::xml_node lp = loads.child("lowpass_cutoff_frequency_for_load_kinematics"))
-        s.lowpassCutoffForLoadKinematics = parseNumber(trim(lp.text().get()), source,
-                                                       lineOf(lp.offset_debug()),
-                                                       "lowpass_cutoff_frequency_for_load_kinematics", false);
+        s.lowpassCutoffForLoadKinematics =
+            parseNumber(trim(lp.text().get()), source, lineOf(lp.offset_debug()),
+                        "lowpass_cutoff_frequency_for_load_kinematics", false);
     const auto slash = source.find_last_of('/');
     s.resolvedDataFile = (s.dataFile.empty() || s.dataFile[0] == '/' || slash == std::string::npos)
                              ? s.dataFile
@@ -45,7 +47,8 @@ ExternalLoadsSpec readExternalLoadsString(const std::string& xml, const std::str
         if (f.type() != pugi::node_element) continue;
         const int ln = lineOf(f.offset_debug());
         if (std::string(f.name()) != "ExternalForce")
-            fail(source, ":", ln, ": unknown element <", f.name(), "> in ExternalLoads; expected <ExternalForce>");
+            fail(source, ":", ln, ": unknown element <", f.name(),
+                 "> in ExternalLoads; expected <ExternalForce>");
         ExternalForceSpec e;
         e.name = f.attribute("name").value();
         e.line = ln;
@@ -53,8 +56,10 @@ ExternalLoadsSpec readExternalLoadsString(const std::string& xml, const std::str
         e.appliedToBody = text("applied_to_body");
         if (e.appliedToBody.empty())
             fail(source, ":", ln, ": ExternalForce '", e.name, "' has no <applied_to_body>");
-        if (!text("force_expressed_in_body").empty()) e.forceExpressedIn = text("force_expressed_in_body");
-        if (!text("point_expressed_in_body").empty()) e.pointExpressedIn = text("point_expressed_in_body");
+        if (!text("force_expressed_in_body").empty())
+            e.forceExpressedIn = text("force_expressed_in_body");
+        if (!text("point_expressed_in_body").empty())
+            e.pointExpressedIn = text("point_expressed_in_body");
         e.forceIdentifier = text("force_identifier");
         e.pointIdentifier = text("point_identifier");
         e.torqueIdentifier = text("torque_identifier");

@@ -35,7 +35,7 @@ Eigen::Vector3d roundAsOpenSimUpgrade(const Eigen::Vector3d& v) {
 
 // Reader state: the source text's line index for messages and the element tables.
 class OsimParser {
-public:
+  public:
     OsimParser(const std::string& text, std::string source, const OsimReadOptions& opts)
         : text_(text), source_(std::move(source)), opts_(opts) {
         for (size_t i = 0; i < text_.size(); ++i)
@@ -44,7 +44,7 @@ public:
 
     ModelSpec parse();
 
-private:
+  private:
     const std::string& text_;
     std::string source_;
     OsimReadOptions opts_;
@@ -57,7 +57,8 @@ private:
     int line(const pugi::xml_node& n) const {
         const auto off = static_cast<size_t>(std::max<ptrdiff_t>(0, n.offset_debug()));
         return static_cast<int>(std::upper_bound(newlines_.begin(), newlines_.end(), off) -
-                                newlines_.begin()) + 1;
+                                newlines_.begin()) +
+               1;
     }
     std::string at(const pugi::xml_node& n) const { return message(source_, ":", line(n)); }
     std::string describe(const pugi::xml_node& n) const {
@@ -163,8 +164,8 @@ FunctionSpec OsimParser::function(const pugi::xml_node& n, const std::string& co
         std::vector<double> c = n.child("coefficients") ? numbers(n.child("coefficients"))
                                                         : std::vector<double>{1.0, 0.0};
         if (c.size() != 2)
-            fail(at(n), ": ", context, " LinearFunction needs 2 coefficients (slope intercept), found ",
-                 c.size());
+            fail(at(n), ": ", context,
+                 " LinearFunction needs 2 coefficients (slope intercept), found ", c.size());
         f = FunctionSpec::linear(c[0], c[1]);
     } else if (type == "SimmSpline" || type == "NaturalCubicSpline") {
         auto x = n.child("x") ? numbers(n.child("x")) : std::vector<double>{};
@@ -204,8 +205,9 @@ FunctionSpec OsimParser::functionIn(const pugi::xml_node& holder, const std::str
         const std::string nm = c.name();
         if (nm == "function") return functionIn(c, context);
         if (nm == "Constant" || nm == "LinearFunction" || nm == "SimmSpline" ||
-            nm == "NaturalCubicSpline" || nm == "PolynomialFunction" || nm == "MultiplierFunction" ||
-            nm.find("Function") != std::string::npos || nm.find("Spline") != std::string::npos) {
+            nm == "NaturalCubicSpline" || nm == "PolynomialFunction" ||
+            nm == "MultiplierFunction" || nm.find("Function") != std::string::npos ||
+            nm.find("Spline") != std::string::npos) {
             if (nm == "coefficients") continue;
             return function(c, context);
         }
@@ -352,7 +354,8 @@ void OsimParser::readCoordinates(const pugi::xml_node& j, JointSpec& js) {
         cs.prescribed = boolean(c, "prescribed", false);
         pugi::xml_node pf = c.child("prescribed_function");
         if (pf && pf.first_child()) {
-            cs.prescribedFunction = functionIn(pf, "coordinate '" + cs.name + "' prescribed_function");
+            cs.prescribedFunction =
+                functionIn(pf, "coordinate '" + cs.name + "' prescribed_function");
             if (!c.child("prescribed")) cs.prescribed = true;
         }
         std::string mt = trim(c.child("motion_type").text().get());
@@ -371,9 +374,10 @@ void OsimParser::readJoint(const pugi::xml_node& j, const std::string& childBody
     const std::string type = j.name();
     auto it = types.find(type);
     if (it == types.end()) {
-        fail(at(j), ": joint ", describe(j), " has unsupported type <", type,
-             ">; supported: WeldJoint, PinJoint, SliderJoint, BallJoint, FreeJoint, UniversalJoint, "
-             "PlanarJoint, GimbalJoint, CustomJoint");
+        fail(
+            at(j), ": joint ", describe(j), " has unsupported type <", type,
+            ">; supported: WeldJoint, PinJoint, SliderJoint, BallJoint, FreeJoint, UniversalJoint, "
+            "PlanarJoint, GimbalJoint, CustomJoint");
     }
     JointSpec js;
     js.type = it->second;
@@ -391,7 +395,8 @@ void OsimParser::readJoint(const pugi::xml_node& j, const std::string& childBody
         js.parentFrame.orientation = vec3(j, "orientation_in_parent");
         js.childFrame.name = childBody30 + "_offset";
         js.childFrame.body = childBody30;
-        js.childFrame.translation = vec3(j, j.child("location_in_child") ? "location_in_child" : "location");
+        js.childFrame.translation =
+            vec3(j, j.child("location_in_child") ? "location_in_child" : "location");
         js.childFrame.orientation =
             vec3(j, j.child("orientation_in_child") ? "orientation_in_child" : "orientation");
         for (FrameSpec* f : {&js.parentFrame, &js.childFrame}) {
@@ -405,15 +410,20 @@ void OsimParser::readJoint(const pugi::xml_node& j, const std::string& childBody
         if (pPath.empty() || cPath.empty()) {
             for (pugi::xml_node c : j.child("connectors").children()) {
                 const std::string nm = c.attribute("name").value();
-                if (nm == "parent_frame" || nm == "parent_body") pPath = c.child("connectee_name").text().get();
-                if (nm == "child_frame" || nm == "child_body") cPath = c.child("connectee_name").text().get();
+                if (nm == "parent_frame" || nm == "parent_body")
+                    pPath = c.child("connectee_name").text().get();
+                if (nm == "child_frame" || nm == "child_body")
+                    cPath = c.child("connectee_name").text().get();
             }
         }
-        if (trim(pPath).empty()) fail(at(j), ": ", what, " has no parent frame (socket_parent_frame)");
-        if (trim(cPath).empty()) fail(at(j), ": ", what, " has no child frame (socket_child_frame)");
+        if (trim(pPath).empty())
+            fail(at(j), ": ", what, " has no parent frame (socket_parent_frame)");
+        if (trim(cPath).empty())
+            fail(at(j), ": ", what, " has no child frame (socket_child_frame)");
         js.parentFrame = resolveFrame(pPath, j, j, what + " parent frame");
         js.childFrame = resolveFrame(cPath, j, j, what + " child frame");
-        if (version_ < 30514 && boolean(j, "reverse", false)) std::swap(js.parentFrame, js.childFrame);
+        if (version_ < 30514 && boolean(j, "reverse", false))
+            std::swap(js.parentFrame, js.childFrame);
     }
     readCoordinates(j, js);
 
@@ -424,11 +434,20 @@ void OsimParser::readJoint(const pugi::xml_node& j, const std::string& childBody
             if (k < js.coordinates.size()) js.coordinates[k++].rotational = r;
     };
     switch (js.type) {
-        case JointType::Slider: setRot({false}); break;
-        case JointType::Planar: setRot({true, false, false}); break;
-        case JointType::Free: setRot({true, true, true, false, false, false}); break;
-        case JointType::Custom: break;
-        default: setRot({true, true, true}); break;
+        case JointType::Slider:
+            setRot({false});
+            break;
+        case JointType::Planar:
+            setRot({true, false, false});
+            break;
+        case JointType::Free:
+            setRot({true, true, true, false, false, false});
+            break;
+        case JointType::Custom:
+            break;
+        default:
+            setRot({true, true, true});
+            break;
     }
 
     if (js.type == JointType::Custom) {
@@ -509,7 +528,8 @@ void OsimParser::readJoint(const pugi::xml_node& j, const std::string& childBody
         // them with independent axes.
         if (version_ < 30500) {
             for (int s = 0; s <= 3; s += 3) {
-                Eigen::Vector3d v1 = js.spatialTransform[s].axis, v2 = js.spatialTransform[s + 1].axis;
+                Eigen::Vector3d v1 = js.spatialTransform[s].axis,
+                                v2 = js.spatialTransform[s + 1].axis;
                 const auto& a0 = v1;
                 if (a0.cross(v2).norm() < 1e-5) {
                     js.spatialTransform[s + 1].axis = js.spatialTransform[s + 2].axis;
@@ -534,7 +554,9 @@ void OsimParser::readConstraints(const pugi::xml_node& set) {
             cs.dependentCoordinate = trim(c.child("dependent_coordinate_name").text().get());
             cs.independentCoordinates = words(c.child("independent_coordinate_names").text().get());
             pugi::xml_node fn = c.child("coupled_coordinates_function");
-            if (!fn) fail(at(c), ": CoordinateCouplerConstraint '", cs.name, "' has no coupled_coordinates_function");
+            if (!fn)
+                fail(at(c), ": CoordinateCouplerConstraint '", cs.name,
+                     "' has no coupled_coordinates_function");
             cs.function = functionIn(fn, "CoordinateCouplerConstraint '" + cs.name + "'");
             if (c.child("scale_factor")) {
                 const double s = number(c, "scale_factor", 1.0);
@@ -587,12 +609,13 @@ void OsimParser::keepRaw(const pugi::xml_node& set, std::vector<RawElementSpec>&
 
 ModelSpec OsimParser::parse() {
     pugi::xml_document doc;
-    pugi::xml_parse_result res = doc.load_buffer(text_.data(), text_.size(),
-                                                 pugi::parse_default | pugi::parse_ws_pcdata_single);
+    pugi::xml_parse_result res = doc.load_buffer(
+        text_.data(), text_.size(), pugi::parse_default | pugi::parse_ws_pcdata_single);
     if (!res) {
         const auto off = static_cast<size_t>(std::max<ptrdiff_t>(0, res.offset));
         const int ln = static_cast<int>(std::upper_bound(newlines_.begin(), newlines_.end(), off) -
-                                        newlines_.begin()) + 1;
+                                        newlines_.begin()) +
+                       1;
         fail(source_, ":", ln, ": XML parse error: ", res.description(),
              text_.empty() ? " (the file is empty)" : "");
     }
@@ -626,11 +649,13 @@ ModelSpec OsimParser::parse() {
     spec_.gravity = vec3(model, "gravity", Eigen::Vector3d(0, -9.80665, 0));
 
     static const std::set<std::string> known = {
-        "Ground", "gravity", "credits", "publications", "length_units", "force_units", "BodySet",
-        "JointSet", "ConstraintSet", "ForceSet", "MarkerSet", "ContactGeometrySet",
-        "ControllerSet", "ComponentSet", "ProbeSet", "defaults", "FrameGeometry",
-        "attached_geometry", "components", "assembly_accuracy", "validatedMarkers",
-        "WrapObjectSet", "frame_geometry", "geometry", "FrameSet"};
+        "Ground",           "gravity",           "credits",        "publications",
+        "length_units",     "force_units",       "BodySet",        "JointSet",
+        "ConstraintSet",    "ForceSet",          "MarkerSet",      "ContactGeometrySet",
+        "ControllerSet",    "ComponentSet",      "ProbeSet",       "defaults",
+        "FrameGeometry",    "attached_geometry", "components",     "assembly_accuracy",
+        "validatedMarkers", "WrapObjectSet",     "frame_geometry", "geometry",
+        "FrameSet"};
     for (pugi::xml_node c : model.children())
         if (c.type() == pugi::node_element && !known.count(c.name())) unknown(c, "<Model>");
 

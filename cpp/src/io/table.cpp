@@ -9,8 +9,8 @@ int TimeSeriesTable::column(const std::string& label) const {
         if (labels[i] == label) return static_cast<int>(i);
     std::string list;
     for (size_t i = 0; i < labels.size() && i < 30; ++i) list += (i ? ", " : "") + labels[i];
-    failIndex(sourceFile.empty() ? "table" : sourceFile, ": no column '", label, "'; columns: ", list,
-              labels.size() > 30 ? ", ..." : "");
+    failIndex(sourceFile.empty() ? "table" : sourceFile, ": no column '", label,
+              "'; columns: ", list, labels.size() > 30 ? ", ..." : "");
 }
 
 }  // namespace neuromech

@@ -82,7 +82,8 @@ inline double parseNumber(const std::string& field, const std::string& source, i
     char* end = nullptr;
     const double v = std::strtod(field.c_str(), &end);
     if (end == field.c_str() || *end != '\0')
-        fail(source, ":", line, ": column '", column, "' holds '", field, "', which is not a number");
+        fail(source, ":", line, ": column '", column, "' holds '", field,
+             "', which is not a number");
     return v;
 }
 

@@ -28,7 +28,8 @@ std::vector<double> numbers(const pugi::xml_node& n, const std::string& where) {
     while (is >> w) {
         char* end = nullptr;
         const double x = std::strtod(w.c_str(), &end);
-        if (end == w.c_str() || *end) fail(where, ": <", n.name(), "> holds '", w, "', not a number");
+        if (end == w.c_str() || *end)
+            fail(where, ": <", n.name(), "> holds '", w, "', not a number");
         v.push_back(x);
     }
     return v;
@@ -60,15 +61,18 @@ FunctionSpec readFunction(const pugi::xml_node& holder, const std::string& where
         if (t == "LinearFunction") {
             auto k = c.child("coefficients") ? numbers(c.child("coefficients"), where)
                                              : std::vector<double>{1, 0};
-            if (k.size() != 2) fail(where, ": LinearFunction needs 2 coefficients, found ", k.size());
+            if (k.size() != 2)
+                fail(where, ": LinearFunction needs 2 coefficients, found ", k.size());
             return FunctionSpec::linear(k[0], k[1]);
         }
         if (t == "SimmSpline" || t == "NaturalCubicSpline") {
-            FunctionSpec f = FunctionSpec::simmSpline(numbers(c.child("x"), where), numbers(c.child("y"), where));
+            FunctionSpec f = FunctionSpec::simmSpline(numbers(c.child("x"), where),
+                                                      numbers(c.child("y"), where));
             f.validate(where);
             return f;
         }
-        if (t == "PolynomialFunction") return FunctionSpec::polynomial(numbers(c.child("coefficients"), where));
+        if (t == "PolynomialFunction")
+            return FunctionSpec::polynomial(numbers(c.child("coefficients"), where));
         if (t == "MultiplierFunction") {
             FunctionSpec inner = readFunction(c, where);
             pugi::xml_node s = c.child("scale");
@@ -183,12 +187,18 @@ std::vector<WrapObjectSpec> readWrapObjects(const ModelSpec& spec) {
     std::vector<WrapObjectSpec> out;
     for (const RawElementSpec& r : spec.wrapObjects) {
         WrapObjectSpec ws;
-        if (r.type == "WrapCylinder") ws.shape = WrapObjectSpec::Shape::Cylinder;
-        else if (r.type == "WrapSphere") ws.shape = WrapObjectSpec::Shape::Sphere;
-        else if (r.type == "WrapEllipsoid") ws.shape = WrapObjectSpec::Shape::Ellipsoid;
-        else if (r.type == "WrapTorus") ws.shape = WrapObjectSpec::Shape::Torus;
-        else continue;
-        const std::string where = message(spec.sourceFile, ":", r.line, ": wrap object <", r.type, ">");
+        if (r.type == "WrapCylinder")
+            ws.shape = WrapObjectSpec::Shape::Cylinder;
+        else if (r.type == "WrapSphere")
+            ws.shape = WrapObjectSpec::Shape::Sphere;
+        else if (r.type == "WrapEllipsoid")
+            ws.shape = WrapObjectSpec::Shape::Ellipsoid;
+        else if (r.type == "WrapTorus")
+            ws.shape = WrapObjectSpec::Shape::Torus;
+        else
+            continue;
+        const std::string where =
+            message(spec.sourceFile, ":", r.line, ": wrap object <", r.type, ">");
         pugi::xml_document doc;
         if (!doc.load_buffer(r.xml.data(), r.xml.size())) fail(where, " could not be parsed");
         pugi::xml_node w = doc.document_element();
@@ -215,9 +225,12 @@ std::vector<WrapObjectSpec> readWrapObjects(const ModelSpec& spec) {
         if (ws.quadrant.empty()) ws.quadrant = "all";
         if (pugi::xml_node a = w.child("active")) {
             const std::string v = trim(a.text().get());
-            if (v == "false" || v == "0") ws.active = false;
-            else if (v == "true" || v == "1") ws.active = true;
-            else fail(at, ": <active> holds '", v, "', not true or false");
+            if (v == "false" || v == "0")
+                ws.active = false;
+            else if (v == "true" || v == "1")
+                ws.active = true;
+            else
+                fail(at, ": <active> holds '", v, "', not true or false");
         }
         out.push_back(ws);
     }

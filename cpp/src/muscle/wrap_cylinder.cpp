@@ -48,8 +48,8 @@ double distanceSquaredToLine(const V3& p, const V3& linePoint, const V3& directi
 
 // Closest points of the lines p1p2 and p3p4: on the first at p1 + s (p2 - p1), on the second at
 // p3 + t (p4 - p3). Parallel lines: s = t = NaN and the points NaN.
-void closestPointsOfLines(const V3& p1, const V3& p2, const V3& p3, const V3& p4, V3& on12, double& s,
-                          V3& on34, double& t) {
+void closestPointsOfLines(const V3& p1, const V3& p2, const V3& p3, const V3& p4, V3& on12,
+                          double& s, V3& on34, double& t) {
     V3 u1, u2;
     const double mag1 = normalizeOrZero(p2 - p1, u1);
     const double mag2 = normalizeOrZero(p4 - p3, u2);
@@ -114,7 +114,8 @@ double helix(double radius, const V3& p1, const V3& p2, bool farSide, bool refin
              V3& r2) {
     const double sense = farSide ? -1.0 : 1.0;
     for (int iterations = 0;;) {
-        const V3 a1 = closestOnLine(r1, kAxisPoint, kAxis), a2 = closestOnLine(r2, kAxisPoint, kAxis);
+        const V3 a1 = closestOnLine(r1, kAxisPoint, kAxis),
+                 a2 = closestOnLine(r2, kAxisPoint, kAxis);
         const double axial = (a2 - a1).dot(kAxis);
         const V3 u = r1 - a1, v = r2 - a2;
         double theta = std::atan2(u.cross(v).dot(kAxis), u.dot(v));
@@ -169,7 +170,8 @@ SegmentWrap wrapCylinder(double radius, double length, WrapSide side, const Eige
     // Closest approach of the segment to the cylinder's axis segment.
     V3 near12, near00;
     double t12, t00;
-    closestPointsOfLines(p1, p2, V3(0, 0, -0.5 * length), V3(0, 0, 0.5 * length), near12, t12, near00, t00);
+    closestPointsOfLines(p1, p2, V3(0, 0, -0.5 * length), V3(0, 0, 0.5 * length), near12, t12,
+                         near00, t00);
     const bool crosses = (near12 - near00).squaredNorm() < r2sq && t12 > 0.0 && t12 < 1.0;
     if (!constrained) {
         if (!crosses) return out;  // NoWrap

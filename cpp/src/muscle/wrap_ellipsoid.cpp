@@ -72,7 +72,9 @@ void closestOnEllipse(double a, double b, double u, double v, double& x, double&
         }
         return;
     }
-    double t = (u / a) * (u / a) + (v / b) * (v / b) < 1.0 ? 0.0 : std::max(a, b) * std::sqrt(u * u + v * v);
+    double t = (u / a) * (u / a) + (v / b) * (v / b) < 1.0
+                   ? 0.0
+                   : std::max(a, b) * std::sqrt(u * u + v * v);
     double P = 0, Q = 0;
     for (int i = 0; i < 64; ++i) {
         P = t + a2;
@@ -122,9 +124,10 @@ void closestOnEllipsoid(const V3& a, const V3& dims, const V3& p, V3& out, int p
     const double a2 = a.x() * a.x(), b2 = a.y() * a.y(), c2 = a.z() * a.z();
     const double u = p.x(), v = p.y(), w = p.z();
     const double a2u2 = a2 * u * u, b2v2 = b2 * v * v, c2w2 = c2 * w * w;
-    double t = (u / a.x()) * (u / a.x()) + (v / a.y()) * (v / a.y()) + (w / a.z()) * (w / a.z()) < 1.0
-                   ? 0.0
-                   : a.maxCoeff() * std::sqrt(u * u + v * v + w * w);
+    double t =
+        (u / a.x()) * (u / a.x()) + (v / a.y()) * (v / a.y()) + (w / a.z()) * (w / a.z()) < 1.0
+            ? 0.0
+            : a.maxCoeff() * std::sqrt(u * u + v * v + w * w);
     for (int i = 0; i < 64; ++i) {
         const double P = t + a2, Q = t + b2, R = t + c2;
         const double P2 = P * P, Q2 = Q * Q, R2 = R * R;
@@ -142,7 +145,8 @@ void closestOnEllipsoid(const V3& a, const V3& dims, const V3& p, V3& out, int p
 
 // Residuals of the tangent-point conditions for r (and the plane offset d): on the wrapping plane
 // (vs, vs4), on the ellipsoid, and p on the tangent plane at r.
-double residual(const V3& r, double d, const V3& p, const V3& a, const V3& vs, double vs4, double ee[4]) {
+double residual(const V3& r, double d, const V3& p, const V3& a, const V3& vs, double vs4,
+                double ee[4]) {
     V3 nr;
     for (int i = 0; i < 3; ++i) nr[i] = 2.0 * r[i] / sqr(a[i]);
     ee[0] = vs.dot(r) + vs4;
@@ -310,7 +314,8 @@ SegmentWrap wrapEllipsoid(const Eigen::Vector3d& dimensions, WrapSide side, Wrap
     const double aa = f1.dot(f1), bb = 2.0 * f1.dot(f2), cc = f2.dot(f2) - 1.0;
     const double disc = sqr(bb) - 4.0 * aa * cc;
     if (disc < 0.0) return out;
-    const double l1 = (-bb + std::sqrt(disc)) / (2.0 * aa), l2 = (-bb - std::sqrt(disc)) / (2.0 * aa);
+    const double l1 = (-bb + std::sqrt(disc)) / (2.0 * aa),
+                 l2 = (-bb - std::sqrt(disc)) / (2.0 * aa);
     if (!(0.0 < l1 && l1 < 1.0) || !(0.0 < l2 && l2 < 1.0)) return out;
     V3 r1 = p2 + l1 * p1p2, r2 = p2 + l2 * p1p2;
 

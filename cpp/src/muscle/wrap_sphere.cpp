@@ -38,7 +38,8 @@ void tangentCandidates(double radius, const V3& p, const V3& n, V3& a, V3& b) {
 
 }  // namespace
 
-SegmentWrap wrapSphere(double radius, WrapSide side, const Eigen::Vector3d& p1, const Eigen::Vector3d& p2) {
+SegmentWrap wrapSphere(double radius, WrapSide side, const Eigen::Vector3d& p1,
+                       const Eigen::Vector3d& p2) {
     SegmentWrap out;
     const int ax = side.axis, sg = side.sign;
     WrapStatus status = WrapStatus::Wrapped;

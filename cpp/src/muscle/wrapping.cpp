@@ -34,7 +34,8 @@ WrapMethod parseWrapMethod(const std::string& m, const std::string& where) {
     fail(where, ": wrapping method '", m, "' is not one of hybrid, midpoint, axial");
 }
 
-WrapSurface resolveWrapSurface(const Model& model, const WrapObjectSpec& spec, const std::string& who) {
+WrapSurface resolveWrapSurface(const Model& model, const WrapObjectSpec& spec,
+                               const std::string& who) {
     const char* types[] = {"WrapCylinder", "WrapSphere", "WrapEllipsoid", "WrapTorus"};
     const std::string at = message(who, " wraps over ", types[static_cast<int>(spec.shape)], " '",
                                    spec.name, "' on body '", spec.body, "'");
@@ -46,7 +47,8 @@ WrapSurface resolveWrapSurface(const Model& model, const WrapObjectSpec& spec, c
         if (model.bodyNames()[b] == spec.body) s.body = b;
     if (s.body < 0) fail(at, ", which is not in model '", model.name(), "'");
     if (spec.shape == WrapObjectSpec::Shape::Torus)
-        fail(at, ": WrapTorus is not supported (supported: WrapCylinder, WrapSphere, WrapEllipsoid)");
+        fail(at,
+             ": WrapTorus is not supported (supported: WrapCylinder, WrapSphere, WrapEllipsoid)");
     if (!spec.translation.allFinite() || !spec.xyzBodyRotation.allFinite())
         fail(at, ": translation or xyz_body_rotation is not finite");
     s.bodyFromWrap = Eigen::Isometry3d::Identity();
@@ -55,9 +57,11 @@ WrapSurface resolveWrapSurface(const Model& model, const WrapObjectSpec& spec, c
     s.radius = spec.radius;
     s.length = spec.length;
     s.dimensions = spec.dimensions;
-    if (spec.shape != WrapObjectSpec::Shape::Ellipsoid && !(s.radius >= 0.0 && std::isfinite(s.radius)))
+    if (spec.shape != WrapObjectSpec::Shape::Ellipsoid &&
+        !(s.radius >= 0.0 && std::isfinite(s.radius)))
         fail(at, ": radius ", s.radius, " should be >= 0");
-    if (spec.shape == WrapObjectSpec::Shape::Cylinder && !(s.length >= 0.0 && std::isfinite(s.length)))
+    if (spec.shape == WrapObjectSpec::Shape::Cylinder &&
+        !(s.length >= 0.0 && std::isfinite(s.length)))
         fail(at, ": length ", s.length, " should be >= 0");
     if (spec.shape == WrapObjectSpec::Shape::Ellipsoid &&
         !(s.dimensions.minCoeff() > 0.0 && s.dimensions.allFinite()))
@@ -248,7 +252,8 @@ void applyPathWraps(const Model& model, const Data& data, const std::vector<Wrap
         }
         return measured[k];
     };
-    if (!wraps.empty() && !path.empty()) iterateWraps(model, data, surfaces, wraps, active, path, measure);
+    if (!wraps.empty() && !path.empty())
+        iterateWraps(model, data, surfaces, wraps, active, path, measure);
     for (WrappedPathPoint& p : path) p.ground = measure(p);
 }
 

@@ -82,7 +82,8 @@ void DormandPrince45::setInitialStep(double h) {
 }
 
 void DormandPrince45::integrate(const OdeFunction& f, double t0, Eigen::VectorXd& y,
-                                const std::vector<double>& reportTimes, const ReportFunction& report,
+                                const std::vector<double>& reportTimes,
+                                const ReportFunction& report,
                                 const std::vector<std::string>& names) {
     const int n = static_cast<int>(k1_.size());
     checkIntegrationArguments(n, y, t0, reportTimes, names, "integrator");
@@ -99,8 +100,8 @@ void DormandPrince45::integrate(const OdeFunction& f, double t0, Eigen::VectorXd
                      a65 = -5103.0 / 18656;
     constexpr double b1 = 35.0 / 384, b3 = 500.0 / 1113, b4 = 125.0 / 192, b5 = -2187.0 / 6784,
                      b6 = 11.0 / 84;
-    constexpr double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920, e5 = -17253.0 / 339200,
-                     e6 = 22.0 / 525, e7 = -1.0 / 40;
+    constexpr double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920,
+                     e5 = -17253.0 / 339200, e6 = 22.0 / 525, e7 = -1.0 / 40;
 
     // Evaluates f; returns the first component of k that is not finite, or -1.
     auto eval = [&](double t, const Eigen::VectorXd& yy, Eigen::VectorXd& k) {
@@ -115,8 +116,8 @@ void DormandPrince45::integrate(const OdeFunction& f, double t0, Eigen::VectorXd
     };
     int bad = firstBadComponent(y, s.blowupThreshold);
     if (bad >= 0)
-        throw SimulationError(message("simulation cannot start at t = ", t0, " s: '", stateComponentName(names, bad),
-                                      "' is ", y[bad]),
+        throw SimulationError(message("simulation cannot start at t = ", t0, " s: '",
+                                      stateComponentName(names, bad), "' is ", y[bad]),
                               t0, bad, stateComponentName(names, bad));
     double t = t0, h = std::min(s.initialStep, s.maxStep);
     size_t next = 0;
@@ -158,8 +159,10 @@ void DormandPrince45::integrate(const OdeFunction& f, double t0, Eigen::VectorXd
             ++stats_.rejected;
             h = 0.25 * step;
             if (h < s.minStep)
-                throw derivativeError(badTime, badStage, *badK,
-                                      message(" (steps down to minStep = ", s.minStep, " s did not avoid it)").c_str());
+                throw derivativeError(
+                    badTime, badStage, *badK,
+                    message(" (steps down to minStep = ", s.minStep, " s did not avoid it)")
+                        .c_str());
             continue;
         }
         err_ = step * (e1 * k1_ + e3 * k3_ + e4 * k4_ + e5 * k5_ + e6 * k6_ + e7 * k7_);
@@ -174,10 +177,12 @@ void DormandPrince45::integrate(const OdeFunction& f, double t0, Eigen::VectorXd
             k1_ = k7_;  // first same as last
             bad = firstBadComponent(y, s.blowupThreshold);
             if (bad >= 0)
-                throw SimulationError(message("simulation blew up at t = ", t, " s: '", stateComponentName(names, bad),
-                                              "' is ", y[bad], " (threshold ", s.blowupThreshold, ")"),
+                throw SimulationError(message("simulation blew up at t = ", t, " s: '",
+                                              stateComponentName(names, bad), "' is ", y[bad],
+                                              " (threshold ", s.blowupThreshold, ")"),
                                       t, bad, stateComponentName(names, bad));
-            while (next < reportTimes.size() && reportTimes[next] <= t + 1e-14 * std::max(1.0, std::abs(t)))
+            while (next < reportTimes.size() &&
+                   reportTimes[next] <= t + 1e-14 * std::max(1.0, std::abs(t)))
                 report(reportTimes[next++], y);
             // Keep the proposed size after a landing step that was cut short.
             h = landing ? std::max(h, step * factor) : step * factor;
@@ -185,10 +190,11 @@ void DormandPrince45::integrate(const OdeFunction& f, double t0, Eigen::VectorXd
             ++stats_.rejected;
             h = step * std::max(0.2, factor);
             if (h < s.minStep)
-                throw SimulationError(message("simulation failed at t = ", t, " s: the step fell below minStep = ",
-                                              s.minStep, " s (error norm ", norm, ", largest in '",
-                                              stateComponentName(names, worst), "' = ", ynew_[worst], ")"),
-                                      t, worst, stateComponentName(names, worst));
+                throw SimulationError(
+                    message("simulation failed at t = ", t, " s: the step fell below minStep = ",
+                            s.minStep, " s (error norm ", norm, ", largest in '",
+                            stateComponentName(names, worst), "' = ", ynew_[worst], ")"),
+                    t, worst, stateComponentName(names, worst));
         }
     }
 }

@@ -13,8 +13,6 @@ TEST(PostureTask, MatchesFiniteDifferencesAndRejectsBadIndices) {
     EXPECT_EQ(task.dim(), 2);
     expectTaskMatchesFiniteDifferences(*red, task, rng);
     EXPECT_THROW(PostureTask(*red, {red->nq()}), std::out_of_range);
-    EXPECT_CONTAINS(thrownMessage<std::invalid_argument>([&] {
-                        PostureTask(*red, {3, 3});
-                    }),
+    EXPECT_CONTAINS(thrownMessage<std::invalid_argument>([&] { PostureTask(*red, {3, 3}); }),
                     "listed twice");
 }

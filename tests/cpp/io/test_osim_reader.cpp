@@ -195,7 +195,9 @@ TEST(OsimReader, SmallModelPlacesItsMarkerWhereTheFileSays) {
     const double q1 = 0.4, q2 = 1.0;  // spline knot: translation1 = 0.002 exactly
     setPosition(*m, d, Eigen::Vector2d(q1, q2));
     computeMarkerPositions(*m, d);
-    auto Rz = [](double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).toRotationMatrix(); };
+    auto Rz = [](double a) {
+        return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    };
     const Eigen::Matrix3d R1 = Rz(0.1 + q1);
     const Eigen::Vector3d elbow = Eigen::Vector3d(0, 1.4, 0) + R1 * Eigen::Vector3d(0, -0.3, 0);
     const Eigen::Vector3d lowerOrigin = elbow + R1 * Eigen::Vector3d(0.002, -0.01, 0);
@@ -252,17 +254,22 @@ TEST(OsimReader, LegacyFormat30000MatchesThe40000FileOfTheSameModel) {
         EXPECT_LT((d3.markers - (d4.markers.rowwise() + shift)).cwiseAbs().maxCoeff(), 1e-7);
         for (int b = 1; b < m4->numBodies(); ++b) {
             const int b3 = m3->bodyIndex(m4->bodyNames()[b]);
-            const Eigen::Isometry3d X3 = calcBodyTransform(*m3, d3, b3), X4 = calcBodyTransform(*m4, d4, b);
-            EXPECT_LT((X3.linear() - X4.linear()).cwiseAbs().maxCoeff(), 1e-12) << m4->bodyNames()[b];
-            EXPECT_LT((X3.translation() - X4.translation() - shift.transpose()).cwiseAbs().maxCoeff(), 1e-7)
+            const Eigen::Isometry3d X3 = calcBodyTransform(*m3, d3, b3),
+                                    X4 = calcBodyTransform(*m4, d4, b);
+            EXPECT_LT((X3.linear() - X4.linear()).cwiseAbs().maxCoeff(), 1e-12)
+                << m4->bodyNames()[b];
+            EXPECT_LT(
+                (X3.translation() - X4.translation() - shift.transpose()).cwiseAbs().maxCoeff(),
+                1e-7)
                 << m4->bodyNames()[b];
         }
     }
 }
 
 TEST(OsimReaderErrors, MissingFileIsNamed) {
-    EXPECT_CONTAINS(thrownMessage<std::invalid_argument>([] { readOsim("/nonexistent/dir/model.osim"); }),
-                    "cannot open model file '/nonexistent/dir/model.osim'");
+    EXPECT_CONTAINS(
+        thrownMessage<std::invalid_argument>([] { readOsim("/nonexistent/dir/model.osim"); }),
+        "cannot open model file '/nonexistent/dir/model.osim'");
 }
 
 TEST(OsimReaderErrors, TruncatedXml) {
@@ -279,15 +286,17 @@ TEST(OsimReaderErrors, NonOpenSimRootElement) {
     EXPECT_CONTAINS(e, "bad.osim:2:");
     EXPECT_CONTAINS(e, "root element is <Scene>");
     const std::string noModel =
-        "<?xml version=\"1.0\"?>\n<OpenSimDocument Version=\"40000\">\n  <Foo/>\n</OpenSimDocument>\n";
+        "<?xml version=\"1.0\"?>\n<OpenSimDocument Version=\"40000\">\n  "
+        "<Foo/>\n</OpenSimDocument>\n";
     const std::string e2 = loadError(noModel);
     EXPECT_CONTAINS(e2, "bad.osim:2:");
     EXPECT_CONTAINS(e2, "<OpenSimDocument> holds no <Model>");
 }
 
 TEST(OsimReaderErrors, UnknownJointType) {
-    const std::string xml = edit(edit(kValid, "<PinJoint name=\"shoulder\">", "<FooJoint name=\"shoulder\">"),
-                                 "</PinJoint>", "</FooJoint>");
+    const std::string xml =
+        edit(edit(kValid, "<PinJoint name=\"shoulder\">", "<FooJoint name=\"shoulder\">"),
+             "</PinJoint>", "</FooJoint>");
     const std::string e = loadError(xml);
     EXPECT_CONTAINS(e, at(xml, "<FooJoint"));
     EXPECT_CONTAINS(e, "joint <FooJoint> 'shoulder' has unsupported type <FooJoint>");
@@ -308,8 +317,9 @@ TEST(OsimReaderErrors, JointReferringToAMissingBody) {
     EXPECT_CONTAINS(e2, at(xml2, "<PhysicalOffsetFrame name=\"upper_offset\">"));
     EXPECT_CONTAINS(e2, "'/bodyset/humerus'");
     // A marker on a missing body.
-    const std::string xml3 = edit(kValid, "<socket_parent_frame>/bodyset/lower</socket_parent_frame>\n          <location>",
-                                  "<socket_parent_frame>/bodyset/hand</socket_parent_frame>\n          <location>");
+    const std::string xml3 = edit(
+        kValid, "<socket_parent_frame>/bodyset/lower</socket_parent_frame>\n          <location>",
+        "<socket_parent_frame>/bodyset/hand</socket_parent_frame>\n          <location>");
     const std::string e3 = loadError(xml3);
     EXPECT_CONTAINS(e3, at(xml3, "<Marker name=\"wrist\">"));
     EXPECT_CONTAINS(e3, "marker 'wrist'");
@@ -326,7 +336,8 @@ TEST(OsimReaderErrors, TransformAxisReferringToAMissingCoordinate) {
                     "<coordinates>elbow_flexion</coordinates>");
     const std::string e = loadError(xml);
     EXPECT_CONTAINS(e, at(xml, "<CustomJoint"));
-    EXPECT_CONTAINS(e, "joint 'elbow' defines coordinate 'elbow_flex' but no transform axis uses it");
+    EXPECT_CONTAINS(e,
+                    "joint 'elbow' defines coordinate 'elbow_flex' but no transform axis uses it");
     EXPECT_CONTAINS(e, "'elbow_flexion'");
 }
 
@@ -336,8 +347,10 @@ TEST(OsimReaderErrors, TransformAxisFunctionErrorsNameTheAxis) {
     EXPECT_CONTAINS(e, at(xml, "<SimmSpline"));
     EXPECT_CONTAINS(e, "joint 'elbow' translation1");
     EXPECT_CONTAINS(e, "strictly increasing");
-    const std::string xml2 = edit(kValid, "<coefficients>1 0</coefficients>", "<coefficients>1 zero</coefficients>");
-    EXPECT_CONTAINS(loadError(xml2), at(xml2, "<coefficients>1 zero") + " element <coefficients> should hold numbers");
+    const std::string xml2 =
+        edit(kValid, "<coefficients>1 0</coefficients>", "<coefficients>1 zero</coefficients>");
+    EXPECT_CONTAINS(loadError(xml2), at(xml2, "<coefficients>1 zero") +
+                                         " element <coefficients> should hold numbers");
 }
 
 TEST(OsimReaderErrors, NanMass) {
@@ -361,14 +374,15 @@ TEST(OsimReaderErrors, NonPositiveDefiniteInertia) {
     const std::string e = loadError(xml);
     EXPECT_CONTAINS(e, at(xml, "<Body name=\"lower\">"));
     EXPECT_CONTAINS(e, "body 'lower' has an inertia that is not positive semi-definite");
-    const std::string xml2 = edit(kValid, "<inertia>0.01 0.002 0.01 0 0 0</inertia>",
-                                  "<inertia>0.01 0.002</inertia>");
+    const std::string xml2 =
+        edit(kValid, "<inertia>0.01 0.002 0.01 0 0 0</inertia>", "<inertia>0.01 0.002</inertia>");
     EXPECT_CONTAINS(loadError(xml2), "body 'lower' <inertia> should hold 6 numbers");
 }
 
 TEST(OsimReaderErrors, InertiaViolatingTheTriangleInequality) {
-    const std::string xml = edit(kValid, "<inertia>0.01 0.002 0.01 0 0 0</inertia>",
-                                 "<inertia>0.01 0.002 0.02 0 0 0</inertia>");  // 0.01 + 0.002 < 0.02
+    const std::string xml =
+        edit(kValid, "<inertia>0.01 0.002 0.01 0 0 0</inertia>",
+             "<inertia>0.01 0.002 0.02 0 0 0</inertia>");  // 0.01 + 0.002 < 0.02
     const std::string e = loadError(xml);
     EXPECT_CONTAINS(e, at(xml, "<Body name=\"lower\">"));
     EXPECT_CONTAINS(e, "body 'lower' has principal moments");
@@ -421,19 +435,21 @@ TEST(OsimReaderErrors, UnknownElementUnderModel) {
 }
 
 TEST(OsimReaderErrors, BadNumbersNameTheElement) {
-    const std::string xml = edit(kValid, "<mass_center>0 -0.12 0</mass_center>", "<mass_center>0 -0.12</mass_center>");
+    const std::string xml =
+        edit(kValid, "<mass_center>0 -0.12 0</mass_center>", "<mass_center>0 -0.12</mass_center>");
     const std::string e = loadError(xml);
     EXPECT_CONTAINS(e, at(xml, "<mass_center>0 -0.12</mass_center>"));
     EXPECT_CONTAINS(e, "<mass_center> should hold 3 numbers, found 2");
     const std::string xml2 = edit(kValid, "<clamped>true</clamped>", "<clamped>maybe</clamped>");
-    EXPECT_CONTAINS(loadError(xml2), at(xml2, "<clamped>") + " element <clamped> should be true or false");
+    EXPECT_CONTAINS(loadError(xml2),
+                    at(xml2, "<clamped>") + " element <clamped> should be true or false");
 }
 
 TEST(OsimModelInput, WrongSizeQAndUnknownNames) {
     ModelPtr m = Model::build(readOsimString(kValid));
     Data d(*m);
-    const std::string e = thrownMessage<std::invalid_argument>(
-        [&] { setPosition(*m, d, Eigen::VectorXd::Zero(3)); });
+    const std::string e =
+        thrownMessage<std::invalid_argument>([&] { setPosition(*m, d, Eigen::VectorXd::Zero(3)); });
     EXPECT_CONTAINS(e, "q has size 3 but the model expects 2");
     EXPECT_CONTAINS(thrownMessage<std::out_of_range>([&] { m->coordinateIndex("wrist_flex"); }),
                     "no coordinate named 'wrist_flex'");

@@ -127,9 +127,8 @@ TEST(LockCoordinates, BadRequestsThrow) {
     EXPECT_CONTAINS(
         thrownMessage<std::out_of_range>([&] { lockCoordinates(*spec, {"hip_twist_r"}); }),
         "no coordinate named 'hip_twist_r'");
-    EXPECT_CONTAINS(thrownMessage<std::invalid_argument>([&] {
-                        lockCoordinates(*spec, {"mtp_angle_r", "mtp_angle_l"}, {0.0});
-                    }),
+    EXPECT_CONTAINS(thrownMessage<std::invalid_argument>(
+                        [&] { lockCoordinates(*spec, {"mtp_angle_r", "mtp_angle_l"}, {0.0}); }),
                     "2 coordinate names but 1 values");
     EXPECT_CONTAINS(thrownMessage<std::invalid_argument>(
                         [&] { lockCoordinates(*spec, {"mtp_angle_r"}, {std::nan("")}); }),

@@ -28,7 +28,8 @@ double pathLength(const V3& p1, const V3& p2, const SegmentWrap& w) {
 // 2 sqrt(D^2 - r^2) + r (pi - 2 atan2(y, x) - 2 acos(r / D)).
 double planarLength(double r, double x, double y) {
     const double D = std::hypot(x, y);
-    return 2.0 * std::sqrt(D * D - r * r) + r * (kPi - 2.0 * std::atan2(y, x) - 2.0 * std::acos(r / D));
+    return 2.0 * std::sqrt(D * D - r * r) +
+           r * (kPi - 2.0 * std::atan2(y, x) - 2.0 * std::acos(r / D));
 }
 
 }  // namespace
@@ -75,12 +76,14 @@ TEST(WrapCylinder, LengthDerivativeIsTheUnitVectorFromTheTangentPoint) {
         const V3 g1 = (p1 - w.r1).normalized(), g2 = (p2 - w.r2).normalized();
         for (int a = 0; a < 3; ++a) {
             const V3 e = V3::Unit(a) * h;
-            const double d1 = (pathLength(p1 + e, p2, wrapCylinder(r, 0.2, kAll, p1 + e, p2, true)) -
-                               pathLength(p1 - e, p2, wrapCylinder(r, 0.2, kAll, p1 - e, p2, true))) /
-                              (2 * h);
-            const double d2 = (pathLength(p1, p2 + e, wrapCylinder(r, 0.2, kAll, p1, p2 + e, true)) -
-                               pathLength(p1, p2 - e, wrapCylinder(r, 0.2, kAll, p1, p2 - e, true))) /
-                              (2 * h);
+            const double d1 =
+                (pathLength(p1 + e, p2, wrapCylinder(r, 0.2, kAll, p1 + e, p2, true)) -
+                 pathLength(p1 - e, p2, wrapCylinder(r, 0.2, kAll, p1 - e, p2, true))) /
+                (2 * h);
+            const double d2 =
+                (pathLength(p1, p2 + e, wrapCylinder(r, 0.2, kAll, p1, p2 + e, true)) -
+                 pathLength(p1, p2 - e, wrapCylinder(r, 0.2, kAll, p1, p2 - e, true))) /
+                (2 * h);
             // Planar: exact up to the difference quotient; slanted: within the 0.1-degree tangency.
             const double tol = c[0].z() == 0.0 ? 1e-7 : 2e-3;
             EXPECT_NEAR(d1, g1[a], tol) << "axis " << a;
@@ -107,7 +110,8 @@ TEST(WrapCylinder, HelicalWrapIsCloseToTheUnrolledGeodesic) {
 TEST(WrapCylinder, Statuses) {
     const double r = 0.02;
     // Misses: the segment passes farther than r from the axis.
-    EXPECT_EQ(wrapCylinder(r, 0.1, kAll, V3(-0.1, 0.03, 0), V3(0.1, 0.03, 0), false).status, WrapStatus::NoWrap);
+    EXPECT_EQ(wrapCylinder(r, 0.1, kAll, V3(-0.1, 0.03, 0), V3(0.1, 0.03, 0), false).status,
+              WrapStatus::NoWrap);
     // Crosses the axis line but not between its end points (t outside (0, 1)).
     EXPECT_EQ(wrapCylinder(r, 0.1, kAll, V3(0.05, 0.0, 0.0), V3(0.1, 0.001, 0.0), false).status,
               WrapStatus::NoWrap);
@@ -137,6 +141,7 @@ TEST(WrapCylinder, QuadrantChoosesTheSide) {
     EXPECT_NEAR(pathLength(p1, p2, minus), planarLength(r, 0.06, -0.002), 1e-14);
     // Both end points on the inactive side and the segment far from the cylinder: OpenSim still
     // reports a (non-mandatory) wrap, round the active side.
-    const SegmentWrap far = wrapCylinder(r, 0.2, WrapSide{1, 1}, V3(-0.06, -0.05, 0), V3(0.06, -0.05, 0), false);
+    const SegmentWrap far =
+        wrapCylinder(r, 0.2, WrapSide{1, 1}, V3(-0.06, -0.05, 0), V3(0.06, -0.05, 0), false);
     EXPECT_EQ(far.status, WrapStatus::Wrapped);
 }

@@ -25,7 +25,9 @@ double pathLength(const V3& p1, const V3& p2, const SegmentWrap& w) {
 double surface(const V3& dims, const V3& p) { return p.cwiseQuotient(dims).squaredNorm() - 1.0; }
 
 // Outward normal of the ellipsoid at a surface point.
-V3 normal(const V3& dims, const V3& p) { return p.cwiseQuotient(dims.cwiseProduct(dims)).normalized(); }
+V3 normal(const V3& dims, const V3& p) {
+    return p.cwiseQuotient(dims.cwiseProduct(dims)).normalized();
+}
 
 }  // namespace
 
@@ -37,7 +39,8 @@ TEST(WrapEllipsoid, EqualSemiAxesGiveTheSphereWrap) {
         for (int k = 0; k < 10; ++k) {
             const Eigen::Matrix3d R =
                 Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized().toRotationMatrix();
-            const V3 p1 = R * V3(-0.09, 0.012 * (1 + u(rng)), 0.0), p2 = R * V3(0.08, 0.012 * (1 + u(rng)), 0.0);
+            const V3 p1 = R * V3(-0.09, 0.012 * (1 + u(rng)), 0.0),
+                     p2 = R * V3(0.08, 0.012 * (1 + u(rng)), 0.0);
             const SegmentWrap e = wrapEllipsoid(V3::Constant(r), WrapSide{}, m, p1, p2);
             const SegmentWrap s = wrapSphere(r, WrapSide{}, p1, p2);
             ASSERT_EQ(e.status, WrapStatus::MandatoryWrap);
@@ -86,24 +89,28 @@ TEST(WrapEllipsoid, LengthDerivativeIsCloseToTheUnitVectorFromTheTangentPoint) {
     const V3 g1 = (p1 - w.r1).normalized();
     for (int a = 0; a < 3; ++a) {
         const V3 e = V3::Unit(a) * h;
-        const double d1 = (pathLength(p1 + e, p2, wrapEllipsoid(dims, {}, WrapMethod::Hybrid, p1 + e, p2)) -
-                           pathLength(p1 - e, p2, wrapEllipsoid(dims, {}, WrapMethod::Hybrid, p1 - e, p2))) /
-                          (2 * h);
+        const double d1 =
+            (pathLength(p1 + e, p2, wrapEllipsoid(dims, {}, WrapMethod::Hybrid, p1 + e, p2)) -
+             pathLength(p1 - e, p2, wrapEllipsoid(dims, {}, WrapMethod::Hybrid, p1 - e, p2))) /
+            (2 * h);
         EXPECT_NEAR(d1, g1[a], 0.02) << "axis " << a;
     }
 }
 
 TEST(WrapEllipsoid, Statuses) {
     const V3 dims(0.035, 0.02, 0.025);
-    EXPECT_EQ(wrapEllipsoid(dims, {}, WrapMethod::Hybrid, V3(-0.1, 0.03, 0), V3(0.1, 0.03, 0)).status,
-              WrapStatus::NoWrap);
-    EXPECT_EQ(wrapEllipsoid(dims, {}, WrapMethod::Hybrid, V3(0.04, 0.001, 0), V3(0.1, 0.002, 0)).status,
-              WrapStatus::NoWrap);
+    EXPECT_EQ(
+        wrapEllipsoid(dims, {}, WrapMethod::Hybrid, V3(-0.1, 0.03, 0), V3(0.1, 0.03, 0)).status,
+        WrapStatus::NoWrap);
+    EXPECT_EQ(
+        wrapEllipsoid(dims, {}, WrapMethod::Hybrid, V3(0.04, 0.001, 0), V3(0.1, 0.002, 0)).status,
+        WrapStatus::NoWrap);
     EXPECT_EQ(wrapEllipsoid(dims, {}, WrapMethod::Hybrid, V3(0.01, 0, 0), V3(0.1, 0.002, 0)).status,
               WrapStatus::InsideRadius);
     // End points in line with the center (same side): no wrap.
-    EXPECT_EQ(wrapEllipsoid(dims, {}, WrapMethod::Hybrid, V3(0.05, 0.01, 0), V3(0.1, 0.02, 0)).status,
-              WrapStatus::NoWrap);
+    EXPECT_EQ(
+        wrapEllipsoid(dims, {}, WrapMethod::Hybrid, V3(0.05, 0.01, 0), V3(0.1, 0.02, 0)).status,
+        WrapStatus::NoWrap);
 }
 
 TEST(WrapEllipsoid, QuadrantKeepsThePathOnTheActiveHalf) {

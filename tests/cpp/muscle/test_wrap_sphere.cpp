@@ -37,7 +37,8 @@ TEST(WrapSphere, WrapIsTwoTangentsPlusTheGreatCircleArcInAnyOrientation) {
     for (int k = 0; k < 20; ++k) {
         const Eigen::Matrix3d R =
             Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized().toRotationMatrix();
-        const V3 p1 = R * V3(-0.09, 0.01 * (1 + u(rng)), 0.0), p2 = R * V3(0.07, 0.01 * (1 + u(rng)), 0.0);
+        const V3 p1 = R * V3(-0.09, 0.01 * (1 + u(rng)), 0.0),
+                 p2 = R * V3(0.07, 0.01 * (1 + u(rng)), 0.0);
         const SegmentWrap w = wrapSphere(r, WrapSide{}, p1, p2);
         ASSERT_EQ(w.status, WrapStatus::Wrapped);
         EXPECT_NEAR(w.r1.norm(), r, 1e-15);
@@ -58,9 +59,11 @@ TEST(WrapSphere, LengthDerivativeIsTheUnitVectorFromTheTangentPoint) {
     for (int a = 0; a < 3; ++a) {
         const V3 e = V3::Unit(a) * h;
         const double d1 = (pathLength(p1 + e, p2, wrapSphere(r, {}, p1 + e, p2)) -
-                           pathLength(p1 - e, p2, wrapSphere(r, {}, p1 - e, p2))) / (2 * h);
+                           pathLength(p1 - e, p2, wrapSphere(r, {}, p1 - e, p2))) /
+                          (2 * h);
         const double d2 = (pathLength(p1, p2 + e, wrapSphere(r, {}, p1, p2 + e)) -
-                           pathLength(p1, p2 - e, wrapSphere(r, {}, p1, p2 - e))) / (2 * h);
+                           pathLength(p1, p2 - e, wrapSphere(r, {}, p1, p2 - e))) /
+                          (2 * h);
         EXPECT_NEAR(d1, g1[a], 1e-7);
         EXPECT_NEAR(d2, g2[a], 1e-7);
     }
@@ -71,7 +74,8 @@ TEST(WrapSphere, Statuses) {
     // Misses the sphere; would cross it only beyond an end point; an end point inside.
     EXPECT_EQ(wrapSphere(r, {}, V3(-0.1, 0.04, 0), V3(0.1, 0.04, 0)).status, WrapStatus::NoWrap);
     EXPECT_EQ(wrapSphere(r, {}, V3(0.05, 0.001, 0), V3(0.1, 0.002, 0)).status, WrapStatus::NoWrap);
-    EXPECT_EQ(wrapSphere(r, {}, V3(0.01, 0.0, 0), V3(0.1, 0.002, 0)).status, WrapStatus::InsideRadius);
+    EXPECT_EQ(wrapSphere(r, {}, V3(0.01, 0.0, 0), V3(0.1, 0.002, 0)).status,
+              WrapStatus::InsideRadius);
 }
 
 TEST(WrapSphere, QuadrantRules) {

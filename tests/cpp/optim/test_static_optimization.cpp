@@ -10,7 +10,8 @@ TEST(StaticOptimizationSolver, TwoMusclesOneJointClosedForm) {
     StaticOptimizationSolver so(1, 2, 0);
     Eigen::MatrixXd R(2, 1), G(1, 0);
     R << 0.05, 0.02;
-    Eigen::VectorXd f(2), tau(1), lo = Eigen::VectorXd::Zero(2), hi = Eigen::VectorXd::Ones(2), a(2);
+    Eigen::VectorXd f(2), tau(1), lo = Eigen::VectorXd::Zero(2), hi = Eigen::VectorXd::Ones(2),
+                                  a(2);
     f << 1000, 3000;
     tau << 30.0;
     auto r = so.solve(R, f, G, tau, lo, hi, a);

@@ -21,14 +21,17 @@ TEST(DormandPrince45, HarmonicOscillatorMatchesClosedForm) {
     for (int i = 0; i <= 20; ++i) times.push_back(0.25 * i);
     double maxErr = 0.0;
     int reports = 0;
-    dp.integrate([&](double, const Eigen::VectorXd& x, Eigen::VectorXd& dx) {
-        dx[0] = x[1];
-        dx[1] = -w * w * x[0];
-    }, 0.0, y, times, [&](double t, const Eigen::VectorXd& x) {
-        ++reports;
-        maxErr = std::max(maxErr, std::abs(x[0] - std::cos(w * t)));
-        maxErr = std::max(maxErr, std::abs(x[1] + w * std::sin(w * t)));
-    });
+    dp.integrate(
+        [&](double, const Eigen::VectorXd& x, Eigen::VectorXd& dx) {
+            dx[0] = x[1];
+            dx[1] = -w * w * x[0];
+        },
+        0.0, y, times,
+        [&](double t, const Eigen::VectorXd& x) {
+            ++reports;
+            maxErr = std::max(maxErr, std::abs(x[0] - std::cos(w * t)));
+            maxErr = std::max(maxErr, std::abs(x[1] + w * std::sin(w * t)));
+        });
     EXPECT_EQ(reports, 21);
     EXPECT_LT(maxErr, 1e-8);
     EXPECT_GT(dp.stats().accepted, 10);
@@ -44,7 +47,8 @@ TEST(DormandPrince45, ErrorScalesWithToleranceFifthOrder) {
         DormandPrince45 dp(1, s);
         Eigen::VectorXd y(1);
         y << 1.0;
-        dp.integrate([](double t, const Eigen::VectorXd& x, Eigen::VectorXd& dx) { dx[0] = -x[0] + std::sin(t); },
+        dp.integrate([](double t, const Eigen::VectorXd& x,
+                        Eigen::VectorXd& dx) { dx[0] = -x[0] + std::sin(t); },
                      0.0, y, {5.0}, [](double, const Eigen::VectorXd&) {});
         // Exact: y = 1.5 e^-t + (sin t - cos t)/2.
         return std::abs(y[0] - (1.5 * std::exp(-5.0) + 0.5 * (std::sin(5.0) - std::cos(5.0))));
@@ -60,11 +64,14 @@ TEST(DormandPrince45, NaNDerivativeRaisesSimulationErrorNamingTheState) {
     Eigen::VectorXd y = Eigen::VectorXd::Ones(2);
     std::vector<double> reported;
     try {
-        dp.integrate([](double t, const Eigen::VectorXd&, Eigen::VectorXd& dx) {
-            dx[0] = 1.0;
-            dx[1] = t > 0.5 ? std::nan("") : 0.0;
-        }, 0.0, y, {0.25, 0.5, 1.0}, [&](double t, const Eigen::VectorXd&) { reported.push_back(t); },
-                     {"knee_angle_r", "soleus_r.activation"});
+        dp.integrate(
+            [](double t, const Eigen::VectorXd&, Eigen::VectorXd& dx) {
+                dx[0] = 1.0;
+                dx[1] = t > 0.5 ? std::nan("") : 0.0;
+            },
+            0.0, y, {0.25, 0.5, 1.0},
+            [&](double t, const Eigen::VectorXd&) { reported.push_back(t); },
+            {"knee_angle_r", "soleus_r.activation"});
         FAIL() << "expected SimulationError";
     } catch (const SimulationError& e) {
         EXPECT_EQ(e.index(), 1);
@@ -84,7 +91,8 @@ TEST(DormandPrince45, BlowUpIsReported) {
     Eigen::VectorXd y(1);
     y << 1.0;
     // y' = y^2 blows up at t = 1.
-    EXPECT_THROW(dp.integrate([](double, const Eigen::VectorXd& x, Eigen::VectorXd& dx) { dx[0] = x[0] * x[0]; },
+    EXPECT_THROW(dp.integrate([](double, const Eigen::VectorXd& x,
+                                 Eigen::VectorXd& dx) { dx[0] = x[0] * x[0]; },
                               0.0, y, {2.0}, [](double, const Eigen::VectorXd&) {}),
                  SimulationError);
 }

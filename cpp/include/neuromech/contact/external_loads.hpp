@@ -15,7 +15,7 @@ namespace neuromech {
 /// ExternalLoads resolved against a model and a data table: body indices, column indices and
 /// interpolating splines of the columns (natural cubic, as OpenSim's GCVSpline of degree 3).
 class ExternalLoads {
-public:
+  public:
     /// Checks every body and column name; errors name the ExternalForce, its line and the column.
     ExternalLoads(const Model& model, const ExternalLoadsSpec& spec, const TimeSeriesTable& data);
     /// Adds the loads at time t [s] to `forces` [nb x 6] (rows: torque, force in ground at body
@@ -23,7 +23,7 @@ public:
     void addBodyForces(const Model& model, const Data& data, double t, BodyForces& forces) const;
     int numForces() const { return static_cast<int>(forces_.size()); }
 
-private:
+  private:
     struct Force {
         std::string name;
         int body = 0, forceFrame = 0, pointFrame = 0;

@@ -1,7 +1,8 @@
 #pragma once
 /// @file error.hpp
 /// Error helpers: user input is checked in every build and reported with what was expected and
-/// what was found. std::invalid_argument becomes ValueError in Python, std::out_of_range IndexError.
+/// what was found. std::invalid_argument becomes ValueError in Python, std::out_of_range
+/// IndexError.
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -32,8 +33,7 @@ template <typename... Args>
 
 /// Checks that a vector argument has the expected size; `what` names it ("q", "u", ...).
 inline void checkSize(const char* what, long actual, long expected) {
-    if (actual != expected)
-        fail(what, " has size ", actual, " but the model expects ", expected);
+    if (actual != expected) fail(what, " has size ", actual, " but the model expects ", expected);
 }
 
 }  // namespace neuromech

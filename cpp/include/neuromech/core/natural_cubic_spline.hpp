@@ -10,7 +10,7 @@ namespace neuromech {
 /// Several columns sharing one strictly increasing abscissa. Outside [x_0, x_n-1] the spline is
 /// continued linearly with the end slope.
 class NaturalCubicSpline {
-public:
+  public:
     NaturalCubicSpline() = default;
     /// x: [n] strictly increasing (n >= 2); y: [n x m]. Throws std::invalid_argument otherwise.
     NaturalCubicSpline(const Eigen::VectorXd& x, const Eigen::MatrixXd& y);
@@ -18,7 +18,7 @@ public:
     void evaluate(double x, int order, Eigen::Ref<Eigen::VectorXd> out) const;
     int numColumns() const { return static_cast<int>(y_.cols()); }
 
-private:
+  private:
     Eigen::VectorXd x_;
     Eigen::MatrixXd y_, m_;  // m_: second derivatives at the knots
 };

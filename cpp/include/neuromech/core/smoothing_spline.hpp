@@ -12,7 +12,7 @@ namespace neuromech {
 
 /// A set of splines y_j(x), j = 0..m-1.
 class SmoothingSpline {
-public:
+  public:
     /// degree: 1, 3, 5 or 7; x: [n] strictly increasing; y: [n x m]; errorVariance >= 0
     /// (0 = interpolating), or < 0 to choose the smoothing by generalized cross validation.
     SmoothingSpline(int degree, const Eigen::VectorXd& x, const Eigen::MatrixXd& y,
@@ -23,7 +23,7 @@ public:
     void evaluate(double x, int order, Eigen::Ref<Eigen::VectorXd> out) const;
     int numColumns() const;
 
-private:
+  private:
     struct Impl;
     std::unique_ptr<Impl> impl_;
 };

@@ -24,7 +24,7 @@ struct ExternalForceSpec {
 struct ExternalLoadsSpec {
     std::string name;
     std::string sourceFile;
-    std::string dataFile;  ///< as written in the file (see resolvedDataFile)
+    std::string dataFile;          ///< as written in the file (see resolvedDataFile)
     std::string resolvedDataFile;  ///< dataFile relative to the .xml's folder
     std::string kinematicsFile;    ///< external_loads_model_kinematics_file (may be empty)
     double lowpassCutoffForLoadKinematics = -1.0;  ///< [Hz], -1 = none

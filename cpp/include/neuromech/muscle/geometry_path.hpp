@@ -23,45 +23,50 @@ namespace neuromech {
 
 /// The paths of a set of muscles, checked and resolved (body and coordinate indices).
 class PathSet {
-public:
+  public:
     /// Paths over the wrap objects of the model's spec (readWrapObjects(model.spec())).
     /// Throws std::invalid_argument naming the path (names[i]) and the point or wrap at fault: a
     /// point on a missing body, a condition or motion on a missing coordinate, fewer than 2
     /// points, a PathWrap naming a missing or unsupported wrap object (WrapTorus, obstacle sets),
     /// a wrap object on a missing body, a bad quadrant, method or range.
-    PathSet(const Model& model, const std::vector<PathSpec>& paths, const std::vector<std::string>& names);
+    PathSet(const Model& model, const std::vector<PathSpec>& paths,
+            const std::vector<std::string>& names);
     /// Paths over the given wrap objects (PathWrapSpec::wrapObject names one of them).
-    PathSet(const Model& model, const std::vector<PathSpec>& paths, const std::vector<std::string>& names,
-            const std::vector<WrapObjectSpec>& wrapObjects);
+    PathSet(const Model& model, const std::vector<PathSpec>& paths,
+            const std::vector<std::string>& names, const std::vector<WrapObjectSpec>& wrapObjects);
 
     int size() const { return static_cast<int>(paths_.size()); }
     const std::vector<std::string>& names() const { return names_; }
 
     /// Lengths [m] at the pose in data into `lengths` [size()].
-    void computeLengths(const Model& model, const Data& data, Eigen::Ref<Eigen::VectorXd> lengths) const;
+    void computeLengths(const Model& model, const Data& data,
+                        Eigen::Ref<Eigen::VectorXd> lengths) const;
     /// Lengthening speeds [m/s] at the state in data (setState) into `speeds` [size()].
-    void computeSpeeds(const Model& model, const Data& data, Eigen::Ref<Eigen::VectorXd> speeds) const;
+    void computeSpeeds(const Model& model, const Data& data,
+                       Eigen::Ref<Eigen::VectorXd> speeds) const;
     /// Moment arms R [size() x nu], R(i, j) = -d l_i / d u_j [m or dimensionless], at the pose.
     void computeMomentArms(const Model& model, Data& data, Eigen::Ref<Eigen::MatrixXd> R) const;
     /// Lengths [size()] and moment arms [size() x nu] with one walk of each path's geometry.
-    void computeLengthsAndMomentArms(const Model& model, Data& data, Eigen::Ref<Eigen::VectorXd> lengths,
+    void computeLengthsAndMomentArms(const Model& model, Data& data,
+                                     Eigen::Ref<Eigen::VectorXd> lengths,
                                      Eigen::Ref<Eigen::MatrixXd> R) const;
     /// Ground positions of path `i`'s current points at the pose in data [k x 3]: the active path
     /// points and the tangent points of its wraps, in order (OpenSim's current path).
     Eigen::MatrixXd activePoints(const Model& model, const Data& data, int i) const;
     /// The current points of path `i` at the pose in data, with bodies and wrap information
     /// (scratch of this PathSet: valid until its next call).
-    const std::vector<WrappedPathPoint>& currentPath(const Model& model, const Data& data, int i) const;
+    const std::vector<WrappedPathPoint>& currentPath(const Model& model, const Data& data,
+                                                     int i) const;
     /// Whether path `i` has PathWraps.
     bool wraps(int i) const { return !paths_.at(i).wraps.empty(); }
 
-private:
+  private:
     void momentArms(const Model& model, Data& data, Eigen::Ref<Eigen::MatrixXd> R,
                     Eigen::Ref<Eigen::VectorXd>* lengths) const;
     struct Point {
         int body = 0;
         Eigen::Vector3d location = Eigen::Vector3d::Zero();
-        int kind = 0;        // 0 fixed, 1 conditional, 2 moving
+        int kind = 0;         // 0 fixed, 1 conditional, 2 moving
         int coordinate = -1;  // conditional
         double rangeMin = 0, rangeMax = 0;
         int axisCoordinate[3] = {-1, -1, -1};  // moving

@@ -16,8 +16,9 @@ struct PathPointSpec {
     enum class Kind { Fixed, Conditional, Moving };
     std::string name;
     Kind kind = Kind::Fixed;
-    std::string body;                                    ///< body the point is on
-    Eigen::Vector3d location = Eigen::Vector3d::Zero();  ///< in the body frame [m] (Fixed, Conditional)
+    std::string body;  ///< body the point is on
+    Eigen::Vector3d location =
+        Eigen::Vector3d::Zero();  ///< in the body frame [m] (Fixed, Conditional)
     /// Conditional: active while rangeMin <= coordinate <= rangeMax.
     std::string coordinate;
     double rangeMin = 0.0, rangeMax = 0.0;
@@ -33,12 +34,12 @@ struct WrapObjectSpec {
     std::string name;
     Shape shape = Shape::Cylinder;
     std::string body;
-    Eigen::Vector3d translation = Eigen::Vector3d::Zero();  ///< in the body frame [m]
+    Eigen::Vector3d translation = Eigen::Vector3d::Zero();      ///< in the body frame [m]
     Eigen::Vector3d xyzBodyRotation = Eigen::Vector3d::Zero();  ///< body-fixed XYZ [rad]
-    double radius = 0.0;   ///< cylinder/sphere [m]
-    double length = 0.0;   ///< cylinder [m]
-    Eigen::Vector3d dimensions = Eigen::Vector3d::Zero();  ///< ellipsoid semi-axes [m]
-    double innerRadius = 0.0, outerRadius = 0.0;           ///< torus [m]
+    double radius = 0.0;                                        ///< cylinder/sphere [m]
+    double length = 0.0;                                        ///< cylinder [m]
+    Eigen::Vector3d dimensions = Eigen::Vector3d::Zero();       ///< ellipsoid semi-axes [m]
+    double innerRadius = 0.0, outerRadius = 0.0;                ///< torus [m]
     std::string quadrant = "all";  ///< "all", "+x", "-x", "+y", "-y", "+z", "-z"
     bool active = true;
     int line = 0;
@@ -46,8 +47,8 @@ struct WrapObjectSpec {
 
 /// Use of a wrap object by a path (OpenSim PathWrap).
 struct PathWrapSpec {
-    std::string wrapObject;  ///< name of a WrapObjectSpec on some body
-    std::string method = "hybrid";  ///< "hybrid", "midpoint", "axial"
+    std::string wrapObject;              ///< name of a WrapObjectSpec on some body
+    std::string method = "hybrid";       ///< "hybrid", "midpoint", "axial"
     int rangeBegin = -1, rangeEnd = -1;  ///< 1-based path-point range; -1 = whole path
 };
 

@@ -17,6 +17,7 @@ namespace neuromech {
 /// length -radius*(2*pi - angle), negative. When the segment passes within 1e-5 (relative) of
 /// the center, where OpenSim's plane is undefined (it returns NaN), a plane containing the
 /// segment and the axis most normal to it is used.
-SegmentWrap wrapSphere(double radius, WrapSide side, const Eigen::Vector3d& p1, const Eigen::Vector3d& p2);
+SegmentWrap wrapSphere(double radius, WrapSide side, const Eigen::Vector3d& p1,
+                       const Eigen::Vector3d& p2);
 
 }  // namespace neuromech

@@ -55,7 +55,9 @@ struct SegmentWrap {
     Eigen::Vector3d r2 = Eigen::Vector3d::Zero();  ///< tangent point on the p2 side [m], frame W
     double arcLength = 0.0;  ///< length of the path on the surface from r1 to r2 [m]
     /// Whether r1, r2 and arcLength are set: true for Wrapped and MandatoryWrap.
-    bool wraps() const { return status == WrapStatus::Wrapped || status == WrapStatus::MandatoryWrap; }
+    bool wraps() const {
+        return status == WrapStatus::Wrapped || status == WrapStatus::MandatoryWrap;
+    }
 };
 
 /// A wrap object resolved against a model: shape, body and placement, size and side.
@@ -64,17 +66,20 @@ struct WrapSurface {
     WrapObjectSpec::Shape shape = WrapObjectSpec::Shape::Cylinder;
     int body = 0;  ///< Model body index (0 = ground)
     Eigen::Isometry3d bodyFromWrap = Eigen::Isometry3d::Identity();  ///< X_BW
-    double radius = 0.0;  ///< cylinder, sphere [m]
+    double radius = 0.0;                                             ///< cylinder, sphere [m]
     double length = 0.0;  ///< cylinder, along W's z axis, centered on its origin [m]
-    Eigen::Vector3d dimensions = Eigen::Vector3d::Zero();  ///< ellipsoid semi-axes along W's axes [m]
+    Eigen::Vector3d dimensions =
+        Eigen::Vector3d::Zero();  ///< ellipsoid semi-axes along W's axes [m]
     WrapSide side;
     bool active = true;
 };
 
 /// Resolves a WrapObjectSpec: finds its body, checks the sizes and parses the quadrant. Throws
 /// std::invalid_argument starting with `who` (e.g. "muscle 'TRIlong'") and naming the wrap
-/// object: body not in the model, unsupported shape (WrapTorus), radius/length < 0, dimensions <= 0.
-WrapSurface resolveWrapSurface(const Model& model, const WrapObjectSpec& spec, const std::string& who);
+/// object: body not in the model, unsupported shape (WrapTorus), radius/length < 0, dimensions <=
+/// 0.
+WrapSurface resolveWrapSurface(const Model& model, const WrapObjectSpec& spec,
+                               const std::string& who);
 
 /// Wraps the segment p1 -> p2 (both in the surface frame W) over `surface`. `singleWrap` is true
 /// when the path has a single PathWrap (OpenSim then skips the cylinder's tangency refinement).
@@ -108,9 +113,9 @@ struct WrappedPathPoint {
     Eigen::Vector3d local = Eigen::Vector3d::Zero();     ///< in the body frame [m]
     Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< in ground, at `local` [m]
     Eigen::Vector3d ground = Eigen::Vector3d::Zero();    ///< in ground, as OpenSim measures it [m]
-    int pathPoint = -1;  ///< index of the path point, or -1 for a tangent point
-    int wrap = -1;       ///< tangent point: index of its PathWrapUse
-    int surface = -1;    ///< tangent point: index of its surface
+    int pathPoint = -1;      ///< index of the path point, or -1 for a tangent point
+    int wrap = -1;           ///< tangent point: index of its PathWrapUse
+    int surface = -1;        ///< tangent point: index of its surface
     bool second = false;     ///< tangent point r2 (after r1 along the path)
     double arcLength = 0.0;  ///< r2: length on the surface from r1 [m]; r1: 0
 };
@@ -127,12 +132,13 @@ double wrappedPathLength(const std::vector<WrappedPathPoint>& path);
 
 /// Inserts the tangent points of the path's wraps into `path`, which holds the active path points
 /// in order (pathPoint, body, local and position set at the pose in data), and sets every point's
-/// `ground`. `active[j]` says whether path point j is active. OpenSim's rules (GeometryPath::applyWrapObjects): each wrap considers the
-/// segments between the first and last active points of its range; the first segment that must
-/// wrap (MandatoryWrap) wins, else the one whose wrap lengthens the path least; with two or more
-/// wraps the sequence is repeated (each wrap seeing the others' tangent points) up to 8 times until
-/// the length changes by less than 0.5 mm, and the first two wraps are swapped once if the first
-/// did not wrap and the second found a point inside its surface.
+/// `ground`. `active[j]` says whether path point j is active. OpenSim's rules
+/// (GeometryPath::applyWrapObjects): each wrap considers the segments between the first and last
+/// active points of its range; the first segment that must wrap (MandatoryWrap) wins, else the one
+/// whose wrap lengthens the path least; with two or more wraps the sequence is repeated (each wrap
+/// seeing the others' tangent points) up to 8 times until the length changes by less than 0.5 mm,
+/// and the first two wraps are swapped once if the first did not wrap and the second found a point
+/// inside its surface.
 void applyPathWraps(const Model& model, const Data& data, const std::vector<WrapSurface>& surfaces,
                     const std::vector<PathWrapUse>& wraps, const std::vector<char>& active,
                     std::vector<WrappedPathPoint>& path);

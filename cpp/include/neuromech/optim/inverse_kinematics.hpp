@@ -23,21 +23,22 @@ struct InverseKinematicsSettings {
 struct InverseKinematicsReport {
     int iterations = 0;
     bool converged = false;
-    double cost = 0.0;              ///< objective at the solution [m^2 weighted]
-    double rmsMarkerError = 0.0;    ///< over the markers present [m]
-    double maxMarkerError = 0.0;    ///< [m]
-    int maxErrorMarker = -1;        ///< task index of the worst marker
+    double cost = 0.0;            ///< objective at the solution [m^2 weighted]
+    double rmsMarkerError = 0.0;  ///< over the markers present [m]
+    double maxMarkerError = 0.0;  ///< [m]
+    int maxErrorMarker = -1;      ///< task index of the worst marker
     int markersUsed = 0;
 };
 
 /// The fit of one marker set (tasks chosen once); solve() allocates nothing.
 class InverseKinematicsSolver {
-public:
+  public:
     /// markers: model marker indices with weights (> 0); coordinates: coordinate indices with
     /// weights (> 0) for coordinate tasks. Throws std::invalid_argument on bad indices/weights or
     /// when the model has joints whose speeds are not coordinate rates (Ball, Free).
-    InverseKinematicsSolver(const Model& model, std::vector<int> markers, std::vector<double> markerWeights,
-                            std::vector<int> coordinates, std::vector<double> coordinateWeights,
+    InverseKinematicsSolver(const Model& model, std::vector<int> markers,
+                            std::vector<double> markerWeights, std::vector<int> coordinates,
+                            std::vector<double> coordinateWeights,
                             InverseKinematicsSettings settings = {});
     /// Solves one frame. q: initial guess in, solution out [nq]. targets: [markers x 3] measured
     /// positions in ground [m] (NaN rows = missing marker, skipped). coordinateTargets: [tasks].
@@ -47,14 +48,15 @@ public:
     /// Per-marker errors |p_i - x_i| of the last solve [m] (NaN where missing).
     const Eigen::VectorXd& markerErrors() const { return errors_; }
 
-private:
+  private:
     const Model& model_;
     std::vector<int> markers_, coords_;
     Eigen::VectorXd wm_, wc_;
     InverseKinematicsSettings settings_;
     Eigen::MatrixXd J_, JtJ_, Ji_, A_;
     Eigen::VectorXd r_, Jtr_, dq_, qtry_, errors_;
-    double evaluate(Data& data, const Eigen::VectorXd& q, const Eigen::Ref<const Eigen::MatrixXd>& targets,
+    double evaluate(Data& data, const Eigen::VectorXd& q,
+                    const Eigen::Ref<const Eigen::MatrixXd>& targets,
                     const Eigen::Ref<const Eigen::VectorXd>& coordTargets, bool withJacobian);
 };
 

@@ -18,7 +18,7 @@ struct StaticOptimizationResult {
 
 /// Workspace for nu generalized forces, nm muscles and nr reserve actuators.
 class StaticOptimizationSolver {
-public:
+  public:
     StaticOptimizationSolver(int nu, int nm, int nr);
     /// R: moment arms [nm x nu]; fopt: force per unit activation [nm] (N); G: reserve
     /// generalized forces per unit control [nu x nr]; tau: required generalized forces [nu];
@@ -28,10 +28,11 @@ public:
                                    const Eigen::Ref<const Eigen::MatrixXd>& G,
                                    const Eigen::Ref<const Eigen::VectorXd>& tau,
                                    const Eigen::Ref<const Eigen::VectorXd>& lo,
-                                   const Eigen::Ref<const Eigen::VectorXd>& hi, Eigen::Ref<Eigen::VectorXd> x);
+                                   const Eigen::Ref<const Eigen::VectorXd>& hi,
+                                   Eigen::Ref<Eigen::VectorXd> x);
     const BoundedQP& qp() const { return qp_; }
 
-private:
+  private:
     int nu_, nm_, nr_;
     BoundedQP qp_;
     Eigen::MatrixXd A_;

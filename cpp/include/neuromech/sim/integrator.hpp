@@ -13,26 +13,26 @@ namespace neuromech {
 
 /// Accuracy and limits of an integration.
 struct IntegratorSettings {
-    double accuracy = 1e-6;       ///< relative tolerance per component
+    double accuracy = 1e-6;  ///< relative tolerance per component
     double absoluteTolerance = 1e-8;
-    double initialStep = 1e-4;    ///< [s]
-    double minStep = 1e-12;       ///< [s]; a step this small that still fails is an error
-    double maxStep = 0.01;        ///< [s]
-    long maxSteps = 50'000'000;   ///< accepted + rejected steps
+    double initialStep = 1e-4;      ///< [s]
+    double minStep = 1e-12;         ///< [s]; a step this small that still fails is an error
+    double maxStep = 0.01;          ///< [s]
+    long maxSteps = 50'000'000;     ///< accepted + rejected steps
     double blowupThreshold = 1e10;  ///< |y_i| above this is a blow-up
 };
 
 /// Raised when the integration cannot go on: a non-finite derivative or state, a blow-up, a
 /// step below the minimum. Carries the time, the state component and its name.
 class SimulationError : public std::runtime_error {
-public:
+  public:
     SimulationError(const std::string& what, double time, int index, std::string quantity)
         : std::runtime_error(what), time_(time), index_(index), quantity_(std::move(quantity)) {}
-    double time() const { return time_; }        ///< [s]
-    int index() const { return index_; }         ///< state component, or -1
+    double time() const { return time_; }                      ///< [s]
+    int index() const { return index_; }                       ///< state component, or -1
     const std::string& quantity() const { return quantity_; }  ///< its name ("" if unnamed)
 
-private:
+  private:
     double time_;
     int index_;
     std::string quantity_;
@@ -74,7 +74,7 @@ double calcNextStep(const IntegratorSettings& s, const IntegratorStats& stats, d
 
 /// Dormand-Prince 5(4) with FSAL and Hairer's error norm; workspace sized once for n states.
 class DormandPrince45 {
-public:
+  public:
     explicit DormandPrince45(int n, IntegratorSettings settings = {});
     /// Integrates from (t0, y) through `reportTimes` (strictly increasing, >= t0), calling
     /// `report` at each; y holds the final state. `names` (size n or empty) names components in
@@ -91,7 +91,7 @@ public:
     /// call, when integration resumes after a control update); must be > 0.
     void setInitialStep(double h);
 
-private:
+  private:
     IntegratorSettings settings_;
     IntegratorStats stats_;
     Eigen::VectorXd k1_, k2_, k3_, k4_, k5_, k6_, k7_, ytmp_, ynew_, err_;
