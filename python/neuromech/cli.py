@@ -147,7 +147,9 @@ trials' mean +- SD. Writes to OUT (Markdown + CSV + LaTeX tables, PNG figures):
                        the centre of pressure its controller demanded inside the support foot
                        and when it left it, and the final capture point's margin inside the
                        foot of an ideal ankle strategy with the same delay (linear inverted
-                       pendulum); figure centre_of_pressure.png (demanded and measured CoP
+                       pendulum), and the largest distance [m] of the closed loop's CoM
+                       from the fitted trial's CoM path (how far the surrogates were
+                       extrapolated); figure centre_of_pressure.png (demanded and measured CoP
                        relative to the foot's sphere centres)
   com_displacement     CoM displacement relative to the base of support: RMS / max distance [m],
                        simulated and trials (mean, SD); figure com_displacement.png

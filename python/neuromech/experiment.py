@@ -249,6 +249,9 @@ class ExperimentResult:
     closed loop's :func:`neuromech.balance.centre_of_pressure` (time from onset).
     ``ankle_strategy[direction]``: :func:`neuromech.balance.ankle_strategy_margin` of the closed
     loop's translation with the controller's delay (what an ideal ankle strategy could recover).
+    ``surrogate_distance[direction]``: the largest distance [m] of the closed loop's CoM ground
+    projection from the path of the samples its surrogates were fitted on
+    (:meth:`neuromech.surrogate.SurrogateDomain.distance`): how far the surfaces were extrapolated.
     ``tables``: name -> DataFrame (each also written as ``name.md`` / ``name.csv``);
     ``figures``: name -> PNG path (``figure_objects``: name -> the matplotlib Figure); ``timings``: step -> wall seconds.
     """
@@ -273,6 +276,7 @@ class ExperimentResult:
     support_margin: dict[str, dict] = field(default_factory=dict)
     cop: dict[str, pd.DataFrame] = field(default_factory=dict)
     ankle_strategy: dict[str, dict] = field(default_factory=dict)
+    surrogate_distance: dict[str, float] = field(default_factory=dict)
     surrogates: dict = field(default_factory=dict)
     tables: dict[str, pd.DataFrame] = field(default_factory=dict)
     figures: dict[str, Path] = field(default_factory=dict)
@@ -682,6 +686,10 @@ def run_balance_experiment(
                 timed(f"{d} closed loop", t0)
                 res.status[d] = r.status
                 res.support_margin[d] = sm = balance.support_margin(r)
+                domain = res.surrogates[d].domain
+                if domain is not None and len(r.data):
+                    dist = domain.distance(r.data["com_x"], r.data["com_z"])
+                    res.surrogate_distance[d] = float(np.max(dist))
                 cp = balance.centre_of_pressure(setup, r)
                 res.cop[d] = cp.set_axis(np.asarray(cp.index, float) - onset, axis=0)
                 note = "; ".join(m for m in (r.message, balance.support_exit_note(r, sm)) if m)
@@ -939,6 +947,9 @@ def _write_outputs(res: ExperimentResult, model, out: Path, figures: bool, say) 
             "ideal_ankle_margin_m": pd.Series(
                 {d: res.ankle_strategy.get(d, {}).get("margin", np.nan) for d in res.status},
                 dtype=float,
+            ),
+            "max_surrogate_distance_m": pd.Series(
+                {d: res.surrogate_distance.get(d, np.nan) for d in res.status}, dtype=float
             ),
         }
     )

@@ -17,6 +17,14 @@ away (seen: the lateral CoM of an anterior-posterior perturbation spans 1-3 mm a
 ``min_span`` (default 5 mm) are not fitted: their coefficients are zero, the surface is constant
 along that input, and :attr:`Surrogate.dropped_terms` names them. When neither input spans
 ``min_span`` (a trial too short for the CoM to move), only b0 is fitted: each output is its mean.
+
+A response surface is only supported by data over the region its samples cover (Myers, Montgomery
+& Anderson-Cook 2016, "Response Surface Methodology", ch. 6). A perturbation along one direction
+moves the CoM projection along a near-line (seen at 12 cm posterior: X-Y correlation -0.97), over
+which a fit can be good while it extrapolates wildly a few millimetres off it (seen: 4 mm across it
+asked the torso 5 cm forward). :attr:`Surrogate.domain` keeps the samples' path
+(:class:`SurrogateDomain`), so that a user of the surfaces can measure how far from the data they
+were evaluated (the balance experiment reports it for its closed loops).
 """
 
 from __future__ import annotations
@@ -29,7 +37,15 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 
-__all__ = ["TERMS", "Surrogate", "design_matrix", "fit_surrogate", "load_surrogate", "trial_table"]
+__all__ = [
+    "TERMS",
+    "Surrogate",
+    "SurrogateDomain",
+    "design_matrix",
+    "fit_surrogate",
+    "load_surrogate",
+    "trial_table",
+]
 
 #: Names of the six terms of eq. 1, in coefficient order.
 TERMS = ("1", "X", "Y", "X^2", "XY", "Y^2")
@@ -49,6 +65,70 @@ def design_matrix(X, Y) -> np.ndarray:
 
 
 @dataclass
+class SurrogateDomain:
+    """Where a surrogate's samples lie: the polyline ``path`` ((n, 2), the fitted samples' inputs
+    (X, Y) [m] in time order, thinned to about one point per ``step`` of path length)."""
+
+    path: np.ndarray
+
+    def __post_init__(self) -> None:
+        self.path = np.asarray(self.path, dtype=float)
+        if self.path.ndim != 2 or self.path.shape[1] != 2 or len(self.path) == 0:
+            raise ValueError(f"SurrogateDomain: path must be (n >= 1, 2), got {self.path.shape}")
+        if not np.isfinite(self.path).all():
+            raise ValueError("SurrogateDomain: path is not finite")
+
+    @classmethod
+    def of_samples(cls, X, Y, step: float = 0.001) -> SurrogateDomain:
+        """The samples (X, Y) [m] in their order, keeping a sample when it lies at least ``step``
+        [m] > 0 from the last one kept (the first and last always are); the kept points are
+        within ``step`` of every sample. ValueError for no samples or a bad step."""
+        P = np.column_stack(
+            [np.asarray(X, dtype=float).ravel(), np.asarray(Y, dtype=float).ravel()]
+        )
+        if len(P) == 0:
+            raise ValueError("SurrogateDomain.of_samples: no samples")
+        if not (step > 0 and np.isfinite(step)):
+            raise ValueError(
+                f"SurrogateDomain.of_samples: step must be finite and > 0 m, got {step}"
+            )
+        keep = [0]
+        for k in range(1, len(P)):
+            if np.hypot(*(P[k] - P[keep[-1]])) >= step:
+                keep.append(k)
+        if keep[-1] != len(P) - 1:
+            keep.append(len(P) - 1)
+        return cls(P[keep])
+
+    def distance(self, X, Y) -> np.ndarray:
+        """Distance [m] of the points (X, Y) [m] (broadcast together) to the path: to its
+        nearest segment (or to its one point)."""
+        X, Y = np.broadcast_arrays(np.asarray(X, dtype=float), np.asarray(Y, dtype=float))
+        p = np.stack([X, Y], axis=-1)[..., None, :]  # (..., 1, 2) against (m, 2) segments
+        a = self.path[:-1] if len(self.path) > 1 else self.path
+        e = np.diff(self.path, axis=0) if len(self.path) > 1 else np.zeros((1, 2))
+        len2 = (e * e).sum(axis=-1)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            f = np.where(len2 > 0, ((p - a) * e).sum(axis=-1) / len2, 0.0)
+        x = a + np.clip(f, 0.0, 1.0)[..., None] * e
+        return np.sqrt(((p - x) ** 2).sum(axis=-1).min(axis=-1))
+
+    def to_dict(self) -> dict:
+        """JSON-ready: the path's rows."""
+        return {"path": [[float(v) for v in row] for row in self.path]}
+
+    @classmethod
+    def from_dict(cls, d: dict, source: str = "surrogate") -> SurrogateDomain:
+        """Inverse of :meth:`to_dict`; ValueError naming the missing or malformed entry."""
+        if "path" not in d:
+            raise ValueError(f"{source}: the surrogate domain lacks entry 'path'")
+        try:
+            return cls(np.array(d["path"], dtype=float))
+        except ValueError as err:
+            raise ValueError(f"{source}: {err}") from None
+
+
+@dataclass
 class Surrogate:
     """Fitted quadratic surfaces: ``coefficients[i]`` = (b0..b5) of ``outputs[i]`` in eq. 1.
 
@@ -56,7 +136,8 @@ class Surrogate:
     the fit; ``condition`` the condition number of the (scaled) design matrix; ``x_range`` /
     ``y_range`` the span of the fitted inputs (surfaces extrapolate outside it);
     ``dropped_terms`` the terms of eq. 1 not fitted (coefficient 0) because their input spanned
-    less than ``min_span`` (see the module docstring).
+    less than ``min_span`` (see the module docstring); ``domain`` the path of the fitted inputs
+    (:class:`SurrogateDomain`; None for a surrogate saved without one).
     """
 
     inputs: tuple[str, str]
@@ -70,6 +151,7 @@ class Surrogate:
     y_range: tuple[float, float]
     metadata: dict = field(default_factory=dict)
     dropped_terms: tuple[str, ...] = ()
+    domain: SurrogateDomain | None = None
 
     def evaluate(self, X, Y) -> np.ndarray:
         """Outputs at CoM projections (X, Y) [m], broadcast together: shape ``X.shape + (n_outputs,)``."""
@@ -109,6 +191,7 @@ class Surrogate:
             "x_range": list(map(float, self.x_range)),
             "y_range": list(map(float, self.y_range)),
             "dropped_terms": list(self.dropped_terms),
+            **({"domain": self.domain.to_dict()} if self.domain is not None else {}),
             "metadata": self.metadata,
             "outputs": {
                 name: {"coefficients": [float(v) for v in c], "r2": float(r2), "rms": float(rms)}
@@ -148,6 +231,7 @@ class Surrogate:
                 y_range=tuple(d["y_range"]),
                 metadata=dict(d.get("metadata", {})),
                 dropped_terms=tuple(d.get("dropped_terms", ())),
+                domain=SurrogateDomain.from_dict(d["domain"], source) if "domain" in d else None,
             )
         except KeyError as err:
             raise ValueError(f"{source}: missing entry {err}") from None
@@ -271,6 +355,7 @@ def fit_surrogate(
         y_range=(float(Y.min()), float(Y.max())),
         metadata=dict(metadata or {}),
         dropped_terms=tuple(TERMS[k] for k in sorted(drop)),
+        domain=SurrogateDomain.of_samples(X, Y),
     )
 
 

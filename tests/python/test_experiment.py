@@ -13,6 +13,7 @@ from matplotlib.image import imread
 
 from neuromech import balance, cli, config, experiment, io
 from neuromech.plots import trial_mean_sd
+from neuromech.surrogate import load_surrogate
 
 ONSET, DURATION = 0.3, 0.8
 
@@ -61,6 +62,13 @@ def test_runs_and_reports_progress(run) -> None:
         )["margin"]
         assert st.loc[d, "ideal_ankle_margin_m"] == pytest.approx(want, rel=1e-9)
         assert st.loc[d, "ideal_ankle_margin_m"] > 0.05
+        # The closed loop's CoM stayed within a few millimetres of the fitted trial's CoM path,
+        # as recorded with the surrogate (its JSON file keeps the path).
+        dist = st.loc[d, "max_surrogate_distance_m"]
+        assert dist == pytest.approx(res.surrogate_distance[d], rel=1e-6)
+        assert 0 <= dist < 0.005
+        saved = load_surrogate(out / f"surrogate_{d}.json").domain.path
+        np.testing.assert_array_equal(saved, res.surrogates[d].domain.path)
 
 
 def test_com_displacement_is_relative_to_the_support_foot(run) -> None:

@@ -174,3 +174,70 @@ def test_terms_of_an_input_that_hardly_moves_are_not_fitted(tmp_path: Path) -> N
     # The dropped terms survive the JSON round trip.
     s.save(tmp_path / "s.json")
     assert sg.load_surrogate(tmp_path / "s.json").dropped_terms == ("Y", "XY", "Y^2")
+
+
+def test_domain_distance_is_the_distance_to_the_nearest_segment() -> None:
+    # An L-shaped path (0,0) -> (1,0) -> (1,1): distances by hand.
+    dom = sg.SurrogateDomain(np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0]]))
+    X = np.array([0.5, 1.4, -0.3, 0.7, 1.0, 2.0])
+    Y = np.array([0.3, 0.5, -0.4, 0.2, 0.5, 2.0])
+    want = [0.3, 0.4, 0.5, 0.2, 0.0, np.hypot(1.0, 1.0)]
+    np.testing.assert_allclose(dom.distance(X, Y), want, atol=1e-15)
+    assert dom.distance(0.5, 0.3).shape == ()
+    # One point: the Euclidean distance.
+    np.testing.assert_allclose(sg.SurrogateDomain([[0.1, 0.2]]).distance(0.4, 0.6), 0.5)
+
+
+def test_domain_distance_matches_a_brute_force_over_densely_sampled_segments() -> None:
+    rng = np.random.default_rng(3)
+    path = np.cumsum(rng.normal(0, 0.01, (12, 2)), axis=0)
+    dom = sg.SurrogateDomain(path)
+    f = np.linspace(0, 1, 20001)[:, None]
+    dense = np.concatenate([a + f * (b - a) for a, b in zip(path[:-1], path[1:])])
+    pts = rng.normal(path.mean(axis=0), 0.03, (200, 2))
+    brute = np.sqrt(((pts[:, None, :] - dense[None]) ** 2).sum(axis=-1)).min(axis=1)
+    seg = np.linalg.norm(np.diff(path, axis=0), axis=1).max()
+    got = dom.distance(pts[:, 0], pts[:, 1])
+    assert np.all(got <= brute + 1e-15) and np.all(brute - got <= seg / 20000)
+
+
+def test_domain_of_samples_thins_the_path_and_stays_within_a_step_of_every_sample() -> None:
+    t = np.linspace(0, 2.5, 2000)
+    X, Y = 0.05 * np.cos(t), 0.02 * np.sin(t)  # an arc about 9 cm long
+    step = 0.001
+    dom = sg.SurrogateDomain.of_samples(X, Y, step=step)
+    P = dom.path
+    assert 60 < len(P) < 120  # about one point per millimetre of path
+    np.testing.assert_array_equal(P[0], [X[0], Y[0]])
+    np.testing.assert_array_equal(P[-1], [X[-1], Y[-1]])
+    gaps = np.linalg.norm(np.diff(P, axis=0), axis=1)
+    assert gaps[:-1].min() >= step
+    assert dom.distance(X, Y).max() <= step
+    with pytest.raises(ValueError, match="step must be finite and > 0"):
+        sg.SurrogateDomain.of_samples(X, Y, step=0.0)
+    with pytest.raises(ValueError, match="no samples"):
+        sg.SurrogateDomain.of_samples([], [])
+    with pytest.raises(ValueError, match=r"path must be \(n >= 1, 2\)"):
+        sg.SurrogateDomain(np.zeros((3, 3)))
+    with pytest.raises(ValueError, match="not finite"):
+        sg.SurrogateDomain([[0.0, np.nan]])
+
+
+def test_fit_keeps_the_domain_of_its_samples_and_saves_it(tmp_path: Path) -> None:
+    df = with_outputs(trial_like())
+    s = sg.fit_surrogate(df, time_window=(0.5, 3.0))
+    used = df[df.index >= 0.5]
+    # Every fitted sample lies within a millimetre of the path; the samples outside the window
+    # are not part of it (the path starts at the window's first sample).
+    assert s.domain.distance(used.com_x, used.com_z).max() <= 0.001
+    np.testing.assert_array_equal(s.domain.path[0], used[["com_x", "com_z"]].iloc[0])
+    s.save(tmp_path / "s.json")
+    back = sg.load_surrogate(tmp_path / "s.json")
+    np.testing.assert_array_equal(back.domain.path, s.domain.path)
+    # A surrogate saved without a domain (older files) loads with none.
+    d = s.to_dict()
+    del d["domain"]
+    assert sg.Surrogate.from_dict(d).domain is None
+    d["domain"] = {"points": []}
+    with pytest.raises(ValueError, match="lacks entry 'path'"):
+        sg.Surrogate.from_dict(d, source="f.json")
