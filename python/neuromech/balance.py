@@ -39,6 +39,7 @@ from ._core import (
     TrapezoidalTranslation,
 )
 from .simulate import SimulationResult, simulate
+from .surrogate import Surrogate
 
 __all__ = [
     "INTEGRATION",
@@ -518,7 +519,7 @@ def muscle_allocation(
 def starting_activations(
     setup: BalanceSetup,
     config: BalanceConfig,
-    surrogate: np.ndarray | None = None,
+    surrogate: Surrogate | np.ndarray | None = None,
 ) -> np.ndarray:
     """The muscles' activations that make the controller's first torque at ``setup.q0`` at rest
     (its static optimization with the passive forces, :func:`muscle_allocation` ``passive=True``),
@@ -546,13 +547,14 @@ def starting_activations(
 def make_controller(
     setup: BalanceSetup,
     config: BalanceConfig,
-    surrogate: np.ndarray | None = None,
+    surrogate: Surrogate | np.ndarray | None = None,
     allocation: StaticOptimizationAllocation | None = None,
 ) -> BalanceController:
     """A BalanceController for ``setup``: CoM reference = the CoM at ``setup.q0``; ``surrogate``
-    the (6, 6) coefficients (:func:`surrogate_matrix`), default :func:`tracking_surrogate` at
-    the initial pose; the posture task pulls toward ``setup.q0``; ``allocation``: the muscle
-    stage (:func:`muscle_allocation`), None: torque-driven."""
+    a fitted :class:`neuromech.surrogate.Surrogate` or its (6, 6) coefficients
+    (:func:`surrogate_matrix`), default :func:`tracking_surrogate` at the initial pose; the
+    posture task pulls toward ``setup.q0``; ``allocation``: the muscle stage
+    (:func:`muscle_allocation`), None: torque-driven."""
     model, q0 = setup.model, setup.q0
     s = BalanceControllerSettings()
     s.control_rate = config.control_rate
@@ -567,6 +569,8 @@ def make_controller(
         swing = np.asarray(model.station_position(q0, config.swing_body, s.swing_station))
         torso = np.asarray(model.station_position(q0, config.torso_body, s.torso_station))
         surrogate = tracking_surrogate(com, swing, torso)
+    elif isinstance(surrogate, Surrogate):
+        surrogate = surrogate_matrix(surrogate)
     s.surrogate = np.asarray(surrogate, dtype=float)
     s.com_reference = com
     s.com_follows_support = config.com_follows_support

@@ -657,14 +657,10 @@ def run_balance_experiment(
                         if muscles
                         else None
                     )
-                    ctrl = balance.make_controller(
-                        setup, run_cfg, surrogate=balance.surrogate_matrix(s), allocation=alloc
-                    )
+                    ctrl = balance.make_controller(setup, run_cfg, surrogate=s, allocation=alloc)
                     start = {}
                     if activation_dynamics:  # from the activations of the first tick's torques
-                        a0 = balance.starting_activations(
-                            setup, run_cfg, balance.surrogate_matrix(s)
-                        )
+                        a0 = balance.starting_activations(setup, run_cfg, s)
                         alloc.set_initial_activations(a0)
                         start = {"activations0": a0}
                     run = balance.run(

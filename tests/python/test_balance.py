@@ -61,6 +61,25 @@ def test_surrogate_references_follow_the_com(still: balance.BalanceSetup) -> Non
     )
 
 
+def test_make_controller_takes_a_fitted_surrogate(still: balance.BalanceSetup) -> None:
+    """A fitted Surrogate gives the controller its eq. 1 surfaces, rows reordered to the
+    controller's (swing foot x, y, z, torso x, y, z) whatever the order of its outputs."""
+    from neuromech.surrogate import design_matrix, fit_surrogate
+
+    rng = np.random.default_rng(5)
+    X, Y = 0.02 + 0.03 * rng.random(300), -0.01 + 0.02 * rng.random(300)
+    names = ["torso_z", "swing_foot_x", "torso_x", "swing_foot_z", "torso_y", "swing_foot_y"]
+    B = rng.normal(size=(6, 6))
+    Z = design_matrix(X, Y) @ B.T
+    s = fit_surrogate(pd.DataFrame({"com_x": X, "com_z": Y, **dict(zip(names, Z.T))}))
+    ctrl = balance.make_controller(still, balance.BalanceConfig(), s)
+    order = [names.index(f"{t}_{a}") for t in ("swing_foot", "torso") for a in "xyz"]
+    np.testing.assert_allclose(ctrl.settings.surrogate, B[order], rtol=1e-8, atol=1e-10)
+    np.testing.assert_allclose(
+        ctrl.evaluate_surrogate(0.03, 0.0), B[order] @ design_matrix([0.03], [0.0])[0], atol=1e-10
+    )
+
+
 def _run(translation: float, config: balance.BalanceConfig | None = None):
     setup = balance.single_leg_setup(balance.SUBJECT_1, translation=translation, onset=ONSET)
     ctrl = balance.make_controller(setup, config or balance.BalanceConfig())
