@@ -116,12 +116,20 @@ def generate_trial(
     emg_model: _emg.SyntheticEmgModel | None = None,
 ) -> ReferenceTrial:
     """Simulates and writes one trial; ``duration`` default: onset + ``after`` seconds;
+    ``config``: the balance model's controller before the per-trial gain randomisation (default:
+    the experiment's for the translation, :func:`neuromech.experiment.default_config`; the bare
+    :class:`neuromech.balance.BalanceConfig` holds the CoM in ground, so the platform carries the
+    foot under it and the CoM moves too little to fit surrogates on);
     ``integration``: :func:`neuromech.simulate` keywords (default
     :data:`neuromech.balance.INTEGRATION`); ``emg``: also the synthetic EMG file (``emg_model``,
     default :class:`neuromech.emg.SyntheticEmgModel`)."""
     rng = np.random.default_rng(seed)
     onset = float(rng.uniform(*onset_range))
-    base = config or balance.BalanceConfig()
+    if config is None:
+        from .experiment import default_config  # experiment imports this module
+
+        config = default_config(translation)
+    base = config
     f = rng.uniform(1 - spread, 1 + spread, size=3)
     cfg = replace(base, kp=base.kp * f[0], ki=base.ki * f[1], kd=base.kd * f[2])
     setup = balance.single_leg_setup(subject, translation=translation, onset=onset)

@@ -4,10 +4,11 @@ read back through the same readers a user's real trial goes through."""
 from __future__ import annotations
 
 import numpy as np
+import pandas as pd
 import pytest
 
 import neuromech as nm
-from neuromech import balance, experiment, reference_trials
+from neuromech import balance, experiment, io, reference_trials
 from neuromech.surrogate import fit_surrogate, trial_table
 
 
@@ -104,3 +105,18 @@ def test_trial_emg_follows_its_activations(tmp_path) -> None:
     )
     assert no.emg is None and no.activations is None
     assert not (tmp_path / "no" / "x_emg.mot").exists()
+
+
+def test_the_default_trial_config_is_the_experiments_for_its_size(tmp_path) -> None:
+    """Without config= a trial is the experiment's (EXPERIMENT_CONFIG up to 6 cm): the same file
+    as with it passed, and its CoM moves enough (> 5 mm) to fit the surrogates' X terms."""
+    kw = dict(translation=0.06, seed=2, after=1.2, onset_range=(0.3, 0.3), emg=False)
+    a = reference_trials.generate_trial(tmp_path / "a", "t", **kw)
+    b = reference_trials.generate_trial(
+        tmp_path / "b", "t", config=experiment.EXPERIMENT_CONFIG, **kw
+    )
+    assert a.status == b.status == "completed"
+    pd.testing.assert_frame_equal(io.read_storage(a.kinematics), io.read_storage(b.kinematics))
+    setup = balance.single_leg_setup(balance.SUBJECT_1)
+    t = trial_table(setup.model, reference_trials.read_trial(setup.model, a.kinematics))
+    assert np.ptp(t["com_x"]) > 0.005
