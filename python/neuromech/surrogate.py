@@ -81,8 +81,8 @@ class SurrogateDomain:
     @classmethod
     def of_samples(cls, X, Y, step: float = 0.001) -> SurrogateDomain:
         """The samples (X, Y) [m] in their order, keeping a sample when it lies at least ``step``
-        [m] > 0 from the last one kept (the first and last always are); the kept points are
-        within ``step`` of every sample. ValueError for no samples or a bad step."""
+        [m] > 0 from the last one kept (the first and last always are), so that every sample is
+        within ``step`` of a kept point. ValueError for no samples or a bad step."""
         P = np.column_stack(
             [np.asarray(X, dtype=float).ravel(), np.asarray(Y, dtype=float).ravel()]
         )
@@ -104,14 +104,20 @@ class SurrogateDomain:
         """Distance [m] of the points (X, Y) [m] (broadcast together) to the path: to its
         nearest segment (or to its one point)."""
         X, Y = np.broadcast_arrays(np.asarray(X, dtype=float), np.asarray(Y, dtype=float))
-        p = np.stack([X, Y], axis=-1)[..., None, :]  # (..., 1, 2) against (m, 2) segments
+        pts = np.stack([X.ravel(), Y.ravel()], axis=-1)
         a = self.path[:-1] if len(self.path) > 1 else self.path
         e = np.diff(self.path, axis=0) if len(self.path) > 1 else np.zeros((1, 2))
         len2 = (e * e).sum(axis=-1)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            f = np.where(len2 > 0, ((p - a) * e).sum(axis=-1) / len2, 0.0)
-        x = a + np.clip(f, 0.0, 1.0)[..., None] * e
-        return np.sqrt(((p - x) ** 2).sum(axis=-1).min(axis=-1))
+        out = np.empty(len(pts))
+        # Points against all (m, 2) segments, in chunks of about 2e6 point-segment pairs.
+        chunk = max(1, 2_000_000 // len(a))
+        for k in range(0, len(pts), chunk):
+            p = pts[k : k + chunk, None, :]
+            with np.errstate(divide="ignore", invalid="ignore"):
+                f = np.where(len2 > 0, ((p - a) * e).sum(axis=-1) / len2, 0.0)
+            x = a + np.clip(f, 0.0, 1.0)[..., None] * e
+            out[k : k + chunk] = np.sqrt(((p - x) ** 2).sum(axis=-1).min(axis=-1))
+        return out.reshape(X.shape)
 
     def to_dict(self) -> dict:
         """JSON-ready: the path's rows."""

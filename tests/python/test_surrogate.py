@@ -199,6 +199,10 @@ def test_domain_distance_matches_a_brute_force_over_densely_sampled_segments() -
     seg = np.linalg.norm(np.diff(path, axis=0), axis=1).max()
     got = dom.distance(pts[:, 0], pts[:, 1])
     assert np.all(got <= brute + 1e-15) and np.all(brute - got <= seg / 20000)
+    # Many points go through in chunks with the same result; shapes broadcast.
+    many = np.tile(pts, (1000, 1))
+    np.testing.assert_array_equal(dom.distance(many[:, 0], many[:, 1]), np.tile(got, 1000))
+    assert dom.distance(pts[:, 0].reshape(20, 10), 0.0).shape == (20, 10)
 
 
 def test_domain_of_samples_thins_the_path_and_stays_within_a_step_of_every_sample() -> None:
