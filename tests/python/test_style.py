@@ -77,3 +77,13 @@ def test_the_cpp_check_would_catch_an_unformatted_file(tmp_path: Path) -> None:
     shutil.copy(ROOT / ".clang-format", tmp_path / ".clang-format")
     r = _run([_clang_format(), "--dry-run", "--Werror", str(f)])
     assert r.returncode != 0 and "bad.cpp" in r.stderr
+
+
+def test_the_clang_format_pin_is_the_same_everywhere() -> None:
+    """The version is written in three places (pyproject's test and dev extras, the set-up
+    script); they must agree, or CI and developers would format differently."""
+    pins = re.findall(r'"clang-format==([0-9.]+)"', (ROOT / "pyproject.toml").read_text())
+    pins += re.findall(
+        r'"clang-format==([0-9.]+)"', (ROOT / "scripts" / "setup-env.sh").read_text()
+    )
+    assert len(pins) == 3 and len(set(pins)) == 1, pins
