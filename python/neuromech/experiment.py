@@ -252,6 +252,8 @@ class ExperimentResult:
     ``surrogate_distance[direction]``: the largest distance [m] of the closed loop's CoM ground
     projection from the path of the samples its surrogates were fitted on
     (:meth:`neuromech.surrogate.SurrogateDomain.distance`): how far the surfaces were extrapolated.
+    ``surrogate_trace[direction]``: that CoM projection (``x``, ``z`` [m], ground) and its
+    ``distance`` [m] from the path, indexed by time from the onset [s].
     ``tables``: name -> DataFrame (each also written as ``name.md`` / ``name.csv``);
     ``figures``: name -> PNG path (``figure_objects``: name -> the matplotlib Figure); ``timings``: step -> wall seconds.
     """
@@ -277,6 +279,7 @@ class ExperimentResult:
     cop: dict[str, pd.DataFrame] = field(default_factory=dict)
     ankle_strategy: dict[str, dict] = field(default_factory=dict)
     surrogate_distance: dict[str, float] = field(default_factory=dict)
+    surrogate_trace: dict[str, pd.DataFrame] = field(default_factory=dict)
     surrogates: dict = field(default_factory=dict)
     tables: dict[str, pd.DataFrame] = field(default_factory=dict)
     figures: dict[str, Path] = field(default_factory=dict)
@@ -686,6 +689,15 @@ def run_balance_experiment(
                 if domain is not None and len(r.data):
                     dist = domain.distance(r.data["com_x"], r.data["com_z"])
                     res.surrogate_distance[d] = float(np.max(dist))
+                    t_rec = r.data["time"].to_numpy(float)
+                    res.surrogate_trace[d] = pd.DataFrame(
+                        {
+                            "x": r.data["com_x"].to_numpy(float),
+                            "z": r.data["com_z"].to_numpy(float),
+                            "distance": dist,
+                        },
+                        index=pd.Index(t_rec - onset, name="time"),
+                    )
                 cp = balance.centre_of_pressure(setup, r)
                 res.cop[d] = cp.set_axis(np.asarray(cp.index, float) - onset, axis=0)
                 note = "; ".join(m for m in (r.message, balance.support_exit_note(r, sm)) if m)
@@ -1129,6 +1141,13 @@ def _write_outputs(res: ExperimentResult, model, out: Path, figures: bool, say) 
                 title="Whole-body angular momentum about the mass centre (time from onset)",
             )
             _save(res, "angular_momentum", fig, out / "angular_momentum.png")
+        dom = [d for d in dirs if d in res.surrogate_trace]
+        if dom:
+            fig = plots.surrogate_domain_figure(
+                {d: res.surrogates[d].domain for d in dom},
+                {d: res.surrogate_trace[d] for d in dom},
+            )
+            _save(res, "surrogate_domain", fig, out / "surrogate_domain.png")
         if res.cop:
             fig = plots.centre_of_pressure_figure(res.cop)
             fig.suptitle(

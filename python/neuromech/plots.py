@@ -8,6 +8,8 @@ they work headless; save them with ``fig.savefig(path)``. Time in seconds, posit
   trial mean +- SD, one column per perturbation direction, one row per component.
 - :func:`task_displacement_figure`: the same layout for swing-foot and torso displacements.
 - :func:`surrogate_surface_figure`: 3-D response surfaces of eq. 1 with the trial's points.
+- :func:`surrogate_domain_figure`: the closed loop's CoM path over the fitted samples' CoM path,
+  and its distance from it (how far the surfaces were extrapolated).
 - :func:`activation_emg_figure`: simulated activations vs EMG envelopes of the eight measured muscles.
 - :func:`emg_envelopes_figure`: every channel of an envelope table.
 """
@@ -29,6 +31,7 @@ __all__ = [
     "com_displacement_figure",
     "emg_envelopes_figure",
     "mean_sd_figure",
+    "surrogate_domain_figure",
     "surrogate_surface_figure",
     "task_displacement_figure",
     "trial_mean_sd",
@@ -216,6 +219,53 @@ def surrogate_surface_figure(
         ax.set_ylabel(f"{yn} [m]")
         ax.set_zlabel(f"{o} [m]")
         ax.set_title(f"{o}  (R² = {surrogate.r2[i]:.3f})")
+    return fig
+
+
+def surrogate_domain_figure(
+    domains: Mapping, traces: Mapping[str, pd.DataFrame], *, scale: float = 100.0
+) -> Figure:
+    """Where the closed loop took the surrogates' input, per direction (columns).
+
+    Top: the CoM ground projection of the closed loop (``traces[d]``: ``x`` anterior, ``z`` right
+    [m]) over the path of the samples the surrogates were fitted on (``domains[d]``: a
+    :class:`neuromech.surrogate.SurrogateDomain`), equal axes, plotted in cm by default, with the
+    point farthest from the path marked. Bottom: that distance (``traces[d]["distance"]`` [m],
+    plotted in mm) against the trace's index (time, e.g. from the onset [s])."""
+    dirs = list(traces)
+    missing = [d for d in dirs if d not in domains or domains[d] is None]
+    if missing:
+        raise ValueError(f"surrogate_domain_figure: no surrogate domain for {missing}")
+    fig = Figure(figsize=(5.0 * len(dirs), 7.0), layout="constrained")
+    axes = fig.subplots(2, len(dirs), squeeze=False)
+    unit = "cm" if scale == 100.0 else f"x{scale:g} m"
+    for j, d in enumerate(dirs):
+        tr, path = traces[d], np.asarray(domains[d].path, dtype=float)
+        t = np.asarray(tr.index, dtype=float)
+        dist = tr["distance"].to_numpy(float)
+        k = int(np.nanargmax(dist))
+        ax = axes[0, j]
+        ax.plot(scale * path[:, 0], scale * path[:, 1], color="k", lw=2.5, label="fitted samples")
+        ax.plot(scale * tr["x"], scale * tr["z"], color="C3", lw=1.0, label="closed loop")
+        ax.plot(
+            scale * tr["x"].iloc[k],
+            scale * tr["z"].iloc[k],
+            "o",
+            mfc="none",
+            color="C3",
+            label=f"farthest: {1e3 * dist[k]:.1f} mm",
+        )
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.set_xlabel(f"CoM x (anterior) [{unit}]")
+        ax.set_ylabel(f"CoM z (right) [{unit}]")
+        ax.set_title(d)
+        ax.legend(fontsize=8, loc="best")
+        ax = axes[1, j]
+        ax.plot(t, 1e3 * dist, color="C3", label="closed loop")
+        ax.set_xlabel("time [s]")
+        ax.set_ylabel("distance from the fitted path [mm]")
+        ax.legend(fontsize=8, loc="best")
+    fig.suptitle("The surrogates' input: closed-loop CoM vs the fitted samples' CoM path")
     return fig
 
 

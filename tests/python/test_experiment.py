@@ -67,6 +67,12 @@ def test_runs_and_reports_progress(run) -> None:
         dist = st.loc[d, "max_surrogate_distance_m"]
         assert dist == pytest.approx(res.surrogate_distance[d], rel=1e-6)
         assert 0 <= dist < 0.005
+        # The trace (time from the onset) holds the distances this is the maximum of.
+        tr = res.surrogate_trace[d]
+        assert tr["distance"].max() == pytest.approx(res.surrogate_distance[d], rel=1e-12)
+        np.testing.assert_allclose(
+            tr["distance"], res.surrogates[d].domain.distance(tr["x"], tr["z"]), rtol=1e-12
+        )
         saved = load_surrogate(out / f"surrogate_{d}.json").domain.path
         np.testing.assert_array_equal(saved, res.surrogates[d].domain.path)
 
@@ -239,6 +245,20 @@ def test_figures_plot_the_results(run) -> None:
     a = res.activations["anterior"]
     y = afig.axes[0].lines[0].get_ydata()
     np.testing.assert_allclose(y, a[["glut_max1_r", "glut_max2_r", "glut_max3_r"]].mean(axis=1))
+    # The surrogate domain figure: per direction the fitted samples' path, the closed loop's CoM
+    # path (cm) and its distance from that path (mm) over time.
+    dfig = res.figure_objects["surrogate_domain"]
+    ax = np.array(dfig.axes).reshape(2, 2)
+    for j, d in enumerate(("anterior", "posterior")):
+        tr, path = res.surrogate_trace[d], res.surrogates[d].domain.path
+        lines = {ln.get_label(): ln for ln in ax[0, j].lines}
+        np.testing.assert_allclose(lines["fitted samples"].get_xdata(), 100 * path[:, 0])
+        np.testing.assert_allclose(lines["closed loop"].get_ydata(), 100 * tr["z"].to_numpy())
+        far = [k for k in lines if k.startswith("farthest: ")]
+        assert far == [f"farthest: {1e3 * res.surrogate_distance[d]:.1f} mm"]
+        t, y = ax[1, j].lines[0].get_data()
+        np.testing.assert_allclose(t, tr.index)
+        np.testing.assert_allclose(y, 1e3 * tr["distance"].to_numpy())
     # The surrogate surface panel's points are the fitted trial's samples.
     sfig = res.figure_objects["surrogate_anterior"]
     q = io.read_storage(out / "trials" / "s1_ant_01_kinematics.mot")
