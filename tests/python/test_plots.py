@@ -108,6 +108,31 @@ def test_surrogate_surface_figure_holds_points_and_surface() -> None:
         )
 
 
+def test_surrogate_domain_figure_holds_paths_and_distances() -> None:
+    """The fitted path and the closed loop's (cm), the farthest point, and the distance (mm) over
+    time; a direction without a domain is a ValueError naming it."""
+    dom = sg.SurrogateDomain(np.array([[0.0, 0.0], [0.1, 0.0]]))  # 10 cm along x
+    t = np.linspace(-0.5, 2.0, 26)
+    tr = pd.DataFrame({"x": np.linspace(0.0, 0.1, 26), "z": 0.004 * np.sin(np.pi * t / 2.5)})
+    tr["distance"] = dom.distance(tr.x, tr.z)
+    tr.index = pd.Index(t, name="time")
+    fig = plots.surrogate_domain_figure({"posterior": dom}, {"posterior": tr})
+    top, bottom = np.array(fig.axes).reshape(2, 1)[:, 0]
+    lines = {ln.get_label(): ln for ln in top.lines}
+    np.testing.assert_allclose(lines["fitted samples"].get_xydata(), 100 * dom.path)
+    np.testing.assert_allclose(lines["closed loop"].get_xdata(), 100 * tr.x)
+    # The farthest point: |z| = 4 mm at t = 0.75 s (sin = 1), 1 cm of x along.
+    k = int(np.argmax(np.abs(tr.z)))
+    (far,) = [v for n, v in lines.items() if n.startswith("farthest")]
+    assert far.get_label() == f"farthest: {1e3 * abs(tr.z.iloc[k]):.1f} mm"
+    np.testing.assert_allclose(far.get_xydata(), [[100 * tr.x.iloc[k], 100 * tr.z.iloc[k]]])
+    tt, y = bottom.lines[0].get_data()
+    np.testing.assert_allclose(tt, t)
+    np.testing.assert_allclose(y, 1e3 * np.abs(tr.z), atol=1e-12)
+    with pytest.raises(ValueError, match="no surrogate domain for \\['anterior'\\]"):
+        plots.surrogate_domain_figure({"anterior": None}, {"anterior": tr})
+
+
 def test_activation_emg_figure_eight_muscles() -> None:
     t = np.linspace(0, 1, 101)
     model_muscles = sorted({m for ms in PAPER_MUSCLES.values() for m in ms})
