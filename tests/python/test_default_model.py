@@ -28,6 +28,7 @@ from test_multibody_opensim import M_TOL, POS_TOL, _neuromech, _rel, _sample
 import neuromech as nm
 from neuromech import _core
 from neuromech import default_model as dm
+from neuromech.tools.static_optimization import max_isometric_forces
 
 GAIT2392 = "gait2392/gait2392_thelen2003muscle.osim"
 GAIT2392_HEIGHT = 1.80  # m (OpenSim's documentation of the generic gait2392 subject)
@@ -445,6 +446,66 @@ def test_tendon_slack_rules() -> None:
                 assert a[n]["tendon_slack_length"] != pytest.approx(lts, rel=1e-6), n
 
 
+def test_handsfield_strength() -> None:
+    """strength="handsfield2014": F0 = sigma V / l0 with V = slope h m + intercept (Handsfield et
+    al. 2014, Suppl. Table 3) and the subject's optimal fiber length; a volume shared by several
+    model muscles keeps its total (sum of F0 l0 = sigma V) and Delp's F0 l0 shares; the muscles
+    the study lacks keep Delp's F0; the exported file carries the forces."""
+    h, m, sigma = 1.72, 68.0, dm.HANDSFIELD_SPECIFIC_TENSION
+    assert sigma == 3.0e5  # 30 N/cm^2, Erskine et al. 2009
+    rows = {r["muscle"]: r for r in dm.parameters.read_table("muscles_delp1990.csv")}
+    delp = dm.muscle_table(dm.make_parameters(h, m))
+    hf = dm.muscle_table(dm.make_parameters(h, m, strength="handsfield2014"))
+
+    def l0(n: str) -> float:
+        return float(rows[n]["optimal_fiber_length_cm"]) / 100.0 * h / 1.80
+
+    # Single muscles: the supplement's soleus (2.57, 120) and psoas (2.43, -26.3) rows.
+    for n, a, b in (("soleus", 2.57, 120.0), ("psoas", 2.43, -26.3)):
+        want = sigma * (a * h * m + b) * 1e-6 / l0(n)
+        for side in "rl":
+            assert hf[f"{n}_{side}"]["max_isometric_force"] == pytest.approx(want, rel=1e-12)
+    # Gluteus maximus (6.01, 105) over its three parts, in Delp's F0 l0 shares.
+    parts = ["glut_max1", "glut_max2", "glut_max3"]
+    f0l0 = np.array([hf[f"{n}_r"]["max_isometric_force"] * l0(n) for n in parts])
+    assert f0l0.sum() == pytest.approx(sigma * (6.01 * h * m + 105.0) * 1e-6, rel=1e-12)
+    delp_share = np.array([float(rows[n]["max_isometric_force"]) * l0(n) for n in parts])
+    np.testing.assert_allclose(f0l0 / f0l0.sum(), delp_share / delp_share.sum(), rtol=1e-12)
+    # Not in the study: Delp's (Anderson & Pandy's for the trunk) forces.
+    for n in ("pect", "quad_fem", "gem", "per_tert", "ercspn", "intobl", "extobl"):
+        assert hf[f"{n}_r"]["max_isometric_force"] == float(rows[n]["max_isometric_force"])
+    covered = [n for n in delp if hf[n]["max_isometric_force"] != delp[n]["max_isometric_force"]]
+    assert len(covered) == 2 * 39  # 29 volumes over 39 model muscles per side
+    # Only the forces change; sigma scales them; the forces grow with the subject.
+    for n in delp:
+        assert {k: v for k, v in hf[n].items() if k != "max_isometric_force"} == {
+            k: v for k, v in delp[n].items() if k != "max_isometric_force"
+        }
+    half = dm.muscle_table(
+        dm.make_parameters(h, m, strength="handsfield2014", specific_tension=1.5e5)
+    )
+    for n in covered:
+        assert half[n]["max_isometric_force"] == pytest.approx(
+            0.5 * hf[n]["max_isometric_force"], rel=1e-12
+        )
+    big = dm.muscle_table(dm.make_parameters(1.79, 84.5, strength="handsfield2014"))
+    assert all(big[n]["max_isometric_force"] > hf[n]["max_isometric_force"] for n in covered)
+    # The built model and its source name.
+    model = dm.build_model(h, m, strength="handsfield2014")
+    assert model.spec.source_file.endswith("hinge knee; handsfield2014 strength (30 N/cm^2)>")
+    got = max_isometric_forces(model)
+    for n in delp:
+        assert got[n] == pytest.approx(hf[n]["max_isometric_force"], rel=1e-9), n
+    # Bad input.
+    with pytest.raises(ValueError, match="strength must be one of"):
+        dm.make_parameters(h, m, strength="ward2009")
+    with pytest.raises(ValueError, match="specific_tension must be finite and > 0 Pa; got 0"):
+        dm.make_parameters(h, m, strength="handsfield2014", specific_tension=0.0)
+    # psoas's negative intercept: no volume for a 1 m, 10 kg "subject".
+    with pytest.raises(ValueError, match="psoas has volume .* at 1.0 m x 10.0 kg"):
+        dm.make_parameters(1.0, 10.0, strength="handsfield2014")
+
+
 def test_dumas_segment_table() -> None:
     """segment_table="dumas2007": the masses are Dumas et al. 2007's male fractions (Table 2,
     normalised from their sum 100.2% to 100%), the thigh's mass centre and radii of gyration are
@@ -615,6 +676,9 @@ def plausibility(opensim_data: Path, tmp_path_factory: pytest.TempPathFactory) -
     fourbar = dm.build_model(GAIT2392_HEIGHT, ref.total_mass, knee="fourbar")
     arms, iso = _path_plausibility(ref, ours, main), _isometric_plausibility(ref, ours)
     arms4, iso4 = _path_plausibility(ref, fourbar, main), _isometric_plausibility(ref, fourbar)
+    # Handsfield 2014's volumes for the strengths (only F0 differ: same paths and moment arms).
+    strong = dm.build_model(GAIT2392_HEIGHT, ref.total_mass, strength="handsfield2014")
+    iso_h = _isometric_plausibility(ref, strong)
     lines += [
         "",
         "| muscle | coordinate | gait2392 mean [cm] | default mean [cm] | max error / peak | same sign "
@@ -631,12 +695,16 @@ def plausibility(opensim_data: Path, tmp_path_factory: pytest.TempPathFactory) -
     lines += [
         "",
         "| coordinate | direction | gait2392 peak [N m] | default peak [N m] | difference "
-        "| four-bar knee peak [N m] | difference |",
-        "|---|---|---|---|---|---|---|",
+        "| four-bar knee peak [N m] | difference | handsfield2014 strength peak [N m] | difference |",
+        "|---|---|---|---|---|---|---|---|---|",
     ]
     for (c, sign), (v, g, d) in iso.items():
         v4, _, d4 = iso4[(c, sign)]
-        lines.append(f"| {c} | {sign} | {g:.1f} | {d:.1f} | {v:+.0%} | {d4:.1f} | {v4:+.0%} |")
+        vh, _, dh = iso_h[(c, sign)]
+        lines.append(
+            f"| {c} | {sign} | {g:.1f} | {d:.1f} | {v:+.0%} | {d4:.1f} | {v4:+.0%} | {dh:.1f} "
+            f"| {vh:+.0%} |"
+        )
 
     def counts(arms, iso):
         return (
@@ -653,6 +721,8 @@ def plausibility(opensim_data: Path, tmp_path_factory: pytest.TempPathFactory) -
         f"isometric moments within 30%: {n_iso}/{len(iso)}",
         f"four-bar knee: moment arms within 30% and same sign: {n_ok4}/{len(arms)}; same sign: "
         f"{n_sign4}/{len(arms)}; isometric moments within 30%: {n_iso4}/{len(iso)}",
+        f"handsfield2014 strength ({dm.HANDSFIELD_SPECIFIC_TENSION / 1e4:g} N/cm^2): isometric "
+        f"moments within 30%: {sum(abs(v) <= 0.3 for v, *_ in iso_h.values())}/{len(iso_h)}",
     ]
     text = "\n".join(lines) + "\n"
     out = tmp_path_factory.mktemp("plausibility") / "default_model_vs_gait2392.md"
@@ -671,6 +741,7 @@ def plausibility(opensim_data: Path, tmp_path_factory: pytest.TempPathFactory) -
         "n_sign": n_sign,
         "n_iso": n_iso,
         "fourbar": {"n_ok": n_ok4, "n_sign": n_sign4, "n_iso": n_iso4},
+        "iso_handsfield": {k: v[0] for k, v in iso_h.items()},
     }
 
 
@@ -722,6 +793,18 @@ def test_plausibility_isometric_moments(plausibility) -> None:
         assert -0.7 <= v <= 3.5
 
 
+def test_plausibility_isometric_moments_handsfield_strength(plausibility) -> None:
+    """strength="handsfield2014" (30 N/cm^2): the hip flexion and internal rotation moments that
+    Delp's forces leave 39% and 41% short come within 30% of gait2392's (measured -22% and -27%);
+    the ankle dorsiflexion moment does not (measured -46%: Handsfield's tibialis anterior volume
+    gives 442 N at 1.80 m, against Delp's 603 N)."""
+    iso, delp = plausibility["iso_handsfield"], plausibility["iso"]
+    assert sum(abs(v) <= 0.3 for v in iso.values()) >= MIN_HANDSFIELD_ISOMETRIC_WITHIN_30
+    for key in (("hip_flexion_r", "+"), ("hip_rotation_r", "+")):
+        assert delp[key] < -0.3 and abs(iso[key]) <= 0.3, key
+    assert iso[("ankle_angle_r", "+")] < -0.3
+
+
 # Figures measured when the model was built (README, "The default model"); lower bounds so that a
 # change that makes the model less like gait2392 fails here.
 #: Per segment table: (segments within 10% of gait2392, the segments that must be among them).
@@ -733,6 +816,7 @@ MIN_SEGMENTS_WITHIN_10 = {
 MIN_ARMS_WITHIN_30 = 92
 MIN_ARMS_SAME_SIGN = 92
 MIN_ISOMETRIC_WITHIN_30 = 16
+MIN_HANDSFIELD_ISOMETRIC_WITHIN_30 = 17
 MIN_FOURBAR_ARMS_WITHIN_30 = 86
 MIN_FOURBAR_ISOMETRIC_WITHIN_30 = 15
 

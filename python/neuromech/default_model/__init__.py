@@ -4,8 +4,9 @@
 subtalar and mtp 1 each; lock hip rotation and mtp for the 19-DoF configuration), 12 bodies, 92
 Thelen2003Muscles named as in Delp et al. 1990 / gait2392, anatomical markers and five contact spheres
 per foot. Numbers come from the cited tables in ``data/default_model`` (de Leva 1996 segment inertia
-parameters, Delp et al. 1990 muscle parameters, Winter 2009 and Bell et al. 1990 dimensions, Inman
-1976 joint axes) and the project's own anatomical construction of the muscle paths.
+parameters, Delp et al. 1990 muscle parameters, optionally Handsfield et al. 2014's muscle volumes for
+the strengths, Winter 2009 and Bell et al. 1990 dimensions, Inman 1976 joint axes) and the project's
+own anatomical construction of the muscle paths.
 
 The builder writes an OpenSim 4.x ``.osim`` document (format 40600) and loads it with the regular
 reader, so export and re-import hold by construction::
@@ -43,6 +44,7 @@ from .parameters import (
     default_parameters,
     read_table,
 )
+from .strength import HANDSFIELD_SPECIFIC_TENSION, STRENGTH_MODELS, handsfield_forces
 from .variations import (
     VARIATIONS,
     redistribute_right_to_left,
@@ -67,6 +69,8 @@ def make_parameters(
     tendon_slack: str = "mid_range",
     segment_table: str = DEFAULT_SEGMENT_TABLE,
     knee: str = "hinge",
+    strength: str = "delp1990",
+    specific_tension: float = HANDSFIELD_SPECIFIC_TENSION,
 ) -> DefaultModelParameters:
     """The parameters of a default model scaled to a subject.
 
@@ -93,6 +97,13 @@ def make_parameters(
             translates in the femur frame as the crossed four-bar linkage of the cruciate ligaments
             (O'Connor et al. 1989) makes it (``neuromech.default_model.knee``), exported as two
             SimmSplines of the knee angle in the knee's CustomJoint.
+        strength: ``"delp1990"`` (default): Delp et al. 1990's maximal isometric forces, the same
+            for every subject; ``"handsfield2014"``: F0 = ``specific_tension`` x V / l0 with each
+            muscle's volume V from Handsfield et al. 2014's regression on height x mass and its
+            (scaled) optimal fiber length l0, for the 35 muscles of that study (the others keep
+            Delp's); see ``neuromech.default_model.strength``. Muscle overrides apply after.
+        specific_tension: sigma [Pa] of ``strength="handsfield2014"`` (default 30 N/cm^2, Erskine
+            et al. 2009, ``strength.HANDSFIELD_SPECIFIC_TENSION``).
 
     Raises:
         ValueError: bad sizes, unknown bodies, muscles, override keys or variations.
@@ -101,6 +112,11 @@ def make_parameters(
     if knee not in KNEE_MODELS:
         raise ValueError(f"knee must be one of {KNEE_MODELS}; got {knee!r}")
     p.knee = knee
+    if strength not in STRENGTH_MODELS:
+        raise ValueError(f"strength must be one of {STRENGTH_MODELS}; got {strength!r}")
+    if not (specific_tension > 0 and np.isfinite(specific_tension)):
+        raise ValueError(f"specific_tension must be finite and > 0 Pa; got {specific_tension}")
+    p.strength, p.specific_tension = strength, float(specific_tension)
     overrides = dict(overrides or {})
     known = {"body_mass", "body_inertia", "body_scale", "muscles", "variations"}
     bad = set(overrides) - known
@@ -188,19 +204,11 @@ def calibrate_tendon_slack(p: DefaultModelParameters) -> DefaultModelParameters:
     return q
 
 
-def _parameters(height, mass, foot_length, overrides, tendon_slack, segment_table, knee):
+def _parameters(height, mass, **kwargs):
     """``height`` itself when it is a DefaultModelParameters, else :func:`make_parameters`."""
     if isinstance(height, DefaultModelParameters):
         return height
-    return make_parameters(
-        height,
-        mass,
-        foot_length=foot_length,
-        overrides=overrides,
-        tendon_slack=tendon_slack,
-        segment_table=segment_table,
-        knee=knee,
-    )
+    return make_parameters(height, mass, **kwargs)
 
 
 def write_model(
@@ -213,13 +221,25 @@ def write_model(
     tendon_slack: str = "mid_range",
     segment_table: str = DEFAULT_SEGMENT_TABLE,
     knee: str = "hinge",
+    strength: str = "delp1990",
+    specific_tension: float = HANDSFIELD_SPECIFIC_TENSION,
 ) -> Path:
     """Writes the default model as an OpenSim 4.x ``.osim`` file (format 40600); returns the path.
 
     ``height`` may be a :class:`DefaultModelParameters` (e.g. from a variation function); otherwise
     the arguments are those of :func:`make_parameters`.
     """
-    p = _parameters(height, mass, foot_length, overrides, tendon_slack, segment_table, knee)
+    p = _parameters(
+        height,
+        mass,
+        foot_length=foot_length,
+        overrides=overrides,
+        tendon_slack=tendon_slack,
+        segment_table=segment_table,
+        knee=knee,
+        strength=strength,
+        specific_tension=specific_tension,
+    )
     path = Path(path)
     path.write_text(osim_text(p))
     return path
@@ -234,18 +254,30 @@ def build_model(
     tendon_slack: str = "mid_range",
     segment_table: str = DEFAULT_SEGMENT_TABLE,
     knee: str = "hinge",
+    strength: str = "delp1990",
+    specific_tension: float = HANDSFIELD_SPECIFIC_TENSION,
     lock: Sequence[str] = (),
 ):
     """Builds the default model for a subject and reads it with neuromech's ``.osim`` reader from
     the document text (no file): ``model.spec.source_file`` is ``"<neuromech default model ...>"``
-    (stature, mass, segment table and knee model).
+    (stature, mass, segment table, knee model and, if not Delp's, the strength model).
 
     Arguments as :func:`write_model`; ``lock``: coordinates to freeze (e.g. ``LOCK_19DOF``).
     Returns a :class:`neuromech.Model`, the same as ``load_model`` of the file ``write_model`` writes.
     """
     from .._core import Model, read_osim_string
 
-    p = _parameters(height, mass, foot_length, overrides, tendon_slack, segment_table, knee)
+    p = _parameters(
+        height,
+        mass,
+        foot_length=foot_length,
+        overrides=overrides,
+        tendon_slack=tendon_slack,
+        segment_table=segment_table,
+        knee=knee,
+        strength=strength,
+        specific_tension=specific_tension,
+    )
     spec = read_osim_string(osim_text(p), source_name(p))
     if lock:
         spec = spec.lock_coordinates(list(lock), [])
@@ -255,24 +287,32 @@ def build_model(
 def source_name(p: DefaultModelParameters) -> str:
     """The source name of a model built in memory from p (in ``model.spec.source_file`` and in
     reader messages)."""
+    strength = (
+        f"; {p.strength} strength ({p.specific_tension / 1e4:g} N/cm^2)"
+        if p.strength != "delp1990"
+        else ""
+    )
     return (
         f"<neuromech default model {p.height:g} m, {p.mass:g} kg; {p.segment_table} segments, "
-        f"{p.knee} knee>"
+        f"{p.knee} knee{strength}>"
     )
 
 
 __all__ = [
     "BODIES",
     "DEFAULT_SEGMENT_TABLE",
+    "HANDSFIELD_SPECIFIC_TENSION",
     "KNEE_MODELS",
     "LOCK_19DOF",
     "SEGMENT_TABLES",
+    "STRENGTH_MODELS",
     "VARIATIONS",
     "DefaultModelParameters",
     "build_model",
     "calibrate_tendon_slack",
     "contact_spheres",
     "data_dir",
+    "handsfield_forces",
     "knee_translation",
     "make_parameters",
     "muscle_table",

@@ -17,6 +17,7 @@ import numpy as np
 from .knee import KNOTS as KNEE_KNOTS
 from .knee import knee_translation
 from .parameters import BODIES, DefaultModelParameters, read_table
+from .strength import handsfield_forces
 
 #: Coordinate ranges [deg or m] (construction: typical adult ranges of motion; the lumbar joint stands
 #: for the thoraco-lumbar spine).
@@ -377,17 +378,27 @@ def _path_points(p: DefaultModelParameters, muscle: str, rows: list[dict], side:
 
 
 def muscle_table(p: DefaultModelParameters) -> dict[str, dict[str, float]]:
-    """Muscle name (with side) -> Thelen2003Muscle properties, after scaling and overrides."""
+    """Muscle name (with side) -> Thelen2003Muscle properties, after scaling and overrides.
+
+    Optimal fiber and tendon slack lengths scale with stature; the maximal isometric force is
+    Delp 1990's, or with ``p.strength == "handsfield2014"`` sigma V / l0 for the muscles that
+    :func:`neuromech.default_model.strength.handsfield_forces` covers."""
     from .parameters import _dimensions
 
     ls = p.height / _dimensions()["muscle_table_stature"]
+    rows = read_table("muscles_delp1990.csv")
+    f0 = {r["muscle"]: float(r["max_isometric_force"]) for r in rows}
+    l0 = {r["muscle"]: float(r["optimal_fiber_length_cm"]) / 100.0 * ls for r in rows}
+    if p.strength == "handsfield2014":
+        delp = {m: {"max_isometric_force": f0[m], "optimal_fiber_length": l0[m]} for m in f0}
+        f0.update(handsfield_forces(p.height, p.mass, p.specific_tension, delp))
     out = {}
-    for row in read_table("muscles_delp1990.csv"):
+    for row in rows:
         for side in ("r", "l"):
             name = f"{row['muscle']}_{side}"
             props = {
-                "max_isometric_force": float(row["max_isometric_force"]),
-                "optimal_fiber_length": float(row["optimal_fiber_length_cm"]) / 100.0 * ls,
+                "max_isometric_force": f0[row["muscle"]],
+                "optimal_fiber_length": l0[row["muscle"]],
                 "tendon_slack_length": float(row["tendon_slack_length_cm"]) / 100.0 * ls,
                 "pennation_angle_at_optimal": math.radians(float(row["pennation_deg"])),
             }

@@ -127,6 +127,10 @@ class DefaultModelParameters:
             (``SEGMENT_TABLES``).
         knee: ``"hinge"`` (rotation about a fixed axis) or ``"fourbar"`` (plus the tibia translation
             of the cruciate four-bar linkage, ``knee.knee_translation``); see ``KNEE_MODELS``.
+        strength: where the maximal isometric forces come from: ``"delp1990"`` (Delp's fixed
+            forces) or ``"handsfield2014"`` (``strength.handsfield_forces``); see
+            ``strength.STRENGTH_MODELS``.
+        specific_tension: sigma [Pa] of ``strength="handsfield2014"``.
     """
 
     height: float
@@ -142,6 +146,8 @@ class DefaultModelParameters:
     muscle_overrides: dict[str, dict[str, float]] = field(default_factory=dict)
     segment_table: str = "deleva1996"
     knee: str = "hinge"
+    strength: str = "delp1990"
+    specific_tension: float = 3.0e5
 
     def copy(self) -> DefaultModelParameters:
         """A deep copy (the variation functions return modified copies)."""
