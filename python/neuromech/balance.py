@@ -98,11 +98,15 @@ TASKS = ("com", "swing_foot", "torso")
 
 @dataclass(frozen=True)
 class Subject:
-    """Anthropometry of a subject of the paper: height [m], mass [kg], foot length [m]."""
+    """Anthropometry of a subject of the paper: height [m], mass [kg], foot length [m]; the
+    default model's ``strength`` model (``"delp1990"`` or ``"handsfield2014"``, see
+    :func:`neuromech.default_model.make_parameters`) and its ``specific_tension`` [Pa]."""
 
     height: float
     mass: float
     foot_length: float
+    strength: str = "delp1990"
+    specific_tension: float = 3.0e5
 
 
 SUBJECT_1 = Subject(1.72, 68.0, 0.26)
@@ -397,6 +401,8 @@ def single_leg_setup(
         subject.height,
         subject.mass,
         foot_length=subject.foot_length,
+        strength=subject.strength,
+        specific_tension=subject.specific_tension,
         lock=default_model.LOCK_19DOF,
     )
     if translation != 0.0:

@@ -11,6 +11,7 @@ Run ``neuromech <command> --help`` for the options of each command."""
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import sys
 import time
 
@@ -42,7 +43,9 @@ def _experiment(args: argparse.Namespace) -> int:
 
     res = run_balance_experiment(
         args.out,
-        subject=balance.SUBJECT_2 if args.subject == 2 else balance.SUBJECT_1,
+        subject=dataclasses.replace(
+            balance.SUBJECT_2 if args.subject == 2 else balance.SUBJECT_1, strength=args.strength
+        ),
         integration=(
             balance.INTEGRATION
             if args.integrator == "rosenbrock2"
@@ -126,10 +129,11 @@ def _default_model(args: argparse.Namespace) -> int:
         foot_length=args.foot_length,
         segment_table=args.segment_table,
         knee=args.knee,
+        strength=args.strength,
     )
     print(
         f"wrote {path} (OpenSim 4.x, format 40600): {args.height:g} m, {args.mass:g} kg, "
-        f"{args.segment_table} segments, {args.knee} knee"
+        f"{args.segment_table} segments, {args.knee} knee, {args.strength} strength"
     )
     return 0
 
@@ -198,6 +202,8 @@ def _positive(text: str) -> float:
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``neuromech`` command."""
+    from .default_model.strength import STRENGTH_MODELS
+
     p = argparse.ArgumentParser(
         prog="neuromech", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
@@ -280,6 +286,14 @@ def main(argv: list[str] | None = None) -> int:
         "25.5 cm) (default: %(default)s)",
     )
     e.add_argument(
+        "--strength",
+        choices=STRENGTH_MODELS,
+        default="delp1990",
+        help="the default model's muscle strengths: delp1990 (Delp et al. 1990's forces, the same "
+        "for every subject) or handsfield2014 (Handsfield et al. 2014's volumes on height x mass "
+        "over the optimal fiber lengths, x 30 N/cm^2) (default: %(default)s)",
+    )
+    e.add_argument(
         "--integrator",
         choices=["rosenbrock2", "dormand_prince45"],
         default="rosenbrock2",
@@ -322,6 +336,13 @@ def main(argv: list[str] | None = None) -> int:
     )
     w.add_argument(
         "--knee", choices=KNEE_MODELS, default="hinge", help="knee model (default: %(default)s)"
+    )
+    w.add_argument(
+        "--strength",
+        choices=STRENGTH_MODELS,
+        default="delp1990",
+        help="maximal isometric forces: delp1990 or handsfield2014 (volumes on height x mass, "
+        "30 N/cm^2) (default: %(default)s)",
     )
     w.set_defaults(func=_default_model)
     i = sub.add_parser("info", help="print a model summary")

@@ -42,6 +42,25 @@ def test_single_leg_pose_is_statically_consistent(still: balance.BalanceSetup) -
         assert pts[:, a].min() < com[a] < pts[:, a].max()
 
 
+def test_subject_strength_reaches_the_model(still: balance.BalanceSetup) -> None:
+    """A Subject's strength model builds the setup's model with it: the same bodies, the
+    Handsfield 2014 forces of the default model builder for that stature and mass."""
+    import dataclasses
+
+    from neuromech import default_model as dm
+    from neuromech.tools.static_optimization import max_isometric_forces
+
+    subj = dataclasses.replace(balance.SUBJECT_1, strength="handsfield2014")
+    strong = balance.single_leg_setup(subj)
+    want = dm.muscle_table(dm.make_parameters(1.72, 68.0, strength="handsfield2014"))
+    got, base = max_isometric_forces(strong.model), max_isometric_forces(still.model)
+    for n in ("iliacus_r", "soleus_l", "pect_r"):
+        assert got[n] == pytest.approx(want[n]["max_isometric_force"], rel=1e-12), n
+    assert got["iliacus_r"] > 1.2 * base["iliacus_r"] and got["pect_r"] == base["pect_r"]
+    assert strong.model.total_mass == pytest.approx(still.model.total_mass, rel=1e-12)
+    np.testing.assert_allclose(strong.q0, still.q0, atol=1e-9)  # the pose needs no muscle
+
+
 def test_surrogate_references_follow_the_com(still: balance.BalanceSetup) -> None:
     ctrl = balance.make_controller(still, balance.BalanceConfig())
     assert ctrl.delay_samples == 60

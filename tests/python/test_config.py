@@ -133,6 +133,11 @@ def test_command_line_writes_and_reads_the_configuration(
     assert seen["config"] == dataclasses.replace(
         experiment.LARGE_TRANSLATION_CONFIG, capture_point_gain=2.0
     )
+    # --strength and --subject reach the experiment's Subject (default: Delp's forces).
+    assert seen["subject"] == balance.SUBJECT_1 and seen["subject"].strength == "delp1990"
+    argv = ["demo", "--subject", "2", "--strength", "handsfield2014", "--out", str(tmp_path / "s")]
+    assert cli.main(argv) == 0
+    assert seen["subject"] == dataclasses.replace(balance.SUBJECT_2, strength="handsfield2014")
 
 
 def test_a_body_the_model_lacks_stops_the_experiment_before_any_run(

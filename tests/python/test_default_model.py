@@ -862,6 +862,18 @@ def test_cli_export_and_model_demo_use_the_default_model(tmp_path: Path) -> None
     assert path.read_text().startswith(
         '<?xml version="1.0" encoding="UTF-8" ?>\n<OpenSimDocument Version="40600">'
     )
+    # --strength handsfield2014: the file carries the subject-scaled forces.
+    strong = tmp_path / "strong.osim"
+    out = cli("default-model", str(strong), "--height", "1.79", "--mass", "84.5",
+              "--strength", "handsfield2014")  # fmt: skip
+    assert out.returncode == 0, out.stderr
+    assert "hinge knee, handsfield2014 strength" in out.stdout
+    want = dm.muscle_table(dm.make_parameters(1.79, 84.5, strength="handsfield2014"))
+    got = max_isometric_forces(nm.load_model(strong))
+    assert got["soleus_r"] == pytest.approx(want["soleus_r"]["max_isometric_force"], rel=1e-12)
+    assert got["soleus_r"] != max_isometric_forces(model)["soleus_r"]
+    out = cli("default-model", str(strong), "--strength", "ward2009")
+    assert out.returncode == 2 and "invalid choice: 'ward2009'" in out.stderr
 
 
 def test_static_optimization_finds_standing_activations() -> None:
