@@ -129,7 +129,13 @@ def test_the_run_keeps_its_controller_configuration(run) -> None:
     info = json.loads((out / "run.json").read_text())
     assert info["neuromech"] == neuromech.__version__
     assert info["arguments"]["n_trials"] == 2 and info["arguments"]["duration"] == DURATION
-    assert info["arguments"]["subject"] == {"height": 1.72, "mass": 68.0, "foot_length": 0.26}
+    assert info["arguments"]["subject"] == {
+        "height": 1.72,
+        "mass": 68.0,
+        "foot_length": 0.26,
+        "strength": "delp1990",
+        "specific_tension": 3.0e5,
+    }
     assert info["arguments"]["integration"] == balance.INTEGRATION
     assert info["status"] == res.status and info["tables"] == sorted(res.tables)
     assert info["timings"]["total"] == pytest.approx(res.timings["total"], abs=1e-3)
