@@ -20,7 +20,9 @@ Example::
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -275,12 +277,16 @@ def single_leg_pose(
 
     weight = model.total_mass * float(np.linalg.norm(model.gravity))
 
+    fixed_depth: list[float | None] = [None]
+
     def residual(x: np.ndarray) -> np.ndarray:
         qq = q.copy()
         qq[free] = x
         c = contact.compute(model, qq, zero_u)
         d = np.asarray(c["depth"])
-        if depth is None:  # equal depths, vertical force = weight (y is up)
+        if fixed_depth[0] is not None:  # the second start's first stage
+            contact_terms = 10.0 * (d[:nr] - fixed_depth[0])
+        elif depth is None:  # equal depths, vertical force = weight (y is up)
             fy = float(np.asarray(c["group_force"])[:, 1].sum())
             contact_terms = np.concatenate(
                 [10.0 * (d[:nr] - d[:nr].mean()), [(fy - weight) / weight]]
@@ -301,12 +307,61 @@ def single_leg_pose(
             ]
         )
 
-    sol = least_squares(residual, q[free], xtol=1e-12, ftol=1e-12, gtol=1e-12)
-    q[free] = sol.x
+    def solve(start: np.ndarray) -> tuple[np.ndarray, str]:
+        """The pose from ``start`` and "" if it meets its conditions (the pull toward the
+        default pose aside), else why not."""
+        qq = start.copy()
+        qq[free] = least_squares(residual, qq[free], xtol=1e-12, ftol=1e-12, gtol=1e-12).x
+        c = contact.compute(model, qq, zero_u)
+        d = np.asarray(c["depth"])
+        pts = np.array([model.station_position(qq, b, s) for b, s in support_points])
+        off = np.asarray(model.center_of_mass(qq))[[0, 2]] - pts.mean(axis=0)[[0, 2]]
+        off -= [com_offset, 0.0]
+        fy = float(np.asarray(c["group_force"])[:nr, 1].sum())
+        # Tolerances well above what the pull toward the default pose leaves (0.1 mm, 0.1 N).
+        if depth is None:
+            bad = abs(fy - weight) > 0.01 * weight or np.ptp(d[:nr]) > 5e-4
+        else:
+            bad = np.abs(d[:nr] - depth).max() > 5e-4
+        if not bad and np.abs(off).max() <= 2e-3:
+            return qq, ""
+        return qq, (
+            f"the right foot's spheres at depths {np.array2string(d[:nr] * 1e3, precision=2)} mm "
+            f"carry {fy:.1f} N of the {weight:.1f} N weight, the CoM "
+            f"{np.abs(off).max() * 1e3:.1f} mm off its place over the foot"
+        )
+
+    q, why = solve(q)
+    if why and depth is None:
+        # The solver can leave the foot in the air, where the weight term has no gradient (seen:
+        # a pelvis 20% wider than the subject's). Second start: first the pose with the spheres
+        # at the depth that carries the weight with the foot flat (found by lowering the
+        # default pose), which has a gradient everywhere, then the full problem from there.
+        start = q_nominal.copy()
+
+        def excess(dy: float) -> float:
+            qq = start.copy()
+            qq[ix["pelvis_ty"]] += dy
+            c = contact.compute(model, qq, zero_u)
+            return float(np.asarray(c["group_force"])[:, 1].sum()) - weight
+
+        d0 = np.asarray(contact.compute(model, start, zero_u)["depth"])[:nr].mean()
+        lo, hi = -d0 - 0.05, -d0  # pelvis offsets [m]: the foot 5 cm deep, just touching
+        for _ in range(60):
+            mid = 0.5 * (lo + hi)
+            lo, hi = (lo, mid) if excess(mid) < 0 else (mid, hi)
+        fixed_depth[0] = d0 - 0.5 * (lo + hi)
+        q, _ = solve(start)
+        fixed_depth[0] = None
+        q, why2 = solve(q)
+        if why2:
+            raise ValueError(f"single_leg_pose did not converge: {why}; from a second start {why2}")
+    elif why:
+        raise ValueError(f"single_leg_pose did not converge: {why}")
     d = np.asarray(contact.compute(model, q, zero_u)["depth"])
     if d[nr:].max() > -lift:
         raise ValueError(
-            f"left foot only {-d[nr:].max():.3f} m above the platform (< {lift} m): flex it more"
+            f"left foot only {-d[nr:].max():.4f} m above the platform (< {lift} m): flex it more"
         )
     return q
 
@@ -389,18 +444,22 @@ def single_leg_setup(
     peak_speed: float = 0.4,
     acceleration: float = 5.0,
     onset: float = 0.5,
+    overrides: Mapping[str, Any] | None = None,
     **pose_kwargs: float,
 ) -> BalanceSetup:
     """The paper's configuration for ``subject``: default model, 19 DoF, scaled; ten spheres on
     a platform translating ``translation`` [m] along ground x (> 0 anterior, < 0 posterior) with
     a trapezoidal speed profile (``peak_speed`` [m/s], ``acceleration`` [m/s^2]) from ``onset``
-    [s]; the single-leg pose of :func:`single_leg_pose`."""
+    [s]; the single-leg pose of :func:`single_leg_pose`. ``overrides``: the default model's
+    (:func:`neuromech.default_model.make_parameters`), e.g. ``{"variations": {"masses": 0.1}}``
+    for a body varied from the subject's."""
     from . import default_model
 
     model = default_model.build_model(
         subject.height,
         subject.mass,
         foot_length=subject.foot_length,
+        overrides=overrides,
         strength=subject.strength,
         specific_tension=subject.specific_tension,
         lock=default_model.LOCK_19DOF,

@@ -5,9 +5,12 @@ translation, CoM held in space with the pelvis unactuated."""
 
 from __future__ import annotations
 
+from types import SimpleNamespace
+
 import numpy as np
 import pandas as pd
 import pytest
+import scipy.optimize
 
 import neuromech as nm
 from neuromech import balance
@@ -59,6 +62,42 @@ def test_subject_strength_reaches_the_model(still: balance.BalanceSetup) -> None
     assert got["iliacus_r"] > 1.2 * base["iliacus_r"] and got["pect_r"] == base["pect_r"]
     assert strong.model.total_mass == pytest.approx(still.model.total_mass, rel=1e-12)
     np.testing.assert_allclose(strong.q0, still.q0, atol=1e-9)  # the pose needs no muscle
+
+
+def test_single_leg_pose_of_a_wider_pelvis(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A pelvis 20% wider than subject 1's: the least-squares pose from the default start ended
+    with the right foot 1 mm above the platform, carrying nothing (and the closed loop fell at
+    0.09 s); the second start (the spheres first at the depth that carries the weight) finds the
+    pose: the foot flat, carrying the weight, the CoM over it. A pose that cannot be found is a
+    ValueError with what is wrong, not a foot in the air."""
+    wide = balance.single_leg_setup(
+        balance.SUBJECT_1, overrides={"variations": {"pelvis_width": 0.2}}
+    )
+    model, q0 = wide.model, wide.q0
+    c = wide.contact.compute(model, q0, np.zeros(model.nu))
+    depth = np.asarray(c["depth"])[:5]
+    assert np.ptp(depth) < 1e-4 and 0.002 < depth.mean() < 0.006
+    weight = model.total_mass * 9.80665
+    np.testing.assert_allclose(np.asarray(c["group_force"])[:, 1].sum(), weight, rtol=1e-6)
+    pts = np.array([model.station_position(q0, b, s) for b, s in wide.support_points])
+    com = np.asarray(model.center_of_mass(q0))
+    np.testing.assert_allclose(com[[0, 2]], pts.mean(axis=0)[[0, 2]], atol=1e-3)
+    # A solver that leaves the foot in the air (here: 5 cm up from every start): the error
+    # says so, for both starts.
+    iy = list(model.coordinate_names).index("pelvis_ty")
+    assert iy == 4  # the pelvis coordinates come first, so also in the pose's free ones
+
+    def stuck(fun, x0, **kwargs):
+        x = np.array(x0, dtype=float)
+        x[iy] += 0.05
+        return SimpleNamespace(x=x)
+
+    monkeypatch.setattr(scipy.optimize, "least_squares", stuck)
+    with pytest.raises(ValueError) as e:
+        balance.single_leg_pose(model, wide.contact, wide.support_points)
+    msg = str(e.value)
+    assert msg.startswith("single_leg_pose did not converge: the right foot's spheres at depths")
+    assert msg.count("carry 0.0 N of the 666.9 N weight") == 2 and "from a second start" in msg
 
 
 def test_surrogate_references_follow_the_com(still: balance.BalanceSetup) -> None:
