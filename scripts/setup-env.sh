@@ -33,7 +33,8 @@ if [ ! -f "$stamp" ]; then
   echo "[setup] installing Python packages into $VENV"
   python -m pip install -q --upgrade pip
   python -m pip install -q "scikit-build-core>=0.9" "pybind11>=2.12" cmake ninja numpy pandas \
-    pytest scipy matplotlib nbclient nbformat ipykernel ruff "clang-format==18.1.8" "opensim==4.6"
+    pytest scipy matplotlib nbclient nbformat ipykernel ruff "clang-format==18.1.8" "opensim==4.6" \
+    "dask[distributed]"
   touch "$stamp"
 fi
 echo "[setup] building neuromech (incremental; build dir build/py)"

@@ -1,0 +1,225 @@
+"""Parameter sweeps: one function over many cases, serially, on a local process pool, or on a Dask
+cluster (``dask.distributed``), with progress lines and partial results on failure.
+
+A case is a mapping of keyword arguments; the function is called as ``fn(**case)`` and returns a
+mapping of scalar outputs (numbers, strings, booleans). :func:`run_sweep` returns one row per case
+(its arguments, ``status``, ``error``, ``wall_s`` and the outputs) in the cases' order, whatever
+order they finish in::
+
+    from neuromech import sweep
+    cases = sweep.one_at_a_time({"masses": [-0.3, 0.3], "lengths": [-0.1, 0.1]})
+    table = sweep.run_sweep(my_case, cases, executor="process", max_workers=2, out="sweep.csv")
+
+``executor``: ``"serial"`` (in this process), ``"process"`` (a local pool of ``max_workers``
+processes, started by *spawn*: the function must be importable, i.e. defined at the top level of a
+module, and a script that starts a sweep must do so under ``if __name__ == "__main__":``, as
+:mod:`multiprocessing` requires), a :class:`concurrent.futures.Executor`, a ``dask.distributed.Client``, or a scheduler
+address such as ``"tcp://10.0.0.5:8786"`` (a Client is made for it). A case that raises does not
+stop the others: its row says ``failed`` with the exception. With ``out``, the table is rewritten
+as CSV after every finished case, so an interrupted or crashed sweep leaves what it finished.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+import itertools
+import math
+import multiprocessing
+import os
+import time
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+
+__all__ = ["full_factorial", "one_at_a_time", "run_sweep"]
+
+#: Columns every sweep table has, after the cases' arguments and before the outputs.
+STATUS_COLUMNS = ("status", "error", "wall_s")
+
+
+def one_at_a_time(
+    levels: Mapping[str, Sequence[Any]], base: Mapping[str, Any] | None = None
+) -> list[dict[str, Any]]:
+    """Cases that vary one parameter at a time: for each name and each of its levels, ``base``
+    with ``parameter = name`` and ``level = value`` (so a function of ``(parameter, level, **base)``
+    handles every name). ValueError for a name without levels."""
+    cases = []
+    for name, values in levels.items():
+        values = list(values)
+        if not values:
+            raise ValueError(f"one_at_a_time: parameter {name!r} has no levels")
+        for v in values:
+            cases.append({**(base or {}), "parameter": name, "level": v})
+    return cases
+
+
+def full_factorial(
+    levels: Mapping[str, Sequence[Any]], base: Mapping[str, Any] | None = None
+) -> list[dict[str, Any]]:
+    """Every combination of the parameters' levels (the last name varies fastest), each case
+    ``base`` with one value per name. ValueError for a name without levels."""
+    names = list(levels)
+    values = [list(levels[n]) for n in names]
+    for n, v in zip(names, values):
+        if not v:
+            raise ValueError(f"full_factorial: parameter {n!r} has no levels")
+    return [{**(base or {}), **dict(zip(names, combo))} for combo in itertools.product(*values)]
+
+
+def _call(
+    fn: Callable[..., Mapping[str, Any]], case: Mapping[str, Any], common: Mapping[str, Any]
+) -> dict[str, Any]:
+    """Runs one case: its outputs with status "ok", or status "failed" and the exception."""
+    t0 = time.perf_counter()
+    try:
+        outputs = fn(**case, **common)
+        if not isinstance(outputs, Mapping):
+            raise TypeError(f"the case function returned {type(outputs).__name__}, not a mapping")
+        row = {"status": "ok", "error": "", **dict(outputs)}
+    except Exception as e:  # a failed case is a result, not the end of the sweep
+        row = {"status": "failed", "error": f"{type(e).__name__}: {e}"}
+    row["wall_s"] = time.perf_counter() - t0
+    return row
+
+
+def _result(future: Any) -> dict[str, Any]:
+    """A finished future's row; a worker that died (a crash in compiled code, a kill) fails its
+    case instead of the sweep."""
+    try:
+        return future.result()
+    except Exception as e:
+        return {
+            "status": "failed",
+            "error": f"worker lost: {type(e).__name__}: {e}",
+            "wall_s": math.nan,
+        }
+
+
+def _is_dask_client(obj: Any) -> bool:
+    return type(obj).__name__ == "Client" and hasattr(obj, "scheduler_info")
+
+
+def _table(cases: Sequence[Mapping[str, Any]], rows: dict[int, dict[str, Any]]) -> pd.DataFrame:
+    """The finished cases in case order: their arguments, the status columns, the outputs."""
+    keys: list[str] = []
+    for c in cases:
+        keys += [k for k in c if k not in keys]
+    outs: list[str] = []
+    for i in sorted(rows):
+        outs += [k for k in rows[i] if k not in STATUS_COLUMNS and k not in outs]
+    recs = []
+    for i in sorted(rows):
+        r = {k: cases[i].get(k) for k in keys}
+        r.update({k: rows[i].get(k) for k in STATUS_COLUMNS})
+        r.update({k: rows[i].get(k) for k in outs})
+        recs.append(r)
+    df = pd.DataFrame.from_records(recs, index=pd.Index(sorted(rows), name="case"))
+    return df.reindex(columns=[*keys, *STATUS_COLUMNS, *outs])
+
+
+def run_sweep(
+    fn: Callable[..., Mapping[str, Any]],
+    cases: Iterable[Mapping[str, Any]],
+    *,
+    common: Mapping[str, Any] | None = None,
+    executor: Any = "process",
+    max_workers: int | None = None,
+    out: str | os.PathLike | None = None,
+    progress: Callable[[str], None] | None = print,
+    describe: Callable[[Mapping[str, Any]], str] | None = None,
+) -> pd.DataFrame:
+    """Runs ``fn(**case)`` for every case and returns the table (one row per case, index
+    ``case``: the case's position). See the module's docstring for ``executor``.
+
+    Args:
+        fn: the case function; returns a mapping of scalar outputs.
+        cases: mappings of keyword arguments (picklable for processes and Dask).
+        common: keyword arguments of every call that are not in the table (e.g. a fitted model
+            shared by all cases); a name in both is a ValueError.
+        max_workers: processes of ``executor="process"`` (default: ``os.cpu_count()``).
+        out: CSV path rewritten after every finished case (partial results), or None.
+        progress: called with one line per finished case (``None``: silent).
+        describe: a case's label in the progress lines (default: its ``key=value`` pairs).
+
+    Raises:
+        ValueError: no cases, a non-mapping case, an unknown executor name, bad ``max_workers``.
+    """
+    cases = list(cases)
+    bad = [i for i, c in enumerate(cases) if not isinstance(c, Mapping)]
+    if bad:
+        raise ValueError(f"run_sweep: cases {bad} are not mappings of keyword arguments")
+    cases = [dict(c) for c in cases]
+    if not cases:
+        raise ValueError("run_sweep: no cases")
+    common = dict(common or {})
+    both = sorted({k for c in cases for k in c} & set(common))
+    if both:
+        raise ValueError(f"run_sweep: {both} are both in the cases and in common")
+    if max_workers is not None and not (isinstance(max_workers, int) and max_workers >= 1):
+        raise ValueError(f"run_sweep: max_workers must be an integer >= 1, got {max_workers!r}")
+    label = describe or (lambda c: ", ".join(f"{k}={v}" for k, v in c.items()))
+    rows: dict[int, dict[str, Any]] = {}
+    path = Path(out) if out is not None else None
+    t_start = time.perf_counter()
+    width = len(str(len(cases)))
+
+    def finished(i: int, row: dict[str, Any]) -> None:
+        rows[i] = row
+        if path is not None:
+            _table(cases, rows).to_csv(path, float_format="%.17g")
+        if progress is not None:
+            what = "ok" if row["status"] == "ok" else row["error"]
+            took = f" in {row['wall_s']:.1f} s" if math.isfinite(row["wall_s"]) else ""
+            progress(
+                f"[{time.perf_counter() - t_start:7.1f} s] case {len(rows):>{width}}/{len(cases)} "
+                f"({label(cases[i])}): {what}{took}"
+            )
+
+    owned = None
+    try:
+        if executor == "serial":
+            for i, c in enumerate(cases):
+                finished(i, _call(fn, c, common))
+        else:
+            if isinstance(executor, str) and executor != "process":
+                if "://" not in executor:
+                    raise ValueError(
+                        "run_sweep: executor must be 'serial', 'process', a "
+                        "concurrent.futures.Executor, a dask.distributed.Client or a scheduler "
+                        f"address like 'tcp://host:8786'; got {executor!r}"
+                    )
+                from distributed import Client  # the optional dask extra
+
+                executor = owned = Client(executor)
+            if executor == "process":
+                n = max_workers or os.cpu_count() or 1
+                executor = owned = cf.ProcessPoolExecutor(
+                    max_workers=min(n, len(cases)), mp_context=multiprocessing.get_context("spawn")
+                )
+            if _is_dask_client(executor):
+                from distributed import as_completed
+
+                futures = {
+                    executor.submit(_call, fn, c, common, pure=False): i
+                    for i, c in enumerate(cases)
+                }
+                for f in as_completed(futures):
+                    finished(futures[f], _result(f))
+            elif isinstance(executor, cf.Executor):
+                futures = {executor.submit(_call, fn, c, common): i for i, c in enumerate(cases)}
+                for f in cf.as_completed(futures):
+                    finished(futures[f], _result(f))
+            else:
+                raise ValueError(
+                    f"run_sweep: executor {type(executor).__name__} is neither a "
+                    "concurrent.futures.Executor nor a dask.distributed.Client"
+                )
+    finally:
+        if owned is not None:
+            if isinstance(owned, cf.Executor):
+                owned.shutdown(wait=False, cancel_futures=True)
+            else:
+                owned.close()
+    return _table(cases, rows)
