@@ -16,7 +16,8 @@ Analysis modules (pure Python; imported on first use so ``import neuromech`` sta
 file), ``reference_trials`` (synthetic trials), ``emg`` (EMG
 envelopes, onsets), ``surrogate`` (eq. 1 response surfaces), ``markers`` (synthetic and noisy
 marker copies), ``tables`` (Tables I/II), ``plots`` (the paper's figures), ``experiment`` (the
-balance experiment end to end: ``neuromech demo``).
+balance experiment end to end: ``neuromech demo``), ``sweep`` (parameter sweeps on a process pool
+or a Dask cluster), ``robustness`` (the balance platform on varied bodies: ``neuromech sweep``).
 """
 
 from __future__ import annotations
@@ -69,7 +70,9 @@ _LAZY_MODULES = (
     "markers",
     "plots",
     "reference_trials",
+    "robustness",
     "surrogate",
+    "sweep",
     "tables",
 )
 _LAZY_NAMES = {
@@ -141,7 +144,9 @@ __all__ = [
     "read_osim",
     "read_osim_string",
     "shared_data_dir",
+    "robustness",
     "surrogate",
+    "sweep",
     "tables",
     "tools",
 ]

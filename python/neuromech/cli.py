@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import os
 import sys
 import time
 
@@ -107,6 +108,51 @@ def _demo(args: argparse.Namespace) -> int:
     dt = time.perf_counter() - t0
     print(f"[3/3] done: {args.poses} poses in {dt * 1e3:.1f} ms")
     return 0
+
+
+def _sweep(args: argparse.Namespace) -> int:
+    from . import balance
+    from .robustness import run_robustness
+
+    subject = dataclasses.replace(
+        balance.SUBJECT_2 if args.subject == 2 else balance.SUBJECT_1, strength=args.strength
+    )
+    res = run_robustness(
+        args.out,
+        subject=subject,
+        translation=args.translation,
+        variations=args.variations,
+        levels=args.levels,
+        after=args.after,
+        muscle_driven=not args.applied_torques,
+        seed=args.seed,
+        executor=args.scheduler or ("serial" if args.workers == 1 else "process"),
+        max_workers=args.workers,
+        figures=not args.no_figures,
+        progress=lambda line: print(line, flush=True),
+    )
+    from .tables import to_markdown
+
+    cols = [c for c in res.table.columns if c not in ("error", "wall_s")]
+    print("\n" + to_markdown(res.table[cols], ".4g"), end="")
+    failed = res.table[res.table.status != "ok"]
+    for i, row in failed.iterrows():
+        print(f"case {i} ({row.parameter} {row.level:+g}): {row.error}")
+    print(f"wrote {', '.join(str(p) for p in res.files.values())}")
+    return 0
+
+
+_SWEEP_HELP = """\
+Robustness of the balance platform to errors in the body model: one reference trial on the
+nominal subject, its eq. 1 surrogates and the experiment's controller for the translation, then
+the closed loop on the nominal body and on bodies varied one at a time by the default model's
+variation functions (all masses, inertias, lengths; upper-body-to-leg and right-to-left mass
+redistribution; thigh +x% with shank -x%; pelvis width) at each --levels fraction. The closed
+loops run in --workers processes, or on a Dask cluster (--scheduler tcp://HOST:8786, with the
+dask extra: pip install neuromech[dask]). Writes OUT/robustness.csv (rewritten after every case,
+so an interrupted sweep keeps what it finished), .md, .tex, OUT/robustness.png, the trial and
+the surrogate. A case that fails (e.g. no single-leg pose for a body) is a row with its error.
+Exit status: 0 when the sweep ran (whatever the closed loops did), 2 for bad arguments."""
 
 
 def _info(args: argparse.Namespace) -> int:
@@ -345,6 +391,59 @@ def main(argv: list[str] | None = None) -> int:
         "30 N/cm^2) (default: %(default)s)",
     )
     w.set_defaults(func=_default_model)
+    r = sub.add_parser(
+        "sweep",
+        help="robustness of the balance platform to body-model errors (a parameter sweep)",
+        description=_SWEEP_HELP,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    from .default_model.variations import VARIATIONS
+
+    r.add_argument("--out", default="neuromech-sweep", help="output folder (default: %(default)s)")
+    r.add_argument(
+        "--variations",
+        nargs="+",
+        choices=list(VARIATIONS),
+        default=list(VARIATIONS),
+        help="variation functions to sweep (default: all)",
+    )
+    r.add_argument(
+        "--levels",
+        nargs="+",
+        type=float,
+        default=[-0.3, -0.1, 0.1, 0.3],
+        help="fractions each variation takes, e.g. -0.3 for -30%% (default: %(default)s)",
+    )
+    r.add_argument(
+        "--translation",
+        type=float,
+        default=0.06,
+        help="platform translation [m], > 0 anterior (default: %(default)s)",
+    )
+    r.add_argument(
+        "--after", type=_positive, default=2.0, help="run length after the onset [s] (default: 2)"
+    )
+    r.add_argument("--subject", type=int, choices=[1, 2], default=1, help="subject of the paper")
+    r.add_argument(
+        "--strength", choices=STRENGTH_MODELS, default="delp1990", help="muscle strengths"
+    )
+    r.add_argument(
+        "--applied-torques",
+        action="store_true",
+        help="joint torques drive the model instead of the 92 muscles (faster)",
+    )
+    r.add_argument(
+        "--workers",
+        type=int,
+        default=os.cpu_count() or 1,
+        help="local worker processes (1: in this process) (default: %(default)s)",
+    )
+    r.add_argument(
+        "--scheduler", default=None, help="a Dask scheduler address (tcp://HOST:PORT) instead"
+    )
+    r.add_argument("--no-figures", action="store_true", help="tables only")
+    r.add_argument("--seed", type=int, default=0, help="the nominal trial's seed (default: 0)")
+    r.set_defaults(func=_sweep)
     i = sub.add_parser("info", help="print a model summary")
     i.add_argument("model")
     i.add_argument("--lenient", action="store_true", help="unknown elements are warnings")

@@ -10,6 +10,7 @@ they work headless; save them with ``fig.savefig(path)``. Time in seconds, posit
 - :func:`surrogate_surface_figure`: 3-D response surfaces of eq. 1 with the trial's points.
 - :func:`surrogate_domain_figure`: the closed loop's CoM path over the fitted samples' CoM path,
   and its distance from it (how far the surfaces were extrapolated).
+- :func:`robustness_figure`: a robustness sweep's outcomes against each body variation's level.
 - :func:`activation_emg_figure`: simulated activations vs EMG envelopes of the eight measured muscles.
 - :func:`emg_envelopes_figure`: every channel of an envelope table.
 """
@@ -31,6 +32,7 @@ __all__ = [
     "com_displacement_figure",
     "emg_envelopes_figure",
     "mean_sd_figure",
+    "robustness_figure",
     "surrogate_domain_figure",
     "surrogate_surface_figure",
     "task_displacement_figure",
@@ -266,6 +268,54 @@ def surrogate_domain_figure(
         ax.set_ylabel("distance from the fitted path [mm]")
         ax.legend(fontsize=8, loc="best")
     fig.suptitle("The surrogates' input: closed-loop CoM vs the fitted samples' CoM path")
+    return fig
+
+
+def robustness_figure(table: pd.DataFrame) -> Figure:
+    """A robustness sweep (:func:`neuromech.robustness.run_robustness`'s table) against each
+    variation's level [%]: the CoM's RMS distance from the nominal body's (relative to the
+    support foot, mm) and the smallest margin of the demanded CoP inside the foot (cm). One line
+    per variation through the nominal row (level 0); completed runs are dots, runs that did not
+    complete crosses, cases that did not run (``status`` "failed", e.g. no single-leg pose) a tick
+    at the panel's foot."""
+    cols = ("parameter", "level", "status", "completed", "com_rms_vs_nominal_m", "min_cop_margin_m")
+    missing = [c for c in cols if c not in table.columns]
+    if missing:
+        raise ValueError(f"robustness_figure: the table lacks columns {missing}")
+    fig = Figure(figsize=(11.0, 4.6), layout="constrained")
+    axes = fig.subplots(1, 2)
+    nominal = table[table.parameter == "nominal"]
+    varied = table[table.parameter != "nominal"]
+    panels = (
+        ("com_rms_vs_nominal_m", 1e3, "CoM RMS distance from the nominal body's [mm]"),
+        ("min_cop_margin_m", 1e2, "smallest demanded-CoP margin inside the foot [cm]"),
+    )
+    for ax, (col, scale, title) in zip(axes, panels):
+        for k, (name, g) in enumerate(varied.groupby("parameter", sort=False)):
+            ran = pd.concat([nominal, g[g.status == "ok"]]).sort_values("level")
+            x, y = 100.0 * ran.level.to_numpy(float), scale * ran[col].to_numpy(float)
+            done = ran.completed.eq(True).to_numpy()
+            ax.plot(x, y, color=f"C{k}", lw=1.0, label=name)
+            ax.plot(x[done], y[done], "o", color=f"C{k}", ms=4, label=f"{name} (completed)")
+            ax.plot(x[~done], y[~done], "x", color=f"C{k}", ms=7, mew=2, label=f"{name} (not)")
+            lost = 100.0 * g.level[g.status != "ok"].to_numpy(float)
+            ax.plot(
+                lost,
+                np.full(lost.size, 0.02),
+                "|",
+                color=f"C{k}",
+                ms=12,
+                mew=2,
+                transform=ax.get_xaxis_transform(),
+                label=f"{name} (no run)",
+            )
+        ax.set_xlabel("variation [%]")
+        ax.set_title(title)
+    handles = [h for h in axes[0].lines if not h.get_label().endswith(")")]
+    axes[0].legend(handles=handles, fontsize=7, loc="best")
+    fig.suptitle(
+        "Nominal controller and surrogates on varied bodies (x: did not complete; |: did not run)"
+    )
     return fig
 
 

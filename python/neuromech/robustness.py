@@ -1,0 +1,322 @@
+"""Robustness of the balance platform to errors in the body model: the nominal subject's
+controller and surrogates, fitted on the nominal body, drive bodies varied by the default model's
+variation functions (all masses, all inertias, all lengths, upper-body-to-leg and right-to-left
+mass redistribution, thigh +x% with shank -x%, pelvis width;
+:data:`neuromech.default_model.VARIATIONS`), one at a time, as a :mod:`neuromech.sweep`.
+
+:func:`run_robustness` generates one reference trial on the nominal body, fits its eq. 1
+surrogates (Mansouri et al. 2017), runs the closed loop on the nominal body and on every varied
+one (in worker processes or on a Dask cluster), and writes ``robustness.csv`` / ``.md`` and
+``robustness.png``. The surfaces are anchored to each body's start (:func:`anchored_surrogate`):
+the nominal subject's response as displacements from where this body stands. Each row: the
+variation and its level, whether the closed loop completed and when it ended, the varied body's
+total mass, the swing hip's flexion in its single-leg pose (raised when a shorter leg would not
+lift the foot 10 cm), the CoM's largest excursion relative to the support foot and its height
+drop, its RMS and largest distance from the nominal body's (relative to the foot), the smallest margin of the demanded centre of pressure inside the foot and, when
+muscle-driven, the static optimization failures and the largest reserve torque.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from . import balance, reference_trials, sweep, tables
+from .surrogate import Surrogate, fit_surrogate, trial_table
+
+__all__ = [
+    "DEFAULT_LEVELS",
+    "RobustnessResult",
+    "anchored_surrogate",
+    "closed_loop_case",
+    "com_trace",
+    "run_robustness",
+]
+
+#: Levels of every variation in :func:`run_robustness` unless given (fractions: -0.3 is -30%).
+DEFAULT_LEVELS = (-0.3, -0.1, 0.1, 0.3)
+
+#: The case name of the unvaried body.
+NOMINAL = "nominal"
+
+#: Swing-hip flexions [rad] tried in turn for a varied body's single-leg pose (the first is
+#: :func:`neuromech.balance.single_leg_pose`'s default).
+SWING_HIP_FLEXION = (0.7, 0.8, 0.9, 1.0)
+
+
+def anchored_surrogate(surrogate: Surrogate, setup: balance.BalanceSetup) -> Surrogate:
+    """A copy of ``surrogate`` whose intercepts b0 put each output (the swing-foot and torso
+    task points of :data:`neuromech.experiment.TASK_POINTS`, ``swing_foot_x`` ... ``torso_z``) at
+    ``setup``'s starting position for its starting CoM: the nominal subject's response surfaces
+    as displacements from where this body stands. A varied body's single-leg pose puts its torso
+    and swing foot elsewhere than the nominal body's; unanchored, the surfaces would first pull
+    them to the nominal positions."""
+    from .experiment import TASK_POINTS
+
+    model, q0 = setup.model, setup.q0
+    com = np.asarray(model.center_of_mass(q0))
+    points = {"swing_foot": TASK_POINTS["swing foot"], "torso": TASK_POINTS["torso"]}
+    b = np.array(surrogate.coefficients, dtype=float)
+    y0 = surrogate.evaluate(com[0], com[2])
+    for i, name in enumerate(surrogate.outputs):
+        task, axis = name.rsplit("_", 1)
+        body, station = points[task]
+        p = np.asarray(model.station_position(q0, body, np.asarray(station, dtype=float)))
+        b[i, 0] += p["xyz".index(axis)] - y0[i]
+    return replace(surrogate, coefficients=b)
+
+
+def closed_loop_case(
+    parameter: str,
+    level: float,
+    *,
+    subject: balance.Subject,
+    translation: float,
+    onset: float,
+    duration: float,
+    config: balance.BalanceConfig,
+    surrogate: Surrogate,
+    muscle_driven: bool = True,
+    anchor: bool = True,
+    reference: pd.DataFrame | None = None,
+    integration: Mapping[str, Any] | None = None,
+) -> dict[str, Any]:
+    """One closed loop on the subject's body varied by ``parameter`` (a key of
+    :data:`neuromech.default_model.VARIATIONS`, or ``"nominal"``) at ``level``, under ``config``
+    with ``surrogate``'s references (``anchor``: :func:`anchored_surrogate` to the varied body's
+    start); the row's outputs (see the module's docstring). ``reference``: the nominal body's
+    CoM displacement relative to the support foot (:func:`com_trace`), against which the row
+    gives ``com_rms_vs_nominal_m`` and ``com_max_vs_nominal_m`` (ground plane, over the times
+    both runs cover)."""
+    return _closed_loop(
+        parameter,
+        level,
+        subject=subject,
+        translation=translation,
+        onset=onset,
+        duration=duration,
+        config=config,
+        surrogate=surrogate,
+        muscle_driven=muscle_driven,
+        anchor=anchor,
+        reference=reference,
+        integration=integration,
+    )[0]
+
+
+def com_trace(parameter: str, level: float, **kwargs: Any) -> pd.DataFrame:
+    """The CoM displacement relative to the support foot (``x``, ``z``, ``distance`` [m],
+    :func:`neuromech.experiment.displacements`, time from the onset [s]) of the closed loop that
+    :func:`closed_loop_case` runs with the same arguments."""
+    return _closed_loop(parameter, level, **kwargs)[1]
+
+
+def _closed_loop(
+    parameter: str,
+    level: float,
+    *,
+    subject: balance.Subject,
+    translation: float,
+    onset: float,
+    duration: float,
+    config: balance.BalanceConfig,
+    surrogate: Surrogate,
+    muscle_driven: bool = True,
+    anchor: bool = True,
+    reference: pd.DataFrame | None = None,
+    integration: Mapping[str, Any] | None = None,
+) -> tuple[dict[str, Any], pd.DataFrame]:
+    """closed_loop_case's row and the run's CoM trace."""
+    overrides = None if parameter == NOMINAL else {"variations": {parameter: float(level)}}
+    # The swing leg as in the experiment; a shorter leg lifts its foot less: then the hip flexes
+    # more (by 0.1 rad up to 1.0 rad) until the foot is 10 cm up, as a subject would do.
+    for hip in SWING_HIP_FLEXION:
+        try:
+            setup = balance.single_leg_setup(
+                subject,
+                translation=translation,
+                onset=onset,
+                overrides=overrides,
+                hip_flexion_l=hip,
+            )
+            break
+        except ValueError as e:
+            if "above the platform" not in str(e) or hip == SWING_HIP_FLEXION[-1]:
+                raise
+    if anchor:
+        surrogate = anchored_surrogate(surrogate, setup)
+    alloc = balance.muscle_allocation(setup.model, passive=True) if muscle_driven else None
+    ctrl = balance.make_controller(setup, config, surrogate=surrogate, allocation=alloc)
+    from .experiment import MUSCLE_DRIVEN, displacements
+
+    run = balance.run(
+        setup,
+        ctrl,
+        duration=duration,
+        record_every=10,
+        **dict(balance.INTEGRATION if integration is None else integration),
+        **(MUSCLE_DRIVEN if muscle_driven else {}),
+    )
+    exc = balance.com_excursion(run, setup)
+    q = run.data.set_index("time")[list(setup.model.coordinate_names)]
+    trace, _ = displacements(setup.model, q, onset)
+    row = {
+        "completed": run.status == "completed",
+        "loop_status": run.status,
+        "end_time_s": float(run.end_time),
+        "total_mass_kg": float(setup.model.total_mass),
+        "swing_hip_flexion_rad": hip,
+        "max_com_excursion_m": exc["max"],
+        "com_height_drop_m": exc["height_drop"],
+        "min_cop_margin_m": balance.support_margin(run)["min_margin"],
+    }
+    if reference is not None:
+        t = np.asarray(trace.index, dtype=float)
+        tr = np.asarray(reference.index, dtype=float)
+        both = (t >= tr[0]) & (t <= tr[-1])
+        dx = trace.x.to_numpy()[both] - np.interp(t[both], tr, reference.x.to_numpy())
+        dz = trace.z.to_numpy()[both] - np.interp(t[both], tr, reference.z.to_numpy())
+        dist = np.hypot(dx, dz)
+        row["com_rms_vs_nominal_m"] = float(np.sqrt(np.mean(dist**2))) if dist.size else np.nan
+        row["com_max_vs_nominal_m"] = float(dist.max()) if dist.size else np.nan
+    if alloc is not None:
+        row["so_failures"] = int(alloc.failures)
+        row["max_reserve_Nm"] = float(alloc.max_reserve)
+    return row, trace
+
+
+@dataclass
+class RobustnessResult:
+    """What :func:`run_robustness` made: the sweep ``table`` (one row per case), the nominal
+    trial's ``surrogate``, and the paths written (``files``: name -> path)."""
+
+    table: pd.DataFrame
+    surrogate: Surrogate
+    files: dict[str, Path] = field(default_factory=dict)
+
+
+def run_robustness(
+    out_dir: str | os.PathLike,
+    *,
+    subject: balance.Subject = balance.SUBJECT_1,
+    translation: float = 0.06,
+    variations: Sequence[str] | None = None,
+    levels: Sequence[float] = DEFAULT_LEVELS,
+    onset: float = 0.5,
+    after: float = 2.0,
+    muscle_driven: bool = True,
+    seed: int = 0,
+    executor: Any = "process",
+    max_workers: int | None = None,
+    figures: bool = True,
+    progress: Callable[[str], None] | None = print,
+) -> RobustnessResult:
+    """The robustness sweep (see the module's docstring) into ``out_dir``.
+
+    Args:
+        translation: the platform translation [m] (> 0 anterior); the controller is the
+            experiment's for it (:func:`neuromech.experiment.default_config`).
+        variations: names of :data:`neuromech.default_model.VARIATIONS` (default: all).
+        levels: the fractions each variation takes (e.g. -0.3 for -30%), none of them 0.
+        onset, after: the perturbation onset [s] and the run's length after it [s].
+        muscle_driven: the 92 muscles driven by static optimization (else joint torques).
+        seed: the nominal reference trial's random seed.
+        executor, max_workers: as :func:`neuromech.sweep.run_sweep` (a pool, a Dask Client or
+            a scheduler address).
+
+    Raises:
+        ValueError: unknown variations, a zero or non-finite level, no levels.
+    """
+    from .default_model import VARIATIONS
+    from .experiment import TASK_POINTS, default_config
+
+    names = list(VARIATIONS) if variations is None else list(variations)
+    unknown = [v for v in names if v not in VARIATIONS]
+    if unknown:
+        raise ValueError(f"unknown variations {unknown}; known: {sorted(VARIATIONS)}")
+    levels = [float(x) for x in levels]
+    if not levels or not all(np.isfinite(x) and x != 0.0 for x in levels):
+        raise ValueError(f"levels must be finite and non-zero fractions; got {levels}")
+    say = progress or (lambda line: None)
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    cfg = default_config(translation)
+    # The nominal subject's reference trial and its surrogates.
+    say(f"robustness: nominal reference trial ({translation * 100:+g} cm, seed {seed})")
+    tr = reference_trials.generate_trial(
+        out / "trials",
+        "nominal",
+        subject=subject,
+        translation=translation,
+        seed=seed,
+        onset_range=(onset, onset),
+        after=after,
+        config=cfg,
+    )
+    if tr.status != "completed":
+        raise RuntimeError(
+            f"the nominal reference trial ended '{tr.status}' at {tr.end_time:.2f} s"
+            + (f" ({tr.message})" if tr.message else "")
+        )
+    nominal = balance.single_leg_setup(subject)
+    q = reference_trials.read_trial(nominal.model, tr.kinematics)
+    table = trial_table(
+        nominal.model, q, swing_foot=TASK_POINTS["swing foot"], torso=TASK_POINTS["torso"]
+    )
+    s = fit_surrogate(table, metadata={"trial": "nominal", "translation": translation})
+    s.save(out / "surrogate.json")
+    files = {"surrogate": out / "surrogate.json"}
+    base = {
+        "subject": subject,
+        "translation": translation,
+        "onset": onset,
+        "duration": onset + after,
+        "config": cfg,
+        "surrogate": s,
+        "muscle_driven": muscle_driven,
+    }
+    # The nominal body's closed loop here first: its CoM trace is every row's reference (the
+    # sweep's nominal row, rerun in a worker, then differs from it by 0).
+    say("robustness: nominal closed loop (the reference of every row)")
+    base["reference"] = com_trace(NOMINAL, 0.0, **base)
+    cases = [{"parameter": NOMINAL, "level": 0.0}]
+    cases += sweep.one_at_a_time({v: levels for v in names})
+    say(
+        f"robustness: {len(cases)} closed loops ({len(names)} variations x {len(levels)} + nominal)"
+    )
+    res = sweep.run_sweep(
+        closed_loop_case,
+        cases,
+        common=base,
+        executor=executor,
+        max_workers=max_workers,
+        out=out / "robustness.csv",
+        progress=say,
+        describe=lambda c: f"{c['parameter']} {c['level']:+g}",
+    )
+    tables.write_table(
+        res,
+        out / "robustness",
+        caption="Robustness to body-model errors: the nominal controller and surrogates on "
+        "varied bodies",
+        floatfmt=".4g",
+    )
+    files["table"] = out / "robustness.csv"
+    result = RobustnessResult(table=res, surrogate=s, files=files)
+    if figures and "completed" in res.columns:
+        from .plots import robustness_figure
+
+        fig = robustness_figure(res)
+        fig.savefig(out / "robustness.png", dpi=110)
+        files["figure"] = out / "robustness.png"
+    elif figures:
+        say("robustness: no figure (no closed loop returned its outcome; see the error column)")
+    ok = int(res["completed"].eq(True).sum())
+    say(f"robustness: {ok} of {len(res)} closed loops completed; wrote {out}")
+    return result

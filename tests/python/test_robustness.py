@@ -1,0 +1,164 @@
+"""neuromech.robustness: the nominal controller and surrogates on bodies varied by the default
+model's variation functions, run as a sweep (worker processes), with its table, figure and
+command line."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from neuromech import balance, cli, experiment, robustness
+from neuromech.surrogate import Surrogate
+
+AFTER = 0.5  # s of closed loop after the onset (short: the runs are checked, not the recovery)
+
+
+@pytest.fixture(scope="module")
+def sweep_run(tmp_path_factory: pytest.TempPathFactory):
+    out = tmp_path_factory.mktemp("robustness")
+    lines: list[str] = []
+    res = robustness.run_robustness(
+        out,
+        variations=["masses", "pelvis_width"],
+        levels=[0.2],
+        after=AFTER,
+        muscle_driven=False,
+        max_workers=2,
+        progress=lines.append,
+    )
+    return res, out, lines
+
+
+def test_anchored_surrogate_starts_at_the_bodys_task_positions() -> None:
+    """The intercepts move the surfaces so that at the varied body's starting CoM they give its
+    starting swing-foot and torso positions; the slopes and curvatures are the fitted ones."""
+    rng = np.random.default_rng(3)
+    outputs = tuple(f"{t}_{a}" for t in ("swing_foot", "torso") for a in "xyz")
+    s = Surrogate(
+        inputs=("com_x", "com_z"),
+        outputs=outputs,
+        coefficients=rng.normal(scale=0.1, size=(6, 6)),
+        r2=np.ones(6),
+        rms=np.zeros(6),
+        n_samples=10,
+        condition=1.0,
+        x_range=(0.0, 0.1),
+        y_range=(0.0, 0.1),
+    )
+    setup = balance.single_leg_setup(balance.SUBJECT_1, overrides={"variations": {"lengths": 0.1}})
+    a = robustness.anchored_surrogate(s, setup)
+    m, q0 = setup.model, setup.q0
+    com = np.asarray(m.center_of_mass(q0))
+    want = [
+        m.station_position(q0, *experiment.TASK_POINTS["swing foot"]),
+        m.station_position(q0, *experiment.TASK_POINTS["torso"]),
+    ]
+    np.testing.assert_allclose(a.evaluate(com[0], com[2]), np.ravel(want), atol=1e-12)
+    np.testing.assert_array_equal(a.coefficients[:, 1:], s.coefficients[:, 1:])
+    assert s.coefficients is not a.coefficients
+
+
+def test_the_sweep_table(sweep_run) -> None:
+    """One row per body: the nominal one first, then each variation; the masses variation
+    carries 1.2 x 68 kg (the variation function's definition), pelvis width keeps the mass; the
+    rows ran in other processes yet equal the same case run here."""
+    res, out, lines = sweep_run
+    t = res.table
+    assert list(t.parameter) == ["nominal", "masses", "pelvis_width"]
+    assert list(t.level) == [0.0, 0.2, 0.2]
+    assert (t.status == "ok").all(), t.error.tolist()
+    np.testing.assert_allclose(t.total_mass_kg, [68.0, 81.6, 68.0], rtol=1e-12)
+    assert t.completed.all()
+    np.testing.assert_allclose(t.end_time_s, 0.5 + AFTER, rtol=1e-9)
+    assert (t.min_cop_margin_m > 0).all() and (t.max_com_excursion_m < 0.06).all()
+    # Against the nominal body's CoM trace (computed in this process first): the nominal row,
+    # rerun in a worker, by exactly 0; the varied bodies by something.
+    assert t.com_rms_vs_nominal_m[0] == 0.0 and t.com_max_vs_nominal_m[0] == 0.0
+    assert (t.com_rms_vs_nominal_m[1:] > 0).all()
+    assert (t.com_max_vs_nominal_m >= t.com_rms_vs_nominal_m).all()
+    # The CSV is the table; the progress says what ran.
+    back = pd.read_csv(out / "robustness.csv", index_col=0)
+    np.testing.assert_allclose(back.max_com_excursion_m, t.max_com_excursion_m, rtol=1e-12)
+    assert lines[0].startswith("robustness: nominal reference trial (+6 cm, seed 0)")
+    assert lines[1] == "robustness: nominal closed loop (the reference of every row)"
+    assert any("(pelvis_width +0.2): ok in" in ln for ln in lines)
+    assert lines[-1].startswith("robustness: 3 of 3 closed loops completed")
+    # The same case here, serially.
+    row = robustness.closed_loop_case(
+        "masses",
+        0.2,
+        subject=balance.SUBJECT_1,
+        translation=0.06,
+        onset=0.5,
+        duration=0.5 + AFTER,
+        config=experiment.default_config(0.06),
+        surrogate=res.surrogate,
+        muscle_driven=False,
+        reference=robustness.com_trace(
+            "nominal",
+            0.0,
+            subject=balance.SUBJECT_1,
+            translation=0.06,
+            onset=0.5,
+            duration=0.5 + AFTER,
+            config=experiment.default_config(0.06),
+            surrogate=res.surrogate,
+            muscle_driven=False,
+        ),
+    )
+    for k, v in row.items():
+        assert t.loc[1, k] == (pytest.approx(v, rel=1e-12) if isinstance(v, float) else v), k
+
+
+def test_the_sweep_figure(sweep_run) -> None:
+    from matplotlib.image import imread
+
+    from neuromech.plots import robustness_figure
+
+    res, out, _ = sweep_run
+    assert imread(out / "robustness.png").std() > 0.05
+    fig = robustness_figure(res.table)
+    left, right = fig.axes
+    t = res.table
+    lines = {ln.get_label(): ln for ln in left.lines}
+    # Each variation's line runs through the nominal row at level 0.
+    assert lines["masses (completed)"].get_xdata().tolist() == [0.0, 20.0]
+    np.testing.assert_allclose(lines["masses"].get_ydata(), 1e3 * t.com_rms_vs_nominal_m[[0, 1]])
+    margins = {ln.get_label(): ln for ln in right.lines}["pelvis_width"].get_ydata()
+    np.testing.assert_allclose(margins, 1e2 * t.min_cop_margin_m[[0, 2]])
+    assert lines["masses (no run)"].get_xdata().size == 0
+    # A case that did not run is a tick at its level.
+    lost = t.copy()
+    lost.loc[2, "status"] = "failed"
+    fig = robustness_figure(lost)
+    ticks = {ln.get_label(): ln for ln in fig.axes[0].lines}["pelvis_width (no run)"]
+    assert ticks.get_xdata().tolist() == [20.0]
+    with pytest.raises(ValueError, match="lacks columns"):
+        robustness_figure(t.drop(columns=["completed"]))
+
+
+def test_bad_arguments(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    with pytest.raises(ValueError, match=r"unknown variations \['arms'\]"):
+        robustness.run_robustness(tmp_path, variations=["arms"])
+    with pytest.raises(ValueError, match="levels must be finite and non-zero"):
+        robustness.run_robustness(tmp_path, levels=[0.1, 0.0])
+    with pytest.raises(SystemExit) as e:
+        cli.main(["sweep", "--variations", "arms"])
+    assert e.value.code == 2 and "invalid choice: 'arms'" in capsys.readouterr().err
+
+
+def test_command_line(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """neuromech sweep in this process (--workers 1): the table printed and written."""
+    argv = ["sweep", "--out", str(tmp_path), "--variations", "inertias", "--levels", "-0.1"]
+    argv += ["--after", "0.3", "--applied-torques", "--workers", "1", "--no-figures"]
+    assert cli.main(argv) == 0
+    out = capsys.readouterr().out
+    assert "case 2/2 (inertias -0.1): ok in" in out
+    assert "| 1 | inertias | -0.1 | ok | True | completed |" in out
+    t = pd.read_csv(tmp_path / "robustness.csv", index_col=0)
+    assert (
+        list(t.parameter) == ["nominal", "inertias"] and not (tmp_path / "robustness.png").exists()
+    )
