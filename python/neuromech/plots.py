@@ -275,9 +275,9 @@ def robustness_figure(table: pd.DataFrame) -> Figure:
     """A robustness sweep (:func:`neuromech.robustness.run_robustness`'s table) against each
     variation's level [%]: the CoM's RMS distance from the nominal body's (relative to the
     support foot, mm) and the smallest margin of the demanded CoP inside the foot (cm). One line
-    per variation through the nominal row (level 0); completed runs are dots, runs that did not
-    complete crosses, cases that did not run (``status`` "failed", e.g. no single-leg pose) a tick
-    at the panel's foot."""
+    per variation through its completed runs and the nominal row (level 0); runs that did not
+    complete are crosses at the panel's top (their figures describe a fall), cases that did not
+    run (``status`` "failed", e.g. no single-leg pose) ticks at its foot."""
     cols = ("parameter", "level", "status", "completed", "com_rms_vs_nominal_m", "min_cop_margin_m")
     missing = [c for c in cols if c not in table.columns]
     if missing:
@@ -293,22 +293,17 @@ def robustness_figure(table: pd.DataFrame) -> Figure:
     for ax, (col, scale, title) in zip(axes, panels):
         for k, (name, g) in enumerate(varied.groupby("parameter", sort=False)):
             ran = pd.concat([nominal, g[g.status == "ok"]]).sort_values("level")
-            x, y = 100.0 * ran.level.to_numpy(float), scale * ran[col].to_numpy(float)
-            done = ran.completed.eq(True).to_numpy()
+            done = ran[ran.completed.eq(True)]
+            x, y = 100.0 * done.level.to_numpy(float), scale * done[col].to_numpy(float)
             ax.plot(x, y, color=f"C{k}", lw=1.0, label=name)
-            ax.plot(x[done], y[done], "o", color=f"C{k}", ms=4, label=f"{name} (completed)")
-            ax.plot(x[~done], y[~done], "x", color=f"C{k}", ms=7, mew=2, label=f"{name} (not)")
+            ax.plot(x, y, "o", color=f"C{k}", ms=4, label=f"{name} (completed)")
+            edge = ax.get_xaxis_transform()  # x in data, y in axes fraction
+            fell = 100.0 * ran.level[~ran.completed.eq(True)].to_numpy(float)
+            ax.plot(fell, np.full(fell.size, 0.97), "x", color=f"C{k}", ms=7, mew=2,
+                    transform=edge, label=f"{name} (not completed)")  # fmt: skip
             lost = 100.0 * g.level[g.status != "ok"].to_numpy(float)
-            ax.plot(
-                lost,
-                np.full(lost.size, 0.02),
-                "|",
-                color=f"C{k}",
-                ms=12,
-                mew=2,
-                transform=ax.get_xaxis_transform(),
-                label=f"{name} (no run)",
-            )
+            ax.plot(lost, np.full(lost.size, 0.02), "|", color=f"C{k}", ms=12, mew=2,
+                    transform=edge, label=f"{name} (no run)")  # fmt: skip
         ax.set_xlabel("variation [%]")
         ax.set_title(title)
     handles = [h for h in axes[0].lines if not h.get_label().endswith(")")]

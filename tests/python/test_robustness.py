@@ -130,12 +130,16 @@ def test_the_sweep_figure(sweep_run) -> None:
     margins = {ln.get_label(): ln for ln in right.lines}["pelvis_width"].get_ydata()
     np.testing.assert_allclose(margins, 1e2 * t.min_cop_margin_m[[0, 2]])
     assert lines["masses (no run)"].get_xdata().size == 0
-    # A case that did not run is a tick at its level.
+    # A case that did not run is a tick at its level, one that did not complete a cross at the
+    # top, both off the line.
     lost = t.copy()
     lost.loc[2, "status"] = "failed"
-    fig = robustness_figure(lost)
-    ticks = {ln.get_label(): ln for ln in fig.axes[0].lines}["pelvis_width (no run)"]
-    assert ticks.get_xdata().tolist() == [20.0]
+    lost.loc[1, "completed"] = False
+    lines = {ln.get_label(): ln for ln in robustness_figure(lost).axes[0].lines}
+    assert lines["pelvis_width (no run)"].get_xdata().tolist() == [20.0]
+    assert lines["pelvis_width"].get_xdata().tolist() == [0.0]
+    assert lines["masses (not completed)"].get_xydata().tolist() == [[20.0, 0.97]]
+    assert lines["masses"].get_xdata().tolist() == [0.0]
     with pytest.raises(ValueError, match="lacks columns"):
         robustness_figure(t.drop(columns=["completed"]))
 
