@@ -13,10 +13,12 @@ order they finish in::
 ``executor``: ``"serial"`` (in this process), ``"process"`` (a local pool of ``max_workers``
 processes, started by *spawn*: the function must be importable, i.e. defined at the top level of a
 module, and a script that starts a sweep must do so under ``if __name__ == "__main__":``, as
-:mod:`multiprocessing` requires), a :class:`concurrent.futures.Executor`, a ``dask.distributed.Client``, or a scheduler
-address such as ``"tcp://10.0.0.5:8786"`` (a Client is made for it). A case that raises does not
-stop the others: its row says ``failed`` with the exception. With ``out``, the table is rewritten
-as CSV after every finished case, so an interrupted or crashed sweep leaves what it finished.
+:mod:`multiprocessing` requires), a :class:`concurrent.futures.Executor`, a
+``dask.distributed.Client``, or a scheduler address such as ``"tcp://10.0.0.5:8786"`` (a Client is
+made for it; the ``common`` arguments are scattered to the workers once). A case that raises does
+not stop the others: its row says ``failed`` with the exception. With ``out``, the table is
+rewritten as CSV after every finished case, so an interrupted or crashed sweep leaves what it
+finished.
 """
 
 from __future__ import annotations
@@ -98,7 +100,12 @@ def _result(future: Any) -> dict[str, Any]:
 
 
 def _is_dask_client(obj: Any) -> bool:
-    return type(obj).__name__ == "Client" and hasattr(obj, "scheduler_info")
+    """Whether obj is a dask.distributed Client (without importing dask when it is not there)."""
+    try:
+        from distributed import Client
+    except ImportError:
+        return False
+    return isinstance(obj, Client)
 
 
 def _table(cases: Sequence[Mapping[str, Any]], rows: dict[int, dict[str, Any]]) -> pd.DataFrame:
@@ -201,8 +208,10 @@ def run_sweep(
             if _is_dask_client(executor):
                 from distributed import as_completed
 
+                # The shared arguments go to the workers once, not with every case.
+                shared = executor.scatter(common, broadcast=True) if common else common
                 futures = {
-                    executor.submit(_call, fn, c, common, pure=False): i
+                    executor.submit(_call, fn, c, shared, pure=False): i
                     for i, c in enumerate(cases)
                 }
                 for f in as_completed(futures):

@@ -57,7 +57,12 @@ def test_process_pool_gives_the_serial_table(serial: pd.DataFrame, tmp_path: Pat
     table."""
     out = tmp_path / "sweep.csv"
     t = sweep.run_sweep(
-        sc.varied_mass, sweep.one_at_a_time(LEVELS), max_workers=2, out=out, progress=None
+        sc.varied_mass,
+        sweep.one_at_a_time(LEVELS),
+        common={"mass": 68.0},
+        max_workers=2,
+        out=out,
+        progress=None,
     )
     cols = ["parameter", "level", "status", "total_mass", "nq"]
     pd.testing.assert_frame_equal(t[cols], serial[cols])
@@ -79,8 +84,15 @@ def test_dask_cluster_gives_the_serial_table(serial: pd.DataFrame) -> None:
         ) as cluster,
         distributed.Client(cluster) as client,
     ):
-        t = sweep.run_sweep(sc.varied_mass, sweep.one_at_a_time(LEVELS), executor=client)
+        # With shared arguments (scattered to the workers once): the subject's size.
+        t = sweep.run_sweep(
+            sc.varied_mass,
+            sweep.one_at_a_time(LEVELS),
+            common={"height": 1.72, "mass": 68.0},
+            executor=client,
+        )
         pd.testing.assert_frame_equal(t[cols], serial[cols])
+        assert "height" not in t.columns
         assert os.getpid() not in set(t.pid)
         t2 = sweep.run_sweep(
             sc.varied_mass,
@@ -134,6 +146,8 @@ def test_bad_arguments() -> None:
         sweep.run_sweep(sc.square_unless_two, [])
     with pytest.raises(ValueError, match=r"cases \[1\] are not mappings"):
         sweep.run_sweep(sc.square_unless_two, [{"x": 1}, 3])
+    with pytest.raises(ValueError, match=r"\['x'\] are both in the cases and in common"):
+        sweep.run_sweep(sc.square_unless_two, [{"x": 1}], common={"x": 2})
     with pytest.raises(ValueError, match="max_workers must be an integer >= 1, got 0"):
         sweep.run_sweep(sc.square_unless_two, [{"x": 1}], max_workers=0)
     with pytest.raises(ValueError, match="executor must be 'serial', 'process'"):
