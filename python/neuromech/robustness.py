@@ -35,6 +35,7 @@ __all__ = [
     "RobustnessResult",
     "anchored_surrogate",
     "closed_loop_case",
+    "closed_loop_run",
     "com_trace",
     "run_robustness",
 ]
@@ -59,9 +60,16 @@ def anchored_surrogate(surrogate: Surrogate, setup: balance.BalanceSetup) -> Sur
     them to the nominal positions."""
     from .experiment import TASK_POINTS
 
+    points = {"swing_foot": TASK_POINTS["swing foot"], "torso": TASK_POINTS["torso"]}
+    want = {f"{t}_{a}" for t in points for a in "xyz"}
+    other = [o for o in surrogate.outputs if o not in want]
+    if other or tuple(surrogate.inputs) != ("com_x", "com_z"):
+        raise ValueError(
+            f"anchored_surrogate: a surrogate of (com_x, com_z) with outputs among {sorted(want)} "
+            f"is expected; got inputs {tuple(surrogate.inputs)}, other outputs {other}"
+        )
     model, q0 = setup.model, setup.q0
     com = np.asarray(model.center_of_mass(q0))
-    points = {"swing_foot": TASK_POINTS["swing foot"], "torso": TASK_POINTS["torso"]}
     b = np.array(surrogate.coefficients, dtype=float)
     y0 = surrogate.evaluate(com[0], com[2])
     for i, name in enumerate(surrogate.outputs):
@@ -72,52 +80,17 @@ def anchored_surrogate(surrogate: Surrogate, setup: balance.BalanceSetup) -> Sur
     return replace(surrogate, coefficients=b)
 
 
-def closed_loop_case(
-    parameter: str,
-    level: float,
-    *,
-    subject: balance.Subject,
-    translation: float,
-    onset: float,
-    duration: float,
-    config: balance.BalanceConfig,
-    surrogate: Surrogate,
-    muscle_driven: bool = True,
-    anchor: bool = True,
-    reference: pd.DataFrame | None = None,
-    integration: Mapping[str, Any] | None = None,
-) -> dict[str, Any]:
-    """One closed loop on the subject's body varied by ``parameter`` (a key of
-    :data:`neuromech.default_model.VARIATIONS`, or ``"nominal"``) at ``level``, under ``config``
-    with ``surrogate``'s references (``anchor``: :func:`anchored_surrogate` to the varied body's
-    start); the row's outputs (see the module's docstring). ``reference``: the nominal body's
-    CoM displacement relative to the support foot (:func:`com_trace`), against which the row
-    gives ``com_rms_vs_nominal_m`` and ``com_max_vs_nominal_m`` (ground plane, over the times
-    both runs cover)."""
-    return _closed_loop(
-        parameter,
-        level,
-        subject=subject,
-        translation=translation,
-        onset=onset,
-        duration=duration,
-        config=config,
-        surrogate=surrogate,
-        muscle_driven=muscle_driven,
-        anchor=anchor,
-        reference=reference,
-        integration=integration,
-    )[0]
+def closed_loop_case(parameter: str, level: float, **kwargs: Any) -> dict[str, Any]:
+    """The sweep's case function: :func:`closed_loop_run`'s row."""
+    return closed_loop_run(parameter, level, **kwargs)[0]
 
 
 def com_trace(parameter: str, level: float, **kwargs: Any) -> pd.DataFrame:
-    """The CoM displacement relative to the support foot (``x``, ``z``, ``distance`` [m],
-    :func:`neuromech.experiment.displacements`, time from the onset [s]) of the closed loop that
-    :func:`closed_loop_case` runs with the same arguments."""
-    return _closed_loop(parameter, level, **kwargs)[1]
+    """:func:`closed_loop_run`'s CoM trace (the nominal body's is the sweep's reference)."""
+    return closed_loop_run(parameter, level, **kwargs)[1]
 
 
-def _closed_loop(
+def closed_loop_run(
     parameter: str,
     level: float,
     *,
@@ -132,7 +105,17 @@ def _closed_loop(
     reference: pd.DataFrame | None = None,
     integration: Mapping[str, Any] | None = None,
 ) -> tuple[dict[str, Any], pd.DataFrame]:
-    """closed_loop_case's row and the run's CoM trace."""
+    """One closed loop on the subject's body varied by ``parameter`` (a key of
+    :data:`neuromech.default_model.VARIATIONS`, or ``"nominal"``) at ``level``, under ``config``
+    with ``surrogate``'s references (``anchor``: :func:`anchored_surrogate` to the varied body's
+    start), the platform translating ``translation`` [m] at ``onset`` [s], for ``duration`` [s]
+    (``muscle_driven``: the 92 muscles by static optimization, else joint torques).
+
+    Returns (the row's outputs, see the module's docstring; the CoM displacement relative to the
+    support foot: ``x``, ``z``, ``distance`` [m], :func:`neuromech.experiment.displacements`, time
+    from the onset [s]). ``reference``: the nominal body's CoM trace, against which the row gives
+    ``com_rms_vs_nominal_m`` and ``com_max_vs_nominal_m`` (ground plane, over the times both runs
+    cover)."""
     overrides = None if parameter == NOMINAL else {"variations": {parameter: float(level)}}
     # The swing leg as in the experiment; a shorter leg lifts its foot less: then the hip flexes
     # more (by 0.1 rad up to 1.0 rad) until the foot is 10 cm up, as a subject would do.

@@ -59,6 +59,10 @@ def test_anchored_surrogate_starts_at_the_bodys_task_positions() -> None:
     np.testing.assert_allclose(a.evaluate(com[0], com[2]), np.ravel(want), atol=1e-12)
     np.testing.assert_array_equal(a.coefficients[:, 1:], s.coefficients[:, 1:])
     assert s.coefficients is not a.coefficients
+    with pytest.raises(ValueError, match=r"other outputs \['pelvis_x'\]"):
+        robustness.anchored_surrogate(
+            Surrogate(**{**vars(s), "outputs": ("pelvis_x", *outputs[1:])}), setup
+        )
 
 
 def test_the_sweep_table(sweep_run) -> None:
