@@ -113,30 +113,32 @@ def _demo(args: argparse.Namespace) -> int:
 def _sweep(args: argparse.Namespace) -> int:
     from . import balance
     from .robustness import run_robustness
+    from .tables import to_markdown
 
     subject = dataclasses.replace(
         balance.SUBJECT_2 if args.subject == 2 else balance.SUBJECT_1, strength=args.strength
     )
-    res = run_robustness(
-        args.out,
-        subject=subject,
-        translation=args.translation,
-        variations=args.variations,
-        levels=args.levels,
-        after=args.after,
-        muscle_driven=not args.applied_torques,
-        seed=args.seed,
-        executor=args.scheduler or ("serial" if args.workers == 1 else "process"),
-        max_workers=args.workers,
-        figures=not args.no_figures,
-        progress=lambda line: print(line, flush=True),
-    )
-    from .tables import to_markdown
-
+    try:
+        res = run_robustness(
+            args.out,
+            subject=subject,
+            translation=args.translation,
+            variations=args.variations,
+            levels=args.levels,
+            after=args.after,
+            muscle_driven=not args.applied_torques,
+            seed=args.seed,
+            executor=args.scheduler or ("serial" if args.workers == 1 else "process"),
+            max_workers=args.workers,
+            figures=not args.no_figures,
+            progress=lambda line: print(line, flush=True),
+        )
+    except RuntimeError as e:  # the nominal reference trial fell: nothing to sweep
+        print(f"neuromech: {e}", file=sys.stderr)
+        return 1
     cols = [c for c in res.table.columns if c not in ("error", "wall_s")]
     print("\n" + to_markdown(res.table[cols], ".4g"), end="")
-    failed = res.table[res.table.status != "ok"]
-    for i, row in failed.iterrows():
+    for i, row in res.table[res.table.status != "ok"].iterrows():
         print(f"case {i} ({row.parameter} {row.level:+g}): {row.error}")
     print(f"wrote {', '.join(str(p) for p in res.files.values())}")
     return 0
@@ -152,7 +154,8 @@ loops run in --workers processes, or on a Dask cluster (--scheduler tcp://HOST:8
 dask extra: pip install neuromech[dask]). Writes OUT/robustness.csv (rewritten after every case,
 so an interrupted sweep keeps what it finished), .md, .tex, OUT/robustness.png, the trial and
 the surrogate. A case that fails (e.g. no single-leg pose for a body) is a row with its error.
-Exit status: 0 when the sweep ran (whatever the closed loops did), 2 for bad arguments."""
+Exit status: 0 when the sweep ran (whatever the closed loops did), 1 if the nominal reference
+trial fell (nothing to sweep), 2 for bad arguments."""
 
 
 def _info(args: argparse.Namespace) -> int:

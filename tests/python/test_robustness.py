@@ -5,6 +5,7 @@ command line."""
 from __future__ import annotations
 
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
 import pandas as pd
@@ -156,6 +157,22 @@ def test_bad_arguments(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> No
     with pytest.raises(SystemExit) as e:
         cli.main(["sweep", "--variations", "arms"])
     assert e.value.code == 2 and "invalid choice: 'arms'" in capsys.readouterr().err
+
+
+def test_command_line_when_the_nominal_trial_falls(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A nominal trial that falls: exit status 1 and why, no traceback, no sweep."""
+    from neuromech import reference_trials
+
+    def fell(out_dir, name, **kwargs):
+        return SimpleNamespace(status="fell", end_time=1.25, message="the pelvis dropped")
+
+    monkeypatch.setattr(reference_trials, "generate_trial", fell)
+    assert cli.main(["sweep", "--out", str(tmp_path), "--workers", "1"]) == 1
+    err = capsys.readouterr().err
+    assert "the nominal reference trial ended 'fell' at 1.25 s (the pelvis dropped)" in err
+    assert not (tmp_path / "robustness.csv").exists()
 
 
 def test_command_line(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
