@@ -40,6 +40,7 @@ from ._core import (
     SupportSurface,
     TrapezoidalTranslation,
 )
+from .default_model.strength import HANDSFIELD_SPECIFIC_TENSION
 from .simulate import SimulationResult, simulate
 from .surrogate import Surrogate
 
@@ -108,7 +109,7 @@ class Subject:
     mass: float
     foot_length: float
     strength: str = "delp1990"
-    specific_tension: float = 3.0e5
+    specific_tension: float = HANDSFIELD_SPECIFIC_TENSION
 
 
 SUBJECT_1 = Subject(1.72, 68.0, 0.26)

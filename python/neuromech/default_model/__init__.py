@@ -100,8 +100,9 @@ def make_parameters(
         strength: ``"delp1990"`` (default): Delp et al. 1990's maximal isometric forces, the same
             for every subject; ``"handsfield2014"``: F0 = ``specific_tension`` x V / l0 with each
             muscle's volume V from Handsfield et al. 2014's regression on height x mass and its
-            (scaled) optimal fiber length l0, for the 35 muscles of that study (the others keep
-            Delp's); see ``neuromech.default_model.strength``. Muscle overrides apply after.
+            (scaled) optimal fiber length l0, for the 39 model muscles per side that the study's
+            35 cover (the other 7 keep Delp's, the trunk Anderson & Pandy's); see
+            ``neuromech.default_model.strength``. Muscle overrides apply after.
         specific_tension: sigma [Pa] of ``strength="handsfield2014"`` (default 30 N/cm^2, Erskine
             et al. 2009, ``strength.HANDSFIELD_SPECIFIC_TENSION``).
 

@@ -147,7 +147,7 @@ class DefaultModelParameters:
     segment_table: str = "deleva1996"
     knee: str = "hinge"
     strength: str = "delp1990"
-    specific_tension: float = 3.0e5
+    specific_tension: float = 3.0e5  # strength.HANDSFIELD_SPECIFIC_TENSION (strength imports this)
 
     def copy(self) -> DefaultModelParameters:
         """A deep copy (the variation functions return modified copies)."""
