@@ -92,28 +92,17 @@ def test_the_sweep_table(sweep_run) -> None:
     assert any("(pelvis_width +0.2): ok in" in ln for ln in lines)
     assert lines[-1].startswith("robustness: 3 of 3 closed loops completed")
     # The same case here, serially.
-    row = robustness.closed_loop_case(
-        "masses",
-        0.2,
-        subject=balance.SUBJECT_1,
-        translation=0.06,
-        onset=0.5,
-        duration=0.5 + AFTER,
-        config=experiment.default_config(0.06),
-        surrogate=res.surrogate,
-        muscle_driven=False,
-        reference=robustness.com_trace(
-            "nominal",
-            0.0,
-            subject=balance.SUBJECT_1,
-            translation=0.06,
-            onset=0.5,
-            duration=0.5 + AFTER,
-            config=experiment.default_config(0.06),
-            surrogate=res.surrogate,
-            muscle_driven=False,
-        ),
-    )
+    case = {
+        "subject": balance.SUBJECT_1,
+        "translation": 0.06,
+        "onset": 0.5,
+        "duration": 0.5 + AFTER,
+        "config": experiment.default_config(0.06),
+        "surrogate": res.surrogate,
+        "muscle_driven": False,
+    }
+    reference = robustness.com_trace("nominal", 0.0, **case)
+    row = robustness.closed_loop_case("masses", 0.2, reference=reference, **case)
     for k, v in row.items():
         assert t.loc[1, k] == (pytest.approx(v, rel=1e-12) if isinstance(v, float) else v), k
 

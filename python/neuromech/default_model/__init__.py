@@ -205,11 +205,24 @@ def calibrate_tendon_slack(p: DefaultModelParameters) -> DefaultModelParameters:
     return q
 
 
-def _parameters(height, mass, **kwargs):
-    """``height`` itself when it is a DefaultModelParameters, else :func:`make_parameters`."""
+#: make_parameters' keyword options that write_model and build_model forward.
+_OPTIONS = (
+    "foot_length",
+    "overrides",
+    "tendon_slack",
+    "segment_table",
+    "knee",
+    "strength",
+    "specific_tension",
+)
+
+
+def _parameters(height, mass, options: Mapping[str, Any]) -> DefaultModelParameters:
+    """``height`` itself when it is a DefaultModelParameters, else :func:`make_parameters` with
+    the ``_OPTIONS`` of ``options`` (the caller's arguments)."""
     if isinstance(height, DefaultModelParameters):
         return height
-    return make_parameters(height, mass, **kwargs)
+    return make_parameters(height, mass, **{k: options[k] for k in _OPTIONS})
 
 
 def write_model(
@@ -230,17 +243,7 @@ def write_model(
     ``height`` may be a :class:`DefaultModelParameters` (e.g. from a variation function); otherwise
     the arguments are those of :func:`make_parameters`.
     """
-    p = _parameters(
-        height,
-        mass,
-        foot_length=foot_length,
-        overrides=overrides,
-        tendon_slack=tendon_slack,
-        segment_table=segment_table,
-        knee=knee,
-        strength=strength,
-        specific_tension=specific_tension,
-    )
+    p = _parameters(height, mass, locals())
     path = Path(path)
     path.write_text(osim_text(p))
     return path
@@ -268,17 +271,7 @@ def build_model(
     """
     from .._core import Model, read_osim_string
 
-    p = _parameters(
-        height,
-        mass,
-        foot_length=foot_length,
-        overrides=overrides,
-        tendon_slack=tendon_slack,
-        segment_table=segment_table,
-        knee=knee,
-        strength=strength,
-        specific_tension=specific_tension,
-    )
+    p = _parameters(height, mass, locals())
     spec = read_osim_string(osim_text(p), source_name(p))
     if lock:
         spec = spec.lock_coordinates(list(lock), [])
