@@ -130,13 +130,14 @@ def _sweep(args: argparse.Namespace) -> int:
             seed=args.seed,
             executor=args.scheduler or ("serial" if args.workers == 1 else "process"),
             max_workers=args.workers,
+            resume=args.resume,
             figures=not args.no_figures,
             progress=lambda line: print(line, flush=True),
         )
     except RuntimeError as e:  # the nominal reference trial fell: nothing to sweep
         print(f"neuromech: {e}", file=sys.stderr)
         return 1
-    cols = [c for c in res.table.columns if c not in ("error", "wall_s")]
+    cols = [c for c in res.table.columns if c not in ("case_id", "error", "wall_s")]
     print("\n" + to_markdown(res.table[cols], ".4g"), end="")
     for i, row in res.table[res.table.status != "ok"].iterrows():
         print(f"case {i} ({row.parameter} {row.level:+g}): {row.error}")
@@ -152,7 +153,7 @@ variation functions (all masses, inertias, lengths; upper-body-to-leg and right-
 redistribution; thigh +x% with shank -x%; pelvis width) at each --levels fraction. The closed
 loops run in --workers processes, or on a Dask cluster (--scheduler tcp://HOST:8786, with the
 dask extra: pip install neuromech[dask]). Writes OUT/robustness.csv (rewritten after every case,
-so an interrupted sweep keeps what it finished), .md, .tex, OUT/robustness.png, the trial and
+so an interrupted sweep keeps what it finished, and --resume runs only the rest), .md, .tex, OUT/robustness.png, the trial and
 the surrogate. A case that fails (e.g. no single-leg pose for a body) is a row with its error.
 Exit status: 0 when the sweep ran (whatever the closed loops did), 1 if the nominal reference
 trial fell (nothing to sweep), 2 for bad arguments."""
@@ -443,6 +444,12 @@ def main(argv: list[str] | None = None) -> int:
     )
     r.add_argument(
         "--scheduler", default=None, help="a Dask scheduler address (tcp://HOST:PORT) instead"
+    )
+    r.add_argument(
+        "--resume",
+        action="store_true",
+        help="reuse the closed loops OUT/robustness.csv holds from an interrupted run with the "
+        "same settings; run the rest",
     )
     r.add_argument("--no-figures", action="store_true", help="tables only")
     r.add_argument("--seed", type=int, default=0, help="the nominal trial's seed (default: 0)")

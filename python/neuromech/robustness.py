@@ -197,6 +197,7 @@ def run_robustness(
     seed: int = 0,
     executor: Any = "process",
     max_workers: int | None = None,
+    resume: bool = False,
     figures: bool = True,
     progress: Callable[[str], None] | None = print,
 ) -> RobustnessResult:
@@ -212,6 +213,9 @@ def run_robustness(
         seed: the nominal reference trial's random seed.
         executor, max_workers: as :func:`neuromech.sweep.run_sweep` (a pool, a Dask Client or
             a scheduler address).
+        resume: reuse the closed loops that ``out_dir/robustness.csv`` holds from an earlier,
+            interrupted run with the same settings (the trial and surrogate are made again, the
+            same, and identify the settings).
 
     Raises:
         ValueError: unknown variations, a zero or non-finite level, no levels.
@@ -280,6 +284,7 @@ def run_robustness(
         executor=executor,
         max_workers=max_workers,
         out=out / "robustness.csv",
+        resume=resume,
         progress=say,
         describe=lambda c: f"{c['parameter']} {c['level']:+g}",
     )

@@ -24,10 +24,12 @@ finished.
 from __future__ import annotations
 
 import concurrent.futures as cf
+import hashlib
 import itertools
 import math
 import multiprocessing
 import os
+import pickle
 import time
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from pathlib import Path
@@ -37,8 +39,21 @@ import pandas as pd
 
 __all__ = ["full_factorial", "one_at_a_time", "run_sweep"]
 
-#: Columns every sweep table has, after the cases' arguments and before the outputs.
-STATUS_COLUMNS = ("status", "error", "wall_s")
+#: Columns every sweep table has, after the cases' arguments and before the outputs: the case's
+#: identity (``case_id``, a hash of its arguments, by which ``resume`` recognises it), how it
+#: ended, the exception of a failed case, and its wall time [s].
+STATUS_COLUMNS = ("case_id", "status", "error", "wall_s")
+
+
+def case_id(case: Mapping[str, Any], common: Mapping[str, Any] | None = None) -> str:
+    """A short, stable identity of a case's arguments and the sweep's shared ones, the
+    ``case_id`` column: SHA-1 of the case's sorted reprs (floats by their shortest round-trip
+    repr) and of the pickled ``common`` (so a sweep resumed with other shared arguments, e.g.
+    another fitted surrogate, reuses nothing)."""
+    h = hashlib.sha1(repr(sorted((str(k), repr(v)) for k, v in case.items())).encode("utf-8"))
+    if common:
+        h.update(pickle.dumps(sorted(common.items(), key=lambda kv: kv[0]), protocol=4))
+    return h.hexdigest()[:16]
 
 
 def one_at_a_time(
@@ -99,6 +114,31 @@ def _result(future: Any) -> dict[str, Any]:
         }
 
 
+def _earlier_rows(
+    path: Path, cases: Sequence[Mapping[str, Any]], ids: Sequence[str]
+) -> dict[int, dict[str, Any]]:
+    """The rows of an earlier run's CSV that finished "ok", by the position of the case with the
+    same ``case_id`` (none if the file is absent); ValueError for a file that is no sweep table."""
+    if not path.exists():
+        return {}
+    old = pd.read_csv(path, keep_default_na=False, na_values=[""])
+    missing = [c for c in ("case_id", "status") if c not in old.columns]
+    if missing:
+        raise ValueError(f"{path}: not a sweep table (no column {missing[0]!r}), cannot resume")
+    position = {cid: i for i, cid in enumerate(ids)}
+    keys = {k for c in cases for k in c}
+    done = {}
+    for _, r in old[old.status == "ok"].iterrows():
+        i = position.get(r["case_id"])
+        if i is not None:
+            row = {k: v for k, v in r.items() if k not in keys and k != "case"}
+            row["error"] = ""
+            done[i] = {
+                k: (None if isinstance(v, float) and math.isnan(v) else v) for k, v in row.items()
+            }
+    return done
+
+
 def _is_dask_client(obj: Any) -> bool:
     """Whether obj is a dask.distributed Client (without importing dask when it is not there)."""
     try:
@@ -108,7 +148,9 @@ def _is_dask_client(obj: Any) -> bool:
     return isinstance(obj, Client)
 
 
-def _table(cases: Sequence[Mapping[str, Any]], rows: dict[int, dict[str, Any]]) -> pd.DataFrame:
+def _table(
+    cases: Sequence[Mapping[str, Any]], rows: dict[int, dict[str, Any]], ids: Sequence[str]
+) -> pd.DataFrame:
     """The finished cases in case order: their arguments, the status columns, the outputs."""
     keys: list[str] = []
     for c in cases:
@@ -120,6 +162,7 @@ def _table(cases: Sequence[Mapping[str, Any]], rows: dict[int, dict[str, Any]]) 
     for i in sorted(rows):
         r = {k: cases[i].get(k) for k in keys}
         r.update({k: rows[i].get(k) for k in STATUS_COLUMNS})
+        r["case_id"] = ids[i]
         r.update({k: rows[i].get(k) for k in outs})
         recs.append(r)
     df = pd.DataFrame.from_records(recs, index=pd.Index(sorted(rows), name="case"))
@@ -134,6 +177,7 @@ def run_sweep(
     executor: Any = "process",
     max_workers: int | None = None,
     out: str | os.PathLike | None = None,
+    resume: bool = False,
     progress: Callable[[str], None] | None = print,
     describe: Callable[[Mapping[str, Any]], str] | None = None,
 ) -> pd.DataFrame:
@@ -147,6 +191,9 @@ def run_sweep(
             shared by all cases); a name in both is a ValueError.
         max_workers: processes of ``executor="process"`` (default: ``os.cpu_count()``).
         out: CSV path rewritten after every finished case (partial results), or None.
+        resume: with ``out``, the cases whose ``case_id`` (arguments and ``common``) the
+            existing file holds with status "ok" are taken from it (outputs as read back from the
+            CSV) and not run again; the failed and missing ones run.
         progress: called with one line per finished case (``None``: silent).
         describe: a case's label in the progress lines (default: its ``key=value`` pairs).
 
@@ -167,15 +214,23 @@ def run_sweep(
     if max_workers is not None and not (isinstance(max_workers, int) and max_workers >= 1):
         raise ValueError(f"run_sweep: max_workers must be an integer >= 1, got {max_workers!r}")
     label = describe or (lambda c: ", ".join(f"{k}={v}" for k, v in c.items()))
+    ids = [case_id(c, common) for c in cases]
     rows: dict[int, dict[str, Any]] = {}
     path = Path(out) if out is not None else None
+    if resume:
+        if path is None:
+            raise ValueError("run_sweep: resume needs out, the CSV of the earlier run")
+        rows.update(_earlier_rows(path, cases, ids))
+        if progress is not None and rows:
+            progress(f"resumed {len(rows)} of {len(cases)} cases from {path}")
+    todo = [i for i in range(len(cases)) if i not in rows]
     t_start = time.perf_counter()
     width = len(str(len(cases)))
 
     def finished(i: int, row: dict[str, Any]) -> None:
         rows[i] = row
         if path is not None:
-            _table(cases, rows).to_csv(path, float_format="%.17g")
+            _table(cases, rows, ids).to_csv(path, float_format="%.17g")
         if progress is not None:
             what = "ok" if row["status"] == "ok" else row["error"]
             took = f" in {row['wall_s']:.1f} s" if math.isfinite(row["wall_s"]) else ""
@@ -186,9 +241,11 @@ def run_sweep(
 
     owned = None
     try:
-        if executor == "serial":
-            for i, c in enumerate(cases):
-                finished(i, _call(fn, c, common))
+        if not todo:
+            pass
+        elif executor == "serial":
+            for i in todo:
+                finished(i, _call(fn, cases[i], common))
         else:
             if isinstance(executor, str) and executor != "process":
                 if "://" not in executor:
@@ -203,7 +260,7 @@ def run_sweep(
             if executor == "process":
                 n = max_workers or os.cpu_count() or 1
                 executor = owned = cf.ProcessPoolExecutor(
-                    max_workers=min(n, len(cases)), mp_context=multiprocessing.get_context("spawn")
+                    max_workers=min(n, len(todo)), mp_context=multiprocessing.get_context("spawn")
                 )
             if _is_dask_client(executor):
                 from distributed import as_completed
@@ -211,13 +268,12 @@ def run_sweep(
                 # The shared arguments go to the workers once, not with every case.
                 shared = executor.scatter(common, broadcast=True) if common else common
                 futures = {
-                    executor.submit(_call, fn, c, shared, pure=False): i
-                    for i, c in enumerate(cases)
+                    executor.submit(_call, fn, cases[i], shared, pure=False): i for i in todo
                 }
                 for f in as_completed(futures):
                     finished(futures[f], _result(f))
             elif isinstance(executor, cf.Executor):
-                futures = {executor.submit(_call, fn, c, common): i for i, c in enumerate(cases)}
+                futures = {executor.submit(_call, fn, cases[i], common): i for i in todo}
                 for f in cf.as_completed(futures):
                     finished(futures[f], _result(f))
             else:
@@ -231,4 +287,4 @@ def run_sweep(
                 owned.shutdown(wait=False, cancel_futures=True)
             else:
                 owned.close()
-    return _table(cases, rows)
+    return _table(cases, rows, ids)

@@ -107,6 +107,25 @@ def test_the_sweep_table(sweep_run) -> None:
         assert t.loc[1, k] == (pytest.approx(v, rel=1e-12) if isinstance(v, float) else v), k
 
 
+def test_a_resumed_sweep_reuses_its_closed_loops(sweep_run, tmp_path: Path) -> None:
+    """The same settings again with resume: the trial and surrogate are made again (the same),
+    every closed loop comes from the CSV; with another translation none does."""
+    res, out, _ = sweep_run
+    lines: list[str] = []
+    kwargs = dict(variations=["masses", "pelvis_width"], levels=[0.2], after=AFTER,
+                  muscle_driven=False, max_workers=2, resume=True, figures=False)  # fmt: skip
+    again = robustness.run_robustness(out, progress=lines.append, **kwargs)
+    assert "resumed 3 of 3 cases from" in "\n".join(lines)
+    cols = ["parameter", "level", "case_id", "completed", "com_rms_vs_nominal_m"]
+    pd.testing.assert_frame_equal(again.table[cols], res.table[cols], check_dtype=False)
+    lines.clear()
+    other = robustness.run_robustness(
+        out, translation=-0.06, progress=lines.append, **{**kwargs, "levels": [0.1]}
+    )
+    assert not any(ln.startswith("resumed") for ln in lines)
+    assert set(other.table.case_id).isdisjoint(res.table.case_id)
+
+
 def test_the_sweep_figure(sweep_run) -> None:
     from matplotlib.image import imread
 

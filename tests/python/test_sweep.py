@@ -45,7 +45,16 @@ def serial() -> pd.DataFrame:
 def test_serial_sweep_against_the_variations(serial: pd.DataFrame) -> None:
     """Rows in case order with the arguments, status and outputs; the masses variation scales the
     total mass by 1 + level (issue 4's variation functions), the others keep it."""
-    assert list(serial.columns[:5]) == ["parameter", "level", "status", "error", "wall_s"]
+    assert list(serial.columns[:6]) == [
+        "parameter",
+        "level",
+        "case_id",
+        "status",
+        "error",
+        "wall_s",
+    ]
+    assert serial.case_id[0] == sweep.case_id({"parameter": "masses", "level": -0.3})
+    assert serial.case_id.nunique() == 4
     assert (serial.status == "ok").all() and (serial.error == "").all()
     want = 68.0 * np.array([0.7, 1.2, 1.0, 1.0])
     np.testing.assert_allclose(serial.total_mass, want, rtol=1e-12)
@@ -116,6 +125,67 @@ def test_a_failed_case_does_not_stop_the_others(executor: str, tmp_path: Path) -
     assert any("(x=2): ValueError: two is not allowed in" in ln for ln in lines)
     bad = sweep.run_sweep(sc.not_a_mapping, [{"x": 1}], executor=executor, progress=None)
     assert bad.error[0] == "TypeError: the case function returned list, not a mapping"
+
+
+def test_resume_runs_only_what_did_not_finish(tmp_path: Path) -> None:
+    """An interrupted sweep resumed from its CSV: the finished cases come from the file, the
+    rest run; a failed case runs again; a changed grid reuses only the cases it shares."""
+    out = tmp_path / "sweep.csv"
+    cases = [{"x": k} for k in range(6)]
+    with pytest.raises(KeyboardInterrupt):
+        sweep.run_sweep(sc.interrupted_at_three, cases, executor="serial", out=out, progress=None)
+    lines: list[str] = []
+    t = sweep.run_sweep(
+        sc.square_unless_two, cases, executor="serial", out=out, resume=True, progress=lines.append
+    )
+    assert lines[0] == f"resumed 3 of 6 cases from {out}"
+    assert [ln.split("(")[1].split(")")[0] for ln in lines[1:]] == ["x=3", "x=4", "x=5"]
+    # x = 0, 1, 2 are interrupted_at_three's (y = x), the others square_unless_two's.
+    assert list(t.y) == [0, 1, 2, 9, 16, 25] and (t.status == "ok").all()
+    # A changed grid: x = 4, 5 come from the file, x = 2 (now failing) and 6 run.
+    lines.clear()
+    t = sweep.run_sweep(
+        sc.square_unless_two,
+        [{"x": 2}, {"x": 4}, {"x": 5}, {"x": 6}],
+        executor="serial",
+        out=out,
+        resume=True,
+        progress=lines.append,
+    )
+    assert lines[0] == f"resumed 3 of 4 cases from {out}"  # x = 2 was "ok" in the file
+    assert list(t.y) == [2, 16, 25, 36] and len(lines) == 2
+    # Other shared arguments: nothing is reused.
+    lines.clear()
+    sweep.run_sweep(
+        sc.varied_mass,
+        [{"parameter": "masses", "level": 0.1}],
+        executor="serial",
+        out=tmp_path / "m.csv",
+        progress=None,
+    )
+    t = sweep.run_sweep(
+        sc.varied_mass,
+        [{"parameter": "masses", "level": 0.1}],
+        common={"mass": 70.0},
+        executor="serial",
+        out=tmp_path / "m.csv",
+        resume=True,
+        progress=lines.append,
+    )
+    assert not lines[0].startswith("resumed") and t.total_mass[0] == pytest.approx(77.0)
+    # Failed rows run again.
+    bad = tmp_path / "bad.csv"
+    sweep.run_sweep(sc.square_unless_two, [{"x": 2}], executor="serial", out=bad, progress=None)
+    t = sweep.run_sweep(
+        sc.interrupted_at_three, [{"x": 2}], executor="serial", out=bad, resume=True, progress=None
+    )
+    assert t.status[0] == "ok" and t.y[0] == 2
+    with pytest.raises(ValueError, match="resume needs out"):
+        sweep.run_sweep(sc.square_unless_two, cases, executor="serial", resume=True)
+    other = tmp_path / "other.csv"
+    other.write_text("a,b\n1,2\n")
+    with pytest.raises(ValueError, match="not a sweep table \\(no column 'case_id'\\)"):
+        sweep.run_sweep(sc.square_unless_two, cases, out=other, resume=True, progress=None)
 
 
 def test_an_interrupted_sweep_leaves_its_finished_cases(tmp_path: Path) -> None:
