@@ -446,6 +446,47 @@ def test_tendon_slack_rules() -> None:
                 assert a[n]["tendon_slack_length"] != pytest.approx(lts, rel=1e-6), n
 
 
+def test_tendon_slack_fitted_after_variations() -> None:
+    """tendon_slack="mid_range_varied": the mid-range rule on the varied bones. With thigh +20%
+    and shank -20% the vastus lateralis (knee only) gets lts = mid-range of its own muscle-tendon
+    length over the knee's range on the varied model - l0 cos(pennation); the erector spinae
+    (pelvis to torso) keeps its tendon; "mid_range" keeps the subject's (the variation changes
+    what it names only); a muscle override still wins."""
+    from neuromech import _core
+
+    ov = {"variations": {"thigh_shank": 0.2}}
+    keep = dm.muscle_table(dm.make_parameters(1.72, 68.0, overrides=ov))
+    subject = dm.muscle_table(dm.make_parameters(1.72, 68.0))
+    pv = dm.make_parameters(1.72, 68.0, overrides=ov, tendon_slack="mid_range_varied")
+    fit = dm.muscle_table(pv)
+    assert keep["vas_lat_r"]["tendon_slack_length"] == subject["vas_lat_r"]["tendon_slack_length"]
+    model = dm.build_model(pv)
+    paths = _core.PathSet(model)
+    j = model.coordinate_index("knee_angle_r")
+    lengths = []
+    for v in np.linspace(model.range_min[j], model.range_max[j], 13):
+        q = np.array(model.default_q)
+        q[j] = v
+        lengths.append(np.asarray(paths.lengths(model, q))[list(paths.names).index("vas_lat_r")])
+    mid = 0.5 * (min(lengths) + max(lengths))
+    m = fit["vas_lat_r"]
+    want = mid - m["optimal_fiber_length"] * np.cos(m["pennation_angle_at_optimal"])
+    assert m["tendon_slack_length"] == pytest.approx(want, rel=1e-12)
+    assert abs(m["tendon_slack_length"] / keep["vas_lat_r"]["tendon_slack_length"] - 1) > 0.02
+    assert fit["ercspn_r"]["tendon_slack_length"] == pytest.approx(
+        keep["ercspn_r"]["tendon_slack_length"], rel=1e-12
+    )
+    over = dm.muscle_table(
+        dm.make_parameters(
+            1.72,
+            68.0,
+            overrides={**ov, "muscles": {"vas_lat_r": {"tendon_slack_length": 0.2}}},
+            tendon_slack="mid_range_varied",
+        )
+    )
+    assert over["vas_lat_r"]["tendon_slack_length"] == 0.2
+
+
 def test_handsfield_strength() -> None:
     """strength="handsfield2014": F0 = sigma V / l0 with V = slope h m + intercept (Handsfield et
     al. 2014, Suppl. Table 3) and the subject's optimal fiber length; a volume shared by several

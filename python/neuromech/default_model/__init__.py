@@ -88,7 +88,11 @@ def make_parameters(
             middle of the muscle-tendon length range over the ranges of the joints it crosses
             (the rationale of Manal & Buchanan 2004, J Appl Biomech 20:195: tendon slack lengths
             belong to a path geometry, and Delp's belong to Delp's); the obliques keep their
-            published values (``slack_rule`` in ``muscles_delp1990.csv``). ``"delp1990"``: Delp
+            published values (``slack_rule`` in ``muscles_delp1990.csv``). The rule is applied to
+            the subject before the variations, which then change what they name only.
+            ``"mid_range_varied"``: the same rule applied again after the variations (the tendons
+            fitted to the varied bones, e.g. after ``thigh_shank``, which keeps the muscle
+            parameters; the muscle overrides are applied again after it). ``"delp1990"``: Delp
             et al. 1990's (trunk: Anderson & Pandy 1999's) published values scaled with stature.
         segment_table: the segment inertia parameters (masses, mass centres, radii of gyration):
             ``"dumas2007"`` (Dumas, Cheze & Verriest 2007, males), ``"dumas2007_female"`` (their
@@ -143,21 +147,30 @@ def make_parameters(
         if sc.shape != (3,) or np.any(sc <= 0):
             raise ValueError(f"body_scale[{b}] must be 3 positive factors; got {sc}")
         p.scale[b] = sc
-    if tendon_slack == "mid_range":
+    rules = ("mid_range", "mid_range_varied", "delp1990")
+    if tendon_slack not in rules:
+        raise ValueError(f"tendon_slack must be one of {rules}; got {tendon_slack!r}")
+    if tendon_slack != "delp1990":
         p = calibrate_tendon_slack(p)
-    elif tendon_slack != "delp1990":
-        raise ValueError(f"tendon_slack must be 'mid_range' or 'delp1990'; got {tendon_slack!r}")
     muscles = overrides.get("muscles", {})
     names = set(muscle_table(p))
     unknown = set(muscles) - names
     if unknown:
         raise ValueError(f"muscles: unknown muscles {sorted(unknown)}")
-    for m, props in muscles.items():
-        p.muscle_overrides.setdefault(m, {}).update({k: float(v) for k, v in props.items()})
-    for name, x in overrides.get("variations", {}).items():
+
+    def apply_muscle_overrides(p: DefaultModelParameters) -> None:
+        for m, props in muscles.items():
+            p.muscle_overrides.setdefault(m, {}).update({k: float(v) for k, v in props.items()})
+
+    apply_muscle_overrides(p)
+    variations = overrides.get("variations", {})
+    for name, x in variations.items():
         if name not in VARIATIONS:
             raise ValueError(f"unknown variation {name!r}; known: {sorted(VARIATIONS)}")
         p = VARIATIONS[name](p, x)
+    if tendon_slack == "mid_range_varied" and variations:
+        p = calibrate_tendon_slack(p)
+        apply_muscle_overrides(p)
     return p
 
 
