@@ -446,6 +446,7 @@ def single_leg_setup(
     acceleration: float = 5.0,
     onset: float = 0.5,
     overrides: Mapping[str, Any] | None = None,
+    tendon_slack: str = "mid_range",
     **pose_kwargs: float,
 ) -> BalanceSetup:
     """The paper's configuration for ``subject``: default model, 19 DoF, scaled; ten spheres on
@@ -453,7 +454,8 @@ def single_leg_setup(
     a trapezoidal speed profile (``peak_speed`` [m/s], ``acceleration`` [m/s^2]) from ``onset``
     [s]; the single-leg pose of :func:`single_leg_pose`. ``overrides``: the default model's
     (:func:`neuromech.default_model.make_parameters`), e.g. ``{"variations": {"masses": 0.1}}``
-    for a body varied from the subject's."""
+    for a body varied from the subject's, and ``tendon_slack`` its tendon slack rule
+    (``"mid_range_varied"`` fits the tendons to the varied bones)."""
     from . import default_model
 
     model = default_model.build_model(
@@ -461,6 +463,7 @@ def single_leg_setup(
         subject.mass,
         foot_length=subject.foot_length,
         overrides=overrides,
+        tendon_slack=tendon_slack,
         strength=subject.strength,
         specific_tension=subject.specific_tension,
         lock=default_model.LOCK_19DOF,

@@ -127,6 +127,7 @@ def _sweep(args: argparse.Namespace) -> int:
             levels=args.levels,
             after=args.after,
             muscle_driven=not args.applied_torques,
+            fit_tendons=not args.keep_tendons,
             seed=args.seed,
             executor=args.scheduler or ("serial" if args.workers == 1 else "process"),
             max_workers=args.workers,
@@ -435,6 +436,12 @@ def main(argv: list[str] | None = None) -> int:
         "--applied-torques",
         action="store_true",
         help="joint torques drive the model instead of the 92 muscles (faster)",
+    )
+    r.add_argument(
+        "--keep-tendons",
+        action="store_true",
+        help="keep the nominal body's tendon slack lengths on the varied bodies (default: fitted "
+        "to each body's bones by the mid-range rule)",
     )
     r.add_argument(
         "--workers",

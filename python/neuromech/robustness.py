@@ -8,7 +8,9 @@ mass redistribution, thigh +x% with shank -x%, pelvis width;
 surrogates (Mansouri et al. 2017), runs the closed loop on the nominal body and on every varied
 one (in worker processes or on a Dask cluster), and writes ``robustness.csv`` / ``.md`` and
 ``robustness.png``. The surfaces are anchored to each body's start (:func:`anchored_surrogate`):
-the nominal subject's response as displacements from where this body stands. Each row: the
+the nominal subject's response as displacements from where this body stands; the varied bodies'
+tendons are fitted to their bones (the default model's ``tendon_slack="mid_range_varied"``,
+unless ``fit_tendons=False``). Each row: the
 variation and its level, whether the closed loop completed and when it ended, the varied body's
 total mass, the swing hip's flexion in its single-leg pose (raised when a shorter leg would not
 lift the foot 10 cm), the CoM's largest excursion relative to the support foot and its height
@@ -102,6 +104,7 @@ def closed_loop_run(
     surrogate: Surrogate,
     muscle_driven: bool = True,
     anchor: bool = True,
+    fit_tendons: bool = True,
     reference: pd.DataFrame | None = None,
     integration: Mapping[str, Any] | None = None,
 ) -> tuple[dict[str, Any], pd.DataFrame]:
@@ -109,7 +112,10 @@ def closed_loop_run(
     :data:`neuromech.default_model.VARIATIONS`, or ``"nominal"``) at ``level``, under ``config``
     with ``surrogate``'s references (``anchor``: :func:`anchored_surrogate` to the varied body's
     start), the platform translating ``translation`` [m] at ``onset`` [s], for ``duration`` [s]
-    (``muscle_driven``: the 92 muscles by static optimization, else joint torques).
+    (``muscle_driven``: the 92 muscles by static optimization, else joint torques;
+    ``fit_tendons``: the tendon slack lengths fitted to the varied bones, the default model's
+    ``tendon_slack="mid_range_varied"``, as a body with other bones would have; else the
+    nominal body's tendons, which e.g. ``thigh_shank`` leaves unfit).
 
     Returns (the row's outputs, see the module's docstring; the CoM displacement relative to the
     support foot: ``x``, ``z``, ``distance`` [m], :func:`neuromech.experiment.displacements`, time
@@ -126,6 +132,7 @@ def closed_loop_run(
                 translation=translation,
                 onset=onset,
                 overrides=overrides,
+                tendon_slack="mid_range_varied" if fit_tendons else "mid_range",
                 hip_flexion_l=hip,
             )
             break
@@ -194,6 +201,7 @@ def run_robustness(
     onset: float = 0.5,
     after: float = 2.0,
     muscle_driven: bool = True,
+    fit_tendons: bool = True,
     seed: int = 0,
     executor: Any = "process",
     max_workers: int | None = None,
@@ -210,6 +218,8 @@ def run_robustness(
         levels: the fractions each variation takes (e.g. -0.3 for -30%), none of them 0.
         onset, after: the perturbation onset [s] and the run's length after it [s].
         muscle_driven: the 92 muscles driven by static optimization (else joint torques).
+        fit_tendons: fit each varied body's tendon slack lengths to its bones (see
+            :func:`closed_loop_run`).
         seed: the nominal reference trial's random seed.
         executor, max_workers: as :func:`neuromech.sweep.run_sweep` (a pool, a Dask Client or
             a scheduler address).
@@ -267,6 +277,7 @@ def run_robustness(
         "config": cfg,
         "surrogate": s,
         "muscle_driven": muscle_driven,
+        "fit_tendons": fit_tendons,
     }
     # The nominal body's closed loop here first: its CoM trace is every row's reference (the
     # sweep's nominal row, rerun in a worker, then differs from it by 0).

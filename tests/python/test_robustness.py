@@ -126,6 +126,20 @@ def test_a_resumed_sweep_reuses_its_closed_loops(sweep_run, tmp_path: Path) -> N
     assert set(other.table.case_id).isdisjoint(res.table.case_id)
 
 
+def test_varied_bones_get_fitted_tendons(sweep_run) -> None:
+    """Thigh -10% / shank +10%, muscle-driven, 0.3 s after the onset: with the tendons fitted to
+    the bones static optimization needs no reserve to speak of; with the nominal body's tendons
+    (the variation keeps the muscle parameters) the stretched muscles' passive forces need
+    reserves of the order of 1e5 N m (measured 2.1e5)."""
+    res, _, _ = sweep_run
+    case = dict(subject=balance.SUBJECT_1, translation=0.06, onset=0.5, duration=0.8,
+                config=experiment.default_config(0.06), surrogate=res.surrogate)  # fmt: skip
+    fit = robustness.closed_loop_case("thigh_shank", -0.1, **case)
+    keep = robustness.closed_loop_case("thigh_shank", -0.1, fit_tendons=False, **case)
+    assert fit["completed"] and fit["so_failures"] == 0 and fit["max_reserve_Nm"] < 1.0
+    assert keep["max_reserve_Nm"] > 1e4
+
+
 def test_the_sweep_figure(sweep_run) -> None:
     from matplotlib.image import imread
 
