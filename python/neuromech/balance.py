@@ -318,7 +318,7 @@ def single_leg_pose(
         pts = np.array([model.station_position(qq, b, s) for b, s in support_points])
         off = np.asarray(model.center_of_mass(qq))[[0, 2]] - pts.mean(axis=0)[[0, 2]]
         off -= [com_offset, 0.0]
-        fy = float(np.asarray(c["group_force"])[:nr, 1].sum())
+        fy = float(np.asarray(c["group_force"])[:, 1].sum())  # per contact group (foot)
         # Tolerances well above what the pull toward the default pose leaves (0.1 mm, 0.1 N).
         if depth is None:
             bad = abs(fy - weight) > 0.01 * weight or np.ptp(d[:nr]) > 5e-4
