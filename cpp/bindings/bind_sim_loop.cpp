@@ -105,6 +105,14 @@ void bindSimLoop(py::module_& m) {
             "max_step", [](const ClosedLoopSettings& s) { return s.integrator.maxStep; },
             [](ClosedLoopSettings& s, double v) { s.integrator.maxStep = v; })
         .def_property(
+            "max_steps_per_tick", [](const ClosedLoopSettings& s) { return s.integrator.maxSteps; },
+            [](ClosedLoopSettings& s, long v) {
+                if (v < 1) fail("ClosedLoopSettings.max_steps_per_tick: expected >= 1, got ", v);
+                s.integrator.maxSteps = v;
+            },
+            "integrator steps (accepted + rejected) allowed per control tick; beyond them the "
+            "run ends with status integration_failed")
+        .def_property(
             "integrator",
             [](const ClosedLoopSettings& s) { return integrationMethodName(s.method); },
             [](ClosedLoopSettings& s, const std::string& v) {

@@ -1342,6 +1342,14 @@ class ClosedLoopSettings:
     def max_step(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def max_steps_per_tick(self) -> int:
+        """
+        integrator steps (accepted + rejected) allowed per control tick; beyond them the run ends with status integration_failed
+        """
+    @max_steps_per_tick.setter
+    def max_steps_per_tick(self, arg1: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
     def record_every(self) -> int:
         ...
     @record_every.setter

@@ -48,6 +48,12 @@ DEFAULT_LEVELS = (-0.3, -0.1, 0.1, 0.3)
 #: The case name of the unvaried body.
 NOMINAL = "nominal"
 
+#: Integrator steps allowed per 1 ms control tick in a sweep's closed loop (a healthy run takes
+#: 1-10): a varied body whose run creeps on in tiny steps ends "integration_failed" within about
+#: a second of wall time instead of a minute (seen: thigh_shank -30% with the nominal tendons, 49-113
+#: s to blow up at t = 4e-4 s).
+MAX_STEPS_PER_TICK = 10_000
+
 #: Swing-hip flexions [rad] tried in turn for a varied body's single-leg pose (the first is
 #: :func:`neuromech.balance.single_leg_pose`'s default).
 SWING_HIP_FLEXION = (0.7, 0.8, 0.9, 1.0)
@@ -150,7 +156,10 @@ def closed_loop_run(
         ctrl,
         duration=duration,
         record_every=10,
-        **dict(balance.INTEGRATION if integration is None else integration),
+        **{
+            "max_steps_per_tick": MAX_STEPS_PER_TICK,
+            **(balance.INTEGRATION if integration is None else integration),
+        },
         **(MUSCLE_DRIVEN if muscle_driven else {}),
     )
     exc = balance.com_excursion(run, setup)

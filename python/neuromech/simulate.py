@@ -109,6 +109,7 @@ def simulate(
     accuracy: float = 1e-6,
     absolute_tolerance: float = 1e-8,
     max_step: float = 0.01,
+    max_steps_per_tick: int = 50_000_000,
     integrator: str = "dormand_prince45",
     fall_body: str = "",
     fall_height: float = 0.0,
@@ -135,6 +136,10 @@ def simulate(
         control_rate: controller calls per second [Hz].
         record_every: record every n-th control tick.
         accuracy, absolute_tolerance, max_step: integrator error control.
+        max_steps_per_tick: integrator steps (accepted + rejected) allowed between two control
+            ticks; beyond them the run stops with status ``"integration_failed"`` and says so. A
+            healthy balance run takes 1-10 per 1 ms tick; a budget bounds the wall time of a run
+            that would creep on in tiny steps (a sweep's bad case).
         integrator: ``"dormand_prince45"`` (explicit 5(4); on stiff foot contacts its steps
             are ~35 us) or ``"rosenbrock2"`` (ROS2, linearly implicit in the contact forces,
             second order: steps set by accuracy, not by the contact stiffness; it estimates the
@@ -173,6 +178,7 @@ def simulate(
     s.accuracy = float(accuracy)
     s.absolute_tolerance = float(absolute_tolerance)
     s.max_step = float(max_step)
+    s.max_steps_per_tick = int(max_steps_per_tick)
     s.integrator = integrator
     s.fall_body = fall_body
     s.fall_contact_group = fall_contact_group

@@ -77,6 +77,25 @@ def test_controller_nan_stops_with_its_name(planar: nm.Model) -> None:
         nm.simulate(planar, BrokenController(), duration=1.0, control_rate=0.0)
 
 
+@pytest.mark.parametrize("integrator", ["dormand_prince45", "rosenbrock2"])
+def test_a_step_budget_per_tick_ends_the_run(planar: nm.Model, integrator: str) -> None:
+    """max_steps_per_tick: a run that needs more steps between two ticks than allowed ends
+    "integration_failed" at that tick, saying so; a budget the run stays within changes nothing
+    (the same record to the bit); a budget < 1 is a ValueError."""
+    kp, kd = np.array([5.0, 40.0, 60.0]), np.array([0.5, 4.0, 3.0])  # as the test above
+    pd_ = nm.JointPDController(np.array([0.3, -0.1, 0.5]), kp, kd)
+    kw = dict(duration=0.2, control_rate=200, integrator=integrator)
+    free = nm.simulate(planar, pd_, **kw)
+    assert free.completed
+    bounded = nm.simulate(planar, pd_, max_steps_per_tick=10_000, **kw)
+    np.testing.assert_array_equal(bounded.data.to_numpy(), free.data.to_numpy())
+    tight = nm.simulate(planar, pd_, max_steps_per_tick=2, **kw)
+    assert tight.status == "integration_failed" and tight.end_time == 0.0
+    assert "after 2 steps (maxSteps)" in tight.message, tight.message
+    with pytest.raises(ValueError, match="max_steps_per_tick: expected >= 1, got 0"):
+        nm.simulate(planar, pd_, max_steps_per_tick=0, **kw)
+
+
 def test_delay_line_from_python() -> None:
     d = nm.DelayLine.from_duration(1, 0.06, 500.0)
     out = [d.push(np.array([float(k)]))[0] for k in range(40)]
