@@ -12,8 +12,8 @@ the nominal subject's response as displacements from where this body stands; the
 tendons are fitted to their bones (the default model's ``tendon_slack="mid_range_varied"``,
 unless ``fit_tendons=False``). Each row: the
 variation and its level, whether the closed loop completed and when it ended, the varied body's
-total mass, the swing hip's flexion in its single-leg pose (raised when a shorter leg would not
-lift the foot 10 cm), the CoM's largest excursion relative to the support foot and its height
+total mass, the swing hip's and knee's angles in its single-leg pose (flexed more when a shorter
+leg would not lift the foot 10 cm), the CoM's largest excursion relative to the support foot and its height
 drop, its RMS and largest distance from the nominal body's (relative to the foot), the smallest margin of the demanded centre of pressure inside the foot and, when
 muscle-driven, the static optimization failures and the largest reserve torque.
 """
@@ -54,9 +54,10 @@ NOMINAL = "nominal"
 #: s to blow up at t = 4e-4 s).
 MAX_STEPS_PER_TICK = 10_000
 
-#: Swing-hip flexions [rad] tried in turn for a varied body's single-leg pose (the first is
-#: :func:`neuromech.balance.single_leg_pose`'s default).
-SWING_HIP_FLEXION = (0.7, 0.8, 0.9, 1.0)
+#: Swing-leg (hip flexion, knee angle) [rad] tried in turn for a varied body's single-leg pose
+#: until its foot is 10 cm up: :func:`neuromech.balance.single_leg_pose`'s default first, then the
+#: hip flexed more, then the knee (-2.0 rad is 115 deg of the knee's 120).
+SWING_LEG_POSES = ((0.7, -1.5), (0.8, -1.5), (0.9, -1.5), (1.0, -1.5), (1.0, -1.8), (1.0, -2.0))
 
 
 def anchored_surrogate(surrogate: Surrogate, setup: balance.BalanceSetup) -> Surrogate:
@@ -129,9 +130,9 @@ def closed_loop_run(
     ``com_rms_vs_nominal_m`` and ``com_max_vs_nominal_m`` (ground plane, over the times both runs
     cover)."""
     overrides = None if parameter == NOMINAL else {"variations": {parameter: float(level)}}
-    # The swing leg as in the experiment; a shorter leg lifts its foot less: then the hip flexes
-    # more (by 0.1 rad up to 1.0 rad) until the foot is 10 cm up, as a subject would do.
-    for hip in SWING_HIP_FLEXION:
+    # The swing leg as in the experiment; a shorter leg lifts its foot less: then the hip and the
+    # knee flex more until the foot is 10 cm up, as a subject would do.
+    for hip, knee in SWING_LEG_POSES:
         try:
             setup = balance.single_leg_setup(
                 subject,
@@ -140,10 +141,11 @@ def closed_loop_run(
                 overrides=overrides,
                 tendon_slack="mid_range_varied" if fit_tendons else "mid_range",
                 hip_flexion_l=hip,
+                knee_angle_l=knee,
             )
             break
         except ValueError as e:
-            if "above the platform" not in str(e) or hip == SWING_HIP_FLEXION[-1]:
+            if "above the platform" not in str(e) or (hip, knee) == SWING_LEG_POSES[-1]:
                 raise
     if anchor:
         surrogate = anchored_surrogate(surrogate, setup)
@@ -171,6 +173,7 @@ def closed_loop_run(
         "end_time_s": float(run.end_time),
         "total_mass_kg": float(setup.model.total_mass),
         "swing_hip_flexion_rad": hip,
+        "swing_knee_angle_rad": knee,
         "max_com_excursion_m": exc["max"],
         "com_height_drop_m": exc["height_drop"],
         "min_cop_margin_m": balance.support_margin(run)["min_margin"],

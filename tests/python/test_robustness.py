@@ -140,6 +140,21 @@ def test_varied_bones_get_fitted_tendons(sweep_run) -> None:
     assert keep["max_reserve_Nm"] > 1e4
 
 
+def test_a_shorter_leg_flexes_more_to_lift_its_foot(sweep_run) -> None:
+    """All lengths -30%: with the experiment's swing leg the foot is 6.3 cm up at 1.0 rad of hip
+    flexion; with the knee at -2.0 rad it clears 10 cm and the loop runs. The nominal body keeps
+    the experiment's pose."""
+    res, _, _ = sweep_run
+    case = dict(subject=balance.SUBJECT_1, translation=0.06, onset=0.5, duration=0.8,
+                config=experiment.default_config(0.06), surrogate=res.surrogate,
+                muscle_driven=False)  # fmt: skip
+    row = robustness.closed_loop_case("lengths", -0.3, **case)
+    assert (row["swing_hip_flexion_rad"], row["swing_knee_angle_rad"]) == (1.0, -2.0)
+    assert row["completed"]
+    assert list(res.table.swing_hip_flexion_rad) == [0.7, 0.7, 0.7]
+    assert list(res.table.swing_knee_angle_rad) == [-1.5, -1.5, -1.5]
+
+
 def test_the_sweep_figure(sweep_run) -> None:
     from matplotlib.image import imread
 
