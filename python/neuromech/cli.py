@@ -19,6 +19,14 @@ import time
 import numpy as np
 
 
+def _subject(args: argparse.Namespace):
+    """The paper's subject of ``--subject`` with the default model's ``--strength``."""
+    from . import balance
+
+    base = balance.SUBJECT_2 if args.subject == 2 else balance.SUBJECT_1
+    return dataclasses.replace(base, strength=args.strength)
+
+
 def _experiment(args: argparse.Namespace) -> int:
     from .experiment import run_balance_experiment
 
@@ -44,9 +52,7 @@ def _experiment(args: argparse.Namespace) -> int:
 
     res = run_balance_experiment(
         args.out,
-        subject=dataclasses.replace(
-            balance.SUBJECT_2 if args.subject == 2 else balance.SUBJECT_1, strength=args.strength
-        ),
+        subject=_subject(args),
         integration=(
             balance.INTEGRATION
             if args.integrator == "rosenbrock2"
@@ -111,17 +117,13 @@ def _demo(args: argparse.Namespace) -> int:
 
 
 def _sweep(args: argparse.Namespace) -> int:
-    from . import balance
     from .robustness import run_robustness
     from .tables import to_markdown
 
-    subject = dataclasses.replace(
-        balance.SUBJECT_2 if args.subject == 2 else balance.SUBJECT_1, strength=args.strength
-    )
     try:
         res = run_robustness(
             args.out,
-            subject=subject,
+            subject=_subject(args),
             translation=args.translation,
             variations=args.variations,
             levels=args.levels,
