@@ -40,7 +40,6 @@ def main() -> int:
     import distributed
 
     from neuromech import balance, experiment, reference_trials, robustness, sweep
-    from neuromech.surrogate import fit_surrogate, trial_table
 
     out = HERE / "results"
     out.mkdir(exist_ok=True)
@@ -51,14 +50,7 @@ def main() -> int:
             tmp, "nominal", translation=0.06, seed=0, onset_range=(0.5, 0.5), config=cfg
         )
         q = reference_trials.read_trial(nominal.model, tr.kinematics)
-    s = fit_surrogate(
-        trial_table(
-            nominal.model,
-            q,
-            swing_foot=experiment.TASK_POINTS["swing foot"],
-            torso=experiment.TASK_POINTS["torso"],
-        )
-    )
+    s, _ = experiment.fit_trial_surrogate(nominal.model, q)
     common = {
         "subject": balance.SUBJECT_1,
         "translation": 0.06,

@@ -69,7 +69,7 @@ from . import markers as _markers
 from ._core import MuscleSet, PathSet
 from .balance import posthoc_activations
 from .emg import PAPER_MUSCLES
-from .surrogate import fit_surrogate, trial_table
+from .surrogate import Surrogate, fit_surrogate, trial_table
 
 __all__ = [
     "DIRECTIONS",
@@ -77,6 +77,7 @@ __all__ = [
     "EXPERIMENT_CONFIG",
     "LARGE_TRANSLATION_CONFIG",
     "default_config",
+    "fit_trial_surrogate",
     "FLOWCHART_ROWS",
     "ACTIVATION_LEAD",
     "MUSCLE_DRIVEN",
@@ -290,6 +291,17 @@ class ExperimentResult:
     def ok(self) -> bool:
         """True when every direction's closed loop completed."""
         return bool(self.status) and all(s == "completed" for s in self.status.values())
+
+
+def fit_trial_surrogate(
+    model, q: pd.DataFrame, metadata: dict | None = None
+) -> tuple[Surrogate, pd.DataFrame]:
+    """The eq. 1 surrogates of a trial's coordinates ``q`` (time x coordinates, model units): the
+    swing-foot and torso task points of :data:`TASK_POINTS` over the CoM ground projection, and
+    the table they were fitted on (:func:`neuromech.surrogate.trial_table`,
+    :func:`neuromech.surrogate.fit_surrogate`)."""
+    table = trial_table(model, q, swing_foot=TASK_POINTS["swing foot"], torso=TASK_POINTS["torso"])
+    return fit_surrogate(table, metadata=metadata), table
 
 
 def displacements(model, q: pd.DataFrame, onset: float) -> tuple[pd.DataFrame, dict]:
@@ -619,10 +631,9 @@ def run_balance_experiment(
                     tr_ref.append(emg_ref)
                 # 2. Surrogates from the first trial.
                 t0 = time.perf_counter()
-                table = trial_table(
-                    model, tr_q[0], swing_foot=TASK_POINTS["swing foot"], torso=TASK_POINTS["torso"]
+                s, table = fit_trial_surrogate(
+                    model, tr_q[0], {"trial": tr_names[0], "direction": d}
                 )
-                s = fit_surrogate(table, metadata={"trial": tr_names[0], "direction": d})
                 s.save(out / f"surrogate_{d}.json")
                 res.surrogates[d] = s
                 res.tables[f"surrogate_{d}"] = s.report()

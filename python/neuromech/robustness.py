@@ -30,7 +30,7 @@ import numpy as np
 import pandas as pd
 
 from . import balance, reference_trials, sweep, tables
-from .surrogate import Surrogate, fit_surrogate, trial_table
+from .surrogate import Surrogate
 
 __all__ = [
     "DEFAULT_LEVELS",
@@ -243,7 +243,7 @@ def run_robustness(
         ValueError: unknown variations, a zero or non-finite level, no levels.
     """
     from .default_model import VARIATIONS
-    from .experiment import TASK_POINTS, default_config
+    from .experiment import default_config, fit_trial_surrogate
 
     names = list(VARIATIONS) if variations is None else list(variations)
     unknown = [v for v in names if v not in VARIATIONS]
@@ -275,10 +275,7 @@ def run_robustness(
         )
     nominal = balance.single_leg_setup(subject)
     q = reference_trials.read_trial(nominal.model, tr.kinematics)
-    table = trial_table(
-        nominal.model, q, swing_foot=TASK_POINTS["swing foot"], torso=TASK_POINTS["torso"]
-    )
-    s = fit_surrogate(table, metadata={"trial": "nominal", "translation": translation})
+    s, _ = fit_trial_surrogate(nominal.model, q, {"trial": "nominal", "translation": translation})
     s.save(out / "surrogate.json")
     files = {"surrogate": out / "surrogate.json"}
     base = {
