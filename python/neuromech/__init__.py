@@ -57,7 +57,7 @@ from ._core import (
     read_osim_string,
 )
 from .models import load_model, pose_from_dict, shared_data_dir
-from .simulate import SimulationResult, simulate
+from .simulate import SimulationResult, default_step_budget, simulate
 
 __version__ = "0.1.0"
 
@@ -120,6 +120,7 @@ __all__ = [
     "contact",
     "read_contact_spec",
     "simulate",
+    "default_step_budget",
     "CoordinateSpec",
     "JointSpec",
     "MarkerSpec",

@@ -37,6 +37,7 @@ Example::
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
@@ -57,7 +58,7 @@ from ._core import (
     TimeSeriesTable,
 )
 
-__all__ = ["SimulationResult", "simulate"]
+__all__ = ["MIN_MEAN_STEP", "SimulationResult", "default_step_budget", "simulate"]
 
 
 @dataclass
@@ -95,6 +96,21 @@ class SimulationResult:
         return self.status == "completed"
 
 
+#: The smallest mean step [s] a run's default step budget allows over a control tick
+#: (:func:`default_step_budget`): a hundred times below the ~10 us steps a stiff foot contact
+#: needs, so only a run that creeps on in tiny steps meets it.
+MIN_MEAN_STEP = 1e-7
+
+
+def default_step_budget(control_rate: float) -> int:
+    """The integrator steps :func:`simulate` allows per control tick by default: the tick's
+    length over :data:`MIN_MEAN_STEP` (10 000 at 1 kHz), at least 1000. ``control_rate`` [Hz]
+    must be > 0 (ValueError)."""
+    if not control_rate > 0:
+        raise ValueError(f"control rate must be > 0, got {control_rate}")
+    return max(1000, math.ceil(1.0 / (control_rate * MIN_MEAN_STEP)))
+
+
 def simulate(
     model: Model,
     controller: Controller | None = None,
@@ -109,7 +125,7 @@ def simulate(
     accuracy: float = 1e-6,
     absolute_tolerance: float = 1e-8,
     max_step: float = 0.01,
-    max_steps_per_tick: int = 50_000_000,
+    max_steps_per_tick: int | None = None,
     integrator: str = "dormand_prince45",
     fall_body: str = "",
     fall_height: float = 0.0,
@@ -139,7 +155,9 @@ def simulate(
         max_steps_per_tick: integrator steps (accepted + rejected) allowed between two control
             ticks; beyond them the run stops with status ``"integration_failed"`` and says so. A
             healthy balance run takes 1-10 per 1 ms tick; a budget bounds the wall time of a run
-            that would creep on in tiny steps (a sweep's bad case).
+            that would creep on in tiny steps (a sweep's bad case). None (default):
+            :func:`default_step_budget` of the tick, steps of 0.1 us on average (10 000 per 1 ms
+            tick).
         integrator: ``"dormand_prince45"`` (explicit 5(4); on stiff foot contacts its steps
             are ~35 us) or ``"rosenbrock2"`` (ROS2, linearly implicit in the contact forces,
             second order: steps set by accuracy, not by the contact stiffness; it estimates the
@@ -178,7 +196,9 @@ def simulate(
     s.accuracy = float(accuracy)
     s.absolute_tolerance = float(absolute_tolerance)
     s.max_step = float(max_step)
-    s.max_steps_per_tick = int(max_steps_per_tick)
+    s.max_steps_per_tick = int(
+        default_step_budget(control_rate) if max_steps_per_tick is None else max_steps_per_tick
+    )
     s.integrator = integrator
     s.fall_body = fall_body
     s.fall_contact_group = fall_contact_group

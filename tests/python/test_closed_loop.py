@@ -96,6 +96,29 @@ def test_a_step_budget_per_tick_ends_the_run(planar: nm.Model, integrator: str) 
         nm.simulate(planar, pd_, max_steps_per_tick=0, **kw)
 
 
+def test_the_default_step_budget_is_the_tick_over_a_tenth_of_a_microsecond(
+    planar: nm.Model,
+) -> None:
+    """simulate's default budget: the tick's length over MIN_MEAN_STEP, at least 1000 steps. A
+    run whose steps must be smaller than that ends "integration_failed" at once instead of
+    creeping on (here max_step 1e-8 s at 1 kHz needs 100 000 steps per tick); the healthy run is
+    the same to the bit as with an explicit budget of that size."""
+    assert nm.default_step_budget(1000.0) == 10_000
+    assert nm.default_step_budget(1.0) == 10_000_000
+    assert nm.default_step_budget(1e5) == 1000
+    with pytest.raises(ValueError, match="control rate must be > 0, got -1.0"):
+        nm.default_step_budget(-1.0)
+    pd_ = nm.JointPDController(np.array([0.3, -0.1, 0.5]), np.full(3, 5.0), np.full(3, 1.0))
+    creep = nm.simulate(planar, pd_, duration=0.01, control_rate=1000, max_step=1e-8)
+    assert creep.status == "integration_failed" and creep.end_time == 0.0
+    assert "after 10000 steps (maxSteps)" in creep.message, creep.message
+    kw = dict(duration=0.05, control_rate=500)
+    a = nm.simulate(planar, pd_, **kw)
+    b = nm.simulate(planar, pd_, max_steps_per_tick=nm.default_step_budget(500), **kw)
+    assert a.completed
+    np.testing.assert_array_equal(a.data.to_numpy(), b.data.to_numpy())
+
+
 def test_delay_line_from_python() -> None:
     d = nm.DelayLine.from_duration(1, 0.06, 500.0)
     out = [d.push(np.array([float(k)]))[0] for k in range(40)]
