@@ -34,6 +34,7 @@ BalanceController::BalanceController(ModelPtr model, BalanceControllerSettings s
       delay_(DelayLine::fromDuration(9, s_.delay, s_.controlRate)) {
     if (!model_) fail("BalanceController: null model");
     const Model& m = *model_;
+    ownData_ = std::make_unique<Data>(m);
     checkBody(m, s_.swingBody, "swing-foot");
     checkBody(m, s_.torsoBody, "torso");
     if (s_.supportPoints.empty()) fail("BalanceController: no support points");
@@ -104,7 +105,9 @@ void BalanceController::initialize(const Model& model) {
     if (&model != model_.get() && (model.nq() != model_->nq() || model.nu() != model_->nu() ||
                                    model.numBodies() != model_->numBodies()))
         fail("BalanceController: built for a model with nq = ", model_->nq(),
-             ", simulated one has nq = ", model.nq());
+             ", nu = ", model_->nu(), " and ", model_->numBodies(),
+             " bodies; the simulated one has nq = ", model.nq(), ", nu = ", model.nu(), " and ",
+             model.numBodies());
     reset();
 }
 
@@ -224,8 +227,14 @@ Eigen::Matrix<double, 6, 1> BalanceController::evaluateSurrogate(double X, doubl
 }
 
 void BalanceController::compute(const ControllerInput& in, ControllerOutput& out) {
-    const Model& m = *in.model;
-    Data& data = *in.data;
+    // The controller's own model; its kinematics at the plant's state unless the plant is it.
+    const Model& m = *model_;
+    const bool own = in.model != model_.get();
+    Data& data = own ? *ownData_ : *in.data;
+    if (own) setState(m, data, *in.q, *in.u);
+    ControllerInput input = in;
+    input.model = &m;
+    input.data = &data;
     const auto t0 = Clock::now();
     // (a) task positions and references.
     for (int t = 0; t < 3; ++t) {
@@ -291,7 +300,7 @@ void BalanceController::compute(const ControllerInput& in, ControllerOutput& out
     const auto t3 = Clock::now();
     // (e) allocation to the actuators.
     if (allocation_)
-        allocation_->allocate(in, tauDesired_, out);
+        allocation_->allocate(input, tauDesired_, out);
     else
         out.tau = tauDesired_;
     const auto t4 = Clock::now();

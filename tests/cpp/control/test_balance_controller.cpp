@@ -10,6 +10,7 @@
 #include "../allocation_counter.hpp"
 #include "control_fixtures.hpp"
 #include "neuromech/control/balance_controller.hpp"
+#include "neuromech/multibody/scaling.hpp"
 #include "neuromech/muscle/muscle_reader.hpp"
 #include "neuromech/optim/static_optimization_allocation.hpp"
 
@@ -273,6 +274,65 @@ TEST(BalanceController, DemandedCentreOfPressureIsUnderTheCoMInStaticEquilibrium
             EXPECT_EQ(sig[28], pz);
             EXPECT_EQ(sig[29], c.copMargin());
         }
+    }
+}
+
+TEST(BalanceController, ComputesWithItsOwnModelOnAnotherPlant) {
+    // A controller built for the model, run on a plant with every mass and inertia 1.2 times
+    // (scaleModel), at rest with every task asking zero acceleration (as the statics test above):
+    // its support forces carry its own model's weight W, not the plant's 1.2 W, and its torques
+    // are 1/1.2 those of the controller built for the plant (the rigid-body dynamics scale with
+    // a uniform mass factor: M, g and the support-consistent forces by 1.2, the projections not
+    // at all). On a second instance of the same model it gives the first's torques to the bit.
+    NM_REQUIRE_BALANCE_MODEL(model);
+    ScaleFactors heavier;
+    heavier.mass = 1.2;
+    const ModelPtr plant = Model::build(scaleModel(model->spec(), heavier));
+    const ModelPtr twin = Model::build(model->spec());
+    BalanceControllerSettings s = settingsFor(*model, 1000.0);
+    s.delay = 0.0;
+    s.gains = PidGains{0.0, 0.0, 0.0, 0.05};
+    s.postureReference = model->defaultQ();
+    s.postureKp = s.postureKd = 0.0;
+    Eigen::VectorXd q = model->defaultQ();
+    q[model->coordinateIndex("knee_angle_l")] = -0.8;
+    const Eigen::VectorXd u = Eigen::VectorXd::Zero(model->nu());
+    auto torque = [&](const ModelPtr& built, const ModelPtr& simulated, Eigen::Vector3d& F) {
+        Data data(*simulated);
+        setState(*simulated, data, q, u);
+        BalanceController c(built, s);
+        c.initialize(*simulated);
+        ControllerOutput out{Eigen::VectorXd::Zero(model->nu()), Eigen::VectorXd()};
+        ControllerInput in{0.0, simulated.get(), &data, &q, &u, nullptr};
+        c.compute(in, out);
+        const Eigen::VectorXd& f = c.operationalSpace().contactForces();
+        F.setZero();
+        for (size_t k = 0; k < s.supportPoints.size(); ++k) F += f.segment<3>(3 * k);
+        return Eigen::VectorXd(out.tau);
+    };
+    Eigen::Vector3d fOwn, fPlant, fSame, fTwin;
+    const Eigen::VectorXd tauOwn = torque(model, plant, fOwn);
+    const Eigen::VectorXd tauPlant = torque(plant, plant, fPlant);
+    const Eigen::VectorXd tauSame = torque(model, model, fSame);
+    const Eigen::VectorXd tauTwin = torque(model, twin, fTwin);
+    const double W = model->totalMass() * model->gravity().norm();
+    EXPECT_NEAR(plant->totalMass(), 1.2 * model->totalMass(), 1e-12 * model->totalMass());
+    EXPECT_LT((fOwn - Eigen::Vector3d(0, W, 0)).norm(), 1e-8 * W);
+    EXPECT_LT((fPlant - Eigen::Vector3d(0, 1.2 * W, 0)).norm(), 1e-8 * W);
+    ASSERT_GT(tauPlant.norm(), 1.0);
+    EXPECT_LT((1.2 * tauOwn - tauPlant).norm(), 1e-9 * tauPlant.norm());
+    EXPECT_EQ(tauTwin, tauSame);
+    EXPECT_EQ(tauOwn, tauSame);
+    // A plant with other coordinates is refused by name and count.
+    const ModelPtr fewer = Model::build(lockCoordinates(model->spec(), {"lumbar_rotation"}, {0}));
+    BalanceController c(model, s);
+    try {
+        c.initialize(*fewer);
+        ADD_FAILURE() << "no error";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("nq = 19, nu = 19"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("the simulated one has nq = 18"), std::string::npos)
+            << e.what();
     }
 }
 

@@ -136,7 +136,15 @@ class BalanceController : public Controller {
     BalanceController(ModelPtr model, BalanceControllerSettings settings,
                       std::shared_ptr<TorqueAllocation> allocation = nullptr);
     std::string name() const override { return "balance"; }
+    /// Checks that the simulated model has this controller's model's coordinates, speeds and
+    /// bodies (counts; throws std::invalid_argument) and resets.
     void initialize(const Model& model) override;
+    /// One tick. Every model quantity (task kinematics, the support points, the dynamics of the
+    /// operational-space stage and the allocation's muscle paths) comes from the model the
+    /// controller was built for, at the simulated state (q, u): the simulation's kinematics when
+    /// it simulates that same model, else the controller's own at that state (a controller whose
+    /// model is not the plant, e.g. a nominal body's controller on a varied one). The measured
+    /// contact forces, if any, are the plant's. Allocation-free.
     void compute(const ControllerInput& in, ControllerOutput& out) override;
     /// task_<t>_x..z (positions), ref_<t>_x..z (references) for t = com, swing_foot, torso
     /// (ground [m]), acc_<t>_x..z (the applied, delayed task accelerations [m/s^2]), and
@@ -181,6 +189,8 @@ class BalanceController : public Controller {
 
   private:
     ModelPtr model_;
+    // Kinematics of model_ at the simulated state when the simulation runs another model.
+    std::unique_ptr<Data> ownData_;
     BalanceControllerSettings s_;
     std::shared_ptr<TorqueAllocation> allocation_;
     std::unique_ptr<ComTask> com_;
