@@ -59,6 +59,7 @@ __all__ = [
     "ankle_strategy_margin",
     "centre_of_pressure",
     "com_excursion",
+    "controller_view",
     "double_stance_pose",
     "ideal_ankle_margin",
     "make_controller",
@@ -69,6 +70,7 @@ __all__ = [
     "single_leg_pose",
     "single_leg_setup",
     "standing_pd",
+    "subject_model",
     "support_exit_note",
     "support_margin",
     "surrogate_matrix",
@@ -438,6 +440,59 @@ def double_stance_pose(
     return np.asarray(sol.x)
 
 
+def subject_model(
+    subject: Subject = SUBJECT_1,
+    *,
+    overrides: Mapping[str, Any] | None = None,
+    tendon_slack: str = "mid_range",
+) -> Model:
+    """The paper's 19-DoF default model of ``subject`` (its height, mass, foot length and
+    strength model), ``overrides`` and ``tendon_slack`` as :func:`single_leg_setup` says."""
+    from . import default_model
+
+    return default_model.build_model(
+        subject.height,
+        subject.mass,
+        foot_length=subject.foot_length,
+        overrides=overrides,
+        tendon_slack=tendon_slack,
+        strength=subject.strength,
+        specific_tension=subject.specific_tension,
+        lock=default_model.LOCK_19DOF,
+    )
+
+
+def controller_view(setup: BalanceSetup, model: Model) -> BalanceSetup:
+    """``setup`` as a controller whose internal model is ``model`` sees it: the same pose
+    ``setup.q0``, translation and onset, but ``model``'s bodies, and the support points of
+    ``model``'s own foot spheres (for :func:`make_controller` and :func:`muscle_allocation` on a
+    plant that is not their model, e.g. the nominal subject's controller on a varied body;
+    ``setup.contact`` stays the plant's). ``model`` must have the plant's coordinates and
+    muscles, in the same order (ValueError naming the first that differs)."""
+    plant = setup.model
+    for what, a, b in (
+        ("coordinates", list(plant.coordinate_names), list(model.coordinate_names)),
+        ("muscles", list(PathSet(plant).names), list(PathSet(model).names)),
+    ):
+        if a != b:
+            i = next((k for k, (x, y) in enumerate(zip(a, b)) if x != y), min(len(a), len(b)))
+            raise ValueError(
+                f"controller_view: the controller's model must have the plant's {what} in its "
+                f"order; at {i} the plant has {a[i] if i < len(a) else '(none)'}, the model "
+                f"{b[i] if i < len(b) else '(none)'} ({len(a)} against {len(b)})"
+            )
+    spec = _contact.foot_contact_spec(model, foot_length=setup.subject.foot_length)
+    return BalanceSetup(
+        model=model,
+        contact=setup.contact,
+        q0=setup.q0,
+        support_points=_support_points(model, spec),
+        subject=setup.subject,
+        translation=setup.translation,
+        onset=setup.onset,
+    )
+
+
 def single_leg_setup(
     subject: Subject = SUBJECT_1,
     *,
@@ -456,18 +511,7 @@ def single_leg_setup(
     (:func:`neuromech.default_model.make_parameters`), e.g. ``{"variations": {"masses": 0.1}}``
     for a body varied from the subject's, and ``tendon_slack`` its tendon slack rule
     (``"mid_range_varied"`` fits the tendons to the varied bones)."""
-    from . import default_model
-
-    model = default_model.build_model(
-        subject.height,
-        subject.mass,
-        foot_length=subject.foot_length,
-        overrides=overrides,
-        tendon_slack=tendon_slack,
-        strength=subject.strength,
-        specific_tension=subject.specific_tension,
-        lock=default_model.LOCK_19DOF,
-    )
+    model = subject_model(subject, overrides=overrides, tendon_slack=tendon_slack)
     if translation != 0.0:
         motion = TrapezoidalTranslation(
             abs(translation),

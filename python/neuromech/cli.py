@@ -130,6 +130,7 @@ def _sweep(args: argparse.Namespace) -> int:
             after=args.after,
             muscle_driven=not args.applied_torques,
             fit_tendons=not args.keep_tendons,
+            controller_model=args.controller_model,
             seed=args.seed,
             executor=args.scheduler or ("serial" if args.workers == 1 else "process"),
             max_workers=args.workers,
@@ -153,7 +154,8 @@ Robustness of the balance platform to errors in the body model: one reference tr
 nominal subject, its eq. 1 surrogates and the experiment's controller for the translation, then
 the closed loop on the nominal body and on bodies varied one at a time by the default model's
 variation functions (all masses, inertias, lengths; upper-body-to-leg and right-to-left mass
-redistribution; thigh +x% with shank -x%; pelvis width) at each --levels fraction. The closed
+redistribution; thigh +x% with shank -x%; pelvis width) at each --levels fraction, the
+controller on each body's own model or (--controller-model nominal) on the nominal one. The closed
 loops run in --workers processes, or on a Dask cluster (--scheduler tcp://HOST:8786, with the
 dask extra: pip install neuromech[dask]). Writes OUT/robustness.csv (rewritten after every case,
 so an interrupted sweep keeps what it finished, and --resume runs only the rest), .md, .tex, OUT/robustness.png, the trial and
@@ -444,6 +446,13 @@ def main(argv: list[str] | None = None) -> int:
         action="store_true",
         help="keep the nominal body's tendon slack lengths on the varied bodies (default: fitted "
         "to each body's bones by the mid-range rule)",
+    )
+    r.add_argument(
+        "--controller-model",
+        choices=["varied", "nominal"],
+        default="varied",
+        help="the controller's internal model: each varied body's own, or the nominal subject's "
+        "(a controller that does not know the body changed) (default: %(default)s)",
     )
     r.add_argument(
         "--workers",

@@ -1,8 +1,11 @@
 """Robustness of the balance platform to errors in the body model: the nominal subject's
-controller and surrogates, fitted on the nominal body, drive bodies varied by the default model's
-variation functions (all masses, all inertias, all lengths, upper-body-to-leg and right-to-left
-mass redistribution, thigh +x% with shank -x%, pelvis width;
-:data:`neuromech.default_model.VARIATIONS`), one at a time, as a :mod:`neuromech.sweep`.
+controller settings and surrogates, fitted on the nominal body, drive bodies varied by the default
+model's variation functions (all masses, all inertias, all lengths, upper-body-to-leg and
+right-to-left mass redistribution, thigh +x% with shank -x%, pelvis width;
+:data:`neuromech.default_model.VARIATIONS`), one at a time, as a :mod:`neuromech.sweep`. The
+controller's internal model is each varied body's own (``controller_model="varied"``: the model
+was made for this body) or the nominal subject's (``"nominal"``: the controller does not know the
+body changed).
 
 :func:`run_robustness` generates one reference trial on the nominal body, fits its eq. 1
 surrogates (Mansouri et al. 2017), runs the closed loop on the nominal body and on every varied
@@ -11,7 +14,7 @@ one (in worker processes or on a Dask cluster), and writes ``robustness.csv`` / 
 the nominal subject's response as displacements from where this body stands; the varied bodies'
 tendons are fitted to their bones (the default model's ``tendon_slack="mid_range_varied"``,
 unless ``fit_tendons=False``). Each row: the
-variation and its level, whether the closed loop completed and when it ended, the varied body's
+variation and its level, the controller's model, whether the closed loop completed and when it ended, the varied body's
 total mass, the swing hip's and knee's angles in its single-leg pose (flexed more when a shorter
 leg would not lift the foot 10 cm), the CoM's largest excursion relative to the support foot and its height
 drop, its RMS and largest distance from the nominal body's (relative to the foot), the smallest margin of the demanded centre of pressure inside the foot and, when
@@ -33,6 +36,7 @@ from . import balance, reference_trials, sweep, tables
 from .surrogate import Surrogate
 
 __all__ = [
+    "CONTROLLER_MODELS",
     "DEFAULT_LEVELS",
     "RobustnessResult",
     "anchored_surrogate",
@@ -47,6 +51,10 @@ DEFAULT_LEVELS = (-0.3, -0.1, 0.1, 0.3)
 
 #: The case name of the unvaried body.
 NOMINAL = "nominal"
+
+#: Whose model the controller uses on a varied body (:func:`closed_loop_run`): the varied body's
+#: own, or the nominal subject's (the controller does not know the body changed).
+CONTROLLER_MODELS = ("varied", "nominal")
 
 #: Integrator steps allowed per 1 ms control tick in a sweep's closed loop (a healthy run takes
 #: 1-10): a varied body whose run creeps on in tiny steps ends "integration_failed" within about
@@ -114,6 +122,7 @@ def closed_loop_run(
     fit_tendons: bool = True,
     reference: pd.DataFrame | None = None,
     integration: Mapping[str, Any] | None = None,
+    controller_model: str = "varied",
 ) -> tuple[dict[str, Any], pd.DataFrame]:
     """One closed loop on the subject's body varied by ``parameter`` (a key of
     :data:`neuromech.default_model.VARIATIONS`, or ``"nominal"``) at ``level``, under ``config``
@@ -128,7 +137,15 @@ def closed_loop_run(
     support foot: ``x``, ``z``, ``distance`` [m], :func:`neuromech.experiment.displacements`, time
     from the onset [s]). ``reference``: the nominal body's CoM trace, against which the row gives
     ``com_rms_vs_nominal_m`` and ``com_max_vs_nominal_m`` (ground plane, over the times both runs
-    cover)."""
+    cover). ``controller_model`` (:data:`CONTROLLER_MODELS`): ``"varied"``, the controller, its
+    surrogate anchoring and its static optimization use the varied body's model (the subject's
+    model was made for this body); ``"nominal"``, they use the nominal subject's model on the
+    varied plant (:func:`neuromech.balance.controller_view`: a controller that does not know the
+    body changed; its tendons are the nominal ones), the row's ``controller_model``."""
+    if controller_model not in CONTROLLER_MODELS:
+        raise ValueError(
+            f"controller_model must be one of {CONTROLLER_MODELS}, got {controller_model!r}"
+        )
     overrides = None if parameter == NOMINAL else {"variations": {parameter: float(level)}}
     # The swing leg as in the experiment; a shorter leg lifts its foot less: then the hip and the
     # knee flex more until the foot is 10 cm up, as a subject would do.
@@ -147,10 +164,14 @@ def closed_loop_run(
         except ValueError as e:
             if "above the platform" not in str(e) or (hip, knee) == SWING_LEG_POSES[-1]:
                 raise
+    # What the controller knows of the body: the varied body's model or the nominal subject's.
+    view = setup
+    if controller_model == "nominal" and parameter != NOMINAL:
+        view = balance.controller_view(setup, balance.subject_model(subject))
     if anchor:
-        surrogate = anchored_surrogate(surrogate, setup)
-    alloc = balance.muscle_allocation(setup.model, passive=True) if muscle_driven else None
-    ctrl = balance.make_controller(setup, config, surrogate=surrogate, allocation=alloc)
+        surrogate = anchored_surrogate(surrogate, view)
+    alloc = balance.muscle_allocation(view.model, passive=True) if muscle_driven else None
+    ctrl = balance.make_controller(view, config, surrogate=surrogate, allocation=alloc)
     from .experiment import MUSCLE_DRIVEN, displacements
 
     run = balance.run(
@@ -168,6 +189,7 @@ def closed_loop_run(
     q = run.data.set_index("time")[list(setup.model.coordinate_names)]
     trace, _ = displacements(setup.model, q, onset)
     row = {
+        "controller_model": controller_model,
         "completed": run.status == "completed",
         "loop_status": run.status,
         "end_time_s": float(run.end_time),
@@ -214,6 +236,7 @@ def run_robustness(
     after: float = 2.0,
     muscle_driven: bool = True,
     fit_tendons: bool = True,
+    controller_model: str = "varied",
     seed: int = 0,
     executor: Any = "process",
     max_workers: int | None = None,
@@ -232,6 +255,9 @@ def run_robustness(
         muscle_driven: the 92 muscles driven by static optimization (else joint torques).
         fit_tendons: fit each varied body's tendon slack lengths to its bones (see
             :func:`closed_loop_run`).
+        controller_model: ``"varied"`` (the controller and its static optimization on each
+            varied body's own model) or ``"nominal"`` (on the nominal subject's model: the
+            controller does not know the body changed); see :func:`closed_loop_run`.
         seed: the nominal reference trial's random seed.
         executor, max_workers: as :func:`neuromech.sweep.run_sweep` (a pool, a Dask Client or
             a scheduler address).
@@ -249,6 +275,10 @@ def run_robustness(
     unknown = [v for v in names if v not in VARIATIONS]
     if unknown:
         raise ValueError(f"unknown variations {unknown}; known: {sorted(VARIATIONS)}")
+    if controller_model not in CONTROLLER_MODELS:
+        raise ValueError(
+            f"controller_model must be one of {CONTROLLER_MODELS}, got {controller_model!r}"
+        )
     levels = [float(x) for x in levels]
     if not levels or not all(np.isfinite(x) and x != 0.0 for x in levels):
         raise ValueError(f"levels must be finite and non-zero fractions; got {levels}")
@@ -287,6 +317,7 @@ def run_robustness(
         "surrogate": s,
         "muscle_driven": muscle_driven,
         "fit_tendons": fit_tendons,
+        "controller_model": controller_model,
     }
     # The nominal body's closed loop here first: its CoM trace is every row's reference (the
     # sweep's nominal row, rerun in a worker, then differs from it by 0).
@@ -311,8 +342,9 @@ def run_robustness(
     tables.write_table(
         res,
         out / "robustness",
-        caption="Robustness to body-model errors: the nominal controller and surrogates on "
-        "varied bodies",
+        caption="Robustness to body-model errors: the nominal subject's surrogates on varied "
+        "bodies, the controller on "
+        + ("the nominal model" if controller_model == "nominal" else "each body's own model"),
         floatfmt=".4g",
     )
     files["table"] = out / "robustness.csv"

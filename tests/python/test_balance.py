@@ -138,6 +138,36 @@ def test_make_controller_takes_a_fitted_surrogate(still: balance.BalanceSetup) -
     )
 
 
+def test_controller_view_puts_the_controllers_model_on_the_plants_pose(
+    still: balance.BalanceSetup,
+) -> None:
+    """A view of the subject's setup through a model with 20% longer bones: the plant's pose,
+    contact and translation, the model's own foot spheres as support points (their stations
+    20% farther out); a model with other coordinates is refused, naming where they differ."""
+    from neuromech import contact
+
+    longer = balance.subject_model(balance.SUBJECT_1, overrides={"variations": {"lengths": 0.2}})
+    view = balance.controller_view(still, longer)
+    assert view.model is longer and view.contact is still.contact
+    np.testing.assert_array_equal(view.q0, still.q0)
+    spec = contact.foot_contact_spec(longer, foot_length=balance.SUBJECT_1.foot_length)
+    own = [(longer.body_index(p.body), np.asarray(p.location)) for p in spec.spheres]
+    own = [(b, x) for b, x in own if longer.body_names[b] in ("calcn_r", "toes_r")]
+    assert [b for b, _ in view.support_points] == [b for b, _ in own]
+    for (_, x), (_, y) in zip(view.support_points, own):
+        np.testing.assert_array_equal(x, y)
+    # The plant's spheres sit elsewhere on the longer foot.
+    far = max(
+        np.abs(x - y).max() for (_, x), (_, y) in zip(view.support_points, still.support_points)
+    )
+    assert far > 1e-3
+    from neuromech import default_model
+
+    unlocked = default_model.build_model(1.72, 68.0, foot_length=0.26)
+    with pytest.raises(ValueError, match=r"the plant's coordinates in its order; at \d+ the plant"):
+        balance.controller_view(still, unlocked)
+
+
 def _run(translation: float, config: balance.BalanceConfig | None = None):
     setup = balance.single_leg_setup(balance.SUBJECT_1, translation=translation, onset=ONSET)
     ctrl = balance.make_controller(setup, config or balance.BalanceConfig())

@@ -140,6 +140,29 @@ def test_varied_bones_get_fitted_tendons(sweep_run) -> None:
     assert keep["max_reserve_Nm"] > 1e4
 
 
+def test_a_controller_that_does_not_know_the_body_changed(sweep_run) -> None:
+    """controller_model="nominal": the controller, its surrogate anchoring and its static
+    optimization use the nominal subject's model on the varied plant. Bones 10% longer: its own
+    muscle paths at the plant's pose need no reserve to speak of (mixing its paths with the
+    plant's kinematics needed 4.7e8 N m). All masses +30%: the controller that thinks the body
+    30% lighter lets it fall after the onset, the one with the body's own model does not."""
+    res, _, _ = sweep_run
+    case = dict(subject=balance.SUBJECT_1, translation=0.06, onset=0.5, duration=0.6,
+                config=experiment.default_config(0.06), surrogate=res.surrogate)  # fmt: skip
+    longer = robustness.closed_loop_case("lengths", 0.1, controller_model="nominal", **case)
+    assert longer["controller_model"] == "nominal" and longer["completed"]
+    assert longer["so_failures"] == 0 and longer["max_reserve_Nm"] < 1.0
+    case["duration"] = 1.5
+    blind = robustness.closed_loop_case("masses", 0.3, controller_model="nominal", **case)
+    own = robustness.closed_loop_case("masses", 0.3, **case)
+    assert own["controller_model"] == "varied" and own["completed"]
+    assert blind["loop_status"] == "fell" and 0.5 < blind["end_time_s"] < 1.5
+    with pytest.raises(
+        ValueError, match=r"controller_model must be one of \('varied', 'nominal'\)"
+    ):
+        robustness.closed_loop_case("masses", 0.3, controller_model="plant", **case)
+
+
 def test_a_shorter_leg_flexes_more_to_lift_its_foot(sweep_run) -> None:
     """All lengths -30%: with the experiment's swing leg the foot is 6.3 cm up at 1.0 rad of hip
     flexion; with the knee at -2.0 rad it clears 10 cm and the loop runs. The nominal body keeps
@@ -216,10 +239,11 @@ def test_command_line(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> Non
     """neuromech sweep in this process (--workers 1): the table printed and written."""
     argv = ["sweep", "--out", str(tmp_path), "--variations", "inertias", "--levels", "-0.1"]
     argv += ["--after", "0.3", "--applied-torques", "--workers", "1", "--no-figures"]
+    argv += ["--controller-model", "nominal"]
     assert cli.main(argv) == 0
     out = capsys.readouterr().out
     assert "case 2/2 (inertias -0.1): ok in" in out
-    assert "| 1 | inertias | -0.1 | ok | True | completed |" in out
+    assert "| 1 | inertias | -0.1 | ok | nominal | True | completed |" in out
     t = pd.read_csv(tmp_path / "robustness.csv", index_col=0)
     assert (
         list(t.parameter) == ["nominal", "inertias"] and not (tmp_path / "robustness.png").exists()
