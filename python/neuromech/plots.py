@@ -308,9 +308,10 @@ def robustness_figure(table: pd.DataFrame) -> Figure:
         ax.set_title(title)
     handles = [h for h in axes[0].lines if not h.get_label().endswith(")")]
     axes[0].legend(handles=handles, fontsize=7, loc="best")
-    fig.suptitle(
-        "Nominal controller and surrogates on varied bodies (x: did not complete; |: did not run)"
-    )
+    own = {"nominal": "the nominal model", "varied": "each body's own model"}
+    models = sorted(own.get(m, str(m)) for m in table.get("controller_model", pd.Series()).unique())
+    on = f", the controller on {' and '.join(models)}" if models else ""
+    fig.suptitle(f"Nominal surrogates on varied bodies{on} (x: did not complete; |: did not run)")
     return fig
 
 

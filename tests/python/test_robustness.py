@@ -205,6 +205,10 @@ def test_the_sweep_figure(sweep_run) -> None:
     assert lines["pelvis_width"].get_xdata().tolist() == [0.0]
     assert lines["masses (not completed)"].get_xydata().tolist() == [[20.0, 0.97]]
     assert lines["masses"].get_xdata().tolist() == [0.0]
+    # The title says whose model the controller used.
+    assert "the controller on each body's own model" in fig.get_suptitle()
+    blind = t.assign(controller_model="nominal")
+    assert "the controller on the nominal model" in robustness_figure(blind).get_suptitle()
     with pytest.raises(ValueError, match="lacks columns"):
         robustness_figure(t.drop(columns=["completed"]))
 
