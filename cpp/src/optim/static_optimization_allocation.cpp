@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "neuromech/core/error.hpp"
+#include "neuromech/multibody/kinematics.hpp"
 
 namespace neuromech {
 
@@ -29,6 +30,7 @@ StaticOptimizationAllocation::StaticOptimizationAllocation(
     double reserveOptimalForce, std::optional<MuscleSet> passiveMuscles)
     : model_(std::move(model)), paths_(std::move(paths)), passive_(std::move(passiveMuscles)) {
     if (!model_) fail("StaticOptimizationAllocation: null model");
+    ownData_ = std::make_unique<Data>(*model_);
     if (!(reserveOptimalForce > 0))
         fail("StaticOptimizationAllocation: reserve optimal force must be > 0; got ",
              reserveOptimalForce);
@@ -64,7 +66,11 @@ StaticOptimizationAllocation::StaticOptimizationAllocation(
     force_ = Eigen::VectorXd::Zero(nm_ + nr_);
 }
 
-void StaticOptimizationAllocation::initialize(const Model& /*model*/) {
+void StaticOptimizationAllocation::initialize(const Model& model) {
+    if (model.nq() != model_->nq() || model.nu() != model_->nu())
+        fail("StaticOptimizationAllocation: built for a model with nq = ", model_->nq(),
+             ", nu = ", model_->nu(), "; the simulated one has nq = ", model.nq(),
+             ", nu = ", model.nu());
     started_ = false;
     if (passive_)
         for (int j = 0; j < nm_; ++j)
@@ -126,7 +132,14 @@ double StaticOptimizationAllocation::leadExcitation(int j, double target) const 
 void StaticOptimizationAllocation::allocate(const ControllerInput& in,
                                             const Eigen::VectorXd& tauDesired,
                                             ControllerOutput& out) {
-    report_ = trial_->solveTorque(*in.data, tauDesired, x_, force_);
+    // This allocation's model at the input's state (its own kinematics for another model's).
+    Data* data = in.data;
+    if (in.model != model_.get()) {
+        if (!in.q || !in.u) fail("StaticOptimizationAllocation: the input has no state (q, u)");
+        setState(*model_, *ownData_, *in.q, *in.u);
+        data = ownData_.get();
+    }
+    report_ = trial_->solveTorque(*data, tauDesired, x_, force_);
     ++steps_;
     if (report_.status != BoundedQPResult::Status::Optimal) ++failures_;
     maxResidual_ = std::fmax(maxResidual_, report_.torqueResidual);

@@ -9,6 +9,7 @@
 #include "../test_support.hpp"
 #include "neuromech/multibody/dynamics.hpp"
 #include "neuromech/multibody/kinematics.hpp"
+#include "neuromech/multibody/scaling.hpp"
 #include "neuromech/muscle/muscle_reader.hpp"
 #include "neuromech/optim/static_optimization_allocation.hpp"
 
@@ -67,4 +68,58 @@ TEST(StaticOptimizationAllocation, MeetsDesiredTorquesAsWholeTrialSO) {
     EXPECT_EQ(alloc.failures(), 0);
     EXPECT_THROW(StaticOptimizationAllocation(model, ps, rows, fmax, std::nullopt, {nu}, 1.0),
                  std::out_of_range);
+}
+
+TEST(StaticOptimizationAllocation, WorksInItsOwnModelOnAnotherPlant) {
+    // Given the state of a plant with bones 10% longer, the allocation computes its muscle paths
+    // and torques in the model it was built for at that state: the same activations and
+    // reserves, to the bit, as given that model's own kinematics. A plant with other
+    // coordinates is refused by initialize().
+    NM_REQUIRE_MODEL(model, test::kGait10dof);
+    const std::vector<MuscleSpec> specs = readMuscles(model->spec());
+    std::vector<PathSpec> paths;
+    std::vector<std::string> names;
+    for (const MuscleSpec& s : specs) paths.push_back(s.path), names.push_back(s.name);
+    const PathSet ps(*model, paths, names);
+    const int nm = static_cast<int>(specs.size()), nu = model->nu();
+    std::vector<int> rows(nm), coords(nu);
+    Eigen::VectorXd fmax(nm);
+    for (int j = 0; j < nm; ++j) rows[j] = j, fmax[j] = specs[j].maxIsometricForce;
+    for (int c = 0; c < nu; ++c) coords[c] = c;
+    ScaleFactors longer;
+    longer.length = 1.1;
+    const ModelPtr plant = Model::build(scaleModel(model->spec(), longer));
+    std::mt19937 rng(11);
+    const Eigen::VectorXd q = test::randomPose(*model, rng), u = test::randomVector(nu, rng, 0.5),
+                          tau = test::randomVector(nu, rng, 20.0);
+    auto solve = [&](const ModelPtr& simulated, Eigen::VectorXd& act, Eigen::VectorXd& res) {
+        StaticOptimizationAllocation alloc(model, ps, rows, fmax, InextensibleTendonForce(specs),
+                                           coords, 100.0);
+        alloc.initialize(*simulated);
+        Data data(*simulated);
+        setState(*simulated, data, q, u);
+        ControllerInput in{0.0, simulated.get(), &data, &q, &u, nullptr};
+        ControllerOutput out{Eigen::VectorXd::Zero(nu), Eigen::VectorXd::Zero(nm)};
+        alloc.allocate(in, tau, out);
+        act = alloc.activations();
+        res = alloc.reserveTorques();
+        return alloc.lastReport().status;
+    };
+    Eigen::VectorXd a0, r0, a1, r1;
+    ASSERT_EQ(solve(model, a0, r0), BoundedQPResult::Status::Optimal);
+    ASSERT_EQ(solve(plant, a1, r1), BoundedQPResult::Status::Optimal);
+    EXPECT_EQ(a1, a0);
+    EXPECT_EQ(r1, r0);
+    ASSERT_GT(a0.maxCoeff(), 1e-3);
+    const ModelPtr fewer = Model::build(lockCoordinates(model->spec(), {"lumbar_extension"}, {0}));
+    StaticOptimizationAllocation alloc(model, ps, rows, fmax, std::nullopt, coords, 100.0);
+    try {
+        alloc.initialize(*fewer);
+        ADD_FAILURE() << "no error";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("the simulated one has nq = " +
+                                             std::to_string(model->nq() - 1)),
+                  std::string::npos)
+            << e.what();
+    }
 }

@@ -48,7 +48,9 @@ class StaticOptimizationAllocation : public TorqueAllocation {
                                  double reserveOptimalForce = 1.0,
                                  std::optional<MuscleSet> passiveMuscles = std::nullopt);
     int numExcitations() const override { return nm_; }
-    /// Resets the activation estimate (setActivationLead) to the muscles' default activations.
+    /// Checks that the simulated model has this allocation's model's nq and nu (throws
+    /// std::invalid_argument) and resets the activation estimate (setActivationLead) to the
+    /// muscles' default activations.
     void initialize(const Model& model) override;
     /// With passive muscles in a muscle-driven loop with activation dynamics: excitations that
     /// make the activations approach the optimal ones a* at the rate (a* - a) / T, with
@@ -68,6 +70,9 @@ class StaticOptimizationAllocation : public TorqueAllocation {
     /// The muscles' generalized force at activation 0, R^T F_0, of the last step [nu] (zero
     /// without passive muscles) [N m or N].
     const Eigen::VectorXd& passiveTorque() const { return trial_->knownTorque(); }
+    /// One step at in's state: the muscle paths and the torques' frame of the model this
+    /// allocation was built for (in.data when in.model is that model; else its own kinematics
+    /// at (*in.q, *in.u)). Allocation-free.
     void allocate(const ControllerInput& in, const Eigen::VectorXd& tauDesired,
                   ControllerOutput& out) override;
 
@@ -84,6 +89,8 @@ class StaticOptimizationAllocation : public TorqueAllocation {
 
   private:
     ModelPtr model_;
+    // Kinematics of model_ when the input is of another model.
+    std::unique_ptr<Data> ownData_;
     PathSet paths_;
     std::unique_ptr<StaticOptimizationTrial> trial_;
     std::optional<MuscleSet> passive_;
