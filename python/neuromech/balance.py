@@ -667,7 +667,9 @@ def make_controller(
     a fitted :class:`neuromech.surrogate.Surrogate` or its (6, 6) coefficients
     (:func:`surrogate_matrix`), default :func:`tracking_surrogate` at the initial pose; the
     posture task pulls toward ``setup.q0``; ``allocation``: the muscle stage
-    (:func:`muscle_allocation`), None: torque-driven."""
+    (:func:`muscle_allocation`), None: torque-driven. The controller (and its allocation)
+    computes with ``setup.model`` whatever model the simulation runs: on another plant, its own
+    kinematics at the plant's state (:func:`controller_view`)."""
     model, q0 = setup.model, setup.q0
     s = BalanceControllerSettings()
     s.control_rate = config.control_rate
