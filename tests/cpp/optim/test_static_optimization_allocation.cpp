@@ -12,20 +12,16 @@
 #include "neuromech/multibody/scaling.hpp"
 #include "neuromech/muscle/muscle_reader.hpp"
 #include "neuromech/optim/static_optimization_allocation.hpp"
+#include "optim_fixtures.hpp"
 
 using namespace neuromech;
 
 TEST(StaticOptimizationAllocation, MeetsDesiredTorquesAsWholeTrialSO) {
     NM_REQUIRE_MODEL(model, test::kGait10dof);
-    const std::vector<MuscleSpec> specs = readMuscles(model->spec());
-    std::vector<PathSpec> paths;
-    std::vector<std::string> names;
-    for (const MuscleSpec& s : specs) paths.push_back(s.path), names.push_back(s.name);
-    const PathSet ps(*model, paths, names);
+    const test::MuscleTable mt = test::muscleTable(*model);
+    const auto& [specs, ps, rows, fmax] = mt;
     const int nm = static_cast<int>(specs.size()), nu = model->nu();
-    std::vector<int> rows(nm), coords(nu);
-    Eigen::VectorXd fmax(nm);
-    for (int j = 0; j < nm; ++j) rows[j] = j, fmax[j] = specs[j].maxIsometricForce;
+    std::vector<int> coords(nu);
     for (int c = 0; c < nu; ++c) coords[c] = c;
     StaticOptimizationAllocation alloc(model, ps, rows, fmax, InextensibleTendonForce(specs),
                                        coords, 100.0);
@@ -76,15 +72,10 @@ TEST(StaticOptimizationAllocation, WorksInItsOwnModelOnAnotherPlant) {
     // reserves, to the bit, as given that model's own kinematics. A plant with other
     // coordinates is refused by initialize().
     NM_REQUIRE_MODEL(model, test::kGait10dof);
-    const std::vector<MuscleSpec> specs = readMuscles(model->spec());
-    std::vector<PathSpec> paths;
-    std::vector<std::string> names;
-    for (const MuscleSpec& s : specs) paths.push_back(s.path), names.push_back(s.name);
-    const PathSet ps(*model, paths, names);
+    const test::MuscleTable mt = test::muscleTable(*model);
+    const auto& [specs, ps, rows, fmax] = mt;
     const int nm = static_cast<int>(specs.size()), nu = model->nu();
-    std::vector<int> rows(nm), coords(nu);
-    Eigen::VectorXd fmax(nm);
-    for (int j = 0; j < nm; ++j) rows[j] = j, fmax[j] = specs[j].maxIsometricForce;
+    std::vector<int> coords(nu);
     for (int c = 0; c < nu; ++c) coords[c] = c;
     ScaleFactors longer;
     longer.length = 1.1;

@@ -11,20 +11,15 @@
 #include "neuromech/multibody/kinematics.hpp"
 #include "neuromech/muscle/muscle_reader.hpp"
 #include "neuromech/optim/static_optimization_trial.hpp"
+#include "optim_fixtures.hpp"
 
 using namespace neuromech;
 
 TEST(StaticOptimizationTrial, MatchesFiniteDifferencesAndMeetsTau) {
     NM_REQUIRE_MODEL(model, test::kGait10dof);
-    const std::vector<MuscleSpec> specs = readMuscles(model->spec());
-    std::vector<PathSpec> paths;
-    std::vector<std::string> names;
-    for (const MuscleSpec& s : specs) paths.push_back(s.path), names.push_back(s.name);
-    const PathSet ps(*model, paths, names);
+    const test::MuscleTable mt = test::muscleTable(*model);
+    const auto& [specs, ps, rows, fmax] = mt;
     const int nm = static_cast<int>(specs.size()), nu = model->nu();
-    std::vector<int> rows(nm);
-    Eigen::VectorXd fmax(nm);
-    for (int j = 0; j < nm; ++j) rows[j] = j, fmax[j] = specs[j].maxIsometricForce;
     std::vector<SOActuatorSpec> reserves(nu);
     for (int c = 0; c < nu; ++c) reserves[c].coordinate = c, reserves[c].optimalForce = 100;
     Eigen::VectorXd lo(nm + nu), hi(nm + nu);
@@ -62,7 +57,7 @@ TEST(StaticOptimizationTrial, MatchesFiniteDifferencesAndMeetsTau) {
             for (int j = 0; j < nm; ++j)
                 EXPECT_NEAR(trial.A()(c, j), -(lp[j] - lm[j]) / (2 * h) * f[j],
                             1e-6 * (1 + std::abs(f[j])))
-                    << names[j] << " coordinate " << c;
+                    << specs[j].name << " coordinate " << c;
             EXPECT_EQ(trial.A()(c, nm + c), 100.0);
         }
         setState(*model, fd, q, u);
