@@ -407,6 +407,7 @@ def main(argv: list[str] | None = None) -> int:
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     from .default_model.variations import VARIATIONS
+    from .robustness import CONTROLLER_MODELS
 
     r.add_argument("--out", default="neuromech-sweep", help="output folder (default: %(default)s)")
     r.add_argument(
@@ -449,7 +450,7 @@ def main(argv: list[str] | None = None) -> int:
     )
     r.add_argument(
         "--controller-model",
-        choices=["varied", "nominal"],
+        choices=list(CONTROLLER_MODELS),
         default="varied",
         help="the controller's internal model: each varied body's own, or the nominal subject's "
         "(a controller that does not know the body changed) (default: %(default)s)",

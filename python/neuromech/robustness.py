@@ -68,6 +68,13 @@ MAX_STEPS_PER_TICK = 10_000
 SWING_LEG_POSES = ((0.7, -1.5), (0.8, -1.5), (0.9, -1.5), (1.0, -1.5), (1.0, -1.8), (1.0, -2.0))
 
 
+def _check_controller_model(controller_model: str) -> None:
+    if controller_model not in CONTROLLER_MODELS:
+        raise ValueError(
+            f"controller_model must be one of {CONTROLLER_MODELS}, got {controller_model!r}"
+        )
+
+
 def anchored_surrogate(surrogate: Surrogate, setup: balance.BalanceSetup) -> Surrogate:
     """A copy of ``surrogate`` whose intercepts b0 put each output (the swing-foot and torso
     task points of :data:`neuromech.experiment.TASK_POINTS`, ``swing_foot_x`` ... ``torso_z``) at
@@ -142,10 +149,7 @@ def closed_loop_run(
     model was made for this body); ``"nominal"``, they use the nominal subject's model on the
     varied plant (:func:`neuromech.balance.controller_view`: a controller that does not know the
     body changed; its tendons are the nominal ones), the row's ``controller_model``."""
-    if controller_model not in CONTROLLER_MODELS:
-        raise ValueError(
-            f"controller_model must be one of {CONTROLLER_MODELS}, got {controller_model!r}"
-        )
+    _check_controller_model(controller_model)
     overrides = None if parameter == NOMINAL else {"variations": {parameter: float(level)}}
     # The swing leg as in the experiment; a shorter leg lifts its foot less: then the hip and the
     # knee flex more until the foot is 10 cm up, as a subject would do.
@@ -275,10 +279,7 @@ def run_robustness(
     unknown = [v for v in names if v not in VARIATIONS]
     if unknown:
         raise ValueError(f"unknown variations {unknown}; known: {sorted(VARIATIONS)}")
-    if controller_model not in CONTROLLER_MODELS:
-        raise ValueError(
-            f"controller_model must be one of {CONTROLLER_MODELS}, got {controller_model!r}"
-        )
+    _check_controller_model(controller_model)
     levels = [float(x) for x in levels]
     if not levels or not all(np.isfinite(x) and x != 0.0 for x in levels):
         raise ValueError(f"levels must be finite and non-zero fractions; got {levels}")
