@@ -15,6 +15,7 @@ import dataclasses
 import os
 import sys
 import time
+import warnings
 
 import numpy as np
 
@@ -167,7 +168,9 @@ trial fell (nothing to sweep), 2 for bad arguments."""
 def _info(args: argparse.Namespace) -> int:
     from .models import load_model
 
-    model = load_model(args.model, strict=not args.lenient)
+    with warnings.catch_warnings():  # printed below, once
+        warnings.simplefilter("ignore", UserWarning)
+        model = load_model(args.model, strict=not args.lenient)
     print(model.summary())
     for w in model.spec.warnings:
         print("warning:", w)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import warnings
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
@@ -23,6 +24,9 @@ def load_model(
     Args:
         path: the model file (format 30000 or 40000-40600).
         strict: unknown elements are errors (True) or warnings kept in ``model.spec.warnings``.
+            Every warning of the file (also a force element or controller that neuromech does
+            not apply, e.g. a CoordinateLimitForce, which OpenSim does) is also issued as a
+            ``UserWarning`` naming the file and line.
         lock: coordinate names to remove from the model, frozen at ``lock_values`` (radians or
             meters) or at their default values (e.g. hip rotation and mtp for the 19-DoF model).
 
@@ -34,6 +38,8 @@ def load_model(
     if not path.is_file():
         raise FileNotFoundError(f"model file not found: {path}")
     spec = read_osim(str(path), strict=strict)
+    for w in spec.warnings:
+        warnings.warn(w, UserWarning, stacklevel=2)
     if lock:
         spec = spec.lock_coordinates(list(lock), list(lock_values))
     return Model(spec)

@@ -96,6 +96,32 @@ def test_inverse_forward_dynamics_round_trip(pendulum: nm.Model) -> None:
         pendulum.inverse_dynamics(q, u, qdd, np.zeros((1, 6)))
 
 
+def test_load_model_warns_of_a_force_it_does_not_apply(tmp_path) -> None:
+    """A CoordinateLimitForce (which OpenSim applies and neuromech does not) loads, with a
+    UserWarning naming file, line and element; ``neuromech info`` prints it once."""
+    path = tmp_path / "limited.osim"
+    force = """ <ForceSet><objects>
+  <CoordinateLimitForce name="limit"><coordinate>theta</coordinate>
+   <upper_stiffness>5</upper_stiffness><upper_limit>90</upper_limit></CoordinateLimitForce>
+ </objects></ForceSet>
+</Model>"""
+    text = PENDULUM.replace("</Model>", force)
+    path.write_text(text)
+    line = text[: text.index("<CoordinateLimitForce")].count("\n") + 1
+    want = f"{path}:{line}: <CoordinateLimitForce> 'limit' is kept but not applied"
+    with pytest.warns(UserWarning) as record:
+        model = nm.load_model(path)
+    assert [str(w.message) for w in record if want in str(w.message)], [
+        str(w.message) for w in record
+    ]
+    assert model.spec.warnings[0].startswith(want) and len(model.spec.warnings) == 1
+    out = subprocess.run(
+        [sys.executable, "-m", "neuromech", "info", str(path)], capture_output=True, text=True
+    )
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.count(want) == 1 and want not in out.stderr
+
+
 def test_cli_info_and_demo(tmp_path) -> None:
     path = tmp_path / "pendulum.osim"
     path.write_text(PENDULUM)

@@ -152,6 +152,7 @@ class OsimParser {
     void readConstraints(const pugi::xml_node& set);
     void readMarkers(const pugi::xml_node& set);
     void keepRaw(const pugi::xml_node& set, std::vector<RawElementSpec>& out);
+    void noteUnappliedForces(const pugi::xml_node& set, bool forcesOnly);
     void readWrapObjects(const pugi::xml_node& body);
 };
 
@@ -607,6 +608,39 @@ void OsimParser::keepRaw(const pugi::xml_node& set, std::vector<RawElementSpec>&
     }
 }
 
+void OsimParser::noteUnappliedForces(const pugi::xml_node& set, bool forcesOnly) {
+    // The force elements some module applies (muscles, foot contact), and the actuators that
+    // apply nothing without a control (neuromech's controllers take their place).
+    static const std::set<std::string> applied = {
+        "Thelen2003Muscle", "Millard2012EquilibriumMuscle", "DeGrooteFregly2016Muscle",
+        "SmoothSphereHalfSpaceForce", "HuntCrossleyForce"};
+    static const std::set<std::string> controlled = {
+        "CoordinateActuator", "ActivationCoordinateActuator", "PointActuator",
+        "TorqueActuator",     "PointToPointActuator",         "BodyActuator"};
+    // Under <components> (forcesOnly false) only the elements whose type names a force.
+    const auto forceLike = [](const std::string& t) {
+        for (const char* w : {"Force", "Muscle", "Ligament", "Spring", "Damper", "Bushing"})
+            if (t.find(w) != std::string::npos) return true;
+        return false;
+    };
+    for (pugi::xml_node e : objects(set).children()) {
+        if (e.type() != pugi::node_element || std::string(e.name()) == "groups" ||
+            applied.count(e.name()) || controlled.count(e.name()) ||
+            (!forcesOnly && !forceLike(e.name())))
+            continue;
+        const auto off = [&](const char* tag, const char* value) {
+            const pugi::xml_node c = e.child(tag);
+            return c && trim(c.text().get()) == value;
+        };
+        if (off("appliesForce", "false") || off("isDisabled", "true")) continue;
+        spec_.warnings.push_back(message(
+            at(e), ": ", describe(e),
+            " is kept but not applied: neuromech's forward dynamics, inverse dynamics and static "
+            "optimization leave it out, while OpenSim applies it, so their results differ where "
+            "it acts"));
+    }
+}
+
 ModelSpec OsimParser::parse() {
     pugi::xml_document doc;
     pugi::xml_parse_result res = doc.load_buffer(
@@ -685,9 +719,23 @@ ModelSpec OsimParser::parse() {
             if (j.type() == pugi::node_element) readJoint(j, "");
     if (pugi::xml_node cs = model.child("ConstraintSet")) readConstraints(cs);
     if (pugi::xml_node ms = model.child("MarkerSet")) readMarkers(ms);
-    if (pugi::xml_node fs = model.child("ForceSet")) keepRaw(fs, spec_.forces);
+    if (pugi::xml_node fs = model.child("ForceSet")) {
+        keepRaw(fs, spec_.forces);
+        noteUnappliedForces(fs, true);
+    }
     // 4.x models may also list forces (muscles, contact) directly under <components>.
-    if (pugi::xml_node cs = model.child("components")) keepRaw(cs, spec_.forces);
+    if (pugi::xml_node cs = model.child("components")) {
+        keepRaw(cs, spec_.forces);
+        noteUnappliedForces(cs, false);
+    }
+    // Controllers in the model file are not run: simulate() takes its controller.
+    if (pugi::xml_node cs = model.child("ControllerSet"))
+        for (pugi::xml_node c : objects(cs).children())
+            if (c.type() == pugi::node_element && std::string(c.name()) != "groups")
+                spec_.warnings.push_back(
+                    message(at(c), ": ", describe(c),
+                            " is not run: neuromech's simulations take their controller as an "
+                            "argument (neuromech.simulate(model, controller, ...))"));
     if (pugi::xml_node cg = model.child("ContactGeometrySet")) keepRaw(cg, spec_.contactGeometry);
 
     // References that the builder would also catch, reported here with lines.

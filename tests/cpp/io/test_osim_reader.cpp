@@ -206,6 +206,49 @@ TEST(OsimReader, SmallModelPlacesItsMarkerWhereTheFileSays) {
     EXPECT_EQ(m->defaultQ(), Eigen::Vector2d(0.25, 0.5));
 }
 
+TEST(OsimReader, ForcesAndControllersItDoesNotApplyAreNamedInWarnings) {
+    // A force element no module applies (here a CoordinateLimitForce, which OpenSim applies) and
+    // a controller of the file each give a warning with its line, in strict mode too; disabled
+    // elements and actuators, which apply nothing without a control, give none.
+    const std::string xml = edit(kValid, "  </Model>", R"(    <ForceSet>
+      <objects>
+        <CoordinateLimitForce name="elbow_limit">
+          <coordinate>elbow_flex</coordinate>
+          <upper_stiffness>10</upper_stiffness><upper_limit>120</upper_limit>
+        </CoordinateLimitForce>
+        <SpringGeneralizedForce name="off_spring">
+          <appliesForce>false</appliesForce><coordinate>elbow_flex</coordinate>
+        </SpringGeneralizedForce>
+        <CoordinateActuator name="reserve"><coordinate>elbow_flex</coordinate></CoordinateActuator>
+      </objects>
+      <groups/>
+    </ForceSet>
+    <ControllerSet>
+      <objects>
+        <PrescribedController name="driver"/>
+      </objects>
+    </ControllerSet>
+  </Model>)");
+    const ModelSpec spec = readOsimString(xml, "forces.osim");
+    ASSERT_EQ(spec.warnings.size(), 2u);
+    EXPECT_EQ(spec.forces.size(), 3u);  // all kept for the modules that read them
+    const std::string l1 = "forces.osim:" + std::to_string(lineOf(xml, "<CoordinateLimitForce"));
+    EXPECT_EQ(spec.warnings[0].rfind(l1 + ": <CoordinateLimitForce> 'elbow_limit' is kept but not "
+                                          "applied",
+                                     0),
+              0u)
+        << spec.warnings[0];
+    EXPECT_NE(spec.warnings[0].find("OpenSim applies it"), std::string::npos);
+    const std::string l2 = "forces.osim:" + std::to_string(lineOf(xml, "<PrescribedController"));
+    EXPECT_EQ(spec.warnings[1].rfind(l2 + ": <PrescribedController> 'driver' is not run", 0), 0u)
+        << spec.warnings[1];
+    // The shared reference models apply everything they hold.
+    for (const char* name : {kGait2392, kGait10dof, "gait2d/2D_gait.osim", "arm26/arm26.osim"}) {
+        NM_REQUIRE_SPEC(ref, name);
+        EXPECT_TRUE(ref->warnings.empty()) << name << ": " << ref->warnings.front();
+    }
+}
+
 TEST(OsimReader, ReferenceModelsHaveTheExpectedContents) {
     NM_REQUIRE_SPEC(g23, kGait2392);
     EXPECT_EQ(g23->bodies.size(), 12u);
