@@ -16,6 +16,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -236,14 +238,15 @@ def test_gait2d_degroote_forward_matches_opensim_forward_tool(opensim_data, tmp_
         }
     )
     ref = pd.DataFrame(osim["data"], columns=list(osim["labels"]), index=osim["time"])
-    ours = run_forward(
-        model,
-        controls,
-        ref.iloc[[0]],
-        t_final=t_final,
-        report_times=ref.index.to_numpy()[1:],
-        accuracy=1e-8,
-    )
+    with pytest.warns(UserWarning, match="contact force"):  # left out, as in the oracle
+        ours = run_forward(
+            model,
+            controls,
+            ref.iloc[[0]],
+            t_final=t_final,
+            report_times=ref.index.to_numpy()[1:],
+            accuracy=1e-8,
+        )
     ref = ref.iloc[1:]
     # 2D_gait lists its muscles under <components>: OpenSim names their states /<muscle>/...,
     # neuromech /forceset/<muscle>/... (it does not keep where a force element was listed).
@@ -253,3 +256,17 @@ def test_gait2d_degroote_forward_matches_opensim_forward_tool(opensim_data, tmp_
     print(f"2D_gait 0.2 s: worst RMS q {worst_q:.3g}, activation {worst_a:.3g}")
     assert worst_q <= GAIT_Q_TOL
     assert worst_a <= GAIT_A_TOL
+
+
+def test_run_forward_says_it_leaves_the_contact_forces_out(opensim_data: Path) -> None:
+    """2D_gait's four SmoothSphereHalfSpaceForces, which OpenSim's ForwardTool applies: the
+    muscle-only forward run names them in a UserWarning (and still runs); arm26, with muscles
+    only, gives none."""
+    import warnings
+
+    with pytest.warns(UserWarning, match=r"the model's 4 contact force\(s\) \(SmoothSphere"):
+        df = run_forward(opensim_data / "gait2d" / "2D_gait.osim", 0.0, t_final=0.01)
+    assert len(df) == 2
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        run_forward(opensim_data / "arm26" / "arm26_v40000.osim", 0.0, t_final=0.01)

@@ -14,6 +14,7 @@ records the states at the report times.
 from __future__ import annotations
 
 import os
+import warnings
 from collections.abc import Callable, Mapping
 from pathlib import Path
 
@@ -98,6 +99,10 @@ def _table(df: pd.DataFrame) -> _core.TimeSeriesTable:
     return t
 
 
+#: The contact force types of a model that :func:`run_forward` leaves out (a warning says so).
+_CONTACT_FORCES = ("HuntCrossleyForce", "SmoothSphereHalfSpaceForce")
+
+
 def run_forward(
     model_or_path: _core.Model | str | os.PathLike,
     controls: Controls,
@@ -118,7 +123,8 @@ def run_forward(
 
     Args:
         model_or_path: a Model or an ``.osim`` path (its muscles drive it; other force elements
-            are not simulated).
+            are not simulated: its contact forces are left out with a ``UserWarning``, others
+            are named by :func:`neuromech.load_model`'s warnings).
         controls: an OpenSim ControlSet ``.xml`` path or ``ControlSet`` (controls named
             ``<muscle>`` or ``<muscle>.excitation``; muscles without one get excitation 0), a
             controls ``.sto`` (one column per control, linear between rows, as OpenSim's
@@ -152,6 +158,16 @@ def run_forward(
         neuromech.SimulationError: the integration failed or blew up (``.time``, ``.quantity``).
     """
     model = _model(model_or_path)
+    contact = [f for f in model.spec.forces if f.type in _CONTACT_FORCES]
+    if contact:
+        names = ", ".join(f"{f.type} '{f.name}'" for f in contact[:4])
+        warnings.warn(
+            f"run_forward applies the muscles only: the model's {len(contact)} contact "
+            f"force(s) ({names}{', ...' if len(contact) > 4 else ''}) are left out, which "
+            "OpenSim's ForwardTool applies; neuromech.simulate(..., contact=...) applies them",
+            UserWarning,
+            stacklevel=2,
+        )
     mdm = _core.MuscleDrivenModel(model)
     t_initial = float(t_initial)
     t_final = float(t_final)
