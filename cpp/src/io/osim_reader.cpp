@@ -635,9 +635,9 @@ void OsimParser::noteUnappliedForces(const pugi::xml_node& set, bool forcesOnly)
         if (off("appliesForce", "false") || off("isDisabled", "true")) continue;
         spec_.warnings.push_back(message(
             at(e), ": ", describe(e),
-            " is kept but not applied: neuromech's forward dynamics, inverse dynamics and static "
-            "optimization leave it out, while OpenSim applies it, so their results differ where "
-            "it acts"));
+            " is kept but not applied: neuromech's simulations and static optimization leave it "
+            "out (inverse dynamics asks for it in forces_to_exclude), while OpenSim applies it, so "
+            "their results differ where it acts"));
     }
 }
 
