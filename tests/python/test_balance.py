@@ -142,8 +142,9 @@ def test_controller_view_puts_the_controllers_model_on_the_plants_pose(
     still: balance.BalanceSetup,
 ) -> None:
     """A view of the subject's setup through a model with 20% longer bones: the plant's pose,
-    contact and translation, the model's own foot spheres as support points (their stations
-    20% farther out); a model with other coordinates is refused, naming where they differ."""
+    contact and translation, the model's own foot spheres as support points (placed on its
+    longer foot bones: more than 1 mm from the plant's); a model with other coordinates is
+    refused, naming where they differ."""
     from neuromech import contact
 
     longer = balance.subject_model(balance.SUBJECT_1, overrides={"variations": {"lengths": 0.2}})
