@@ -52,6 +52,18 @@ def _write_controls(path, excitations: dict[str, tuple[float, float]], t1: float
     path.write_text("\n".join(parts))
 
 
+def _forward_from_oracle_start(model, controls, ref: pd.DataFrame, t_final: float) -> pd.DataFrame:
+    """run_forward from the oracle's first recorded state, recorded at its other times."""
+    return run_forward(
+        model,
+        controls,
+        ref.iloc[[0]],
+        t_final=t_final,
+        report_times=ref.index.to_numpy()[1:],
+        accuracy=1e-8,
+    )
+
+
 def test_arm26_forward_matches_opensim_forward_tool(opensim_data, tmp_path):
     from opensim_oracle import run_forward_oracle
 
@@ -137,14 +149,7 @@ def test_gait10dof_forward_matches_opensim_forward_tool(opensim_data, tmp_path):
     )
     ref = pd.DataFrame(osim["data"], columns=list(osim["labels"]), index=osim["time"])
     # Same inputs: OpenSim's equilibrated initial state, the same controls file.
-    ours = run_forward(
-        model,
-        controls,
-        ref.iloc[[0]],
-        t_final=t_final,
-        report_times=ref.index.to_numpy()[1:],
-        accuracy=1e-8,
-    )
+    ours = _forward_from_oracle_start(model, controls, ref, t_final)
     ref = ref.iloc[1:]
     worst = {}
     for col in ours.columns:
@@ -239,14 +244,7 @@ def test_gait2d_degroote_forward_matches_opensim_forward_tool(opensim_data, tmp_
     )
     ref = pd.DataFrame(osim["data"], columns=list(osim["labels"]), index=osim["time"])
     with pytest.warns(UserWarning, match="contact force"):  # left out, as in the oracle
-        ours = run_forward(
-            model,
-            controls,
-            ref.iloc[[0]],
-            t_final=t_final,
-            report_times=ref.index.to_numpy()[1:],
-            accuracy=1e-8,
-        )
+        ours = _forward_from_oracle_start(model, controls, ref, t_final)
     ref = ref.iloc[1:]
     # 2D_gait lists its muscles under <components>: OpenSim names their states /<muscle>/...,
     # neuromech /forceset/<muscle>/... (it does not keep where a force element was listed).

@@ -17,8 +17,9 @@ namespace neuromech::test {
 struct MuscleTable {
     std::vector<MuscleSpec> specs;
     PathSet paths;
-    std::vector<int> rows;  ///< path row of muscle j: j
-    Eigen::VectorXd fmax;   ///< maximum isometric forces [N]
+    std::vector<int> rows;         ///< path row of muscle j: j
+    Eigen::VectorXd fmax;          ///< maximum isometric forces [N]
+    std::vector<int> coordinates;  ///< every speed index 0..nu-1 (a reserve on each)
 };
 
 /// The MuscleTable of `model`'s muscles (readMuscles).
@@ -32,7 +33,10 @@ inline MuscleTable muscleTable(const Model& model) {
     Eigen::VectorXd fmax(nm);
     for (int j = 0; j < nm; ++j) rows[j] = j, fmax[j] = specs[j].maxIsometricForce;
     PathSet ps(model, paths, names);
-    return MuscleTable{std::move(specs), std::move(ps), std::move(rows), std::move(fmax)};
+    std::vector<int> coordinates(model.nu());
+    for (int c = 0; c < model.nu(); ++c) coordinates[c] = c;
+    return MuscleTable{std::move(specs), std::move(ps), std::move(rows), std::move(fmax),
+                       std::move(coordinates)};
 }
 
 }  // namespace neuromech::test

@@ -19,10 +19,8 @@ using namespace neuromech;
 TEST(StaticOptimizationAllocation, MeetsDesiredTorquesAsWholeTrialSO) {
     NM_REQUIRE_MODEL(model, test::kGait10dof);
     const test::MuscleTable mt = test::muscleTable(*model);
-    const auto& [specs, ps, rows, fmax] = mt;
+    const auto& [specs, ps, rows, fmax, coords] = mt;
     const int nm = static_cast<int>(specs.size()), nu = model->nu();
-    std::vector<int> coords(nu);
-    for (int c = 0; c < nu; ++c) coords[c] = c;
     StaticOptimizationAllocation alloc(model, ps, rows, fmax, InextensibleTendonForce(specs),
                                        coords, 100.0);
     // The reference: StaticOptimizationTrial's own frame from (q, u, qdd).
@@ -73,10 +71,8 @@ TEST(StaticOptimizationAllocation, WorksInItsOwnModelOnAnotherPlant) {
     // coordinates is refused by initialize().
     NM_REQUIRE_MODEL(model, test::kGait10dof);
     const test::MuscleTable mt = test::muscleTable(*model);
-    const auto& [specs, ps, rows, fmax] = mt;
+    const auto& [specs, ps, rows, fmax, coords] = mt;
     const int nm = static_cast<int>(specs.size()), nu = model->nu();
-    std::vector<int> coords(nu);
-    for (int c = 0; c < nu; ++c) coords[c] = c;
     ScaleFactors longer;
     longer.length = 1.1;
     const ModelPtr plant = Model::build(scaleModel(model->spec(), longer));

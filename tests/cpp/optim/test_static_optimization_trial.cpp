@@ -18,7 +18,7 @@ using namespace neuromech;
 TEST(StaticOptimizationTrial, MatchesFiniteDifferencesAndMeetsTau) {
     NM_REQUIRE_MODEL(model, test::kGait10dof);
     const test::MuscleTable mt = test::muscleTable(*model);
-    const auto& [specs, ps, rows, fmax] = mt;
+    const auto& [specs, ps, rows, fmax, coords] = mt;
     const int nm = static_cast<int>(specs.size()), nu = model->nu();
     std::vector<SOActuatorSpec> reserves(nu);
     for (int c = 0; c < nu; ++c) reserves[c].coordinate = c, reserves[c].optimalForce = 100;
