@@ -5,6 +5,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <mutex>
 
 #include "neuromech/core/error.hpp"
@@ -188,9 +189,44 @@ void bindMultibody(py::module_& m) {
                 return Vec(p.D().tau);
             },
             py::arg("q"), py::arg("u"), py::arg("qdd"), py::arg("body_forces") = py::none(),
-            "tau = M qdd + b + g - J^T F_ext. body_forces: (num_bodies, 6) rows of torque and "
-            "force "
-            "in ground at each body origin.")
+            "tau = M qdd + b + g - J^T F_ext - F_c, F_c the model's passive coordinate forces "
+            "(coordinate_forces). body_forces: (num_bodies, 6) rows of torque and force in "
+            "ground at each body origin.")
+        .def_property_readonly(
+            "coordinate_force_names",
+            [](const PyModel& p) { return p.M().coordinateForces().elementNames(); },
+            "Names of the model's passive coordinate forces (CoordinateLimitForce, then "
+            "SpringGeneralizedForce; disabled ones left out), which inverse and forward dynamics "
+            "apply.")
+        .def(
+            "coordinate_forces",
+            [](const PyModel& p, const Vec& q, const Vec& u,
+               const std::optional<std::vector<std::string>>& names) {
+                const Model& m = p.M();
+                checkSize("q", q.size(), m.nq());
+                checkSize("u", u.size(), m.nu());
+                const CoordinateForces& f = m.coordinateForces();
+                Vec out = Vec::Zero(m.nu());
+                if (!names) {
+                    addCoordinateForces(f, q, u, out);
+                    return out;
+                }
+                const std::vector<std::string> all = f.elementNames();
+                std::vector<bool> mask(all.size(), false);
+                for (const std::string& n : *names) {
+                    const auto it = std::find(all.begin(), all.end(), n);
+                    if (it == all.end())
+                        failIndex("coordinate force '", n, "' is not one of the model's ",
+                                  all.size(), " passive coordinate forces");
+                    mask[it - all.begin()] = true;
+                }
+                addCoordinateForces(f, q, u, out, &mask);
+                return out;
+            },
+            py::arg("q"), py::arg("u"), py::arg("names") = py::none(),
+            "F_c(q, u) [nu]: the generalized forces [N m or N] of the model's passive coordinate "
+            "forces (all, or the named ones) at q [rad or m] and u; IndexError for an unknown "
+            "name.")
         .def(
             "forward_dynamics",
             [](PyModel& p, const Vec& q, const Vec& u, const Vec& tau,
@@ -201,7 +237,7 @@ void bindMultibody(py::module_& m) {
                 return Vec(p.D().qdd);
             },
             py::arg("q"), py::arg("u"), py::arg("tau"), py::arg("body_forces") = py::none(),
-            "qdd = M^-1 (tau - b - g + J^T F_ext), O(n).")
+            "qdd = M^-1 (tau - b - g + J^T F_ext + F_c), O(n).")
         .def(
             "minv_times",
             [](PyModel& p, const Vec& q, const Vec& v) {

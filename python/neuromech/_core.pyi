@@ -229,11 +229,15 @@ class Model:
         ...
     def center_of_mass_velocity(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], u: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
         ...
+    def coordinate_forces(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], u: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], names: collections.abc.Sequence[str] | None = None) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        F_c(q, u) [nu]: the generalized forces [N m or N] of the model's passive coordinate forces (all, or the named ones) at q [rad or m] and u; IndexError for an unknown name.
+        """
     def coordinate_index(self, arg0: str) -> int:
         ...
     def forward_dynamics(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], u: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], tau: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], body_forces: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"] | None = None) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
         """
-        qdd = M^-1 (tau - b - g + J^T F_ext), O(n).
+        qdd = M^-1 (tau - b - g + J^T F_ext + F_c), O(n).
         """
     def frame_jacobian(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], body: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
         """
@@ -245,7 +249,7 @@ class Model:
         """
     def inverse_dynamics(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], u: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], qdd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], body_forces: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"] | None = None) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
         """
-        tau = M qdd + b + g - J^T F_ext. body_forces: (num_bodies, 6) rows of torque and force in ground at each body origin.
+        tau = M qdd + b + g - J^T F_ext - F_c, F_c the model's passive coordinate forces (coordinate_forces). body_forces: (num_bodies, 6) rows of torque and force in ground at each body origin.
         """
     def marker_index(self, arg0: str) -> int:
         ...
@@ -278,6 +282,11 @@ class Model:
     @property
     def body_names(self) -> list[str]:
         ...
+    @property
+    def coordinate_force_names(self) -> list[str]:
+        """
+        Names of the model's passive coordinate forces (CoordinateLimitForce, then SpringGeneralizedForce; disabled ones left out), which inverse and forward dynamics apply.
+        """
     @property
     def coordinate_is_rotational(self) -> list[bool]:
         ...

@@ -511,6 +511,40 @@ def _forward(payload: dict[str, Any]) -> dict[str, np.ndarray]:
     }
 
 
+# Passive coordinate forces added to gait10dof18musc, with limits inside its walking trial's range
+# so that both the transitions and the full springs act (knee -69..5 deg, hip -30..20 deg,
+# pelvis_tx 0.58..0.63 m); the lumbar one is disabled.
+GAIT10DOF_PASSIVE_FORCES = """
+<CoordinateLimitForce name="knee_limit"><coordinate>knee_angle_r</coordinate>
+ <upper_stiffness>20</upper_stiffness><upper_limit>0</upper_limit>
+ <lower_stiffness>10</lower_stiffness><lower_limit>-50</lower_limit>
+ <damping>0.5</damping><transition>5</transition></CoordinateLimitForce>
+<CoordinateLimitForce name="hip_limit"><coordinate>hip_flexion_r</coordinate>
+ <upper_stiffness>5</upper_stiffness><upper_limit>15</upper_limit>
+ <lower_stiffness>5</lower_stiffness><lower_limit>-25</lower_limit>
+ <damping>0.1</damping><transition>3</transition></CoordinateLimitForce>
+<CoordinateLimitForce name="pelvis_stop"><coordinate>pelvis_tx</coordinate>
+ <upper_stiffness>2000</upper_stiffness><upper_limit>0.6</upper_limit>
+ <lower_stiffness>2000</lower_stiffness><lower_limit>0</lower_limit>
+ <damping>50</damping><transition>0.01</transition></CoordinateLimitForce>
+<SpringGeneralizedForce name="ankle_spring"><coordinate>ankle_angle_r</coordinate>
+ <stiffness>50</stiffness><rest_length>0.1</rest_length><viscosity>0.5</viscosity>
+</SpringGeneralizedForce>
+<CoordinateLimitForce name="lumbar_off"><appliesForce>false</appliesForce>
+ <coordinate>lumbar_extension</coordinate><upper_stiffness>100</upper_stiffness>
+ <upper_limit>-20</upper_limit></CoordinateLimitForce>
+"""
+
+
+def with_force_elements(model: str | Path, elements: str, out: str | Path) -> Path:
+    """Writes to ``out`` a copy of the .osim file ``model`` with the XML ``elements`` added at the
+    start of its ForceSet (test side; the file is otherwise unchanged)."""
+    text = Path(model).read_text()
+    i = text.index("<objects>", text.index("<ForceSet")) + len("<objects>")
+    Path(out).write_text(text[:i] + elements + text[i:])
+    return Path(out)
+
+
 def add_contact_spheres(
     model, spheres: list[dict[str, Any]], material: dict[str, float], floor: str = "nm_floor"
 ) -> None:

@@ -123,6 +123,60 @@ def test_arm26_forward_matches_opensim_forward_tool(opensim_data, tmp_path):
         assert abs(ours_rms - osim_rms) <= 1e-4 * max(1.0, osim_rms)
 
 
+ARM_PASSIVE_FORCES = """
+<CoordinateLimitForce name="elbow_limit"><coordinate>r_elbow_flex</coordinate>
+ <upper_stiffness>1</upper_stiffness><upper_limit>25</upper_limit>
+ <lower_stiffness>1</lower_stiffness><lower_limit>-10</lower_limit>
+ <damping>0.05</damping><transition>5</transition></CoordinateLimitForce>
+<SpringGeneralizedForce name="shoulder_spring"><coordinate>r_shoulder_elev</coordinate>
+ <stiffness>5</stiffness><rest_length>0.1</rest_length><viscosity>0.2</viscosity>
+</SpringGeneralizedForce>
+"""
+
+
+def test_arm26_forward_with_passive_coordinate_forces_matches_opensim(opensim_data, tmp_path):
+    """arm26 with an elbow CoordinateLimitForce (the elbow reaches 45 deg in 0.6 s without it,
+    so the limit at 25 deg acts, within its 5 deg transition; the inverse dynamics test covers
+    the full spring beyond it) and a shoulder
+    SpringGeneralizedForce: run_forward against OpenSim's ForwardTool, which applies both."""
+    from opensim_oracle import run_forward_oracle, with_force_elements
+
+    d = opensim_data / "arm26"
+    model_path = with_force_elements(
+        d / "arm26_v40000.osim", ARM_PASSIVE_FORCES, tmp_path / "arm26_passive.osim"
+    )
+    controls = d / "arm26_StaticOptimization_controls.xml"
+    model = nm.load_model(model_path)
+    assert model.coordinate_force_names == ["elbow_limit", "shoulder_spring"]
+    osim = run_forward_oracle(
+        {
+            "model": str(model_path),
+            "controls": str(controls),
+            "t_final": 0.6,
+            "accuracy": 1e-8,
+            "coordinates": {"r_shoulder_elev": 0.0, "r_elbow_flex": 0.0},
+            "equilibrate": True,
+            "activations": {m: 0.05 for m in nm.MuscleDrivenModel(model).muscle_names},
+        }
+    )
+    ref = pd.DataFrame(osim["data"], columns=list(osim["labels"]), index=osim["time"])
+    ours = _forward_from_oracle_start(model, controls, ref, 0.6)
+    plain = _forward_from_oracle_start(nm.load_model(d / "arm26_v40000.osim"), controls, ref, 0.6)
+    ref = ref.iloc[1:]
+    elbow = "/jointset/r_elbow/r_elbow_flex/value"
+    for col in ours.columns:
+        if col.endswith("/value"):
+            assert _rms(ours[col], ref[col]) <= ARM_TOL, col
+    print(
+        f"arm26 + passive forces 0.6 s: elbow RMS vs OpenSim {_rms(ours[elbow], ref[elbow]):.2g} "
+        f"rad; peak {np.degrees(ours[elbow].max()):.1f} deg (without them "
+        f"{np.degrees(plain[elbow].max()):.1f})"
+    )
+    # The limit acted: the elbow went past it, and not as far as without it.
+    assert np.degrees(ours[elbow].max()) > 25.0
+    assert np.degrees(plain[elbow].max()) > np.degrees(ours[elbow].max()) + 5.0
+
+
 def test_gait10dof_forward_matches_opensim_forward_tool(opensim_data, tmp_path):
     from opensim_oracle import run_forward_oracle
 

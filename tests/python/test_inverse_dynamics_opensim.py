@@ -8,7 +8,11 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
-from opensim_oracle import run_inverse_dynamics_tool
+from opensim_oracle import (
+    GAIT10DOF_PASSIVE_FORCES,
+    run_inverse_dynamics_tool,
+    with_force_elements,
+)
 
 import neuromech as nm
 from neuromech import io
@@ -158,3 +162,51 @@ def test_inverse_dynamics_bad_input(opensim_data: Path, tmp_path: Path) -> None:
         run_inverse_dynamics(model, tmp_path / "d.mot")
     with pytest.raises(ValueError, match="Millard2012EquilibriumMuscle.*not excluded"):
         run_inverse_dynamics(model, folder / "subject01_walk_IK.mot", forces_to_exclude=())
+
+
+@pytest.mark.opensim
+def test_passive_coordinate_forces_match_opensim_tool(opensim_data: Path, tmp_path: Path) -> None:
+    """CoordinateLimitForce and SpringGeneralizedForce in inverse dynamics: OpenSim's
+    InverseDynamicsTool on the same model and trial (which applies them) agrees to rounding, and
+    the forces change the result by far more than that."""
+    folder = opensim_data / "gait10dof18musc"
+    model_file = with_force_elements(
+        folder / "subject01.osim", GAIT10DOF_PASSIVE_FORCES, tmp_path / "subject01_passive.osim"
+    )
+    _, coords, loads, t0, t1 = TRIALS["gait10dof18musc"]
+    run_inverse_dynamics_tool(
+        model_file, folder / coords, folder / loads, 6.0, t0, t1, out_dir=tmp_path
+    )
+    ref = io.read_storage(tmp_path / "id.sto")
+    model = nm.load_model(model_file)
+    assert model.coordinate_force_names == [
+        "knee_limit",
+        "hip_limit",
+        "pelvis_stop",
+        "ankle_spring",
+    ]
+    kwargs = dict(external_loads=folder / loads, lowpass_hz=6.0, time_range=(t0, t1))
+    ours = run_inverse_dynamics(model, folder / coords, **kwargs)
+    rms = _rms(ours, ref)
+    assert rms.max() <= 1e-6, f"per-coordinate RMS vs OpenSim: {rms.sort_values().tail(5)}"
+    plain = run_inverse_dynamics(folder / "subject01.osim", folder / coords, **kwargs)
+    effect = (ours - plain).abs().max()
+    for c, at_least in (
+        ("knee_angle_r_moment", 50.0),
+        ("hip_flexion_r_moment", 10.0),
+        ("pelvis_tx_force", 20.0),
+        ("ankle_angle_r_moment", 5.0),
+    ):
+        assert effect[c] > at_least, effect.to_dict()
+    assert effect["lumbar_extension_moment"] < 1e-9  # the disabled one
+    # Excluded by name, the knee limit is left out (the other three kept).
+    no_knee = run_inverse_dynamics(
+        model, folder / coords, forces_to_exclude=["Muscles", "knee_limit"], **kwargs
+    )
+    diff = (no_knee - ours).abs().max()
+    assert diff["knee_angle_r_moment"] > 50.0
+    assert diff.drop("knee_angle_r_moment").max() < 1e-9
+    # "All" excludes them all.
+    every = run_inverse_dynamics(model, folder / coords, forces_to_exclude=["All"], **kwargs)
+    assert (every - plain).abs().to_numpy().max() < 1e-9
+    print(f"max RMS vs OpenSim with passive forces: {rms.max():.3g}; effect {effect.max():.1f}")

@@ -96,19 +96,50 @@ def test_inverse_forward_dynamics_round_trip(pendulum: nm.Model) -> None:
         pendulum.inverse_dynamics(q, u, qdd, np.zeros((1, 6)))
 
 
-def test_load_model_warns_of_a_force_it_does_not_apply(tmp_path) -> None:
-    """A CoordinateLimitForce (which OpenSim applies and neuromech does not) loads, with a
-    UserWarning naming file, line and element; ``neuromech info`` prints it once."""
+def test_passive_coordinate_forces_enter_the_dynamics(tmp_path) -> None:
+    """A CoordinateLimitForce beyond its transition is -K (q - q_up) - c qdot (K and c per degree
+    in the file), and inverse / forward dynamics apply it; a bad name is an IndexError."""
     path = tmp_path / "limited.osim"
     force = """ <ForceSet><objects>
   <CoordinateLimitForce name="limit"><coordinate>theta</coordinate>
-   <upper_stiffness>5</upper_stiffness><upper_limit>90</upper_limit></CoordinateLimitForce>
+   <upper_stiffness>2</upper_stiffness><upper_limit>45</upper_limit>
+   <lower_stiffness>2</lower_stiffness><lower_limit>-45</lower_limit>
+   <damping>0.1</damping><transition>5</transition></CoordinateLimitForce>
+ </objects></ForceSet>
+</Model>"""
+    path.write_text(PENDULUM.replace("</Model>", force))
+    model = nm.load_model(path)
+    (tmp_path / "plain.osim").write_text(PENDULUM)
+    plain = nm.load_model(tmp_path / "plain.osim")
+    assert model.coordinate_force_names == ["limit"] and plain.coordinate_force_names == []
+    q, u, qdd = np.radians([60.0]), np.array([0.5]), np.array([1.0])
+    per_rad = 180.0 / np.pi
+    want = -2.0 * per_rad * (q[0] - np.radians(45.0)) - 0.1 * per_rad * u[0]
+    assert model.coordinate_forces(q, u)[0] == pytest.approx(want, rel=1e-12)
+    assert model.coordinate_forces(q, u, ["limit"])[0] == pytest.approx(want, rel=1e-12)
+    assert model.coordinate_forces(np.radians([10.0]), u)[0] == 0.0  # within the limits
+    tau = model.inverse_dynamics(q, u, qdd)
+    assert tau[0] == pytest.approx(plain.inverse_dynamics(q, u, qdd)[0] - want, rel=1e-12)
+    assert model.forward_dynamics(q, u, tau)[0] == pytest.approx(qdd[0], rel=1e-10)
+    with pytest.raises(IndexError, match="coordinate force 'knee' is not one of the model's 1"):
+        model.coordinate_forces(q, u, ["knee"])
+    with pytest.raises(ValueError, match="q"):
+        model.coordinate_forces(np.zeros(2), u)
+
+
+def test_load_model_warns_of_a_force_it_does_not_apply(tmp_path) -> None:
+    """An ExpressionBasedCoordinateForce (which OpenSim applies and neuromech does not) loads, with a
+    UserWarning naming file, line and element; ``neuromech info`` prints it once."""
+    path = tmp_path / "limited.osim"
+    force = """ <ForceSet><objects>
+  <ExpressionBasedCoordinateForce name="limit"><coordinate>theta</coordinate>
+   <expression>-5*q</expression></ExpressionBasedCoordinateForce>
  </objects></ForceSet>
 </Model>"""
     text = PENDULUM.replace("</Model>", force)
     path.write_text(text)
-    line = text[: text.index("<CoordinateLimitForce")].count("\n") + 1
-    want = f"{path}:{line}: <CoordinateLimitForce> 'limit' is kept but not applied"
+    line = text[: text.index("<ExpressionBasedCoordinateForce")].count("\n") + 1
+    want = f"{path}:{line}: <ExpressionBasedCoordinateForce> 'limit' is kept but not applied"
     with pytest.warns(UserWarning) as record:
         model = nm.load_model(path)
     assert [str(w.message) for w in record if want in str(w.message)], [

@@ -11,7 +11,11 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
-from opensim_oracle import run_static_optimization_tool
+from opensim_oracle import (
+    GAIT10DOF_PASSIVE_FORCES,
+    run_static_optimization_tool,
+    with_force_elements,
+)
 
 from neuromech import io
 from neuromech.tools import read_actuators, run_static_optimization
@@ -110,6 +114,38 @@ def test_gait10dof18musc_matches_opensim(
     assert_muscles_within(
         rms, list(act.columns[:18]), 0.01, f"gait10dof18musc physiology={physiology}"
     )
+
+
+@pytest.mark.opensim
+def test_gait10dof18musc_with_passive_coordinate_forces_matches_opensim(
+    opensim_data: Path, tmp_path: Path
+) -> None:
+    """The same with CoordinateLimitForces and a SpringGeneralizedForce added (both apply them:
+    the muscles carry what the passive forces do not), without muscle physiology."""
+    g = gait10dof(opensim_data)
+    g["model"] = with_force_elements(
+        g["model"], GAIT10DOF_PASSIVE_FORCES, tmp_path / "subject01_passive.osim"
+    )
+    t0, t1 = 0.5, 1.0
+    ref = opensim_static_optimization(tmp_path, t0=t0, t1=t1, lowpass=6.0, physiology=False, **g)
+    kwargs = dict(
+        external_loads=g["loads"],
+        actuators=read_actuators(g["actuators"]),
+        lowpass_hz=6.0,
+        time_range=(t0, t1),
+        use_muscle_physiology=False,
+    )
+    act, _, rep = run_static_optimization(g["model"], g["coordinates"], **kwargs)
+    check_frames(act, rep)
+    rms = activation_rms(act, ref, int(0.9 * len(act)))
+    muscles = list(act.columns[:18])
+    assert_muscles_within(rms, muscles, 0.01, "gait10dof18musc with passive coordinate forces")
+    plain, _, _ = run_static_optimization(
+        gait10dof(opensim_data)["model"], g["coordinates"], **kwargs
+    )
+    change = (act[muscles] - plain[muscles]).abs().max()
+    print(f"  largest activation change from the passive forces: {change.max():.3f}")
+    assert change.max() > 0.05  # they matter: the comparison has teeth
 
 
 @pytest.mark.opensim

@@ -609,11 +609,14 @@ void OsimParser::keepRaw(const pugi::xml_node& set, std::vector<RawElementSpec>&
 }
 
 void OsimParser::noteUnappliedForces(const pugi::xml_node& set, bool forcesOnly) {
-    // The force elements some module applies (muscles, foot contact), and the actuators that
-    // apply nothing without a control (neuromech's controllers take their place).
+    // The force elements some module applies (muscles, foot contact, passive coordinate forces),
+    // and the actuators that apply nothing without a control (neuromech's controllers take their
+    // place).
     static const std::set<std::string> applied = {
-        "Thelen2003Muscle", "Millard2012EquilibriumMuscle", "DeGrooteFregly2016Muscle",
-        "SmoothSphereHalfSpaceForce", "HuntCrossleyForce"};
+        "Thelen2003Muscle",         "Millard2012EquilibriumMuscle",
+        "DeGrooteFregly2016Muscle", "SmoothSphereHalfSpaceForce",
+        "HuntCrossleyForce",        "CoordinateLimitForce",
+        "SpringGeneralizedForce"};
     static const std::set<std::string> controlled = {
         "CoordinateActuator", "ActivationCoordinateActuator", "PointActuator",
         "TorqueActuator",     "PointToPointActuator",         "BodyActuator"};

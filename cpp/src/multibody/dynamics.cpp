@@ -56,6 +56,11 @@ void computeInverseDynamics(const Model& model, Data& data, VectorRef qdd,
     checkVelocity(data, "computeInverseDynamics");
     if (external) checkBodyForces(model, *external, "external body forces");
     inverseDynamics(model.tree(), data.tree, qdd.data(), true, true, external, data.tau);
+    if (!model.coordinateForces().empty()) {
+        data.scratch.setZero();
+        addCoordinateForces(model.coordinateForces(), data.q, data.u, data.scratch);
+        data.tau -= data.scratch;
+    }
 }
 
 void computeForwardDynamics(const Model& model, Data& data, VectorRef tau,
@@ -67,6 +72,8 @@ void computeForwardDynamics(const Model& model, Data& data, VectorRef tau,
     // qdd = M^-1 (tau - (b + g - J^T F_ext)): one RNEA at udot = 0, then the factors of M.
     inverseDynamics(model.tree(), data.tree, nullptr, true, true, external, data.scratch);
     data.qdd = tau - data.scratch;
+    if (!model.coordinateForces().empty())
+        addCoordinateForces(model.coordinateForces(), data.q, data.u, data.qdd);
     ensureFactorization(model, data);
     solveMassMatrix(model.tree(), data.tree, data.qdd);
 }

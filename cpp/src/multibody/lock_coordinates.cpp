@@ -77,6 +77,14 @@ ModelSpec lockCoordinates(const ModelSpec& spec, const std::vector<std::string>&
             break;
         }
     }
+    // A passive force on a locked coordinate does no work: the weld carries it.
+    out.forces.erase(std::remove_if(out.forces.begin(), out.forces.end(),
+                                    [&](const RawElementSpec& f) {
+                                        return isCoordinateForce(f) &&
+                                               std::count(names.begin(), names.end(),
+                                                          coordinateForceCoordinate(f));
+                                    }),
+                     out.forces.end());
     return out;
 }
 

@@ -467,6 +467,7 @@ std::shared_ptr<const Model> Model::build(const ModelSpec& spec) {
             m->rangeMax_[i] = c.rangeMax;
         }
     for (const BodySpec& b : spec.bodies) m->totalMass_ += b.mass;
+    m->coordForces_ = readCoordinateForces(spec, m->coordNames_, m->coordRotational_);
     return m;
 }
 

@@ -154,10 +154,20 @@ def _uniform(t: np.ndarray) -> tuple[bool, float]:
     return (avg - dtmin) <= np.finfo(float).eps, dtmin
 
 
-def _check_forces(model: _core.Model, exclude: Sequence[str]) -> None:
-    # neuromech applies gravity and external loads only; other forces must be excluded.
+COORDINATE_FORCE_TYPES = ("CoordinateLimitForce", "SpringGeneralizedForce")
+
+
+def _check_forces(model: _core.Model, exclude: Sequence[str]) -> list[str]:
+    # neuromech applies gravity, external loads and the passive coordinate forces; other forces
+    # must be excluded. Returns the passive coordinate forces to exclude (by name).
     excluded_all_muscles = "Muscles" in exclude or "Actuators" in exclude
+    applied = set(model.coordinate_force_names)
+    excluded_passive = []
     for f in model.spec.forces:
+        if f.type in COORDINATE_FORCE_TYPES:
+            if f.name in applied and (f.name in exclude or f.type in exclude or "All" in exclude):
+                excluded_passive.append(f.name)
+            continue
         if f.name in exclude or f.type in exclude:
             continue
         if excluded_all_muscles and f.type in MUSCLE_TYPES:
@@ -173,6 +183,7 @@ def _check_forces(model: _core.Model, exclude: Sequence[str]) -> None:
             f"{model.spec.source_file}:{f.line}: force <{f.type}> '{f.name}' is not excluded and "
             "neuromech's inverse dynamics does not model it yet; add it to forces_to_exclude"
         )
+    return excluded_passive
 
 
 def coordinate_splines(
@@ -273,6 +284,10 @@ def run_inverse_dynamics(
         lowpass_hz: cutoff of OpenSim's coordinate filter; None or negative: no filtering.
         time_range: (start, end) [s] as OpenSim's tools select frames; None: the file's frames
             (see :func:`coordinate_splines`).
+        forces_to_exclude: as OpenSim's: force names, types, ``"Muscles"``, ``"Actuators"`` or
+            ``"All"``. Gravity, the external loads and the model's passive coordinate forces
+            (CoordinateLimitForce, SpringGeneralizedForce) are applied unless excluded, as in
+            OpenSim; every other force element (muscles, actuators, contact) must be excluded.
         in_degrees: overrides the file's inDegrees header.
 
     Raises:
@@ -281,7 +296,7 @@ def run_inverse_dynamics(
     """
     if not isinstance(model, _core.Model):
         model = load_model(model)
-    _check_forces(model, list(forces_to_exclude))
+    excluded_passive = _check_forces(model, list(forces_to_exclude))
     spline, idx, frames, src = coordinate_splines(
         model, coordinates, lowpass_hz=lowpass_hz, time_range=time_range, in_degrees=in_degrees
     )
@@ -300,6 +315,8 @@ def run_inverse_dynamics(
         q[idx], u[idx], qdd[idx] = spline(tk, 0), spline(tk, 1), spline(tk, 2)
         bf = loads.body_forces(model, q, tk) if loads is not None else None
         out[k] = model.inverse_dynamics(q, u, qdd, bf)
+        if excluded_passive:  # inverse dynamics subtracted them: add back the excluded ones
+            out[k] += model.coordinate_forces(q, u, excluded_passive)
         if progress and (k % 50 == 0 or k == frames.size - 1):
             print(
                 f"\rinverse dynamics: frame {k + 1}/{frames.size}",

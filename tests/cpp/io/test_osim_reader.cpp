@@ -207,14 +207,16 @@ TEST(OsimReader, SmallModelPlacesItsMarkerWhereTheFileSays) {
 }
 
 TEST(OsimReader, ForcesAndControllersItDoesNotApplyAreNamedInWarnings) {
-    // A force element no module applies (here a CoordinateLimitForce, which OpenSim applies) and
+    // A force element no module applies (here an ExpressionBasedCoordinateForce, which OpenSim
+    // applies) and
     // a controller of the file each give a warning with its line, in strict mode too; disabled
     // elements and actuators, which apply nothing without a control, give none.
     const std::string xml = edit(kValid, "  </Model>", R"(    <ForceSet>
       <objects>
-        <CoordinateLimitForce name="elbow_limit">
-          <coordinate>elbow_flex</coordinate>
-          <upper_stiffness>10</upper_stiffness><upper_limit>120</upper_limit>
+        <ExpressionBasedCoordinateForce name="elbow_spring">
+          <coordinate>elbow_flex</coordinate><expression>-10*q</expression>
+        </ExpressionBasedCoordinateForce>
+        <CoordinateLimitForce name="elbow_limit"><coordinate>elbow_flex</coordinate>
         </CoordinateLimitForce>
         <SpringGeneralizedForce name="off_spring">
           <appliesForce>false</appliesForce><coordinate>elbow_flex</coordinate>
@@ -231,12 +233,13 @@ TEST(OsimReader, ForcesAndControllersItDoesNotApplyAreNamedInWarnings) {
   </Model>)");
     const ModelSpec spec = readOsimString(xml, "forces.osim");
     ASSERT_EQ(spec.warnings.size(), 2u);
-    EXPECT_EQ(spec.forces.size(), 3u);  // all kept for the modules that read them
-    const std::string l1 = "forces.osim:" + std::to_string(lineOf(xml, "<CoordinateLimitForce"));
-    EXPECT_EQ(spec.warnings[0].rfind(l1 + ": <CoordinateLimitForce> 'elbow_limit' is kept but not "
-                                          "applied",
-                                     0),
-              0u)
+    EXPECT_EQ(spec.forces.size(), 4u);  // all kept for the modules that read them
+    const std::string l1 =
+        "forces.osim:" + std::to_string(lineOf(xml, "<ExpressionBasedCoordinateForce"));
+    EXPECT_EQ(
+        spec.warnings[0].rfind(
+            l1 + ": <ExpressionBasedCoordinateForce> 'elbow_spring' is kept but not applied", 0),
+        0u)
         << spec.warnings[0];
     EXPECT_NE(spec.warnings[0].find("OpenSim applies it"), std::string::npos);
     const std::string l2 = "forces.osim:" + std::to_string(lineOf(xml, "<PrescribedController"));

@@ -1,6 +1,10 @@
 #pragma once
 /// @file dynamics.hpp
-/// Equations of motion of the unconstrained tree: M(q) qdd + b(q,u) + g(q) = tau + J^T F_ext.
+/// Equations of motion of the unconstrained tree:
+/// M(q) qdd + b(q,u) + g(q) = tau + J^T F_ext + F_c(q,u), with F_c the model's passive coordinate
+/// forces (Model::coordinateForces(): OpenSim CoordinateLimitForce and SpringGeneralizedForce;
+/// zero for most models). Inverse and forward dynamics include F_c, as OpenSim's do; b and g
+/// alone (computeBias, computeGravity) do not.
 /// Generalized forces are in the units of the coordinates ([N m] rotational, [N] translational).
 #include <Eigen/Core>
 
@@ -19,10 +23,10 @@ void computeMassMatrix(const Model& model, Data& data);
 void computeBias(const Model& model, Data& data);
 /// Fills data.gravity = g(q), the generalized force of gravity with the sign of M qdd + b + g.
 void computeGravity(const Model& model, Data& data);
-/// Fills data.tau = M qdd + b + g - J^T F_ext (needs setState). `external` may be empty.
+/// Fills data.tau = M qdd + b + g - J^T F_ext - F_c (needs setState). `external` may be empty.
 void computeInverseDynamics(const Model& model, Data& data, VectorRef qdd,
                             const BodyForces* external = nullptr);
-/// Fills data.qdd = M^-1 (tau - b - g + J^T F_ext) (needs setState): one RNEA, then M by the
+/// Fills data.qdd = M^-1 (tau - b - g + J^T F_ext + F_c) (needs setState): one RNEA, then M by the
 /// CRBA and its sparse L^T D L factors, kept in data for later M^-1 products at the same pose.
 void computeForwardDynamics(const Model& model, Data& data, VectorRef tau,
                             const BodyForces* external = nullptr);

@@ -9,6 +9,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "neuromech/multibody/coordinate_forces.hpp"
 #include "neuromech/multibody/model_spec.hpp"
 
 namespace SimTK {
@@ -76,6 +77,10 @@ class Model {
     const Eigen::VectorXd& rangeMin() const { return rangeMin_; }
     const Eigen::VectorXd& rangeMax() const { return rangeMax_; }
 
+    /// The passive coordinate forces of the file (CoordinateLimitForce, SpringGeneralizedForce),
+    /// which the dynamics kernels apply with gravity (coordinate_forces.hpp).
+    const CoordinateForces& coordinateForces() const { return coordForces_; }
+
     /// Body mass [kg], mass center in the body frame [m], central inertia in the body frame.
     double bodyMass(int body) const;
     Eigen::Vector3d bodyMassCenter(int body) const;
@@ -112,13 +117,15 @@ class Model {
     Eigen::VectorXd defaultQ_, defaultU_, rangeMin_, rangeMax_;
     std::vector<int> markerBody_, stateQIndex_;
     std::vector<Eigen::Vector3d> markerLocation_;
+    CoordinateForces coordForces_;
 };
 
 using ModelPtr = std::shared_ptr<const Model>;
 
 /// Returns a copy of `spec` in which the named coordinates are removed from the model: each is
 /// frozen at `values[i]` (or its default value when `values` is empty). Joints that lose all
-/// their coordinates become welds. Used for the 19-DoF balance model (hip rotation, mtp locked).
+/// their coordinates become welds; the passive coordinate forces on them are removed (a welded
+/// coordinate does no work). Used for the 19-DoF balance model (hip rotation, mtp locked).
 ModelSpec lockCoordinates(const ModelSpec& spec, const std::vector<std::string>& names,
                           const std::vector<double>& values = {});
 
