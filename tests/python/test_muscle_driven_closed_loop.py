@@ -12,6 +12,7 @@ from __future__ import annotations
 import time
 
 import numpy as np
+import pandas as pd
 import pytest
 
 import neuromech as nm
@@ -386,6 +387,36 @@ def test_muscle_driven_balance_with_activation_dynamics() -> None:
         alloc.set_activation_lead(-1.0)
     with pytest.raises(ValueError, match="passive"):
         balance.muscle_allocation(setup.model, activation_lead=0.01)
+
+
+def test_a_controller_run_twice_gives_the_same_run() -> None:
+    """Each run's start (BalanceController.initialize) re-initializes the controller's static
+    optimization: the activation estimate of its activation lead starts again from the initial
+    activations, so a second run of the same controller object equals the first (to rounding: the
+    static optimization's QP starts from its last solution). Before, the second run started
+    from the first run's final estimate and its pelvis tilt was 0.09 rad off after 0.15 s."""
+    from neuromech import experiment
+
+    cfg = experiment.EXPERIMENT_CONFIG
+    setup = balance.single_leg_setup(balance.SUBJECT_1, translation=0.06, onset=0.05)
+    a0 = balance.starting_activations(setup, cfg)
+    alloc = balance.muscle_allocation(
+        setup.model, passive=True, activation_lead=experiment.ACTIVATION_LEAD
+    )
+    alloc.set_initial_activations(a0)
+    ctrl = balance.make_controller(setup, cfg, allocation=alloc)
+    runs, estimates = [], []
+    for _ in range(2):
+        r = balance.run(
+            setup, ctrl, duration=0.15, activations0=a0, **experiment.MUSCLE_DRIVEN_ACTIVATION
+        )
+        assert r.status == "completed", r.message
+        runs.append(r.data)
+        estimates.append(np.array(alloc.activation_estimate))
+    # The run moved the activations (the estimate's end differs from its start).
+    assert np.abs(estimates[0] - a0).max() > 1e-4
+    pd.testing.assert_frame_equal(runs[0], runs[1], check_exact=False, rtol=1e-7, atol=1e-9)
+    np.testing.assert_allclose(estimates[0], estimates[1], rtol=0, atol=1e-10)
 
 
 def test_implicit_integration_of_the_balance_loop_equals_the_explicit_one() -> None:

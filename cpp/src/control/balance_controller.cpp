@@ -109,6 +109,8 @@ void BalanceController::initialize(const Model& model) {
              " bodies; the simulated one has nq = ", model.nq(), ", nu = ", model.nu(), " and ",
              model.numBodies());
     reset();
+    // Its static optimization starts again too (the activation estimate of an activation lead).
+    if (allocation_) allocation_->initialize(*model_);
 }
 
 void BalanceController::setPriorityOrder(const std::vector<int>& order) {

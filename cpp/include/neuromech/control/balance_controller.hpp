@@ -137,7 +137,8 @@ class BalanceController : public Controller {
                       std::shared_ptr<TorqueAllocation> allocation = nullptr);
     std::string name() const override { return "balance"; }
     /// Checks that the simulated model has this controller's model's coordinates, speeds and
-    /// bodies (counts; throws std::invalid_argument) and resets.
+    /// bodies (counts; throws std::invalid_argument), resets, and initializes its allocation on
+    /// its own model (so that a second run of the same controller equals the first).
     void initialize(const Model& model) override;
     /// One tick. Every model quantity (task kinematics, the support points, the dynamics of the
     /// operational-space stage and the allocation's muscle paths) comes from the model the
