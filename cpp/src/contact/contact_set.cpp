@@ -2,64 +2,20 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <map>
 #include <pugixml.hpp>
 #include <sstream>
 
 #include "neuromech/core/error.hpp"
+#include "neuromech/io/xml_element.hpp"
 #include "neuromech/multibody/frame_math.hpp"
 
 namespace neuromech {
 
 namespace {
 
-std::string trim(const std::string& s) {
-    const auto b = s.find_first_not_of(" \t\r\n");
-    if (b == std::string::npos) return "";
-    return s.substr(b, s.find_last_not_of(" \t\r\n") - b + 1);
-}
+using Element = XmlElement;
 
-// Property access on one element, with "file:line: Type 'name'" in messages.
-struct Element {
-    pugi::xml_node node;
-    std::string where;
-    std::string text(const char* name) const {
-        pugi::xml_node n = node.child(name);
-        return n ? trim(n.text().get()) : std::string();
-    }
-    double number(const char* name, double def) const {
-        const std::string t = text(name);
-        if (t.empty()) return def;
-        char* end = nullptr;
-        const double v = std::strtod(t.c_str(), &end);
-        if (end == t.c_str() || *end) fail(where, ": <", name, "> holds '", t, "', not a number");
-        return v;
-    }
-    Eigen::Vector3d vec3(const char* name) const {
-        const std::string t = text(name);
-        if (t.empty()) return Eigen::Vector3d::Zero();
-        std::istringstream is(t);
-        Eigen::Vector3d v;
-        if (!(is >> v.x() >> v.y() >> v.z()))
-            fail(where, ": <", name, "> holds '", t, "', not three numbers");
-        return v;
-    }
-    bool flag(const char* name, bool def) const {
-        const std::string t = text(name);
-        if (t.empty()) return def;
-        return t == "true" || t == "1";
-    }
-};
-
-Element parse(pugi::xml_document& doc, const RawElementSpec& raw, const ModelSpec& spec) {
-    const std::string where = message(spec.sourceFile.empty() ? "<model>" : spec.sourceFile, ":",
-                                      raw.line, ": ", raw.type, " '", raw.name, "'");
-    if (!doc.load_string(raw.xml.c_str())) fail(where, ": cannot parse the element's XML");
-    return Element{doc.document_element(), where};
-}
-
-// "/bodyset/calcn_r", "/ground", "ground", "calcn_r" (3.x <body_name>) -> body name.
 std::string frameBody(const Element& e, const ModelSpec& spec) {
     std::string frame = e.text("socket_frame");
     if (frame.empty()) frame = e.text("body_name");
@@ -98,7 +54,7 @@ ContactSpec readContactSpec(const ModelSpec& spec) {
     ContactSpec cs;
     for (const RawElementSpec& raw : spec.contactGeometry) {
         pugi::xml_document doc;
-        const Element e = parse(doc, raw, spec);
+        const Element e = parseRawElement(doc, raw, spec);
         if (raw.type == "ContactSphere") {
             ContactSphereSpec s;
             s.name = raw.name;
@@ -129,8 +85,8 @@ ContactSpec readContactSpec(const ModelSpec& spec) {
     for (const RawElementSpec& raw : spec.forces) {
         if (raw.type != "SmoothSphereHalfSpaceForce" && raw.type != "HuntCrossleyForce") continue;
         pugi::xml_document doc;
-        const Element e = parse(doc, raw, spec);
-        if (e.flag("isDisabled", false) || !e.flag("appliesForce", true)) continue;
+        const Element e = parseRawElement(doc, raw, spec);
+        if (e.disabled()) continue;
         if (raw.type == "SmoothSphereHalfSpaceForce") {
             ContactForceSpec f;
             f.name = raw.name;

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "neuromech/core/error.hpp"
+#include "neuromech/io/xml_element.hpp"
 #include "neuromech/multibody/frame_math.hpp"
 
 namespace neuromech {
@@ -116,11 +117,7 @@ class OsimParser {
         if (s == "false" || s == "0") return false;
         fail(at(n), ": element <", name, "> should be true or false, found '", s, "'");
     }
-    static std::string trim(const std::string& s) {
-        const auto b = s.find_first_not_of(" \t\r\n");
-        if (b == std::string::npos) return "";
-        return s.substr(b, s.find_last_not_of(" \t\r\n") - b + 1);
-    }
+    static std::string trim(const std::string& s) { return trimBlanks(s); }
     static std::vector<std::string> words(const std::string& s) {
         std::istringstream is(s);
         std::vector<std::string> w;

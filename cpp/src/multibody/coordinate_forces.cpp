@@ -1,10 +1,10 @@
 #include "neuromech/multibody/coordinate_forces.hpp"
 
 #include <cmath>
-#include <cstdlib>
 #include <pugixml.hpp>
 
 #include "neuromech/core/error.hpp"
+#include "neuromech/io/xml_element.hpp"
 
 namespace neuromech {
 
@@ -12,36 +12,13 @@ namespace {
 
 constexpr double kDegree = M_PI / 180.0;
 
-std::string trimmed(const char* s) {
-    std::string t(s);
-    const auto b = t.find_first_not_of(" \t\r\n");
-    if (b == std::string::npos) return "";
-    return t.substr(b, t.find_last_not_of(" \t\r\n") - b + 1);
+// The model coordinate named by an element's <coordinate>.
+int coordinateOf(const XmlElement& e, const std::vector<std::string>& names) {
+    const std::string c = e.text("coordinate");
+    for (size_t i = 0; i < names.size(); ++i)
+        if (names[i] == c) return static_cast<int>(i);
+    fail(e.where, ": <coordinate> '", c, "' is not a coordinate of the model");
 }
-
-// One raw ForceSet element: its properties, with "file:line: Type 'name'" in messages.
-struct ForceElement {
-    pugi::xml_node node;
-    std::string where;
-
-    std::string text(const char* tag) const { return trimmed(node.child(tag).text().get()); }
-    double number(const char* tag, double def) const {
-        const std::string t = text(tag);
-        if (t.empty()) return def;
-        char* end = nullptr;
-        const double v = std::strtod(t.c_str(), &end);
-        if (end == t.c_str() || *end) fail(where, ": <", tag, "> holds '", t, "', not a number");
-        if (!std::isfinite(v)) fail(where, ": <", tag, "> must be finite, found ", t);
-        return v;
-    }
-    bool off() const { return text("appliesForce") == "false" || text("isDisabled") == "true"; }
-    int coordinate(const std::vector<std::string>& names) const {
-        const std::string c = text("coordinate");
-        for (size_t i = 0; i < names.size(); ++i)
-            if (names[i] == c) return static_cast<int>(i);
-        fail(where, ": <coordinate> '", c, "' is not a coordinate of the model");
-    }
-};
 
 void require(bool ok, const std::string& where, const char* what, double value) {
     if (!ok) fail(where, ": ", what, ", found ", value);
@@ -81,7 +58,7 @@ bool isCoordinateForce(const RawElementSpec& element) {
 std::string coordinateForceCoordinate(const RawElementSpec& element) {
     pugi::xml_document doc;
     if (!doc.load_buffer(element.xml.data(), element.xml.size())) return "";
-    return trimmed(doc.document_element().child("coordinate").text().get());
+    return trimBlanks(doc.document_element().child("coordinate").text().get());
 }
 
 CoordinateForces readCoordinateForces(const ModelSpec& spec,
@@ -90,15 +67,11 @@ CoordinateForces readCoordinateForces(const ModelSpec& spec,
     CoordinateForces out;
     for (const RawElementSpec& raw : spec.forces) {
         if (!isCoordinateForce(raw)) continue;
-        const std::string where =
-            (spec.sourceFile.empty() ? std::string("<model>") : spec.sourceFile) + ":" +
-            std::to_string(raw.line) + ": " + raw.type + " '" + raw.name + "'";
         pugi::xml_document doc;
-        if (!doc.load_buffer(raw.xml.data(), raw.xml.size()))
-            fail(where, ": the element's XML could not be parsed");
-        const ForceElement e{doc.document_element(), where};
-        if (e.off()) continue;
-        const int c = e.coordinate(coordinateNames);
+        const XmlElement e = parseRawElement(doc, raw, spec);
+        if (e.disabled()) continue;
+        const std::string& where = e.where;
+        const int c = coordinateOf(e, coordinateNames);
         if (raw.type == "SpringGeneralizedForce") {
             SpringGeneralizedForceParams p;
             p.name = raw.name;

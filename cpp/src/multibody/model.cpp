@@ -528,6 +528,10 @@ std::string Model::summary() const {
     os << "\n  joints: " << spec_.joints.size() << ", coordinates (q): " << nq_;
     os << "\n  markers: " << spec_.markers.size()
        << ", forces kept for later modules: " << spec_.forces.size();
+    if (!coordForces_.empty()) {
+        os << "\n  passive coordinate forces (applied in the dynamics):";
+        for (const std::string& n : coordForces_.elementNames()) os << " " << n;
+    }
     os << "\n  gravity: [" << spec_.gravity.transpose() << "] m/s^2";
     os << "\n  coordinates:";
     for (size_t i = 0; i < coordNames_.size(); ++i)

@@ -7,6 +7,7 @@
 #include <pugixml.hpp>
 
 #include "neuromech/core/error.hpp"
+#include "neuromech/io/xml_element.hpp"
 #include "neuromech/muscle/degroote2016.hpp"
 #include "neuromech/muscle/millard2012.hpp"
 #include "neuromech/muscle/path_reader.hpp"
@@ -118,17 +119,10 @@ bool isSupportedMuscleType(const std::string& t) {
 
 namespace {
 
-std::string trim(const std::string& s) {
-    const auto b = s.find_first_not_of(" \t\r\n");
-    if (b == std::string::npos) return "";
-    return s.substr(b, s.find_last_not_of(" \t\r\n") - b + 1);
-}
-
 // A property element's text, or "" when the element is absent or empty (OpenSim writes unset
 // optional properties as empty elements).
 std::string text(const pugi::xml_node& parent, const char* name) {
-    pugi::xml_node n = parent.child(name);
-    return n ? trim(n.text().get()) : std::string();
+    return XmlElement{parent, ""}.text(name);
 }
 
 struct Props {
@@ -138,12 +132,7 @@ struct Props {
     bool has(const char* name) const { return !text(node, name).empty(); }
     double number(const char* name, double def) const {
         const std::string t = text(node, name);
-        if (t.empty()) return def;
-        char* end = nullptr;
-        const double v = std::strtod(t.c_str(), &end);
-        if (end == t.c_str() || *end) fail(where, ": <", name, "> holds '", t, "', not a number");
-        if (!std::isfinite(v)) fail(where, ": <", name, "> must be finite, found ", t);
-        return v;
+        return t.empty() ? def : parseXmlNumber(t, where, name);
     }
     bool boolean(const char* name, bool def) const {
         std::string t = text(node, name);

@@ -5,16 +5,13 @@
 #include <sstream>
 
 #include "neuromech/core/error.hpp"
+#include "neuromech/io/xml_element.hpp"
 
 namespace neuromech {
 
 namespace {
 
-std::string trim(const std::string& s) {
-    const auto b = s.find_first_not_of(" \t\r\n");
-    if (b == std::string::npos) return "";
-    return s.substr(b, s.find_last_not_of(" \t\r\n") - b + 1);
-}
+std::string trim(const std::string& s) { return trimBlanks(s); }
 std::string leaf(std::string path) {
     path = trim(path);
     while (!path.empty() && path.back() == '/') path.pop_back();

@@ -167,6 +167,9 @@ TEST(CoordinateForces, ReaderConvertsTheFilesDegreesAndSkipsDisabledElements) {
     EXPECT_EQ(f.springs[0].stiffness, 40.0);
     EXPECT_EQ(f.springs[0].restLength, 0.05);
     EXPECT_EQ(f.springs[0].viscosity, 1.5);
+    EXPECT_CONTAINS(model->summary(),
+                    "passive coordinate forces (applied in the dynamics): hinge_limit rail_stop "
+                    "rail_spring");
 }
 
 TEST(CoordinateForces, ReaderErrorsNameTheElementAndTheValue) {
