@@ -25,7 +25,7 @@ def load_model(
         path: the model file (format 30000 or 40000-40600).
         strict: unknown elements are errors (True) or warnings kept in ``model.spec.warnings``.
             Every warning of the file (also a force element or controller that neuromech does
-            not apply, e.g. an ExpressionBasedCoordinateForce, which OpenSim does) is also issued as a
+            not apply, e.g. a PointToPointSpring, which OpenSim does) is also issued as a
             ``UserWarning`` naming the file and line.
         lock: coordinate names to remove from the model, frozen at ``lock_values`` (radians or
             meters) or at their default values (e.g. hip rotation and mtp for the 19-DoF model).

@@ -535,6 +535,20 @@ GAIT10DOF_PASSIVE_FORCES = """
  <upper_limit>-20</upper_limit></CoordinateLimitForce>
 """
 
+# ExpressionBasedCoordinateForces for the same model's left leg: Lepton's precedence and
+# associativity (-q^2 is -(q^2), 2^2^q is 2^(2^q)) and several of its functions.
+GAIT10DOF_EXPRESSION_FORCES = """
+<ExpressionBasedCoordinateForce name="knee_l_expr"><coordinate>knee_angle_l</coordinate>
+ <expression>-2*exp(5*(q+1.2)) + 3*exp(-5*(q-0.1)) - 0.5*qdot</expression>
+</ExpressionBasedCoordinateForce>
+<ExpressionBasedCoordinateForce name="hip_l_expr"><coordinate>hip_flexion_l</coordinate>
+ <expression>-q^2*5 - 10*q^3 + 2^-q - min(qdot, 0.5)*0.3 + 1.5*step(q) - delta(q)</expression>
+</ExpressionBasedCoordinateForce>
+<ExpressionBasedCoordinateForce name="ankle_l_expr"><coordinate>ankle_angle_l</coordinate>
+ <expression>-20*sin(q)*cosh(qdot/10) + atan(q) - abs(qdot)*0.1 + 2^2^q + erf(q)</expression>
+</ExpressionBasedCoordinateForce>
+"""
+
 
 def with_force_elements(model: str | Path, elements: str, out: str | Path) -> Path:
     """Writes to ``out`` a copy of the .osim file ``model`` with the XML ``elements`` added at the

@@ -28,3 +28,21 @@ def test_natural_cubic_spline_errors() -> None:
         _core.NaturalCubicSpline(np.array([0.0, 1.0, 1.0]), np.zeros((3, 1)))
     with pytest.raises(ValueError, match="at least 2 samples"):
         _core.NaturalCubicSpline(np.array([0.0]), np.zeros((1, 1)))
+
+
+def test_expression_evaluates_lepton_syntax_and_names_errors() -> None:
+    """_core.Expression (the ExpressionBasedCoordinateForce parser): values against NumPy, the
+    precedence OpenSim's Lepton uses (checked there in test_inverse_dynamics_opensim.py), and
+    ValueErrors naming the character."""
+    e = _core.Expression("-q^2*5 + 2^2^q - min(qdot, 0.5) + sqrt(abs(qdot))", ["q", "qdot"])
+    q, v = 0.3, -0.2
+    assert e([q, v]) == pytest.approx(-(q**2) * 5 + 2 ** (2**q) - min(v, 0.5) + np.sqrt(abs(v)))
+    assert e.text.startswith("-q^2") and e.variables == ["q", "qdot"]
+    with pytest.raises(
+        ValueError, match=r"expression '2\*k': unknown variable 'k' .* at character 3"
+    ):
+        _core.Expression("2*k", ["q", "qdot"])
+    with pytest.raises(ValueError, match="unknown function 'floor'"):
+        _core.Expression("floor(q)", ["q"])
+    with pytest.raises(ValueError, match="expression values"):
+        e([1.0])

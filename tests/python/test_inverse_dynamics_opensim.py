@@ -9,6 +9,7 @@ import numpy as np
 import pandas as pd
 import pytest
 from opensim_oracle import (
+    GAIT10DOF_EXPRESSION_FORCES,
     GAIT10DOF_PASSIVE_FORCES,
     run_inverse_dynamics_tool,
     with_force_elements,
@@ -166,12 +167,14 @@ def test_inverse_dynamics_bad_input(opensim_data: Path, tmp_path: Path) -> None:
 
 @pytest.mark.opensim
 def test_passive_coordinate_forces_match_opensim_tool(opensim_data: Path, tmp_path: Path) -> None:
-    """CoordinateLimitForce and SpringGeneralizedForce in inverse dynamics: OpenSim's
-    InverseDynamicsTool on the same model and trial (which applies them) agrees to rounding, and
+    """CoordinateLimitForce, SpringGeneralizedForce and ExpressionBasedCoordinateForce in inverse
+    dynamics: OpenSim's InverseDynamicsTool on the same model and trial (which applies them) agrees to rounding, and
     the forces change the result by far more than that."""
     folder = opensim_data / "gait10dof18musc"
     model_file = with_force_elements(
-        folder / "subject01.osim", GAIT10DOF_PASSIVE_FORCES, tmp_path / "subject01_passive.osim"
+        folder / "subject01.osim",
+        GAIT10DOF_PASSIVE_FORCES + GAIT10DOF_EXPRESSION_FORCES,
+        tmp_path / "subject01_passive.osim",
     )
     _, coords, loads, t0, t1 = TRIALS["gait10dof18musc"]
     run_inverse_dynamics_tool(
@@ -184,6 +187,9 @@ def test_passive_coordinate_forces_match_opensim_tool(opensim_data: Path, tmp_pa
         "hip_limit",
         "pelvis_stop",
         "ankle_spring",
+        "knee_l_expr",
+        "hip_l_expr",
+        "ankle_l_expr",
     ]
     kwargs = dict(external_loads=folder / loads, lowpass_hz=6.0, time_range=(t0, t1))
     ours = run_inverse_dynamics(model, folder / coords, **kwargs)
@@ -196,6 +202,9 @@ def test_passive_coordinate_forces_match_opensim_tool(opensim_data: Path, tmp_pa
         ("hip_flexion_r_moment", 10.0),
         ("pelvis_tx_force", 20.0),
         ("ankle_angle_r_moment", 5.0),
+        ("knee_angle_l_moment", 5.0),
+        ("hip_flexion_l_moment", 1.0),
+        ("ankle_angle_l_moment", 1.0),
     ):
         assert effect[c] > at_least, effect.to_dict()
     assert effect["lumbar_extension_moment"] < 1e-9  # the disabled one

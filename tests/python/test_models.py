@@ -128,18 +128,18 @@ def test_passive_coordinate_forces_enter_the_dynamics(tmp_path) -> None:
 
 
 def test_load_model_warns_of_a_force_it_does_not_apply(tmp_path) -> None:
-    """An ExpressionBasedCoordinateForce (which OpenSim applies and neuromech does not) loads, with a
+    """A PointToPointSpring (which OpenSim applies and neuromech does not) loads, with a
     UserWarning naming file, line and element; ``neuromech info`` prints it once."""
     path = tmp_path / "limited.osim"
     force = """ <ForceSet><objects>
-  <ExpressionBasedCoordinateForce name="limit"><coordinate>theta</coordinate>
-   <expression>-5*q</expression></ExpressionBasedCoordinateForce>
+  <PointToPointSpring name="limit"><socket_body1>/ground</socket_body1>
+   <socket_body2>/bodyset/link</socket_body2><stiffness>5</stiffness></PointToPointSpring>
  </objects></ForceSet>
 </Model>"""
     text = PENDULUM.replace("</Model>", force)
     path.write_text(text)
-    line = text[: text.index("<ExpressionBasedCoordinateForce")].count("\n") + 1
-    want = f"{path}:{line}: <ExpressionBasedCoordinateForce> 'limit' is kept but not applied"
+    line = text[: text.index("<PointToPointSpring")].count("\n") + 1
+    want = f"{path}:{line}: <PointToPointSpring> 'limit' is kept but not applied"
     with pytest.warns(UserWarning) as record:
         model = nm.load_model(path)
     assert [str(w.message) for w in record if want in str(w.message)], [

@@ -613,7 +613,7 @@ void OsimParser::noteUnappliedForces(const pugi::xml_node& set, bool forcesOnly)
         "Thelen2003Muscle",         "Millard2012EquilibriumMuscle",
         "DeGrooteFregly2016Muscle", "SmoothSphereHalfSpaceForce",
         "HuntCrossleyForce",        "CoordinateLimitForce",
-        "SpringGeneralizedForce"};
+        "SpringGeneralizedForce",   "ExpressionBasedCoordinateForce"};
     static const std::set<std::string> controlled = {
         "CoordinateActuator", "ActivationCoordinateActuator", "PointActuator",
         "TorqueActuator",     "PointToPointActuator",         "BodyActuator"};

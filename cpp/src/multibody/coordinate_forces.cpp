@@ -30,6 +30,7 @@ std::vector<std::string> CoordinateForces::elementNames() const {
     std::vector<std::string> names;
     for (const auto& p : limits) names.push_back(p.name);
     for (const auto& p : springs) names.push_back(p.name);
+    for (const auto& p : expressions) names.push_back(p.name);
     return names;
 }
 
@@ -51,8 +52,15 @@ double calcSpringGeneralizedForce(const SpringGeneralizedForceParams& p, double 
     return -p.stiffness * (q - p.restLength) - p.viscosity * qdot;
 }
 
+double calcExpressionCoordinateForce(const ExpressionCoordinateForceParams& p, double q,
+                                     double qdot) {
+    const double x[2] = {q, qdot};
+    return p.expression.evaluate(x);
+}
+
 bool isCoordinateForce(const RawElementSpec& element) {
-    return element.type == "CoordinateLimitForce" || element.type == "SpringGeneralizedForce";
+    return element.type == "CoordinateLimitForce" || element.type == "SpringGeneralizedForce" ||
+           element.type == "ExpressionBasedCoordinateForce";
 }
 
 std::string coordinateForceCoordinate(const RawElementSpec& element) {
@@ -72,6 +80,14 @@ CoordinateForces readCoordinateForces(const ModelSpec& spec,
         if (e.disabled()) continue;
         const std::string& where = e.where;
         const int c = coordinateOf(e, coordinateNames);
+        if (raw.type == "ExpressionBasedCoordinateForce") {
+            // OpenSim's default expression is "0.0"; its variables are q and qdot.
+            const std::string text = e.text("expression");
+            out.expressions.push_back(ExpressionCoordinateForceParams{
+                raw.name, c, Expression(text.empty() ? "0.0" : text, {"q", "qdot"}, where),
+                raw.line});
+            continue;
+        }
         if (raw.type == "SpringGeneralizedForce") {
             SpringGeneralizedForceParams p;
             p.name = raw.name;
@@ -126,6 +142,11 @@ void addCoordinateForces(const CoordinateForces& forces, const Eigen::Ref<const 
     for (const auto& p : forces.springs) {
         if (!mask || (*mask)[k])
             out[p.coordinate] += calcSpringGeneralizedForce(p, q[p.coordinate], u[p.coordinate]);
+        ++k;
+    }
+    for (const auto& p : forces.expressions) {
+        if (!mask || (*mask)[k])
+            out[p.coordinate] += calcExpressionCoordinateForce(p, q[p.coordinate], u[p.coordinate]);
         ++k;
     }
 }

@@ -154,7 +154,11 @@ def _uniform(t: np.ndarray) -> tuple[bool, float]:
     return (avg - dtmin) <= np.finfo(float).eps, dtmin
 
 
-COORDINATE_FORCE_TYPES = ("CoordinateLimitForce", "SpringGeneralizedForce")
+COORDINATE_FORCE_TYPES = (
+    "CoordinateLimitForce",
+    "SpringGeneralizedForce",
+    "ExpressionBasedCoordinateForce",
+)
 
 
 def _check_forces(model: _core.Model, exclude: Sequence[str]) -> list[str]:
@@ -286,8 +290,9 @@ def run_inverse_dynamics(
             (see :func:`coordinate_splines`).
         forces_to_exclude: as OpenSim's: force names, types, ``"Muscles"``, ``"Actuators"`` or
             ``"All"``. Gravity, the external loads and the model's passive coordinate forces
-            (CoordinateLimitForce, SpringGeneralizedForce) are applied unless excluded, as in
-            OpenSim; every other force element (muscles, actuators, contact) must be excluded.
+            (CoordinateLimitForce, SpringGeneralizedForce, ExpressionBasedCoordinateForce) are
+            applied unless excluded, as in OpenSim; every other force element (muscles,
+            actuators, contact) must be excluded.
         in_degrees: overrides the file's inDegrees header.
 
     Raises:

@@ -207,15 +207,15 @@ TEST(OsimReader, SmallModelPlacesItsMarkerWhereTheFileSays) {
 }
 
 TEST(OsimReader, ForcesAndControllersItDoesNotApplyAreNamedInWarnings) {
-    // A force element no module applies (here an ExpressionBasedCoordinateForce, which OpenSim
-    // applies) and
+    // A force element no module applies (here a PointToPointSpring, which OpenSim applies) and
     // a controller of the file each give a warning with its line, in strict mode too; disabled
     // elements and actuators, which apply nothing without a control, give none.
     const std::string xml = edit(kValid, "  </Model>", R"(    <ForceSet>
       <objects>
-        <ExpressionBasedCoordinateForce name="elbow_spring">
-          <coordinate>elbow_flex</coordinate><expression>-10*q</expression>
-        </ExpressionBasedCoordinateForce>
+        <PointToPointSpring name="elbow_spring">
+          <socket_body1>/bodyset/upper</socket_body1><socket_body2>/bodyset/lower</socket_body2>
+          <stiffness>100</stiffness><rest_length>0.3</rest_length>
+        </PointToPointSpring>
         <CoordinateLimitForce name="elbow_limit"><coordinate>elbow_flex</coordinate>
         </CoordinateLimitForce>
         <SpringGeneralizedForce name="off_spring">
@@ -234,12 +234,10 @@ TEST(OsimReader, ForcesAndControllersItDoesNotApplyAreNamedInWarnings) {
     const ModelSpec spec = readOsimString(xml, "forces.osim");
     ASSERT_EQ(spec.warnings.size(), 2u);
     EXPECT_EQ(spec.forces.size(), 4u);  // all kept for the modules that read them
-    const std::string l1 =
-        "forces.osim:" + std::to_string(lineOf(xml, "<ExpressionBasedCoordinateForce"));
-    EXPECT_EQ(
-        spec.warnings[0].rfind(
-            l1 + ": <ExpressionBasedCoordinateForce> 'elbow_spring' is kept but not applied", 0),
-        0u)
+    const std::string l1 = "forces.osim:" + std::to_string(lineOf(xml, "<PointToPointSpring"));
+    EXPECT_EQ(spec.warnings[0].rfind(
+                  l1 + ": <PointToPointSpring> 'elbow_spring' is kept but not applied", 0),
+              0u)
         << spec.warnings[0];
     EXPECT_NE(spec.warnings[0].find("OpenSim applies it"), std::string::npos);
     const std::string l2 = "forces.osim:" + std::to_string(lineOf(xml, "<PrescribedController"));

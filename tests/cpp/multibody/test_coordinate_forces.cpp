@@ -252,3 +252,44 @@ TEST(CoordinateForces, LockingACoordinateRemovesTheForcesOnIt) {
     EXPECT_EQ(f.elementNames(), (std::vector<std::string>{"hinge_limit"}));
     EXPECT_EQ(f.limits[0].coordinate, locked->coordinateIndex("theta"));
 }
+
+TEST(CoordinateForces, ExpressionBasedCoordinateForceIsItsExpressionOfQAndQdot) {
+    const std::string force = R"(
+        <ExpressionBasedCoordinateForce name="hinge_expr">
+          <coordinate>theta</coordinate>
+          <expression>-3*q - 0.2*qdot + 4*step(q - 1)</expression>
+        </ExpressionBasedCoordinateForce>
+        <ExpressionBasedCoordinateForce name="unset"><coordinate>x</coordinate>
+          <expression></expression></ExpressionBasedCoordinateForce>)";
+    ModelPtr with = Model::build(readOsimString(cartPendulumXml(force), "expr.osim"));
+    ModelPtr without = Model::build(readOsimString(cartPendulumXml(""), "expr.osim"));
+    EXPECT_EQ(with->coordinateForces().elementNames(),
+              (std::vector<std::string>{"hinge_expr", "unset"}));
+    const int th = with->coordinateIndex("theta");
+    Data dw(*with), d0(*without);
+    for (double qt : {0.3, 1.2}) {
+        Eigen::VectorXd q = Eigen::VectorXd::Zero(2), u(2), qdd(2);
+        q[th] = qt;
+        u << 0.4, -0.9;
+        qdd << 0.1, 0.2;
+        const double F = -3 * qt - 0.2 * u[th] + (qt >= 1 ? 4.0 : 0.0);
+        setState(*with, dw, q, u);
+        setState(*without, d0, q, u);
+        computeInverseDynamics(*with, dw, qdd);
+        computeInverseDynamics(*without, d0, qdd);
+        Eigen::VectorXd want = d0.tau;
+        want[th] -= F;  // the unset expression is OpenSim's default "0.0"
+        EXPECT_LT((dw.tau - want).norm(), 1e-12) << qt;
+    }
+    const std::string msg = thrownMessage<std::invalid_argument>([] {
+        Model::build(readOsimString(
+            cartPendulumXml("<ExpressionBasedCoordinateForce name=\"bad\"><coordinate>theta"
+                            "</coordinate><expression>-k*q</expression>"
+                            "</ExpressionBasedCoordinateForce>"),
+            "bad.osim"));
+    });
+    EXPECT_CONTAINS(msg, "bad.osim:");
+    EXPECT_CONTAINS(msg,
+                    "ExpressionBasedCoordinateForce 'bad': expression '-k*q': unknown "
+                    "variable 'k' (the variables are q, qdot) at character 2");
+}

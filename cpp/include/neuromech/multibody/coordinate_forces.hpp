@@ -1,15 +1,17 @@
 #pragma once
 /// @file coordinate_forces.hpp
-/// Passive generalized forces on single coordinates, as OpenSim's CoordinateLimitForce and
-/// SpringGeneralizedForce define them (Delp et al. 2007, IEEE TBME 54:1940, OpenSim; the limit
-/// force's smooth stiffness onset is Simbody's quintic step). Pure functions of one coordinate's
-/// value q and speed qdot, in SI units and radians (the .osim file's degrees are converted when it
-/// is read). A Model keeps the ones its file lists; the dynamics kernels (dynamics.hpp) apply them
-/// with gravity, so inverse and forward dynamics, and everything built on them, include them.
+/// Passive generalized forces on single coordinates, as OpenSim's CoordinateLimitForce,
+/// SpringGeneralizedForce and ExpressionBasedCoordinateForce define them (Delp et al. 2007, IEEE
+/// TBME 54:1940, OpenSim; the limit force's smooth stiffness onset is Simbody's quintic step). Pure
+/// functions of one coordinate's value q and speed qdot, in SI units and radians (the .osim file's
+/// degrees are converted when it is read). A Model keeps the ones its file lists; the dynamics
+/// kernels (dynamics.hpp) apply them with gravity, so inverse and forward dynamics, and everything
+/// built on them, include them.
 #include <Eigen/Core>
 #include <string>
 #include <vector>
 
+#include "neuromech/core/expression.hpp"
 #include "neuromech/multibody/model_spec.hpp"
 
 namespace neuromech {
@@ -41,13 +43,25 @@ struct SpringGeneralizedForceParams {
     int line = 0;
 };
 
+/// OpenSim ExpressionBasedCoordinateForce: F = f(q, qdot), an expression of the coordinate's value
+/// and speed in the model's units (rad or m; rad/s or m/s), giving N m or N.
+struct ExpressionCoordinateForceParams {
+    std::string name;
+    int coordinate = -1;  ///< coordinate (q and u) index in the model
+    Expression expression{"0", {"q", "qdot"}};
+    int line = 0;
+};
+
 /// The passive coordinate forces of a model.
 struct CoordinateForces {
     std::vector<CoordinateLimitForceParams> limits;
     std::vector<SpringGeneralizedForceParams> springs;
-    bool empty() const { return limits.empty() && springs.empty(); }
-    /// Number of elements (limits first, then springs: the order of elementNames()).
-    int size() const { return static_cast<int>(limits.size() + springs.size()); }
+    std::vector<ExpressionCoordinateForceParams> expressions;
+    bool empty() const { return limits.empty() && springs.empty() && expressions.empty(); }
+    /// Number of elements (limits, then springs, then expressions: the order of elementNames()).
+    int size() const {
+        return static_cast<int>(limits.size() + springs.size() + expressions.size());
+    }
     std::vector<std::string> elementNames() const;
 };
 
@@ -63,16 +77,23 @@ double calcCoordinateLimitForce(const CoordinateLimitForceParams& p, double q, d
 /// The generalized force [N m or N] of a SpringGeneralizedForce at q and qdot.
 double calcSpringGeneralizedForce(const SpringGeneralizedForceParams& p, double q, double qdot);
 
-/// Whether `element` (a ForceSet entry) is a CoordinateLimitForce or SpringGeneralizedForce.
+/// The generalized force [N m or N] of an ExpressionBasedCoordinateForce at q and qdot.
+double calcExpressionCoordinateForce(const ExpressionCoordinateForceParams& p, double q,
+                                     double qdot);
+
+/// Whether `element` (a ForceSet entry) is a CoordinateLimitForce, SpringGeneralizedForce or
+/// ExpressionBasedCoordinateForce.
 bool isCoordinateForce(const RawElementSpec& element);
 /// The coordinate named by a coordinate force element's <coordinate> ("" if it names none).
 std::string coordinateForceCoordinate(const RawElementSpec& element);
 
-/// The CoordinateLimitForce and SpringGeneralizedForce entries of spec.forces (those with
+/// The CoordinateLimitForce, SpringGeneralizedForce and ExpressionBasedCoordinateForce entries of
+/// spec.forces (those with
 /// appliesForce false or isDisabled true left out), with their coordinates looked up in
 /// `coordinateNames` (q order) and converted to SI by `rotational`. Throws std::invalid_argument
 /// naming the file, line and element for an unknown coordinate, a property that is not a number,
-/// or a bad value (stiffness <= 0, transition <= 0, damping < 0, lower limit above upper limit).
+/// a bad value (stiffness <= 0, transition <= 0, damping < 0, lower limit above upper limit) or
+/// an expression that does not parse (its variables are q and qdot).
 CoordinateForces readCoordinateForces(const ModelSpec& spec,
                                       const std::vector<std::string>& coordinateNames,
                                       const std::vector<bool>& rotational);
