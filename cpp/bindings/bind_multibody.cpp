@@ -196,8 +196,8 @@ void bindMultibody(py::module_& m) {
             "coordinate_force_names",
             [](const PyModel& p) { return p.M().coordinateForces().elementNames(); },
             "Names of the model's passive coordinate forces (CoordinateLimitForce, then "
-            "SpringGeneralizedForce; disabled ones left out), which inverse and forward dynamics "
-            "apply.")
+            "SpringGeneralizedForce, then ExpressionBasedCoordinateForce; disabled ones left "
+            "out), which inverse and forward dynamics apply.")
         .def(
             "coordinate_forces",
             [](const PyModel& p, const Vec& q, const Vec& u,

@@ -301,7 +301,7 @@ class Model:
     @property
     def coordinate_force_names(self) -> list[str]:
         """
-        Names of the model's passive coordinate forces (CoordinateLimitForce, then SpringGeneralizedForce; disabled ones left out), which inverse and forward dynamics apply.
+        Names of the model's passive coordinate forces (CoordinateLimitForce, then SpringGeneralizedForce, then ExpressionBasedCoordinateForce; disabled ones left out), which inverse and forward dynamics apply.
         """
     @property
     def coordinate_is_rotational(self) -> list[bool]:

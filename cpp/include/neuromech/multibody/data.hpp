@@ -51,9 +51,9 @@ struct Data {
     Eigen::VectorXd q, u;     ///< last pose and speeds set [nq], [nu]
     Eigen::MatrixXd M;        ///< mass matrix [nu x nu]
     Eigen::VectorXd bias;     ///< Coriolis/centrifugal/gyroscopic b(q,u) [nu]
-    Eigen::VectorXd gravity;  ///< generalized gravity g(q) [nu] (M qdd + b + g = tau)
-    Eigen::VectorXd tau;      ///< inverse dynamics result [nu]
-    Eigen::VectorXd qdd;      ///< forward dynamics result [nu]
+    Eigen::VectorXd gravity;  ///< generalized gravity g(q) [nu] (M qdd + b + g = tau + F_c)
+    Eigen::VectorXd tau;      ///< inverse dynamics result [nu] (dynamics.hpp; with F_c)
+    Eigen::VectorXd qdd;      ///< forward dynamics result [nu] (with F_c)
     Eigen::MatrixXd markers;  ///< marker positions in ground [nm x 3]
     Eigen::Vector3d com, comVelocity, comJdotU;  ///< system mass center [m], [m/s], [m/s^2]
     Eigen::MatrixXd comJacobian;                 ///< d com / d u [3 x nu]
