@@ -151,4 +151,36 @@ void addCoordinateForces(const CoordinateForces& forces, const Eigen::Ref<const 
     }
 }
 
+namespace {
+
+// Central differences of one element's force f(q, qdot) in q and in qdot.
+template <class F>
+void addDiagonalJacobian(int c, double q, double u, const F& f, Eigen::Ref<Eigen::MatrixXd> dFdq,
+                         Eigen::Ref<Eigen::MatrixXd> dFdu) {
+    const double hq = 1e-6 * (1.0 + std::abs(q)), hu = 1e-6 * (1.0 + std::abs(u));
+    dFdq(c, c) += (f(q + hq, u) - f(q - hq, u)) / (2.0 * hq);
+    dFdu(c, c) += (f(q, u + hu) - f(q, u - hu)) / (2.0 * hu);
+}
+
+}  // namespace
+
+void addCoordinateForceJacobian(const CoordinateForces& forces,
+                                const Eigen::Ref<const Eigen::VectorXd>& q,
+                                const Eigen::Ref<const Eigen::VectorXd>& u,
+                                Eigen::Ref<Eigen::MatrixXd> dFdq,
+                                Eigen::Ref<Eigen::MatrixXd> dFdu) {
+    for (const auto& p : forces.limits)
+        addDiagonalJacobian(
+            p.coordinate, q[p.coordinate], u[p.coordinate],
+            [&](double x, double v) { return calcCoordinateLimitForce(p, x, v); }, dFdq, dFdu);
+    for (const auto& p : forces.springs)
+        addDiagonalJacobian(
+            p.coordinate, q[p.coordinate], u[p.coordinate],
+            [&](double x, double v) { return calcSpringGeneralizedForce(p, x, v); }, dFdq, dFdu);
+    for (const auto& p : forces.expressions)
+        addDiagonalJacobian(
+            p.coordinate, q[p.coordinate], u[p.coordinate],
+            [&](double x, double v) { return calcExpressionCoordinateForce(p, x, v); }, dFdq, dFdu);
+}
+
 }  // namespace neuromech

@@ -82,7 +82,16 @@ void ClosedLoopSimulation::prepareImplicit(double t, const Eigen::VectorXd& y, d
     if (contact_) {
         computeContactForceJacobian(*model_, data_, *contact_, t, contactJacobian_, dQdq_, dQdu_,
                                     &dQdt_);
-        implicitS_ -= gh * dQdu_ + (gh * gh) * dQdq_;
+    } else {
+        dQdq_.setZero();
+        dQdu_.setZero();
+    }
+    // The passive coordinate forces (stiff joint limits) are implicit too.
+    const CoordinateForces& passive = model_->coordinateForces();
+    if (!passive.empty())
+        addCoordinateForceJacobian(passive, y.head(nq), y.segment(nq, nu), dQdq_, dQdu_);
+    if (contact_ || !passive.empty()) implicitS_ -= gh * dQdu_ + (gh * gh) * dQdq_;
+    if (contact_) {
         // df/dt of the speeds: M^-1 dQ/dt over the free coordinates (locked ones stay at rest).
         implicitMLocked_ = implicitM_;
         for (int i : lockedCoordinates()) {
@@ -94,9 +103,6 @@ void ClosedLoopSimulation::prepareImplicit(double t, const Eigen::VectorXd& y, d
         implicitLLT_.compute(implicitMLocked_);
         implicitKu_ = implicitLLT_.solve(dQdt_);
         ft.segment(nq, nu) = implicitKu_;
-    } else {
-        dQdq_.setZero();
-        dQdu_.setZero();
     }
     // Locked coordinates keep zero speed: their rows and columns are the identity.
     for (int i : lockedCoordinates()) {

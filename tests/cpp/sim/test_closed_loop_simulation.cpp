@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "../contact/contact_models.hpp"
 #include "neuromech/io/osim_reader.hpp"
@@ -301,4 +302,60 @@ TEST(ClosedLoopSimulation, Rosenbrock2MatchesDormandPrinceOnStiffFrictionWithFar
     EXPECT_LT(10 * r.evaluations, ref.evaluations)
         << "ROS2 " << r.evaluations << " evaluations, DP45 " << ref.evaluations;
     EXPECT_STREQ(integrationMethodName(s.method), "rosenbrock2");
+}
+
+TEST(ClosedLoopSimulation, Rosenbrock2TreatsStiffJointLimitsImplicitly) {
+    // A pendulum released 30 deg from the vertical swings onto a CoordinateLimitForce at -20 deg
+    // and creeps into it: its damping (2000 N m s/rad on 0.33 kg m^2, a decay rate of 6e3 1/s)
+    // limits an explicit step to a fraction of a millisecond. ROS2 with the limit's Jacobian in
+    // its linear system follows a tight Dormand-Prince run; at the same loose tolerance
+    // Dormand-Prince needs many times its evaluations (measured while writing this test: without
+    // the limit's Jacobian ROS2 took 2655 evaluations, with it 756).
+    const std::string xml = R"(<?xml version="1.0" encoding="UTF-8" ?>
+<OpenSimDocument Version="40000"><Model name="limited_pendulum">
+  <gravity>0 -9.81 0</gravity><Ground name="ground"/>
+  <BodySet><objects><Body name="link"><mass>1</mass><mass_center>0 -0.5 0</mass_center>
+    <inertia>0.08 0.01 0.08 0 0 0</inertia></Body></objects></BodySet>
+  <JointSet><objects><PinJoint name="hinge"><socket_parent_frame>/ground</socket_parent_frame>
+    <socket_child_frame>/bodyset/link</socket_child_frame>
+    <coordinates><Coordinate name="theta"><default_value>-0.5236</default_value></Coordinate>
+    </coordinates></PinJoint></objects></JointSet>
+  <ForceSet><objects><CoordinateLimitForce name="stop"><coordinate>theta</coordinate>
+    <upper_stiffness>5</upper_stiffness><upper_limit>-20</upper_limit>
+    <lower_stiffness>5</lower_stiffness><lower_limit>-90</lower_limit>
+    <damping>34.9</damping><transition>0.1</transition></CoordinateLimitForce></objects></ForceSet>
+</Model></OpenSimDocument>)";
+    auto model = Model::build(readOsimString(xml, "limited_pendulum.osim"));
+    ASSERT_NEAR(model->coordinateForces().limits[0].damping, 34.9 * 180 / M_PI, 1e-9);
+    ClosedLoopSimulation sim(model, nullptr, nullptr);
+    ClosedLoopSettings s;
+    s.duration = 0.6;
+    s.controlRate = 100;
+    s.integrator.accuracy = 1e-8;
+    s.integrator.absoluteTolerance = 1e-10;
+    const Eigen::VectorXd u0 = Eigen::VectorXd::Zero(1);
+    const ClosedLoopResult ref = sim.run(model->defaultQ(), u0, s);
+    s.integrator.accuracy = 1e-4;
+    s.integrator.absoluteTolerance = 1e-4;
+    const ClosedLoopResult loose = sim.run(model->defaultQ(), u0, s);
+    s.method = IntegrationMethod::Rosenbrock2;
+    const ClosedLoopResult r = sim.run(model->defaultQ(), u0, s);
+    for (const ClosedLoopResult* x : {&ref, &loose, &r})
+        ASSERT_EQ(x->status, SimulationStatus::Completed) << x->message;
+    const int th = column(r, "theta");
+    double dq = 0, qmax = -1;
+    for (int i = 0; i < r.values.rows(); ++i) {
+        dq = std::max(dq, std::abs(r.values(i, th) - ref.values(i, th)));
+        qmax = std::max(qmax, ref.values(i, th));
+    }
+    // It reached the limit and was held within a degree of it.
+    EXPECT_GT(qmax, -20.0 * M_PI / 180);
+    EXPECT_LT(qmax, -19.0 * M_PI / 180);
+    EXPECT_LT(dq, 1e-3) << "theta [rad]";
+    std::printf(
+        "stiff limit: ROS2 %ld evaluations, DP45 at 1e-4 %ld, at 1e-8 %ld; theta %.2g rad\n",
+        r.evaluations, loose.evaluations, ref.evaluations, dq);
+    EXPECT_LT(3 * r.evaluations, loose.evaluations)
+        << "ROS2 " << r.evaluations << " evaluations, DP45 at the same tolerance "
+        << loose.evaluations;
 }

@@ -104,4 +104,12 @@ void addCoordinateForces(const CoordinateForces& forces, const Eigen::Ref<const 
                          const Eigen::Ref<const Eigen::VectorXd>& u,
                          Eigen::Ref<Eigen::VectorXd> out, const std::vector<bool>* mask = nullptr);
 
+/// dFdq += dF/dq and dFdu += dF/du [nu x nu] of every element at q, u (each on its own diagonal
+/// entry), by central differences (step 1e-6 (1 + |x|)); for the linearly implicit integrator.
+/// Allocation-free.
+void addCoordinateForceJacobian(const CoordinateForces& forces,
+                                const Eigen::Ref<const Eigen::VectorXd>& q,
+                                const Eigen::Ref<const Eigen::VectorXd>& u,
+                                Eigen::Ref<Eigen::MatrixXd> dFdq, Eigen::Ref<Eigen::MatrixXd> dFdu);
+
 }  // namespace neuromech

@@ -127,7 +127,8 @@ class ClosedLoopSimulation {
 
   protected:
     /// The linear system of the Rosenbrock2 method at state y and gamma h = gh [s]: forms and
-    /// factors M - gh dQ/du - gh^2 dQ/dq (contact forces' Jacobian; locked rows identity), and
+    /// factors M - gh dQ/du - gh^2 dQ/dq (the Jacobian of the contact forces and of the model's
+    /// passive coordinate forces; locked rows identity), and
     /// fills ft [stateSize()] with df/dt: zero but for M^-1 dQ/dt (the support surface's motion).
     void prepareImplicit(double t, const Eigen::VectorXd& y, double gh, Eigen::VectorXd& ft);
     /// Overwrites r [stateSize()] with (I - gh W)^-1 r for the W of prepareImplicit: W has the
