@@ -628,11 +628,8 @@ void OsimParser::noteUnappliedForces(const pugi::xml_node& set, bool forcesOnly)
             applied.count(e.name()) || controlled.count(e.name()) ||
             (!forcesOnly && !forceLike(e.name())))
             continue;
-        const auto off = [&](const char* tag, const char* value) {
-            const pugi::xml_node c = e.child(tag);
-            return c && trim(c.text().get()) == value;
-        };
-        if (off("appliesForce", "false") || off("isDisabled", "true")) continue;
+        // Disabled as the modules that build the elements read it (XmlElement::disabled).
+        if (XmlElement{e, ""}.disabled()) continue;
         spec_.warnings.push_back(message(
             at(e), ": ", describe(e),
             " is kept but not applied: neuromech's simulations and static optimization leave it "
