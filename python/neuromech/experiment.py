@@ -77,6 +77,8 @@ __all__ = [
     "EXPERIMENT_CONFIG",
     "LARGE_TRANSLATION_CONFIG",
     "default_config",
+    "SURROGATE_FIT",
+    "SURROGATE_FIT_OPTIONS",
     "fit_trial_surrogate",
     "FLOWCHART_ROWS",
     "ACTIVATION_LEAD",
@@ -149,6 +151,20 @@ def default_config(translation: float) -> balance.BalanceConfig:
     sign): :data:`EXPERIMENT_CONFIG` up to 6 cm, :data:`LARGE_TRANSLATION_CONFIG` beyond."""
     return EXPERIMENT_CONFIG if abs(translation) <= 0.06 + 1e-9 else LARGE_TRANSLATION_CONFIG
 
+
+#: The options of :func:`neuromech.surrogate.fit_surrogate` the experiment passes on
+#: (``run_balance_experiment(surrogate_fit=...)``).
+SURROGATE_FIT_OPTIONS = frozenset({"min_span", "axes"})
+
+#: The experiment's surrogate fit: eq. 1 with the terms chosen along the samples' principal axes,
+#: those across a path narrower than 1 cm not fitted (surfaces constant across it). The 12 cm
+#: posterior trials' CoM path is a near-line (major span 10.7 cm, minor 5.4 mm) and the closed
+#: loop strays up to 1.2 cm from it: fitted across those 5 mm (the default of
+#: :func:`neuromech.surrogate.fit_surrogate`) the surfaces asked the swing foot 12 cm across and
+#: the closed loop fell (seeds 0-2, 0 of 3); with this fit it completed 3 of 3 (CoM mean distance
+#: 27-29 mm). At 6 cm (lateral span < 1 mm, Y's terms already dropped) the figures are the same to
+#: 0.1 mm.
+SURROGATE_FIT = {"axes": "principal", "min_span": 0.01}
 
 #: Task points compared with the trials: name -> (body, station [m]) as the controller's tasks.
 TASK_POINTS = {"swing foot": ("calcn_l", (0.0, 0.0, 0.0)), "torso": ("torso", (0.0, 0.3, 0.0))}
@@ -294,14 +310,26 @@ class ExperimentResult:
 
 
 def fit_trial_surrogate(
-    model, q: pd.DataFrame, metadata: dict | None = None
+    model, q: pd.DataFrame, metadata: dict | None = None, **fit_options
 ) -> tuple[Surrogate, pd.DataFrame]:
     """The eq. 1 surrogates of a trial's coordinates ``q`` (time x coordinates, model units): the
     swing-foot and torso task points of :data:`TASK_POINTS` over the CoM ground projection, and
     the table they were fitted on (:func:`neuromech.surrogate.trial_table`,
-    :func:`neuromech.surrogate.fit_surrogate`)."""
+    :func:`neuromech.surrogate.fit_surrogate` with :data:`SURROGATE_FIT` updated by
+    ``fit_options``: ``min_span``, ``axes``)."""
+    options = _surrogate_fit_options(fit_options)
     table = trial_table(model, q, swing_foot=TASK_POINTS["swing foot"], torso=TASK_POINTS["torso"])
-    return fit_surrogate(table, metadata=metadata), table
+    return fit_surrogate(table, metadata=metadata, **options), table
+
+
+def _surrogate_fit_options(given: dict | None) -> dict:
+    """:data:`SURROGATE_FIT` updated by ``given``; ValueError for an unknown option."""
+    unknown = sorted(set(given or {}) - SURROGATE_FIT_OPTIONS)
+    if unknown:
+        raise ValueError(
+            f"surrogate fit options {unknown} unknown; choose from {sorted(SURROGATE_FIT_OPTIONS)}"
+        )
+    return {**SURROGATE_FIT, **(given or {})}
 
 
 def displacements(model, q: pd.DataFrame, onset: float) -> tuple[pd.DataFrame, dict]:
@@ -424,6 +452,7 @@ def run_balance_experiment(
     integration: dict | None = None,
     translation: float = 0.06,
     trials_dir: str | os.PathLike | None = None,
+    surrogate_fit: dict | None = None,
 ) -> ExperimentResult:
     """Runs the experiment (module documentation) and writes it to ``out_dir``.
 
@@ -454,6 +483,9 @@ def run_balance_experiment(
     fits the surrogates, >= 2 needed), their onsets, and the closed loop's translation from the
     first (``n_trials`` and ``translation`` are then not used; a missing manifest or trial file is
     a FileNotFoundError, a bad row a ValueError, both naming the file and line).
+    ``surrogate_fit``: options of :func:`neuromech.surrogate.fit_surrogate` for the surrogates
+    (``min_span``, ``axes``) over :data:`SURROGATE_FIT` (e.g. ``{"axes": "inputs", "min_span":
+    0.005}``: fit_surrogate's own defaults).
     Returns an :class:`ExperimentResult`; raises ValueError for bad arguments (nothing run).
     """
     unknown = [d for d in directions if d not in DIRECTIONS]
@@ -465,6 +497,7 @@ def run_balance_experiment(
         raise ValueError(f"need duration > onset > 0 s; got duration {duration}, onset {onset}")
     if not 0 < translation <= 0.3:
         raise ValueError(f"translation = {translation} m: need 0 < translation <= 0.3 m")
+    surrogate_fit = _surrogate_fit_options(surrogate_fit)
     shift = {d: np.sign(DIRECTIONS[d]) * float(translation) for d in DIRECTIONS}
     manifest = None
     if trials_dir is not None:
@@ -550,6 +583,7 @@ def run_balance_experiment(
             "integration": integ,
             "translation": float(translation),
             "trials_dir": None if trials_dir is None else str(trials_dir),
+            "surrogate_fit": surrogate_fit,
             "config": "controller.toml",
         },
     }
@@ -632,14 +666,16 @@ def run_balance_experiment(
                 # 2. Surrogates from the first trial.
                 t0 = time.perf_counter()
                 s, table = fit_trial_surrogate(
-                    model, tr_q[0], {"trial": tr_names[0], "direction": d}
+                    model, tr_q[0], {"trial": tr_names[0], "direction": d}, **surrogate_fit
                 )
                 s.save(out / f"surrogate_{d}.json")
                 res.surrogates[d] = s
                 res.tables[f"surrogate_{d}"] = s.report()
                 timed(f"{d} surrogate", t0)
                 dropped = (
-                    f"; not fitted (input span < 5 mm): {', '.join(s.dropped_terms)}"
+                    f"; not fitted ({'principal-axis' if s.axes == 'principal' else 'input'} "
+                    f"span < {surrogate_fit['min_span'] * 1000:g} mm): "
+                    f"{', '.join(s.dropped_terms)}"
                     if s.dropped_terms
                     else ""
                 )

@@ -25,6 +25,15 @@ which a fit can be good while it extrapolates wildly a few millimetres off it (s
 asked the torso 5 cm forward). :attr:`Surrogate.domain` keeps the samples' path
 (:class:`SurrogateDomain`), so that a user of the surfaces can measure how far from the data they
 were evaluated (the balance experiment reports it for its closed loops).
+
+``fit_surrogate(axes="principal")`` applies the ``min_span`` rule along the samples' principal
+axes instead of along X and Y: U along their largest spread and V across it (the eigenvectors
+of the inputs' covariance). A near-line path then gives surfaces that are constant across it
+(quadratic in U alone) rather than fitted over its width. That is still eq. 1: a quadratic in
+(U, V) is a quadratic in (X, Y), and when no term is dropped the fit equals the default one.
+Measured on a 12 cm posterior reference trial (major span 10.7 cm, minor 5.4 mm): with
+``min_span=0.01`` the closed loop's swing-foot and torso references stayed within the trial's
+range, where the default fit asked the swing foot 12 cm across, 4 mm off the path.
 """
 
 from __future__ import annotations
@@ -38,6 +47,8 @@ import numpy as np
 import pandas as pd
 
 __all__ = [
+    "AXES",
+    "PRINCIPAL_TERMS",
     "TERMS",
     "Surrogate",
     "SurrogateDomain",
@@ -49,6 +60,8 @@ __all__ = [
 
 #: Names of the six terms of eq. 1, in coefficient order.
 TERMS = ("1", "X", "Y", "X^2", "XY", "Y^2")
+#: The same in the principal coordinates of ``fit_surrogate(axes="principal")``.
+PRINCIPAL_TERMS = ("1", "U", "V", "U^2", "UV", "V^2")
 
 #: Default column names: CoM ground projection inputs and the swing-foot / torso outputs.
 DEFAULT_INPUTS = ("com_x", "com_z")
@@ -143,7 +156,9 @@ class Surrogate:
     ``y_range`` the span of the fitted inputs (surfaces extrapolate outside it);
     ``dropped_terms`` the terms of eq. 1 not fitted (coefficient 0) because their input spanned
     less than ``min_span`` (see the module docstring); ``domain`` the path of the fitted inputs
-    (:class:`SurrogateDomain`; None for a surrogate saved without one).
+    (:class:`SurrogateDomain`; None for a surrogate saved without one); ``axes`` the coordinates
+    the fit's terms were chosen in: ``"inputs"`` (X, Y) or ``"principal"`` (U along the samples'
+    largest spread, V across; ``dropped_terms`` then names terms of U and V, e.g. ``"V^2"``).
     """
 
     inputs: tuple[str, str]
@@ -158,6 +173,7 @@ class Surrogate:
     metadata: dict = field(default_factory=dict)
     dropped_terms: tuple[str, ...] = ()
     domain: SurrogateDomain | None = None
+    axes: str = "inputs"
 
     def evaluate(self, X, Y) -> np.ndarray:
         """Outputs at CoM projections (X, Y) [m], broadcast together: shape ``X.shape + (n_outputs,)``."""
@@ -197,6 +213,7 @@ class Surrogate:
             "x_range": list(map(float, self.x_range)),
             "y_range": list(map(float, self.y_range)),
             "dropped_terms": list(self.dropped_terms),
+            "axes": self.axes,
             **({"domain": self.domain.to_dict()} if self.domain is not None else {}),
             "metadata": self.metadata,
             "outputs": {
@@ -237,6 +254,7 @@ class Surrogate:
                 y_range=tuple(d["y_range"]),
                 metadata=dict(d.get("metadata", {})),
                 dropped_terms=tuple(d.get("dropped_terms", ())),
+                axes=_check_axes(d.get("axes", "inputs"), source),
                 domain=SurrogateDomain.from_dict(d["domain"], source) if "domain" in d else None,
             )
         except KeyError as err:
@@ -253,6 +271,42 @@ def load_surrogate(path: str | os.PathLike) -> Surrogate:
     return Surrogate.from_dict(d, source=os.fspath(path))
 
 
+#: Coordinates in which :func:`fit_surrogate` chooses its terms.
+AXES = ("inputs", "principal")
+
+
+def _check_axes(axes: str, what: str) -> str:
+    if axes not in AXES:
+        raise ValueError(f"{what}: axes must be one of {list(AXES)}, got {axes!r}")
+    return axes
+
+
+def _expand_quadratic(c: np.ndarray, u: tuple[float, float, float], v: tuple[float, float, float]):
+    """Coefficients in eq. 1's basis [1, X, Y, X^2, XY, Y^2] of the quadratic with coefficients
+    ``c`` (6, m) in the basis [1, U, V, U^2, UV, V^2], where U = u0 + u1 X + u2 Y and V = v0 + v1 X
+    + v2 Y (exact)."""
+    u0, u1, u2 = u
+    v0, v1, v2 = v
+    T = np.array(
+        [
+            [1, 0, 0, 0, 0, 0],
+            [u0, u1, u2, 0, 0, 0],
+            [v0, v1, v2, 0, 0, 0],
+            [u0 * u0, 2 * u0 * u1, 2 * u0 * u2, u1 * u1, 2 * u1 * u2, u2 * u2],
+            [
+                u0 * v0,
+                u0 * v1 + u1 * v0,
+                u0 * v2 + u2 * v0,
+                u1 * v1,
+                u1 * v2 + u2 * v1,
+                u2 * v2,
+            ],
+            [v0 * v0, 2 * v0 * v1, 2 * v0 * v2, v1 * v1, 2 * v1 * v2, v2 * v2],
+        ]
+    )
+    return T.T @ c
+
+
 def _check_columns(df: pd.DataFrame, cols: Sequence[str], what: str) -> None:
     missing = [c for c in cols if c not in df.columns]
     if missing:
@@ -267,6 +321,7 @@ def fit_surrogate(
     time_window: tuple[float, float] | None = None,
     metadata: dict | None = None,
     min_span: float = 0.005,
+    axes: str = "inputs",
 ) -> Surrogate:
     """Least-squares fit of eq. 1 for each output column of one trial.
 
@@ -274,7 +329,9 @@ def fit_surrogate(
     default ``com_x``, ``com_z``) and the outputs (default: those of ``swing_foot_{x,y,z}``,
     ``torso_{x,y,z}`` present). ``time_window`` restricts the rows by index (seconds).
     ``min_span`` [input units, m]: the terms of an input spanning less than this are not fitted
-    (see the module docstring); 0 fits all six unless an input is constant.
+    (see the module docstring); 0 fits all six unless an input is constant. ``axes``:
+    ``"inputs"`` applies that rule to X and Y, ``"principal"`` to the samples' principal axes (U
+    along their largest spread, V across; see the module docstring).
     Raises ValueError for missing columns, NaN/inf values (naming column and row), too few
     samples for the fitted terms, or a rank-deficient design
     (inputs not spanning a 2-D region).
@@ -305,9 +362,19 @@ def fit_surrogate(
     X, Y, Z = data[:, 0], data[:, 1], data[:, 2:]
     if not (min_span >= 0):
         raise ValueError(f"fit_surrogate: min_span must be >= 0, got {min_span}")
-    span = (float(np.ptp(X)) if len(X) else 0.0, float(np.ptp(Y)) if len(Y) else 0.0)
+    _check_axes(axes, "fit_surrogate")
+    # The fit's coordinates (U, V) = R^T (X - mx, Y - my): R = I, or the inputs' principal axes
+    # (the covariance's eigenvectors, largest spread first).
+    P = np.column_stack([X, Y])
+    mean = P.mean(axis=0) if len(P) else np.zeros(2)
+    R = np.eye(2)
+    if axes == "principal" and len(P) > 1:
+        _, vec = np.linalg.eigh(np.cov((P - mean).T))
+        R = vec[:, ::-1]
+    W = (P - mean) @ R
+    span = tuple(float(np.ptp(W[:, k])) if len(W) else 0.0 for k in range(2))
     flat = [span[k] < min_span or span[k] == 0 for k in range(2)]
-    # Terms of eq. 1 that involve X (1, 3, 4) or Y (2, 4, 5).
+    # Terms of eq. 1 that involve the first coordinate (1, 3, 4) or the second (2, 4, 5).
     drop = set()
     if flat[0]:
         drop |= {1, 3, 4}
@@ -319,10 +386,9 @@ def fit_surrogate(
         raise ValueError(
             f"fit_surrogate: {n} samples; at least {p + 1} are needed for {p} coefficients"
         )
-    # Centre and scale the inputs: u = (X - mx) / sx, v = (Y - my) / sy (a flat input: none).
-    mx, sx = (0.0, 1.0) if flat[0] else (X.mean(), X.std())
-    my, sy = (0.0, 1.0) if flat[1] else (Y.mean(), Y.std())
-    A = design_matrix((X - mx) / sx, (Y - my) / sy)[:, keep]
+    # Centred and scaled coordinates (conditioning): u = U / su, v = V / sv (a flat one: none).
+    scale = [1.0 if flat[k] else float(W[:, k].std()) for k in range(2)]
+    A = design_matrix(W[:, 0] / scale[0], W[:, 1] / scale[1])[:, keep]
     s = np.linalg.svd(A, compute_uv=False)
     tol = s[0] * max(A.shape) * np.finfo(float).eps
     rank = int((s > tol).sum())
@@ -334,16 +400,12 @@ def fit_surrogate(
     ck, *_ = np.linalg.lstsq(A, Z, rcond=None)  # (p, m) in the scaled basis
     c = np.zeros((len(TERMS), Z.shape[1]))
     c[keep] = ck
-    # Back to eq. 1: u = a X + d with a = 1/sx, d = -mx/sx (and v = e Y + g likewise).
-    a, d, e, g = 1 / sx, -mx / sx, 1 / sy, -my / sy
-    c0, c1, c2, c3, c4, c5 = c
-    b = np.empty_like(c)
-    b[0] = c0 + c1 * d + c2 * g + c3 * d * d + c4 * d * g + c5 * g * g
-    b[1] = c1 * a + 2 * c3 * a * d + c4 * a * g
-    b[2] = c2 * e + c4 * d * e + 2 * c5 * e * g
-    b[3] = c3 * a * a
-    b[4] = c4 * a * e
-    b[5] = c5 * e * e
+    # Back to eq. 1: u = (R[0, 0] (X - mx) + R[1, 0] (Y - my)) / su, v likewise with R[:, 1].
+    lin = []
+    for k in range(2):
+        a = R[:, k] / scale[k]
+        lin.append((-float(a @ mean), float(a[0]), float(a[1])))
+    b = _expand_quadratic(c, lin[0], lin[1])
     resid = Z - A @ ck
     ss_res = (resid**2).sum(axis=0)
     ss_tot = ((Z - Z.mean(axis=0)) ** 2).sum(axis=0)
@@ -360,8 +422,11 @@ def fit_surrogate(
         x_range=(float(X.min()), float(X.max())),
         y_range=(float(Y.min()), float(Y.max())),
         metadata=dict(metadata or {}),
-        dropped_terms=tuple(TERMS[k] for k in sorted(drop)),
+        dropped_terms=tuple(
+            (TERMS if axes == "inputs" else PRINCIPAL_TERMS)[k] for k in sorted(drop)
+        ),
         domain=SurrogateDomain.of_samples(X, Y),
+        axes=axes,
     )
 
 

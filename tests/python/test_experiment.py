@@ -496,47 +496,47 @@ def test_given_trials_are_checked(run, tmp_path) -> None:
 def test_12cm_translation_uses_the_large_translation_controller(capsys, tmp_path) -> None:
     """`neuromech demo --translation 0.12` (the paper's larger translation) runs
     LARGE_TRANSLATION_CONFIG (capture-point CoM law, unilateral friction limits on the support):
-    the anterior trials and the muscle-driven closed loop recover, with the demanded CoP inside
-    the foot throughout; swapping the CoM away from the first priority makes the model fall (the
-    paper's claim) in three of the four orders (with the swing foot first and the CoM second it
-    does not). The posterior reference trials recover too (the law's CoP may reach the toes and
-    the sides of the foot: the ideal ankle strategy leaves 1.9 cm at the toes); the posterior
-    closed loop from their fitted surrogates still falls: exit status 1, the status table
-    written."""
+    the trials and the muscle-driven closed loops recover in both directions, with the demanded
+    CoP inside the foot throughout; swapping the CoM away from the first priority makes the model
+    fall (the paper's claim) in three of the four orders in both directions (with the swing foot
+    first and the CoM second it does not). The posterior loop completes because the surrogates
+    are fitted along the CoM path's principal axes (SURROGATE_FIT): fitted across its 5 mm width,
+    as before, it fell 0.56 s after the onset."""
     code = cli.main(
         ["demo", "--out", str(tmp_path), "--translation", "0.12", "--trials", "2", "--no-figures"]
     )
     out = capsys.readouterr().out
-    assert code == 1
+    assert code == 0, out
     assert "translations of 12 cm: LARGE_TRANSLATION_CONFIG" in out
     written = config.read_config(tmp_path / "controller.toml")
     assert written == experiment.LARGE_TRANSLATION_CONFIG
     st = pd.read_csv(tmp_path / "status.csv", index_col=0)
-    assert st.loc["anterior", "status"] == "completed"
-    assert st.loc["anterior", "min_cop_margin_m"] > 0.002  # measured 6.3 mm
-    assert np.isnan(st.loc["anterior", "cop_exit_s"])
     pc = pd.read_csv(tmp_path / "paper_comparison.csv", index_col=0)
-    assert pc.loc["CoM mean distance", "anterior"] < 7.0  # the paper's figure; measured 5.8 mm
-    # The fallen closed loop's figures are marked as such (they cover the run up to the fall).
-    assert "posterior (closed loop fell)" in pc.columns and "posterior" not in pc.columns
     po = pd.read_csv(tmp_path / "priority_orders.csv", index_col=0)
-    assert po.loc["swing_foot > torso > com", "anterior status"] == "fell"
-    assert po.loc["torso > swing_foot > com", "anterior status"] == "fell"
-    assert po.loc["torso > com > swing_foot", "anterior status"] == "fell"
-    assert po.loc["swing_foot > com > torso", "anterior status"] == "completed"
-    # Posterior: both reference trials recover (they fell before the toe and lateral margins
-    # were 0), the closed loop falls (measured at 1.06 s, 0.56 s after the onset).
+    for d in ("anterior", "posterior"):
+        assert st.loc[d, "status"] == "completed"
+        assert st.loc[d, "min_cop_margin_m"] > 0.002  # measured 6.3 / 3.3 mm
+        assert np.isnan(st.loc[d, "cop_exit_s"])
+        assert f"{d}: surrogates fitted" in out
+        assert "not fitted (principal-axis span < 10 mm): V, UV, V^2" in out
+        assert load_surrogate(tmp_path / f"surrogate_{d}.json").axes == "principal"
+        assert po.loc["swing_foot > torso > com", f"{d} status"] == "fell"
+        assert po.loc["torso > swing_foot > com", f"{d} status"] == "fell"
+        assert po.loc["torso > com > swing_foot", f"{d} status"] == "fell"
+        assert po.loc["swing_foot > com > torso", f"{d} status"] == "completed"
+    assert pc.loc["CoM mean distance", "anterior"] < 7.0  # the paper's figure; measured 5.9 mm
+    # Posterior: 28.5 mm measured against the paper's 13 mm (the torso lags the trials' by 95 mm
+    # RMS); it stays within the 12 cm translation's quarter.
+    assert pc.loc["CoM mean distance", "posterior"] < 30.0
+    # Posterior: both reference trials recover, written to 2 s after their onsets.
     manifest = pd.read_csv(tmp_path / "trials" / "trials.csv", index_col=0)
     for k in (1, 2):
         name = f"s1_pos_0{k}"
         assert f"posterior: trial {k}/2 {name} (completed" in out
         assert manifest.loc[name, "status"] == "completed"
-        # Written to 2 s after its onset (not to a fall).
         q = io.read_storage(tmp_path / "trials" / f"{name}_kinematics.mot")
         assert q.index[-1] == pytest.approx(manifest.loc[name, "onset"] + 2.0, abs=0.011)
-    assert st.loc["posterior", "status"] == "fell"
-    assert "posterior: closed loop fell at " in out
-    assert "Traceback" not in out  # an expected fall, not a crash
+    assert "Traceback" not in out
     # The ideal ankle strategy's margins (linear inverted pendulum), before the trials and in the
     # status table.
     assert "anterior: an ideal ankle strategy (60 ms delay) would end +12 cm" in out
@@ -546,6 +546,21 @@ def test_12cm_translation_uses_the_large_translation_controller(capsys, tmp_path
     assert experiment.default_config(0.06) is experiment.EXPERIMENT_CONFIG
     with pytest.raises(ValueError, match="translation"):
         experiment.run_balance_experiment(tmp_path, translation=0.5)
+    with pytest.raises(ValueError, match=r"surrogate fit options \['degree'\] unknown"):
+        experiment.run_balance_experiment(tmp_path, surrogate_fit={"degree": 2})
+    # The previous fit (fit_surrogate's defaults), on the same trials: the posterior loop falls.
+    res = experiment.run_balance_experiment(
+        tmp_path / "inputs_fit",
+        directions=["posterior"],
+        trials_dir=tmp_path / "trials",
+        figures=False,
+        validate=False,
+        priority_orders=False,
+        progress=None,
+        surrogate_fit={"axes": "inputs", "min_span": 0.005},
+    )
+    assert res.status["posterior"] == "fell"
+    assert res.surrogates["posterior"].dropped_terms == ()
 
 
 def test_10cm_translation_recovers_in_both_directions(capsys, tmp_path) -> None:

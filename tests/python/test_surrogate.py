@@ -245,3 +245,70 @@ def test_fit_keeps_the_domain_of_its_samples_and_saves_it(tmp_path: Path) -> Non
     d["domain"] = {"points": []}
     with pytest.raises(ValueError, match="lacks entry 'path'"):
         sg.Surrogate.from_dict(d, source="f.json")
+
+
+def test_principal_axes_fit_equals_the_inputs_fit_when_nothing_is_dropped() -> None:
+    """A full quadratic in rotated coordinates spans the same functions as one in (X, Y): with no
+    term dropped the principal-axis fit is the same least-squares fit (analytic identity)."""
+    trial = with_outputs(trial_like(seed=5), noise=0.001, seed=6)
+    a = sg.fit_surrogate(trial)
+    p = sg.fit_surrogate(trial, axes="principal")
+    assert a.axes == "inputs" and p.axes == "principal" and p.dropped_terms == ()
+    np.testing.assert_allclose(p.coefficients, a.coefficients, rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(p.rms, a.rms, rtol=1e-9)
+    np.testing.assert_allclose(p.r2, a.r2, rtol=1e-9)
+
+
+def test_principal_axes_fit_is_constant_across_a_near_line_path(tmp_path: Path) -> None:
+    """A CoM path along a slanted near-line (3 mm wide, 8 cm long, as after a 12 cm translation)
+    whose small wobble across it comes with a 4 mm wobble of the outputs (in a trial both follow
+    the same dynamics), on top of a quadratic in the along-path coordinate. The principal-axis fit
+    drops the terms across the path (V, UV, V^2), equals the least-squares quadratic in the
+    along-path coordinate (independent reference: lstsq on [1, u, u^2]) and is constant across
+    it; the inputs fit uses all six terms and reads the wobble as a slope across the path, so 1
+    cm off it its outputs move by centimetres (the closed loop's failure at 12 cm)."""
+    rng = np.random.default_rng(11)
+    n = 500
+    t = np.linspace(0.0, 1.0, n)
+    axis = np.array([np.cos(0.3), -np.sin(0.3)])  # slanted 17 deg in the (X, Y) plane
+    across = np.array([-axis[1], axis[0]])
+    s_along = 0.08 * t
+    wobble = np.sin(2 * np.pi * 6 * t)
+    s_across = 0.0015 * wobble
+    P = np.array([0.02, -0.01]) + np.outer(s_along, axis) + np.outer(s_across, across)
+    coef = np.array([[0.1, 0.6, -3.0], [1.3, -0.2, 1.5]])  # two outputs: c0 + c1 s + c2 s^2
+    Z = coef[:, 0] + np.outer(s_along, coef[:, 1]) + np.outer(s_along**2, coef[:, 2])
+    Z = Z + 0.004 * wobble[:, None] + 2e-4 * rng.standard_normal(Z.shape)
+    df = pd.DataFrame({"com_x": P[:, 0], "com_z": P[:, 1], "a": Z[:, 0], "b": Z[:, 1]})
+    p = sg.fit_surrogate(df, outputs=["a", "b"], axes="principal", min_span=0.01)
+    assert p.dropped_terms == ("V", "UV", "V^2")
+    # The reference: least squares on the samples' own principal coordinate.
+    centred = P - P.mean(axis=0)
+    _, vec = np.linalg.eigh(np.cov(centred.T))
+    u = centred @ vec[:, -1]
+    B = np.column_stack([np.ones(n), u, u * u])
+    ref, *_ = np.linalg.lstsq(B, Z, rcond=None)
+    np.testing.assert_allclose(p.evaluate(P[:, 0], P[:, 1]), B @ ref, atol=1e-12)
+    # Constant across the path: 1 cm to either side of a point on it.
+    mid = P.mean(axis=0)
+    side = vec[:, 0] * 0.01
+    at = [p.evaluate(*(mid + k * side)) for k in (-1, 0, 1)]
+    np.testing.assert_allclose(at[0], at[1], atol=1e-12)
+    np.testing.assert_allclose(at[2], at[1], atol=1e-12)
+    # The inputs fit (both inputs span > 5 mm) fits all six and extrapolates across the path.
+    a = sg.fit_surrogate(df, outputs=["a", "b"])
+    assert a.dropped_terms == ()
+    jump = np.abs(a.evaluate(*(mid + side)) - a.evaluate(*mid))
+    assert np.all(jump > 0.01), jump  # measured 2.6-2.7 cm where the along-path quadratic: 0
+    # axes survives the JSON round trip; a file without it is an inputs fit.
+    p.save(tmp_path / "p.json")
+    back = sg.load_surrogate(tmp_path / "p.json")
+    assert back.axes == "principal" and back.dropped_terms == ("V", "UV", "V^2")
+    d = p.to_dict()
+    del d["axes"]
+    assert sg.Surrogate.from_dict(d).axes == "inputs"
+    d["axes"] = "polar"
+    with pytest.raises(ValueError, match=r"p\.json: axes must be one of \['inputs', 'principal'\]"):
+        sg.Surrogate.from_dict(d, source="p.json")
+    with pytest.raises(ValueError, match="fit_surrogate: axes must be one of"):
+        sg.fit_surrogate(df, outputs=["a", "b"], axes="pca")
