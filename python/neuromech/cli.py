@@ -72,6 +72,11 @@ def _experiment(args: argparse.Namespace) -> int:
         figures=not args.no_figures,
         progress=say,
         config=cfg,
+        surrogate_fit={
+            k: v
+            for k, v in (("axes", args.surrogate_axes), ("min_span", args.surrogate_min_span))
+            if v is not None
+        },
     )
     for name in ("status", "com_displacement", "task_position_rms", "paper_comparison"):
         if name in res.tables:
@@ -373,6 +378,21 @@ def main(argv: list[str] | None = None) -> int:
         metavar="FILE",
         help="write the experiment's controller configuration (every field, with units) to FILE "
         "and exit",
+    )
+    e.add_argument(
+        "--surrogate-axes",
+        choices=["principal", "inputs"],
+        default=None,
+        help="the surrogates' terms chosen along the CoM path's principal axes or along ground x "
+        "and z (default: principal, neuromech.experiment.SURROGATE_FIT)",
+    )
+    e.add_argument(
+        "--surrogate-min-span",
+        type=float,
+        default=None,
+        metavar="M",
+        help="[m] the terms along an axis the fitted CoM path spans less than M are not fitted "
+        "(default: 0.01)",
     )
     e.add_argument("--no-figures", action="store_true", help="tables only")
     m = d.add_argument_group("model demo (with MODEL)")

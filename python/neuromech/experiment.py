@@ -69,7 +69,7 @@ from . import markers as _markers
 from ._core import MuscleSet, PathSet
 from .balance import posthoc_activations
 from .emg import PAPER_MUSCLES
-from .surrogate import Surrogate, fit_surrogate, trial_table
+from .surrogate import AXES, Surrogate, fit_surrogate, trial_table
 
 __all__ = [
     "DIRECTIONS",
@@ -329,7 +329,15 @@ def _surrogate_fit_options(given: dict | None) -> dict:
         raise ValueError(
             f"surrogate fit options {unknown} unknown; choose from {sorted(SURROGATE_FIT_OPTIONS)}"
         )
-    return {**SURROGATE_FIT, **(given or {})}
+    options = {**SURROGATE_FIT, **(given or {})}
+    if options["axes"] not in AXES:
+        raise ValueError(
+            f"surrogate fit: axes must be one of {list(AXES)}, got {options['axes']!r}"
+        )
+    span = options["min_span"]
+    if not (isinstance(span, (int, float)) and np.isfinite(span) and span >= 0):
+        raise ValueError(f"surrogate fit: min_span must be a finite number >= 0 m, got {span!r}")
+    return options
 
 
 def displacements(model, q: pd.DataFrame, onset: float) -> tuple[pd.DataFrame, dict]:

@@ -613,6 +613,16 @@ def test_cli_help_and_errors(capsys, tmp_path) -> None:
     assert "--duration: must be > 0, got -1" in capsys.readouterr().err
     assert cli.main(["demo", "--trials", "1", "--out", str(tmp_path)]) == 2
     assert "n_trials = 1: need >= 2" in capsys.readouterr().err
+    assert "--surrogate-axes" in text and "--surrogate-min-span" in text
+    # A bad surrogate fit option stops before any run.
+    bad = tmp_path / "bad"
+    assert cli.main(["demo", "--surrogate-min-span", "-0.01", "--out", str(bad)]) == 2
+    assert "min_span must be a finite number >= 0 m, got -0.01" in capsys.readouterr().err
+    assert not bad.exists()
+    with pytest.raises(SystemExit) as e:
+        cli.main(["demo", "--surrogate-axes", "polar"])
+    assert e.value.code == 2
+    assert "--surrogate-axes: invalid choice: 'polar'" in capsys.readouterr().err
     with pytest.raises(SystemExit) as e:
         cli.main(["demo", "--subject", "3"])
     assert e.value.code == 2
