@@ -335,7 +335,8 @@ def _surrogate_fit_options(given: dict | None) -> dict:
             f"surrogate fit: axes must be one of {list(AXES)}, got {options['axes']!r}"
         )
     span = options["min_span"]
-    if not (isinstance(span, (int, float)) and np.isfinite(span) and span >= 0):
+    number = isinstance(span, (int, float)) and not isinstance(span, bool)
+    if not (number and np.isfinite(span) and span >= 0):
         raise ValueError(f"surrogate fit: min_span must be a finite number >= 0 m, got {span!r}")
     return options
 

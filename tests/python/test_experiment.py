@@ -619,6 +619,12 @@ def test_cli_help_and_errors(capsys, tmp_path) -> None:
     assert cli.main(["demo", "--surrogate-min-span", "-0.01", "--out", str(bad)]) == 2
     assert "min_span must be a finite number >= 0 m, got -0.01" in capsys.readouterr().err
     assert not bad.exists()
+    for span in (True, float("nan"), "1 cm"):
+        with pytest.raises(ValueError, match="min_span must be a finite number >= 0 m"):
+            experiment.run_balance_experiment(bad, surrogate_fit={"min_span": span})
+    with pytest.raises(ValueError, match=r"axes must be one of \['inputs', 'principal'\]"):
+        experiment.run_balance_experiment(bad, surrogate_fit={"axes": "polar"})
+    assert not bad.exists()
     with pytest.raises(SystemExit) as e:
         cli.main(["demo", "--surrogate-axes", "polar"])
     assert e.value.code == 2
