@@ -69,7 +69,7 @@ from . import markers as _markers
 from ._core import MuscleSet, PathSet
 from .balance import posthoc_activations
 from .emg import PAPER_MUSCLES
-from .surrogate import AXES, Surrogate, fit_surrogate, trial_table
+from .surrogate import Surrogate, _check_axes, fit_surrogate, trial_table
 
 __all__ = [
     "DIRECTIONS",
@@ -330,10 +330,7 @@ def _surrogate_fit_options(given: dict | None) -> dict:
             f"surrogate fit options {unknown} unknown; choose from {sorted(SURROGATE_FIT_OPTIONS)}"
         )
     options = {**SURROGATE_FIT, **(given or {})}
-    if options["axes"] not in AXES:
-        raise ValueError(
-            f"surrogate fit: axes must be one of {list(AXES)}, got {options['axes']!r}"
-        )
+    _check_axes(options["axes"], "surrogate fit")
     span = options["min_span"]
     number = isinstance(span, (int, float)) and not isinstance(span, bool)
     if not (number and np.isfinite(span) and span >= 0):
