@@ -358,6 +358,6 @@ def run_robustness(
         files["figure"] = out / "robustness.png"
     elif figures:
         say("robustness: no figure (no closed loop returned its outcome; see the error column)")
-    ok = int(res["completed"].eq(True).sum())
+    ok = int(res["completed"].eq(True).sum()) if "completed" in res.columns else 0
     say(f"robustness: {ok} of {len(res)} closed loops completed; wrote {out}")
     return result

@@ -239,6 +239,27 @@ def test_command_line_when_the_nominal_trial_falls(
     assert not (tmp_path / "robustness.csv").exists()
 
 
+def test_a_sweep_whose_every_case_fails(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Every closed loop raising: rows with the error, "0 of 2 completed", no figure, exit 0 (the
+    sweep ran); before, the count read a column such a table lacks and raised KeyError."""
+
+    def broken(**kwargs):
+        raise RuntimeError("no single-leg pose")
+
+    monkeypatch.setattr(robustness, "closed_loop_case", broken)
+    argv = ["sweep", "--out", str(tmp_path), "--variations", "inertias", "--levels", "-0.1"]
+    argv += ["--after", "0.3", "--applied-torques", "--workers", "1"]
+    assert cli.main(argv) == 0
+    out = capsys.readouterr().out
+    assert "robustness: no figure (no closed loop returned its outcome" in out
+    assert "robustness: 0 of 2 closed loops completed" in out
+    assert "case 1 (inertias -0.1): RuntimeError: no single-leg pose" in out
+    t = pd.read_csv(tmp_path / "robustness.csv", index_col=0)
+    assert list(t.status) == ["failed", "failed"] and not (tmp_path / "robustness.png").exists()
+
+
 def test_command_line(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     """neuromech sweep in this process (--workers 1): the table printed and written."""
     argv = ["sweep", "--out", str(tmp_path), "--variations", "inertias", "--levels", "-0.1"]
