@@ -74,7 +74,11 @@ def _experiment(args: argparse.Namespace) -> int:
         config=cfg,
         surrogate_fit={
             k: v
-            for k, v in (("axes", args.surrogate_axes), ("min_span", args.surrogate_min_span))
+            for k, v in (
+                ("axes", args.surrogate_axes),
+                ("min_span", args.surrogate_min_span),
+                ("linear_outputs", _names(args.surrogate_linear)),
+            )
             if v is not None
         },
     )
@@ -253,6 +257,13 @@ Exit status: 0 if every closed loop completed, 1 if one failed (partial results 
 With MODEL: a model summary and kinematics/dynamics at random poses."""
 
 
+def _names(text: str | None) -> tuple[str, ...] | None:
+    """A comma-separated list of names (None: not given; '': none)."""
+    if text is None:
+        return None
+    return tuple(n.strip() for n in text.split(",") if n.strip())
+
+
 def _positive(text: str) -> float:
     try:
         v = float(text)
@@ -393,6 +404,14 @@ def main(argv: list[str] | None = None) -> int:
         metavar="M",
         help="[m] the terms along an axis the fitted CoM path spans less than M are not fitted "
         "(default: 0.01)",
+    )
+    e.add_argument(
+        "--surrogate-linear",
+        default=None,
+        metavar="OUTPUTS",
+        help="comma-separated surrogate outputs fitted by the linear terms only, '' for none "
+        "(default: none up to 6 cm, swing_foot_z,torso_z beyond: "
+        "neuromech.experiment.LARGE_TRANSLATION_SURROGATE_FIT)",
     )
     e.add_argument("--no-figures", action="store_true", help="tables only")
     m = d.add_argument_group("model demo (with MODEL)")

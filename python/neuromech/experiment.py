@@ -69,7 +69,14 @@ from . import markers as _markers
 from ._core import MuscleSet, PathSet
 from .balance import posthoc_activations
 from .emg import PAPER_MUSCLES
-from .surrogate import Surrogate, _check_axes, fit_surrogate, trial_table
+from .surrogate import (
+    DEFAULT_OUTPUTS,
+    Surrogate,
+    _check_axes,
+    _check_linear_outputs,
+    fit_surrogate,
+    trial_table,
+)
 
 __all__ = [
     "DIRECTIONS",
@@ -77,8 +84,10 @@ __all__ = [
     "EXPERIMENT_CONFIG",
     "LARGE_TRANSLATION_CONFIG",
     "default_config",
+    "LARGE_TRANSLATION_SURROGATE_FIT",
     "SURROGATE_FIT",
     "SURROGATE_FIT_OPTIONS",
+    "default_surrogate_fit",
     "fit_trial_surrogate",
     "FLOWCHART_ROWS",
     "ACTIVATION_LEAD",
@@ -154,7 +163,7 @@ def default_config(translation: float) -> balance.BalanceConfig:
 
 #: The options of :func:`neuromech.surrogate.fit_surrogate` the experiment passes on
 #: (``run_balance_experiment(surrogate_fit=...)``).
-SURROGATE_FIT_OPTIONS = frozenset({"min_span", "axes"})
+SURROGATE_FIT_OPTIONS = frozenset({"min_span", "axes", "linear_outputs"})
 
 #: The experiment's surrogate fit: eq. 1 with the terms chosen along the samples' principal axes,
 #: those across a path narrower than 1 cm not fitted (surfaces constant across it). The 12 cm
@@ -164,7 +173,27 @@ SURROGATE_FIT_OPTIONS = frozenset({"min_span", "axes"})
 #: the closed loop fell (seeds 0-2, 0 of 3); with this fit it completed 3 of 3 (CoM mean distance
 #: 27-29 mm). At 6 cm (lateral span < 1 mm, Y's terms already dropped) the figures are the same to
 #: 0.1 mm.
-SURROGATE_FIT = {"axes": "principal", "min_span": 0.01}
+SURROGATE_FIT = {"axes": "principal", "min_span": 0.01, "linear_outputs": ()}
+
+#: The surrogate fit beyond 6 cm (with :data:`LARGE_TRANSLATION_CONFIG`): :data:`SURROGATE_FIT`
+#: with the lateral outputs (swing foot and torso z) fitted linear. The trials' lateral sway (at
+#: 12 cm anterior a 5 cm hump of the torso while the CoM passes) is not a function of the CoM
+#: position; as a quadratic it asked the closed loop to sway again wherever its CoM went.
+#: Measured (muscle-driven, trial seeds 0-2, 4 trials): 12 cm anterior CoM 5.9-12.2 -> 2.7-2.9 mm
+#: mean distance, swing foot 82 -> 32 mm, torso 28 -> 17 mm RMS; posterior CoM 27-29 -> 26-27
+#: mm, swing foot 39 -> 34, torso 95 -> 92 mm; 8 and 10 cm: anterior swing foot 21 -> 16 and 24
+#: -> 18 mm, torso 5.9 -> 6.9 and 6.5 -> 10.2 mm, the rest within 0.6 mm. At 6 cm the experiment
+#: keeps :data:`SURROGATE_FIT` (there it changed the figures by at most 0.2 mm, but a robustness
+#: case: see the README).
+LARGE_TRANSLATION_SURROGATE_FIT = {**SURROGATE_FIT, "linear_outputs": ("swing_foot_z", "torso_z")}
+
+
+def default_surrogate_fit(translation: float) -> dict:
+    """The experiment's surrogate fit for a platform translation of ``translation`` [m] (either
+    sign): :data:`SURROGATE_FIT` up to 6 cm, :data:`LARGE_TRANSLATION_SURROGATE_FIT` beyond (as
+    :func:`default_config`)."""
+    return SURROGATE_FIT if abs(translation) <= 0.06 + 1e-9 else LARGE_TRANSLATION_SURROGATE_FIT
+
 
 #: Task points compared with the trials: name -> (body, station [m]) as the controller's tasks.
 TASK_POINTS = {"swing foot": ("calcn_l", (0.0, 0.0, 0.0)), "torso": ("torso", (0.0, 0.3, 0.0))}
@@ -316,25 +345,29 @@ def fit_trial_surrogate(
     swing-foot and torso task points of :data:`TASK_POINTS` over the CoM ground projection, and
     the table they were fitted on (:func:`neuromech.surrogate.trial_table`,
     :func:`neuromech.surrogate.fit_surrogate` with :data:`SURROGATE_FIT` updated by
-    ``fit_options``: ``min_span``, ``axes``)."""
+    ``fit_options``: ``min_span``, ``axes``, ``linear_outputs``; e.g.
+    ``**default_surrogate_fit(translation)`` for the experiment's fit of another size)."""
     options = _surrogate_fit_options(fit_options)
     table = trial_table(model, q, swing_foot=TASK_POINTS["swing foot"], torso=TASK_POINTS["torso"])
     return fit_surrogate(table, metadata=metadata, **options), table
 
 
-def _surrogate_fit_options(given: dict | None) -> dict:
-    """:data:`SURROGATE_FIT` updated by ``given``; ValueError for an unknown option."""
+def _surrogate_fit_options(given: dict | None, base: dict = SURROGATE_FIT) -> dict:
+    """``base`` updated by ``given``; ValueError for an unknown or bad option."""
     unknown = sorted(set(given or {}) - SURROGATE_FIT_OPTIONS)
     if unknown:
         raise ValueError(
             f"surrogate fit options {unknown} unknown; choose from {sorted(SURROGATE_FIT_OPTIONS)}"
         )
-    options = {**SURROGATE_FIT, **(given or {})}
+    options = {**base, **(given or {})}
     _check_axes(options["axes"], "surrogate fit")
     span = options["min_span"]
     number = isinstance(span, (int, float)) and not isinstance(span, bool)
     if not (number and np.isfinite(span) and span >= 0):
         raise ValueError(f"surrogate fit: min_span must be a finite number >= 0 m, got {span!r}")
+    options["linear_outputs"] = _check_linear_outputs(
+        options["linear_outputs"], DEFAULT_OUTPUTS, "surrogate fit"
+    )
     return options
 
 
@@ -490,8 +523,9 @@ def run_balance_experiment(
     first (``n_trials`` and ``translation`` are then not used; a missing manifest or trial file is
     a FileNotFoundError, a bad row a ValueError, both naming the file and line).
     ``surrogate_fit``: options of :func:`neuromech.surrogate.fit_surrogate` for the surrogates
-    (``min_span``, ``axes``) over :data:`SURROGATE_FIT` (e.g. ``{"axes": "inputs", "min_span":
-    0.005}``: fit_surrogate's own defaults).
+    (``min_span``, ``axes``, ``linear_outputs``) over :func:`default_surrogate_fit` of the
+    largest translation (:data:`SURROGATE_FIT` up to 6 cm; e.g. ``{"axes": "inputs",
+    "min_span": 0.005, "linear_outputs": ()}``: fit_surrogate's own defaults).
     Returns an :class:`ExperimentResult`; raises ValueError for bad arguments (nothing run).
     """
     unknown = [d for d in directions if d not in DIRECTIONS]
@@ -503,7 +537,8 @@ def run_balance_experiment(
         raise ValueError(f"need duration > onset > 0 s; got duration {duration}, onset {onset}")
     if not 0 < translation <= 0.3:
         raise ValueError(f"translation = {translation} m: need 0 < translation <= 0.3 m")
-    surrogate_fit = _surrogate_fit_options(surrogate_fit)
+    given_fit = surrogate_fit
+    _surrogate_fit_options(given_fit)  # a bad option is a ValueError before anything runs
     shift = {d: np.sign(DIRECTIONS[d]) * float(translation) for d in DIRECTIONS}
     manifest = None
     if trials_dir is not None:
@@ -556,6 +591,7 @@ def run_balance_experiment(
             f"translations of {largest * 100:g} cm: LARGE_TRANSLATION_CONFIG (capture-point CoM "
             "law, unilateral friction limits on the support)"
         )
+    surrogate_fit = _surrogate_fit_options(given_fit, default_surrogate_fit(largest))
     bodies = list(model.body_names)
     for key in ("swing_body", "torso_body"):
         if getattr(cfg, key) not in bodies:
@@ -685,7 +721,11 @@ def run_balance_experiment(
                     if s.dropped_terms
                     else ""
                 )
-                say(f"{d}: surrogates fitted (R² {s.r2.min():.3f}-{s.r2.max():.3f}{dropped})")
+                linear = f"; linear: {', '.join(s.linear_outputs)}" if s.linear_outputs else ""
+                say(
+                    f"{d}: surrogates fitted (R² {s.r2.min():.3f}-{s.r2.max():.3f}{dropped}"
+                    f"{linear})"
+                )
                 if figures:
                     fig = plots.surrogate_surface_figure(s, table)
                     _save(res, f"surrogate_{d}", fig, out / f"surrogate_{d}.png")

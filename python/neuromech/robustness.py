@@ -273,7 +273,7 @@ def run_robustness(
         ValueError: unknown variations, a zero or non-finite level, no levels.
     """
     from .default_model import VARIATIONS
-    from .experiment import default_config, fit_trial_surrogate
+    from .experiment import default_config, default_surrogate_fit, fit_trial_surrogate
 
     names = list(VARIATIONS) if variations is None else list(variations)
     unknown = [v for v in names if v not in VARIATIONS]
@@ -306,7 +306,12 @@ def run_robustness(
         )
     nominal = balance.single_leg_setup(subject)
     q = reference_trials.read_trial(nominal.model, tr.kinematics)
-    s, _ = fit_trial_surrogate(nominal.model, q, {"trial": "nominal", "translation": translation})
+    s, _ = fit_trial_surrogate(
+        nominal.model,
+        q,
+        {"trial": "nominal", "translation": translation},
+        **default_surrogate_fit(translation),
+    )
     s.save(out / "surrogate.json")
     files = {"surrogate": out / "surrogate.json"}
     base = {

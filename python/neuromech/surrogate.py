@@ -34,6 +34,17 @@ of the inputs' covariance). A near-line path then gives surfaces that are consta
 Measured on a 12 cm posterior reference trial (major span 10.7 cm, minor 5.4 mm): with
 ``min_span=0.01`` the closed loop's swing-foot and torso references stayed within the trial's
 range, where the default fit asked the swing foot 12 cm across, 4 mm off the path.
+
+``fit_surrogate(linear_outputs=...)`` fits the named outputs by eq. 1's linear terms only (b3 =
+b4 = b5 = 0; the ``min_span`` rule still applies to b1 and b2). A quadratic reads whatever an
+output did while the CoM passed along its path as curvature: the reference trials' lateral sway
+of the torso and swing foot (a hump of 5 cm while the CoM moves 10 cm forward and back across
+the foot at 12 cm) became surfaces that asked for that sway again wherever the closed loop's CoM
+went, and bent away from the data off the path. Measured (12 cm, muscle-driven, trial seeds 0-2,
+4 trials): fitted linear, the lateral rows took the anterior closed loop's swing foot from 82 to
+32 mm RMS of the trial mean and its torso from 28 to 17 mm, with the 6 cm figures the same to
+0.2 mm (the experiment's fit beyond 6 cm,
+:data:`neuromech.experiment.LARGE_TRANSLATION_SURROGATE_FIT`).
 """
 
 from __future__ import annotations
@@ -158,7 +169,8 @@ class Surrogate:
     less than ``min_span`` (see the module docstring); ``domain`` the path of the fitted inputs
     (:class:`SurrogateDomain`; None for a surrogate saved without one); ``axes`` the coordinates
     the fit's terms were chosen in: ``"inputs"`` (X, Y) or ``"principal"`` (U along the samples'
-    largest spread, V across; ``dropped_terms`` then names terms of U and V, e.g. ``"V^2"``).
+    largest spread, V across; ``dropped_terms`` then names terms of U and V, e.g. ``"V^2"``);
+    ``linear_outputs`` the outputs fitted by the linear terms only (their b3 = b4 = b5 = 0).
     """
 
     inputs: tuple[str, str]
@@ -174,6 +186,7 @@ class Surrogate:
     dropped_terms: tuple[str, ...] = ()
     domain: SurrogateDomain | None = None
     axes: str = "inputs"
+    linear_outputs: tuple[str, ...] = ()
 
     def evaluate(self, X, Y) -> np.ndarray:
         """Outputs at CoM projections (X, Y) [m], broadcast together: shape ``X.shape + (n_outputs,)``."""
@@ -214,6 +227,7 @@ class Surrogate:
             "y_range": list(map(float, self.y_range)),
             "dropped_terms": list(self.dropped_terms),
             "axes": self.axes,
+            "linear_outputs": list(self.linear_outputs),
             **({"domain": self.domain.to_dict()} if self.domain is not None else {}),
             "metadata": self.metadata,
             "outputs": {
@@ -255,6 +269,7 @@ class Surrogate:
                 metadata=dict(d.get("metadata", {})),
                 dropped_terms=tuple(d.get("dropped_terms", ())),
                 axes=_check_axes(d.get("axes", "inputs"), source),
+                linear_outputs=tuple(d.get("linear_outputs", ())),
                 domain=SurrogateDomain.from_dict(d["domain"], source) if "domain" in d else None,
             )
         except KeyError as err:
@@ -307,6 +322,22 @@ def _expand_quadratic(c: np.ndarray, u: tuple[float, float, float], v: tuple[flo
     return T.T @ c
 
 
+def _check_linear_outputs(names, outputs: Sequence[str], what: str) -> tuple[str, ...]:
+    """``names`` as a tuple of output names; ValueError for a lone string or a name not in
+    ``outputs``."""
+    if isinstance(names, str):
+        raise ValueError(
+            f"{what}: linear_outputs must be a sequence of output names, got {names!r}"
+        )
+    names = tuple(names)
+    unknown = [n for n in names if n not in outputs]
+    if unknown:
+        raise ValueError(
+            f"{what}: linear_outputs {unknown} are not outputs; choose from {list(outputs)}"
+        )
+    return names
+
+
 def _check_columns(df: pd.DataFrame, cols: Sequence[str], what: str) -> None:
     missing = [c for c in cols if c not in df.columns]
     if missing:
@@ -322,6 +353,7 @@ def fit_surrogate(
     metadata: dict | None = None,
     min_span: float = 0.005,
     axes: str = "inputs",
+    linear_outputs: Sequence[str] = (),
 ) -> Surrogate:
     """Least-squares fit of eq. 1 for each output column of one trial.
 
@@ -346,6 +378,7 @@ def fit_surrogate(
                 f"fit_surrogate: none of the default outputs {DEFAULT_OUTPUTS} are columns; pass outputs="
             )
     outputs = tuple(outputs)
+    linear_outputs = _check_linear_outputs(linear_outputs, outputs, "fit_surrogate")
     _check_columns(trial, inputs + outputs, "fit_surrogate")
     df = trial
     if time_window is not None:
@@ -397,16 +430,22 @@ def fit_surrogate(
             f"fit_surrogate: rank-deficient design (rank {rank} < {p}): the CoM projection samples "
             f"do not span a 2-D region (e.g. they lie on a line or a conic); {n} samples"
         )
-    ck, *_ = np.linalg.lstsq(A, Z, rcond=None)  # (p, m) in the scaled basis
+    # Least squares per group of outputs: all terms kept, or the linear ones of them.
+    linear = np.array([o in linear_outputs for o in outputs], dtype=bool)
     c = np.zeros((len(TERMS), Z.shape[1]))
-    c[keep] = ck
+    resid = np.zeros_like(Z)
+    for cols, terms in ((~linear, keep), (linear, [k for k in keep if k < 3])):
+        if cols.any():
+            At = design_matrix(W[:, 0] / scale[0], W[:, 1] / scale[1])[:, terms]
+            ck, *_ = np.linalg.lstsq(At, Z[:, cols], rcond=None)  # in the scaled basis
+            c[np.ix_(terms, np.flatnonzero(cols))] = ck
+            resid[:, cols] = Z[:, cols] - At @ ck
     # Back to eq. 1: u = (R[0, 0] (X - mx) + R[1, 0] (Y - my)) / su, v likewise with R[:, 1].
     lin = []
     for k in range(2):
         a = R[:, k] / scale[k]
         lin.append((-float(a @ mean), float(a[0]), float(a[1])))
     b = _expand_quadratic(c, lin[0], lin[1])
-    resid = Z - A @ ck
     ss_res = (resid**2).sum(axis=0)
     ss_tot = ((Z - Z.mean(axis=0)) ** 2).sum(axis=0)
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -427,6 +466,7 @@ def fit_surrogate(
         ),
         domain=SurrogateDomain.of_samples(X, Y),
         axes=axes,
+        linear_outputs=tuple(o for o in outputs if o in linear_outputs),
     )
 
 

@@ -4,6 +4,8 @@ recomputes equal the loop's own, and the command line explains itself and reject
 
 from __future__ import annotations
 
+import json
+import re
 from pathlib import Path
 
 import numpy as np
@@ -47,6 +49,8 @@ def test_runs_and_reports_progress(run) -> None:
             for suffix in (".trc", "_kinematics.mot", "_grf.mot", "_emg.mot"):
                 assert (out / "trials" / f"s1_{tag}_0{k}{suffix}").is_file()
         assert (out / f"surrogate_{d}.json").is_file()
+        # 6 cm: SURROGATE_FIT, every output quadratic (the lateral ones linear only beyond).
+        assert res.surrogates[d].linear_outputs == ()
     # The status table: the closed loops' demanded centre of pressure stayed inside the foot.
     st = pd.read_csv(out / "status.csv", index_col=0)
     for d in ("anterior", "posterior"):
@@ -501,7 +505,9 @@ def test_12cm_translation_uses_the_large_translation_controller(capsys, tmp_path
     fall (the paper's claim) in three of the four orders in both directions (with the swing foot
     first and the CoM second it does not). The posterior loop completes because the surrogates
     are fitted along the CoM path's principal axes (SURROGATE_FIT): fitted across its 5 mm width,
-    as before, it fell 0.56 s after the onset."""
+    as before, it fell 0.56 s after the onset. Beyond 6 cm the lateral outputs are fitted linear
+    (LARGE_TRANSLATION_SURROGATE_FIT): the anterior torso then stays within the paper's 20 mm and
+    static optimization's reserves within 30 N m (quadratic: 22.6 mm, 311 N m)."""
     code = cli.main(
         ["demo", "--out", str(tmp_path), "--translation", "0.12", "--trials", "2", "--no-figures"]
     )
@@ -518,16 +524,30 @@ def test_12cm_translation_uses_the_large_translation_controller(capsys, tmp_path
         assert st.loc[d, "min_cop_margin_m"] > 0.002  # measured 6.3 / 3.3 mm
         assert np.isnan(st.loc[d, "cop_exit_s"])
         assert f"{d}: surrogates fitted" in out
-        assert "not fitted (principal-axis span < 10 mm): V, UV, V^2" in out
+        assert (
+            "not fitted (principal-axis span < 10 mm): V, UV, V^2; linear: swing_foot_z, torso_z"
+            in out
+        )
         assert load_surrogate(tmp_path / f"surrogate_{d}.json").axes == "principal"
         assert po.loc["swing_foot > torso > com", f"{d} status"] == "fell"
         assert po.loc["torso > swing_foot > com", f"{d} status"] == "fell"
         assert po.loc["torso > com > swing_foot", f"{d} status"] == "fell"
         assert po.loc["swing_foot > com > torso", f"{d} status"] == "completed"
-    assert pc.loc["CoM mean distance", "anterior"] < 7.0  # the paper's figure; measured 5.9 mm
-    # Posterior: 28.5 mm measured against the paper's 13 mm (the torso lags the trials' by 95 mm
+    assert pc.loc["CoM mean distance", "anterior"] < 7.0  # the paper's figure; measured 2.8 mm
+    # Anterior torso within the paper's 20 mm (measured 17.5; 22.6 with quadratic lateral rows).
+    assert pc.loc["torso RMS", "anterior"] < 20.0
+    # Posterior: 27.4 mm measured against the paper's 13 mm (the torso lags the trials' by 93 mm
     # RMS); it stays within the 12 cm translation's quarter.
     assert pc.loc["CoM mean distance", "posterior"] < 30.0
+    # Static optimization feasible on every step with small reserves (measured 10.5 / 12.0 N m;
+    # 311 / 50 N m with quadratic lateral rows).
+    for d in ("anterior", "posterior"):
+        m = re.search(
+            rf"{d}: activations of the 8 measured muscles, muscle-driven \(SO failures in the "
+            r"loop: 0/2501, max reserve ([0-9.]+) N m\)",
+            out,
+        )
+        assert m and float(m.group(1)) < 30.0, out
     # Posterior: both reference trials recover, written to 2 s after their onsets.
     manifest = pd.read_csv(tmp_path / "trials" / "trials.csv", index_col=0)
     for k in (1, 2):
@@ -544,6 +564,15 @@ def test_12cm_translation_uses_the_large_translation_controller(capsys, tmp_path
     assert st.loc["posterior", "ideal_ankle_margin_m"] == pytest.approx(0.019, abs=0.005)
     assert experiment.default_config(-0.12) is experiment.LARGE_TRANSLATION_CONFIG
     assert experiment.default_config(0.06) is experiment.EXPERIMENT_CONFIG
+    # Beyond 6 cm the lateral outputs are fitted linear (recorded in run.json); up to 6 cm not.
+    assert experiment.default_surrogate_fit(0.06) is experiment.SURROGATE_FIT
+    assert experiment.default_surrogate_fit(-0.12) is experiment.LARGE_TRANSLATION_SURROGATE_FIT
+    fit = json.loads((tmp_path / "run.json").read_text())["arguments"]["surrogate_fit"]
+    assert fit == {
+        "axes": "principal",
+        "min_span": 0.01,
+        "linear_outputs": ["swing_foot_z", "torso_z"],
+    }
     with pytest.raises(ValueError, match="translation"):
         experiment.run_balance_experiment(tmp_path, translation=0.5)
     with pytest.raises(ValueError, match=r"surrogate fit options \['degree'\] unknown"):
@@ -614,6 +643,7 @@ def test_cli_help_and_errors(capsys, tmp_path) -> None:
     assert cli.main(["demo", "--trials", "1", "--out", str(tmp_path)]) == 2
     assert "n_trials = 1: need >= 2" in capsys.readouterr().err
     assert "--surrogate-axes" in text and "--surrogate-min-span" in text
+    assert "--surrogate-linear" in text
     # A bad surrogate fit option stops before any run.
     bad = tmp_path / "bad"
     assert cli.main(["demo", "--surrogate-min-span", "-0.01", "--out", str(bad)]) == 2
@@ -624,6 +654,12 @@ def test_cli_help_and_errors(capsys, tmp_path) -> None:
             experiment.run_balance_experiment(bad, surrogate_fit={"min_span": span})
     with pytest.raises(ValueError, match=r"axes must be one of \['inputs', 'principal'\]"):
         experiment.run_balance_experiment(bad, surrogate_fit={"axes": "polar"})
+    assert not bad.exists()
+    assert cli.main(["demo", "--surrogate-linear", "torso_z,pelvis_z", "--out", str(bad)]) == 2
+    err = capsys.readouterr().err
+    assert "surrogate fit: linear_outputs ['pelvis_z'] are not outputs; choose from" in err
+    with pytest.raises(ValueError, match="linear_outputs must be a sequence of output names"):
+        experiment.run_balance_experiment(bad, surrogate_fit={"linear_outputs": "torso_z"})
     assert not bad.exists()
     with pytest.raises(SystemExit) as e:
         cli.main(["demo", "--surrogate-axes", "polar"])

@@ -312,3 +312,62 @@ def test_principal_axes_fit_is_constant_across_a_near_line_path(tmp_path: Path) 
         sg.Surrogate.from_dict(d, source="p.json")
     with pytest.raises(ValueError, match="fit_surrogate: axes must be one of"):
         sg.fit_surrogate(df, outputs=["a", "b"], axes="pca")
+
+
+def test_linear_outputs_are_the_least_squares_planes_and_the_others_unchanged(
+    tmp_path: Path,
+) -> None:
+    """``linear_outputs`` fits the named outputs by [1, X, Y] only (independent reference: lstsq
+    on that design), leaves the other outputs' fit as it was (same coefficients, R^2, RMS), and
+    recovers a plane exactly; it survives the JSON round trip (a file without it: none)."""
+    trial = with_outputs(trial_like(seed=7), noise=0.001, seed=8)
+    plane = np.array([0.05, 0.7, -0.4])
+    X, Y = trial["com_x"].to_numpy(), trial["com_z"].to_numpy()
+    trial["torso_z"] = plane[0] + plane[1] * X + plane[2] * Y
+    full = sg.fit_surrogate(trial)
+    lin = sg.fit_surrogate(trial, linear_outputs=["swing_foot_z", "torso_z"])
+    assert lin.linear_outputs == ("swing_foot_z", "torso_z") and full.linear_outputs == ()
+    i, j = OUTS.index("swing_foot_z"), OUTS.index("torso_z")
+    A = np.column_stack([np.ones_like(X), X, Y])
+    ref, *_ = np.linalg.lstsq(A, trial["swing_foot_z"].to_numpy(), rcond=None)
+    np.testing.assert_allclose(lin.coefficients[i], [*ref, 0, 0, 0], rtol=1e-8, atol=1e-12)
+    resid = trial["swing_foot_z"].to_numpy() - A @ ref
+    assert lin.rms[i] == pytest.approx(np.sqrt(np.mean(resid**2)), rel=1e-9)
+    assert lin.r2[i] < full.r2[i]  # the quadratic terms explained some of it
+    np.testing.assert_allclose(lin.coefficients[j], [*plane, 0, 0, 0], rtol=1e-9, atol=1e-12)
+    assert lin.rms[j] < 1e-12
+    others = [k for k in range(len(OUTS)) if k not in (i, j)]
+    np.testing.assert_allclose(lin.coefficients[others], full.coefficients[others], rtol=1e-9)
+    np.testing.assert_allclose(lin.r2[others], full.r2[others], rtol=1e-9)
+    # With principal axes on a near-line path: the line along the path (lstsq on [1, u]).
+    n = 400
+    t = np.linspace(0.0, 1.0, n)
+    axis = np.array([np.cos(0.4), np.sin(0.4)])
+    P = np.outer(0.1 * t, axis) + np.outer(0.001 * np.sin(40 * t), [-axis[1], axis[0]])
+    z = 0.02 * np.sin(3 * t)  # a hump along the path
+    df = pd.DataFrame({"com_x": P[:, 0], "com_z": P[:, 1], "torso_z": z, "torso_x": z})
+    p = sg.fit_surrogate(
+        df,
+        outputs=["torso_x", "torso_z"],
+        axes="principal",
+        min_span=0.01,
+        linear_outputs=["torso_z"],
+    )
+    centred = P - P.mean(axis=0)
+    u = centred @ np.linalg.eigh(np.cov(centred.T))[1][:, -1]
+    for terms, k in (([np.ones(n), u], 1), ([np.ones(n), u, u * u], 0)):
+        B = np.column_stack(terms)
+        ref, *_ = np.linalg.lstsq(B, z, rcond=None)
+        np.testing.assert_allclose(p.evaluate(P[:, 0], P[:, 1])[:, k], B @ ref, atol=1e-12)
+    np.testing.assert_allclose(p.coefficients[1, 3:], 0.0, atol=1e-12)
+    # JSON.
+    lin.save(tmp_path / "lin.json")
+    assert sg.load_surrogate(tmp_path / "lin.json").linear_outputs == ("swing_foot_z", "torso_z")
+    d = lin.to_dict()
+    del d["linear_outputs"]
+    assert sg.Surrogate.from_dict(d).linear_outputs == ()
+    # Errors name the option and the outputs.
+    with pytest.raises(ValueError, match=r"linear_outputs \['pelvis_z'\] are not outputs"):
+        sg.fit_surrogate(trial, linear_outputs=["pelvis_z"])
+    with pytest.raises(ValueError, match="linear_outputs must be a sequence of output names"):
+        sg.fit_surrogate(trial, linear_outputs="torso_z")
