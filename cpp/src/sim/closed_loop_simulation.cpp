@@ -371,12 +371,15 @@ ClosedLoopResult ClosedLoopSimulation::runFrom(const Eigen::VectorXd& y0,
             const Eigen::Vector3d f = contactData_.groupForce.row(fallGroup).transpose();
             if (up.dot(f) < 1.0) {
                 if (unloadedSince < 0) unloadedSince = t;
-                if (t - unloadedSince >= s.fallContactTime - 1e-12)
+                if (t - unloadedSince >= s.fallContactTime - 1e-12) {
+                    // The unloaded time in whole ticks (t - unloadedSince carries rounding).
+                    const double unloaded = std::round((t - unloadedSince) / dt) * dt;
                     return finish(SimulationStatus::Fell,
                                   message("contact group '", s.fallContactGroup,
                                           "' has carried no load since t = ", unloadedSince, " s (",
-                                          t - unloadedSince, " s at t = ", t, " s)"),
+                                          unloaded, " s at t = ", t, " s)"),
                                   t);
+                }
             } else {
                 unloadedSince = -1.0;
             }

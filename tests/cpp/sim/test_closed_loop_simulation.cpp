@@ -218,6 +218,8 @@ TEST(ClosedLoopSimulation, FallWhenTheSupportContactCarriesNoLoad) {
     EXPECT_NE(r.message.find("contact group 'body' has carried no load since t = "),
               std::string::npos)
         << r.message;
+    // The unloaded time in whole ticks: "(0.05 s at t = ...", not 0.0499999999999998.
+    EXPECT_NE(r.message.find(" s (0.05 s at t = "), std::string::npos) << r.message;
     EXPECT_GT(r.endTime, 0.35);
     EXPECT_LT(r.endTime, 0.40);
     // Bad settings name the groups.
