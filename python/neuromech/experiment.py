@@ -183,8 +183,9 @@ SURROGATE_FIT = {"axes": "principal", "min_span": 0.01, "linear_outputs": ()}
 #: mean distance, swing foot 82 -> 32 mm, torso 28 -> 17 mm RMS; posterior CoM 27-29 -> 26-27
 #: mm, swing foot 39 -> 34, torso 95 -> 92 mm; 8 and 10 cm: anterior swing foot 21 -> 16 and 24
 #: -> 18 mm, torso 5.9 -> 6.9 and 6.5 -> 10.2 mm, the rest within 0.6 mm. At 6 cm the experiment
-#: keeps :data:`SURROGATE_FIT` (there it changed the figures by at most 0.2 mm, but a robustness
-#: case: see the README).
+#: keeps :data:`SURROGATE_FIT`: there linear lateral rows moved the demo's figures by at most 0.2
+#: mm, but in the robustness sweep (6 cm anterior) one SO step failed (lengths +30%) and the
+#: nominal-model controller held 16 of 29 bodies instead of 17 (pelvis width -10% fell).
 LARGE_TRANSLATION_SURROGATE_FIT = {**SURROGATE_FIT, "linear_outputs": ("swing_foot_z", "torso_z")}
 
 

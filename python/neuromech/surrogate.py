@@ -42,8 +42,7 @@ of the torso and swing foot (a hump of 5 cm while the CoM moves 10 cm forward an
 the foot at 12 cm) became surfaces that asked for that sway again wherever the closed loop's CoM
 went, and bent away from the data off the path. Measured (12 cm, muscle-driven, trial seeds 0-2,
 4 trials): fitted linear, the lateral rows took the anterior closed loop's swing foot from 82 to
-32 mm RMS of the trial mean and its torso from 28 to 17 mm, with the 6 cm figures the same to
-0.2 mm (the experiment's fit beyond 6 cm,
+32 mm RMS of the trial mean and its torso from 28 to 17 mm (the experiment's fit beyond 6 cm,
 :data:`neuromech.experiment.LARGE_TRANSLATION_SURROGATE_FIT`).
 """
 
@@ -421,7 +420,8 @@ def fit_surrogate(
         )
     # Centred and scaled coordinates (conditioning): u = U / su, v = V / sv (a flat one: none).
     scale = [1.0 if flat[k] else float(W[:, k].std()) for k in range(2)]
-    A = design_matrix(W[:, 0] / scale[0], W[:, 1] / scale[1])[:, keep]
+    D = design_matrix(W[:, 0] / scale[0], W[:, 1] / scale[1])
+    A = D[:, keep]
     s = np.linalg.svd(A, compute_uv=False)
     tol = s[0] * max(A.shape) * np.finfo(float).eps
     rank = int((s > tol).sum())
@@ -436,7 +436,7 @@ def fit_surrogate(
     resid = np.zeros_like(Z)
     for cols, terms in ((~linear, keep), (linear, [k for k in keep if k < 3])):
         if cols.any():
-            At = design_matrix(W[:, 0] / scale[0], W[:, 1] / scale[1])[:, terms]
+            At = D[:, terms]
             ck, *_ = np.linalg.lstsq(At, Z[:, cols], rcond=None)  # in the scaled basis
             c[np.ix_(terms, np.flatnonzero(cols))] = ck
             resid[:, cols] = Z[:, cols] - At @ ck

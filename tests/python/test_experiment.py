@@ -644,6 +644,10 @@ def test_cli_help_and_errors(capsys, tmp_path) -> None:
     assert "n_trials = 1: need >= 2" in capsys.readouterr().err
     assert "--surrogate-axes" in text and "--surrogate-min-span" in text
     assert "--surrogate-linear" in text
+    assert cli._names("") == () and cli._names(" torso_z, swing_foot_z,") == (
+        "torso_z",
+        "swing_foot_z",
+    )
     # A bad surrogate fit option stops before any run.
     bad = tmp_path / "bad"
     assert cli.main(["demo", "--surrogate-min-span", "-0.01", "--out", str(bad)]) == 2
