@@ -197,7 +197,8 @@ def surrogate_surface_figure(
 
     One panel per output (default all). The surface is evaluated on a ``grid`` x ``grid`` mesh over
     the trial's input range (5 % margin) and coloured by height; the points are the trial's
-    (X, Y, output) samples (a Line3D with markers only)."""
+    (X, Y, output) samples (a Line3D with markers only); the title gives R^2 and says "linear" for
+    an output fitted by the linear terms only."""
     outs = list(outputs or surrogate.outputs)
     unknown = [o for o in outs if o not in surrogate.outputs]
     if unknown:
@@ -220,7 +221,8 @@ def surrogate_surface_figure(
         ax.set_xlabel(f"{xn} [m]")
         ax.set_ylabel(f"{yn} [m]")
         ax.set_zlabel(f"{o} [m]")
-        ax.set_title(f"{o}  (R² = {surrogate.r2[i]:.3f})")
+        linear = "linear, " if o in surrogate.linear_outputs else ""
+        ax.set_title(f"{o}  ({linear}R² = {surrogate.r2[i]:.3f})")
     return fig
 
 

@@ -86,9 +86,11 @@ def test_surrogate_surface_figure_holds_points_and_surface() -> None:
     trial = pd.DataFrame({"com_x": X, "com_z": Y})
     trial["torso_x"] = 0.1 + 2 * X - Y + 3 * X * Y + 0.001 * rng.standard_normal(n)
     trial["torso_y"] = 1.2 + X**2 + 0.001 * rng.standard_normal(n)
-    s = sg.fit_surrogate(trial, outputs=["torso_x", "torso_y"])
+    s = sg.fit_surrogate(trial, outputs=["torso_x", "torso_y"], linear_outputs=["torso_y"])
     fig = plots.surrogate_surface_figure(s, trial, grid=11)
     assert len(fig.axes) == 2
+    assert fig.axes[0].get_title() == f"torso_x  (R² = {s.r2[0]:.3f})"
+    assert fig.axes[1].get_title() == f"torso_y  (linear, R² = {s.r2[1]:.3f})"
     for ax, o in zip(fig.axes, ["torso_x", "torso_y"]):
         (pts,) = ax.get_lines()
         xs, ys, zs = pts.get_data_3d()
