@@ -155,10 +155,16 @@ LARGE_TRANSLATION_CONFIG = replace(
 )
 
 
+def _large(translation: float) -> bool:
+    """Whether a platform translation [m] (either sign) is beyond the paper's 6 cm, where the
+    experiment's large-translation controller and surrogate fit apply."""
+    return abs(translation) > 0.06 + 1e-9
+
+
 def default_config(translation: float) -> balance.BalanceConfig:
     """The experiment's controller for a platform translation of ``translation`` [m] (either
     sign): :data:`EXPERIMENT_CONFIG` up to 6 cm, :data:`LARGE_TRANSLATION_CONFIG` beyond."""
-    return EXPERIMENT_CONFIG if abs(translation) <= 0.06 + 1e-9 else LARGE_TRANSLATION_CONFIG
+    return LARGE_TRANSLATION_CONFIG if _large(translation) else EXPERIMENT_CONFIG
 
 
 #: The options of :func:`neuromech.surrogate.fit_surrogate` the experiment passes on
@@ -193,7 +199,7 @@ def default_surrogate_fit(translation: float) -> dict:
     """The experiment's surrogate fit for a platform translation of ``translation`` [m] (either
     sign): :data:`SURROGATE_FIT` up to 6 cm, :data:`LARGE_TRANSLATION_SURROGATE_FIT` beyond (as
     :func:`default_config`)."""
-    return SURROGATE_FIT if abs(translation) <= 0.06 + 1e-9 else LARGE_TRANSLATION_SURROGATE_FIT
+    return LARGE_TRANSLATION_SURROGATE_FIT if _large(translation) else SURROGATE_FIT
 
 
 #: Task points compared with the trials: name -> (body, station [m]) as the controller's tasks.
