@@ -72,11 +72,22 @@ void StaticOptimizationAllocation::initialize(const Model& model) {
              ", nu = ", model_->nu(), "; the simulated one has nq = ", model.nq(),
              ", nu = ", model.nu());
     started_ = false;
-    if (passive_)
+    if (passive_) {
         for (int j = 0; j < nm_; ++j)
             aEst_[j] =
                 std::clamp(aInitial_.size() ? aInitial_[j] : passive_->spec(j).defaultActivation,
                            minActivation_[j], 1.0);
+        aLast_ = aEst_;
+    }
+}
+
+void StaticOptimizationAllocation::setForwardSecant(bool on) {
+    if (on && !passive_)
+        fail(
+            "StaticOptimizationAllocation::setForwardSecant: needs the passive muscles "
+            "(passive = true), whose forces it linearizes");
+    secantOn_ = on;
+    if (!on) trial_->setSecantActivations(Eigen::VectorXd());
 }
 
 void StaticOptimizationAllocation::setInitialActivations(const Eigen::VectorXd& activations) {
@@ -139,7 +150,9 @@ void StaticOptimizationAllocation::allocate(const ControllerInput& in,
         setState(*model_, *ownData_, *in.q, *in.u);
         data = ownData_.get();
     }
+    if (secantOn_) trial_->setSecantActivations(aLast_);
     report_ = trial_->solveTorque(*data, tauDesired, x_, force_);
+    if (passive_) aLast_ = x_.head(nm_) + minActivation_;
     ++steps_;
     if (report_.status != BoundedQPResult::Status::Optimal) ++failures_;
     maxResidual_ = std::fmax(maxResidual_, report_.torqueResidual);

@@ -10,6 +10,11 @@
 
 namespace neuromech {
 
+namespace {
+// The smallest activation step above a_min the secant force per unit activation spans.
+constexpr double kSecantFloor = 1e-4;
+}  // namespace
+
 StaticOptimizationTrial::StaticOptimizationTrial(const Model& model, const PathSet& paths,
                                                  std::vector<int> pathRows,
                                                  Eigen::VectorXd maxIsometricForce,
@@ -61,6 +66,7 @@ StaticOptimizationTrial::StaticOptimizationTrial(const Model& model, const PathS
     fopt_ = fmax_;
     tau_.setZero(nu_);
     tauKnown_.setZero(nu_);
+    known0_.setZero(nm_);
     rhs_.setZero(nu_);
     w_.setOnes(n);
     mu_.setZero(n);
@@ -94,6 +100,15 @@ SOFrameReport StaticOptimizationTrial::frame(Data& data, const BodyForces* exter
     return solveForTau(data, x, force);
 }
 
+void StaticOptimizationTrial::setSecantActivations(const Eigen::Ref<const Eigen::VectorXd>& a) {
+    if (!known_ && a.size() != 0)
+        fail("static optimization: secant activations need the known (forward) muscles");
+    if (a.size() != 0 && a.size() != nm_)
+        fail("static optimization: ", nm_, " secant activations expected (or none); got ",
+             a.size());
+    secant_ = a;
+}
+
 SOFrameReport StaticOptimizationTrial::solveTorque(Data& data,
                                                    const Eigen::Ref<const Eigen::VectorXd>& tau,
                                                    Eigen::Ref<Eigen::VectorXd> x,
@@ -124,9 +139,18 @@ SOFrameReport StaticOptimizationTrial::solveForTau(Data& data, Eigen::Ref<Eigen:
         if (known_) {
             // At activation 0 the model clamps to its minimum activation.
             tauKnown_.setZero();
-            for (int j = 0; j < nm_; ++j)
-                tauKnown_ += R_.row(rows_[j]).transpose() *
-                             known_->state(j, 0.0, lm_[j], vm_[j], 0.0).tendonForce;
+            for (int j = 0; j < nm_; ++j) {
+                known0_[j] = known_->state(j, 0.0, lm_[j], vm_[j], 0.0).tendonForce;
+                tauKnown_ += R_.row(rows_[j]).transpose() * known0_[j];
+            }
+            // The forward muscles' own secant from a_min to the given activation.
+            if (secant_.size() == nm_)
+                for (int j = 0; j < nm_; ++j) {
+                    const double amin = known_->spec(j).minimumActivation;
+                    const double a = std::max(secant_[j], amin + kSecantFloor);
+                    fopt_[j] = (known_->state(j, a, lm_[j], vm_[j], 0.0).tendonForce - known0_[j]) /
+                               (a - amin);
+                }
         }
     } else {
         paths_.computeMomentArms(model_, data, R_);

@@ -110,3 +110,76 @@ TEST(StaticOptimizationAllocation, WorksInItsOwnModelOnAnotherPlant) {
             << e.what();
     }
 }
+
+TEST(StaticOptimizationAllocation, ForwardSecantMakesTheForwardMusclesForceWhileMoving) {
+    // Thelen 2003's maximum shortening velocity scales with 0.25 + 0.75 a, so a rigid-tendon
+    // muscle's force is not linear in activation when it moves and OpenSim's force at full
+    // activation mispredicts what the forward muscles make at the optimal activations. With
+    // the forward muscles' own secant at the last step's activations, repeated steps at one
+    // moving state reach a fixed point at which the forward muscles' generalized force
+    // (independently evaluated: MuscleSet::state at the excitations) plus the reserves equals
+    // the desired torque; without it they miss it.
+    NM_REQUIRE_MODEL(model, test::kGait2392);
+    const test::MuscleTable mt = test::muscleTable(*model);
+    const auto& [specs, ps, rows, fmax, coords] = mt;
+    const int nm = static_cast<int>(specs.size()), nu = model->nu();
+    std::vector<MuscleSpec> rigid = specs;
+    for (MuscleSpec& s : rigid) s.ignoreTendonCompliance = true;
+    const MuscleSet forward(rigid);
+    std::mt19937 rng(17);
+    Eigen::VectorXd q = model->defaultQ();
+    q += 0.1 * test::randomVector(model->nq(), rng);
+    const Eigen::VectorXd u = test::randomVector(nu, rng, 1.5);
+    Data data(*model);
+    setState(*model, data, q, u);
+    Eigen::VectorXd lengths(nm), speeds(nm);
+    Eigen::MatrixXd R(nm, nu);
+    ps.computeLengthsAndMomentArms(*model, data, lengths, R);
+    speeds = -R * u;
+    // The forward muscles' generalized force at activations a.
+    auto muscleTorque = [&](const Eigen::VectorXd& a) {
+        Eigen::VectorXd f(nm);
+        for (int j = 0; j < nm; ++j)
+            f[j] = forward.state(j, a[j], lengths[j], speeds[j], 0.0).tendonForce;
+        return Eigen::VectorXd(R.transpose() * f);
+    };
+    // A torque the muscles can make: theirs at random activations in [0.05, 0.4].
+    Eigen::VectorXd aTrue(nm);
+    for (int j = 0; j < nm; ++j) aTrue[j] = std::uniform_real_distribution<>(0.05, 0.4)(rng);
+    const Eigen::VectorXd tau = muscleTorque(aTrue);
+    ASSERT_GT(speeds.cwiseAbs().maxCoeff(), 0.1);  // the muscles move
+    ControllerInput in{0.0, model.get(), &data, &q, &u, nullptr};
+    auto plantError = [&](bool secant, int steps, double* lastChange) {
+        StaticOptimizationAllocation alloc(model, ps, rows, fmax, InextensibleTendonForce(specs),
+                                           coords, 1.0, forward);
+        alloc.setForwardSecant(secant);
+        EXPECT_EQ(alloc.forwardSecant(), secant);
+        ControllerOutput out{Eigen::VectorXd::Zero(nu), Eigen::VectorXd::Zero(nm)};
+        Eigen::VectorXd prev = Eigen::VectorXd::Zero(nm);
+        for (int k = 0; k < steps; ++k) {
+            prev = out.excitations;
+            alloc.allocate(in, tau, out);
+            EXPECT_EQ(alloc.lastReport().status, BoundedQPResult::Status::Optimal);
+        }
+        if (lastChange) *lastChange = (out.excitations - prev).cwiseAbs().maxCoeff();
+        return (muscleTorque(out.excitations) + out.tau - tau).cwiseAbs().maxCoeff();
+    };
+    double change = 1.0;
+    const double withSecant = plantError(true, 40, &change);
+    const double without = plantError(false, 1, nullptr);
+    std::printf(
+        "forward muscles' torque error: with the secant %.2e N m (last step changed the "
+        "activations by %.1e), with OpenSim's force at full activation %.2f N m\n",
+        withSecant, change, without);
+    EXPECT_LT(change, 1e-8);
+    EXPECT_LT(withSecant, 1e-6);
+    EXPECT_GT(without, 1.0);
+    // Bad use: no forward muscles; secant activations of the wrong size.
+    StaticOptimizationAllocation plain(model, ps, rows, fmax, InextensibleTendonForce(specs),
+                                       coords, 1.0);
+    EXPECT_THROW(plain.setForwardSecant(true), std::invalid_argument);
+    std::vector<SOActuatorSpec> none;
+    StaticOptimizationTrial trial(*model, ps, rows, fmax, InextensibleTendonForce(specs), none,
+                                  Eigen::VectorXd::Zero(nm), Eigen::VectorXd::Ones(nm), forward);
+    EXPECT_THROW(trial.setSecantActivations(Eigen::VectorXd::Zero(nm - 1)), std::invalid_argument);
+}

@@ -90,6 +90,15 @@ class StaticOptimizationTrial {
     const Eigen::VectorXd& lower() const { return lo_; }
     const Eigen::VectorXd& upper() const { return hi_; }
     const BoundedQP& qp() const { return qp_; }
+    /// With knownForces: each muscle's force per unit activation above its minimum activation
+    /// a_min is the known muscles' own secant at the activations `a` [muscles] (e.g. the last
+    /// step's): f_j = (F_j(a'_j) - F_j(0)) / (a'_j - a_min), a'_j = max(a_j, a_min + 1e-4), so
+    /// that the known (forward) model makes exactly the optimized force at a'_j, where the
+    /// force-velocity relation makes its force nonlinear in activation (Thelen 2003's maximum
+    /// shortening velocity scales with 0.25 + 0.75 a), instead of physiology's force at full
+    /// activation. The bounds are then of a - a_min. Empty: physiology's force (default).
+    /// Throws std::invalid_argument on size or without knownForces.
+    void setSecantActivations(const Eigen::Ref<const Eigen::VectorXd>& a);
     /// The last frame's known muscle generalized force R^T F_0 [nu] (zero without knownForces).
     const Eigen::VectorXd& knownTorque() const { return tauKnown_; }
 
@@ -112,6 +121,7 @@ class StaticOptimizationTrial {
     Eigen::MatrixXd R_, A_;
     BodyForces external_;
     Eigen::VectorXd lengths_, speeds_, lm_, vm_, fopt_, tau_, w_, mu_, tauKnown_, rhs_;
+    Eigen::VectorXd secant_, known0_;
 };
 
 }  // namespace neuromech
