@@ -52,7 +52,8 @@ def main() -> int:
         "--accuracy",
         type=float,
         default=None,
-        help="relative and absolute integrator tolerance (default: 1e-3 for rosenbrock2, "
+        help="relative and absolute integrator tolerance (default: 1e-3 for rosenbrock2, 1e-4 "
+        "muscle-driven (balance.MUSCLE_DRIVEN_INTEGRATION), "
         "1e-6 and 1e-8 for dormand_prince45)",
     )
     ap.add_argument("--muscles", action="store_true", help="static optimization every step")
@@ -75,7 +76,7 @@ def main() -> int:
 
     if args.accuracy is None:
         integ = (
-            balance.INTEGRATION
+            (balance.MUSCLE_DRIVEN_INTEGRATION if args.muscle_driven else balance.INTEGRATION)
             if args.integrator == "rosenbrock2"
             else balance.REFERENCE_INTEGRATION
         )

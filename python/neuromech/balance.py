@@ -46,6 +46,7 @@ from .surrogate import Surrogate
 
 __all__ = [
     "INTEGRATION",
+    "MUSCLE_DRIVEN_INTEGRATION",
     "REFERENCE_INTEGRATION",
     "STANDING_GAINS",
     "SUBJECT_1",
@@ -88,6 +89,15 @@ __all__ = [
 #: (``rigid_tendon=False``) need a tighter tolerance: on a 0.5 s muscle-driven collapse ROS2 at
 #: 1e-3 drifted 12 mm from Dormand-Prince, at 1e-5 0.51 mm (bench/bench_muscle_standing.py).
 INTEGRATION = {"integrator": "rosenbrock2", "accuracy": 1e-3, "absolute_tolerance": 1e-3}
+
+#: How the experiment and the robustness sweep integrate muscle-driven closed loops: ROS2 as
+#: :data:`INTEGRATION` at 1e-4. With static optimization of the forward muscles' own forces
+#: (``muscle_allocation(passive=True)``, its ``forward_secant``) the muscles' intrinsic
+#: force-velocity damping acts only within a control tick, and at 1e-3 the lightly controlled
+#: swing ankle drifted from Dormand-Prince at 1e-6: measured (6 cm anterior, onset 0.3 s, 0.6 s)
+#: max |dq| 1.1e-2 rad (ankle_angle_l) at 1e-3 with 2470 evaluations, 5.5e-4 rad at 1e-4 with
+#: 4348, 1.8e-4 at 5e-5 with 5788; CoM within 13.8, 2.8 and 1.5 um; wall time 0.16, 0.19, 0.26 s.
+MUSCLE_DRIVEN_INTEGRATION = {**INTEGRATION, "accuracy": 1e-4, "absolute_tolerance": 1e-4}
 
 #: The explicit reference the ROS2 figures above are measured against: Dormand-Prince 5(4) at
 #: 1e-6 relative and 1e-8 absolute tolerance (``balance.run(..., **REFERENCE_INTEGRATION)``).
@@ -587,6 +597,7 @@ def muscle_allocation(
     reserve_optimal_force: float = 1.0,
     passive: bool = False,
     activation_lead: float = 0.0,
+    forward_secant: bool | None = None,
 ) -> StaticOptimizationAllocation:
     """The muscle stage: static optimization of all the model's muscles (92 on the default
     model) at each control step, with rigid-tendon physiology (OpenSim's
@@ -601,7 +612,14 @@ def muscle_allocation(
     those forces themselves. ``activation_lead`` [s] (> 0, with ``passive``; for a muscle-driven
     loop with activation dynamics): excitations by computed muscle control's law, e solving
     da/dt(e, a) = (a* - a) / lead with a the allocation's own activation estimate
-    (``set_activation_lead``)."""
+    (``set_activation_lead``). ``forward_secant`` (with ``passive``; None: ``passive``): each
+    step's force per unit activation is the rigid-tendon muscles' own secant from the minimum
+    activation to the last step's activation (``StaticOptimizationAllocation.forward_secant``),
+    so that the muscle-driven plant makes the torque the optimization asked for, which OpenSim's
+    force at full activation misses where Thelen 2003's activation-dependent force-velocity
+    relation acts (measured on gait2392 at speeds up to 1.5 rad/s: 8 N m vs 2e-9 N m; in the
+    12 cm posterior experiment it made the muscle-driven loop 25 mm slower than the
+    torque-driven one with the same references)."""
     from .control import floating_base_dofs
     from .tools.static_optimization import max_isometric_forces
 
@@ -626,6 +644,8 @@ def muscle_allocation(
     )
     if activation_lead:
         allocation.set_activation_lead(activation_lead)
+    if passive if forward_secant is None else forward_secant:
+        allocation.forward_secant = True
     return allocation
 
 
@@ -989,7 +1009,12 @@ def angular_momentum(model, q: pd.DataFrame, u: pd.DataFrame | None = None) -> p
 
 
 def posthoc_activations(
-    model, data: pd.DataFrame, *, reserve_optimal_force: float = 1.0, passive: bool = False
+    model,
+    data: pd.DataFrame,
+    *,
+    reserve_optimal_force: float = 1.0,
+    passive: bool = False,
+    forward_secant: bool | None = None,
 ):
     """Activations of all muscles at each row of a closed-loop record (``balance.run(...).data``
     with a :func:`neuromech.balance.muscle_allocation` stage): the allocation's static
@@ -998,8 +1023,13 @@ def posthoc_activations(
     ``passive`` (as ``muscle_allocation(passive=True)``, the muscle-driven loop's): the muscles'
     rigid-tendon forces at activation 0 (passive fiber force and the minimum activation's) are
     known torques, the activations go on top of the minimum activation (returned: minimum
-    activation + the optimized part). Returns (time x muscles DataFrame, max torque residual
-    [N m])."""
+    activation + the optimized part). ``forward_secant`` (with ``passive``; None: ``passive``,
+    as :func:`muscle_allocation`): each muscle's force per unit activation is the rigid-tendon
+    muscle's own secant from the minimum activation to its activation, solved at each row to
+    the fixed point (the activations that make the torque with the forward muscles' forces;
+    iterated from the previous row's, to 1e-10 or 50 iterations; independent of the loop's
+    C++, which takes the last tick's activations). Returns (time x muscles DataFrame, max
+    torque residual [N m])."""
     from ._core import (
         BoundedQP,
         InextensibleTendonForce,
@@ -1026,11 +1056,15 @@ def posthoc_activations(
     qp = BoundedQP(nr, nm + nr)
     w = np.ones(nm + nr)
     a_min = np.zeros(nm)
+    secant = passive if forward_secant is None else forward_secant
+    if secant and not passive:
+        raise ValueError("forward_secant=True needs passive=True (the forward muscles' forces)")
     if passive:
         # The muscles' own forces at zero excitation (rigid tendons, activation = excitation).
         driven = MuscleDrivenModel(model, rigid_tendon=True, activation_dynamics=False)
         zero = np.zeros(len(muscles))
         a_min = np.array([muscles.parameters(n)["minimum_activation"] for n in names])
+        a_last = np.array([muscles.parameters(n)["default_activation"] for n in names])
     lo = np.concatenate([np.zeros(nm), np.full(nr, -1e9)])
     hi = np.concatenate([1.0 - a_min, np.full(nr, 1e9)])
     out = np.empty((len(data), nm))
@@ -1043,13 +1077,26 @@ def posthoc_activations(
         Vm = np.zeros(len(muscles))
         Lm[order], Vm[order] = L[rows], V[rows]
         F = np.asarray(force.calc(Lm, Vm))[order]
-        A = np.hstack([(R * F[:, None]).T[act], reserve_optimal_force * np.eye(nr)])
         target = tau[k, act]
         if passive:
-            driven.compute_muscles(np.concatenate([q[k], u[k]]), zero)
+            xk = np.concatenate([q[k], u[k]])
+            F0 = np.asarray(driven.compute_muscles(xk, zero))[order]
             target = target - np.asarray(driven.muscle_generalized_forces())[act]
-        x, _ = qp.solve(A, target, w, lo, hi)
-        x = np.asarray(x)
+        for _ in range(50 if secant else 1):
+            if secant:
+                # The forward muscles' secant from a_min to the current activations.
+                a_sec = np.maximum(a_last, a_min + 1e-4)
+                e = np.zeros(len(muscles))
+                e[order] = a_sec
+                F = (np.asarray(driven.compute_muscles(xk, e))[order] - F0) / (a_sec - a_min)
+            A = np.hstack([(R * F[:, None]).T[act], reserve_optimal_force * np.eye(nr)])
+            x, _ = qp.solve(A, target, w, lo, hi)
+            x = np.asarray(x)
+            if secant:
+                change = np.abs(a_min + x[:nm] - a_last).max()
+                a_last = a_min + x[:nm]
+                if change < 1e-10:
+                    break
         resid = max(resid, float(np.abs(A @ x - target).max()))
         out[k] = a_min + x[:nm]
     return pd.DataFrame(

@@ -185,7 +185,11 @@ def closed_loop_run(
         record_every=10,
         **{
             "max_steps_per_tick": MAX_STEPS_PER_TICK,
-            **(balance.INTEGRATION if integration is None else integration),
+            **(
+                (balance.MUSCLE_DRIVEN_INTEGRATION if muscle_driven else balance.INTEGRATION)
+                if integration is None
+                else integration
+            ),
         },
         **(MUSCLE_DRIVEN if muscle_driven else {}),
     )

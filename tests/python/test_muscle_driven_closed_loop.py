@@ -420,16 +420,17 @@ def test_a_controller_run_twice_gives_the_same_run() -> None:
 
 
 def test_implicit_integration_of_the_balance_loop_equals_the_explicit_one() -> None:
-    """balance.run's default integrator (ROS2, linearly implicit in the foot contacts, 1e-3) on
-    the muscle-driven loop through a 6 cm translation follows the explicit Dormand-Prince run at
-    1e-6, whose steps the stance foot's stick friction limits, with far fewer evaluations."""
+    """The muscle-driven loops' integrator (balance.MUSCLE_DRIVEN_INTEGRATION: ROS2, linearly
+    implicit in the foot contacts, 1e-4) through a 6 cm translation follows the explicit
+    Dormand-Prince run at 1e-6, whose steps the stance foot's stick friction limits, with far
+    fewer evaluations (at balance.INTEGRATION's 1e-3 the swing ankle drifted 1.1e-2 rad)."""
     from neuromech import experiment
 
     onset, duration = 0.3, 0.6
     setup = balance.single_leg_setup(balance.SUBJECT_1, translation=0.06, onset=onset)
     runs = {}
     for name, kw in [
-        ("rosenbrock2", {}),
+        ("rosenbrock2", balance.MUSCLE_DRIVEN_INTEGRATION),
         (
             "dormand_prince45",
             balance.REFERENCE_INTEGRATION,
