@@ -228,7 +228,7 @@ trials' mean +- SD. Writes to OUT (Markdown + CSV + LaTeX tables, PNG figures):
                        figures task_displacement_<direction>.png
   paper_comparison     the paper's headline figures beside ours [mm]: CoM mean distance to the
                        trial mean (paper: 7 anterior, 13 posterior), swing foot / torso RMS
-                       (paper: within 20)
+                       (paper: within 20); also of the trial the surrogates were fitted on
   joint_angle_rms      joint angles vs the trial mean (RMS, deg)
   angular_momentum     whole-body angular momentum about the mass centre after the onset
                        (peak and RMS of |L| [kg m^2/s]), simulated and trials' mean, SD;
@@ -410,7 +410,7 @@ def main(argv: list[str] | None = None) -> int:
         default=None,
         metavar="OUTPUTS",
         help="comma-separated surrogate outputs fitted by the linear terms only, '' for none "
-        "(default: none up to 6 cm, swing_foot_z,torso_z beyond: "
+        "(default: none up to 6 cm, swing_foot_z,torso_x,torso_z beyond: "
         "neuromech.experiment.LARGE_TRANSLATION_SURROGATE_FIT)",
     )
     e.add_argument("--no-figures", action="store_true", help="tables only")

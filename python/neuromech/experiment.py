@@ -182,17 +182,24 @@ SURROGATE_FIT_OPTIONS = frozenset({"min_span", "axes", "linear_outputs"})
 SURROGATE_FIT = {"axes": "principal", "min_span": 0.01, "linear_outputs": ()}
 
 #: The surrogate fit beyond 6 cm (with :data:`LARGE_TRANSLATION_CONFIG`): :data:`SURROGATE_FIT`
-#: with the lateral outputs (swing foot and torso z) fitted linear. The trials' lateral sway (at
-#: 12 cm anterior a 5 cm hump of the torso while the CoM passes) is not a function of the CoM
-#: position; as a quadratic it asked the closed loop to sway again wherever its CoM went.
-#: Measured (muscle-driven, trial seeds 0-2, 4 trials): 12 cm anterior CoM 5.9-12.2 -> 2.7-2.9 mm
-#: mean distance, swing foot 82 -> 32 mm, torso 28 -> 17 mm RMS; posterior CoM 27-29 -> 26-27
-#: mm, swing foot 39 -> 34, torso 95 -> 92 mm; 8 and 10 cm: anterior swing foot 21 -> 16 and 24
-#: -> 18 mm, torso 5.9 -> 6.9 and 6.5 -> 10.2 mm, the rest within 0.6 mm. At 6 cm the experiment
-#: keeps :data:`SURROGATE_FIT`: there linear lateral rows moved the demo's figures by at most 0.2
-#: mm, but in the robustness sweep (6 cm anterior) one SO step failed (lengths +30%) and the
+#: with the lateral outputs (swing foot and torso z) and the torso's x fitted linear. The trials'
+#: lateral sway (at 12 cm anterior a 5 cm hump of the torso while the CoM passes) is not a
+#: function of the CoM position; as a quadratic it asked the closed loop to sway again wherever
+#: its CoM went. The trials' torso x lags the CoM and returns along another path (at -12 cm the
+#: quadratic's slope along the path ran from -1.1 to +3.2); once the muscle-driven plant made
+#: the forces static optimization asked for (``muscle_allocation``'s ``forward_secant``) that
+#: row made the -12 cm loop fall as it did torque-driven. Measured (muscle-driven, trial seeds
+#: 0-2, 2 trials), lateral rows linear -> also torso x linear: 8 cm 5 -> 6 of 6 completed, 10 cm
+#: 6 -> 6 (posterior torso 8.5-9.9 -> 3.2-4.4 mm RMS), 12 cm 3 -> 6 (posterior 0 of 3 -> 3 of
+#: 3, CoM mean distance 0.9-1.1 mm, torso 14-20 mm; anterior CoM 0.3-1.0 -> 0.6-0.9 mm, swing foot
+#: 20-53 -> 25-54 mm, torso 17.5-20.7 -> 14.5-18.5 mm). At 6 cm the experiment keeps
+#: :data:`SURROGATE_FIT`: there linear lateral rows moved the demo's figures by at most 0.2 mm, but
+#: in the robustness sweep (6 cm anterior) one SO step failed (lengths +30%) and the
 #: nominal-model controller held 16 of 29 bodies instead of 17 (pelvis width -10% fell).
-LARGE_TRANSLATION_SURROGATE_FIT = {**SURROGATE_FIT, "linear_outputs": ("swing_foot_z", "torso_z")}
+LARGE_TRANSLATION_SURROGATE_FIT = {
+    **SURROGATE_FIT,
+    "linear_outputs": ("swing_foot_z", "torso_x", "torso_z"),
+}
 
 
 def default_surrogate_fit(translation: float) -> dict:
@@ -263,7 +270,9 @@ TABLE_CAPTIONS: dict[str, str] = {
     ),
     "com_displacement": "CoM displacement relative to the base of support: simulated vs trial mean",
     "task_position_rms": "Swing-foot and torso position RMS, simulated vs trial mean",
-    "paper_comparison": "Simulated vs trial mean beside the paper's figures",
+    "paper_comparison": (
+        "Simulated and fitted trial vs the trial mean, beside the paper's figures"
+    ),
     "joint_angle_rms": "Joint-angle RMS, simulated vs trial mean",
     "angular_momentum": "Whole-body angular momentum about the mass centre after the onset",
     "activations": "Simulated activations of the 8 measured muscles",
@@ -283,8 +292,10 @@ class ExperimentResult:
     ``status[direction]``: ``"completed"``, a closed-loop status (``"fell"``...) or ``"failed: ..."``.
     ``com[direction]``: simulated CoM displacement relative to the base of support (time from
     onset x ``x``, ``z``, ``distance`` [m]); ``com_trials[direction]``: the same per comparison
-    trial. ``tasks[direction][task]`` / ``tasks_trials[direction][task]``: swing foot and torso
-    displacements (``x``, ``y``, ``z`` [m]). ``q`` / ``q_trials``: coordinates (model units).
+    trial; ``com_fitted[direction]``: the same of the trial the surrogates were fitted on.
+    ``tasks[direction][task]`` / ``tasks_trials[direction][task]`` / ``tasks_fitted[direction][task]``:
+    swing foot and torso displacements (``x``, ``y``, ``z`` [m]). ``q`` / ``q_trials``:
+    coordinates (model units).
     ``activations[direction]``: time x model muscles of the eight measured muscles.
     ``emg[direction]``: the comparison trials' mean EMG linear envelope of the eight muscles (time
     from onset x channels, normalised by :func:`neuromech.emg.envelope_reference` so that full
@@ -317,6 +328,8 @@ class ExperimentResult:
     com_trials: dict[str, list[pd.DataFrame]] = field(default_factory=dict)
     tasks: dict[str, dict[str, pd.DataFrame]] = field(default_factory=dict)
     tasks_trials: dict[str, dict[str, list[pd.DataFrame]]] = field(default_factory=dict)
+    com_fitted: dict[str, pd.DataFrame] = field(default_factory=dict)
+    tasks_fitted: dict[str, dict[str, pd.DataFrame]] = field(default_factory=dict)
     q: dict[str, pd.DataFrame] = field(default_factory=dict)
     q_trials: dict[str, list[pd.DataFrame]] = field(default_factory=dict)
     activations: dict[str, pd.DataFrame] = field(default_factory=dict)
@@ -517,7 +530,9 @@ def run_balance_experiment(
     under the 4 priority orders of the three tasks with another primary task than ``config``'s
     (table ``priority_orders``, see :func:`_priority_orders`); ``integration``: how the trials
     and closed loops are integrated (:func:`neuromech.simulate` keywords; default
-    :data:`neuromech.balance.INTEGRATION`, ROS2 at 1e-3); ``translation`` [m]: the platform
+    :data:`neuromech.balance.INTEGRATION`, ROS2 at 1e-3, and for the muscle-driven closed loops
+    :data:`neuromech.balance.MUSCLE_DRIVEN_INTEGRATION`, ROS2 at 1e-4; run.json records both as
+    ``integration`` and ``closed_loop_integration``); ``translation`` [m]: the platform
     translation's length (0 < translation <= 0.3; 0.4 m/s peak, 5 m/s^2, :data:`DIRECTIONS` gives
     the signs). Beyond 6 cm the default controller is :data:`LARGE_TRANSLATION_CONFIG`: at the
     paper's 12 cm (``translation=0.12``) the anterior trials and closed loop recover, the posterior
@@ -574,6 +589,10 @@ def run_balance_experiment(
 
     after = duration - onset
     integ = dict(balance.INTEGRATION if integration is None else integration)
+    # Muscle-driven closed loops at the tighter default (balance.MUSCLE_DRIVEN_INTEGRATION).
+    loop_integ = (
+        dict(balance.MUSCLE_DRIVEN_INTEGRATION) if integration is None and muscle_driven else integ
+    )
     mode = (
         "muscle-driven (92 muscles, static optimization at every step)"
         if muscle_driven
@@ -630,6 +649,7 @@ def run_balance_experiment(
             "validate": bool(validate),
             "priority_orders": bool(priority_orders),
             "integration": integ,
+            "closed_loop_integration": loop_integ,
             "translation": float(translation),
             "trials_dir": None if trials_dir is None else str(trials_dir),
             "surrogate_fit": surrogate_fit,
@@ -738,6 +758,7 @@ def run_balance_experiment(
                     _save(res, f"surrogate_{d}", fig, out / f"surrogate_{d}.png")
                 # Comparison trials (all but the fitted one).
                 cmp = list(zip(tr_q[1:], tr_onset[1:]))
+                res.com_fitted[d], res.tasks_fitted[d] = displacements(model, tr_q[0], tr_onset[0])
                 res.com_trials[d] = []
                 res.tasks_trials[d] = {t: [] for t in TASK_POINTS}
                 res.q_trials[d] = []
@@ -771,7 +792,7 @@ def run_balance_experiment(
                         ctrl,
                         duration=duration,
                         record_every=10,
-                        **integ,
+                        **loop_integ,
                         **start,
                         **(
                             (MUSCLE_DRIVEN_ACTIVATION if activation_dynamics else MUSCLE_DRIVEN)
@@ -1125,6 +1146,18 @@ def _write_outputs(res: ExperimentResult, model, out: Path, figures: bool, say) 
             paper[col] = {"CoM mean distance": 1e3 * float(dist.mean())} | {
                 f"{task} RMS": 1e3 * float(pt.loc[task, d]) for task in TASK_POINTS
             }
+            # The same figures of the trial the surrogates were fitted on, over the same
+            # window: what reproducing that trial exactly would score (the trials' own spread).
+            fit = {"CoM": _mean_frame([_xyz(res.com_fitted[d])], t)} | {
+                task: _mean_frame([res.tasks_fitted[d][task]], t) for task in TASK_POINTS
+            }
+            pf = tables.position_rms_table(fit, {d: mean})
+            dist_f = np.linalg.norm(
+                fit["CoM"][["x", "z"]].to_numpy() - mean["CoM"][["x", "z"]].to_numpy(), axis=1
+            )
+            paper[f"{d} (fitted trial)"] = {"CoM mean distance": 1e3 * float(dist_f.mean())} | {
+                f"{task} RMS": 1e3 * float(pf.loc[task, d]) for task in TASK_POINTS
+            }
             paper[f"{d} (paper)"] = {"CoM mean distance": PAPER_RESULTS[d]} | {
                 f"{task} RMS": PAPER_RESULTS["subtask RMS"] for task in TASK_POINTS
             }
@@ -1142,7 +1175,8 @@ def _write_outputs(res: ExperimentResult, model, out: Path, figures: bool, say) 
         pc.attrs["units"] = "mm"
         pc.attrs["note"] = (
             "paper: Mansouri et al. 2017, CoM within 7 mm (anterior) / 13 mm (posterior) of the "
-            "trial mean on average, subtasks within 2 cm RMS (upper bounds)"
+            "trial mean on average, subtasks within 2 cm RMS (upper bounds); fitted trial: the "
+            "same figures of the trial the surrogates were fitted on (the trials' own spread)"
         )
         res.tables["paper_comparison"] = pc
         ja = pd.DataFrame(ang)

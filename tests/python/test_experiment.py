@@ -141,6 +141,8 @@ def test_the_run_keeps_its_controller_configuration(run) -> None:
         "specific_tension": 3.0e5,
     }
     assert info["arguments"]["integration"] == balance.INTEGRATION
+    # This run applies the allocation's torques: its closed loops too at INTEGRATION's 1e-3.
+    assert info["arguments"]["closed_loop_integration"] == balance.INTEGRATION
     assert info["status"] == res.status and info["tables"] == sorted(res.tables)
     assert info["timings"]["total"] == pytest.approx(res.timings["total"], abs=1e-3)
     assert info["finished"] >= info["started"]
@@ -505,9 +507,10 @@ def test_12cm_translation_uses_the_large_translation_controller(capsys, tmp_path
     fall (the paper's claim) in three of the four orders in both directions (with the swing foot
     first and the CoM second it does not). The posterior loop completes because the surrogates
     are fitted along the CoM path's principal axes (SURROGATE_FIT): fitted across its 5 mm width,
-    as before, it fell 0.56 s after the onset. Beyond 6 cm the lateral outputs are fitted linear
-    (LARGE_TRANSLATION_SURROGATE_FIT): the anterior torso then stays within the paper's 20 mm and
-    static optimization's reserves within 30 N m (quadratic: 22.6 mm, 311 N m)."""
+    as before, it fell 0.56 s after the onset; and because beyond 6 cm the torso's x is fitted
+    linear with the lateral outputs (LARGE_TRANSLATION_SURROGATE_FIT): quadratic, it fell once
+    the plant made the forces static optimization asked for (forward_secant). Both directions
+    then come within the paper's CoM figures and the torso within its 20 mm."""
     code = cli.main(
         ["demo", "--out", str(tmp_path), "--translation", "0.12", "--trials", "2", "--no-figures"]
     )
@@ -521,33 +524,37 @@ def test_12cm_translation_uses_the_large_translation_controller(capsys, tmp_path
     po = pd.read_csv(tmp_path / "priority_orders.csv", index_col=0)
     for d in ("anterior", "posterior"):
         assert st.loc[d, "status"] == "completed"
-        assert st.loc[d, "min_cop_margin_m"] > 0.002  # measured 6.3 / 3.3 mm
+        assert st.loc[d, "min_cop_margin_m"] > 0.002  # measured 9.1 / 3.1 mm
         assert np.isnan(st.loc[d, "cop_exit_s"])
         assert f"{d}: surrogates fitted" in out
         assert (
-            "not fitted (principal-axis span < 10 mm): V, UV, V^2; linear: swing_foot_z, torso_z"
-            in out
+            "not fitted (principal-axis span < 10 mm): V, UV, V^2; linear: swing_foot_z, "
+            "torso_x, torso_z" in out
         )
         assert load_surrogate(tmp_path / f"surrogate_{d}.json").axes == "principal"
         assert po.loc["swing_foot > torso > com", f"{d} status"] == "fell"
         assert po.loc["torso > swing_foot > com", f"{d} status"] == "fell"
         assert po.loc["torso > com > swing_foot", f"{d} status"] == "fell"
         assert po.loc["swing_foot > com > torso", f"{d} status"] == "completed"
-    assert pc.loc["CoM mean distance", "anterior"] < 7.0  # the paper's figure; measured 2.8 mm
-    # Anterior torso within the paper's 20 mm (measured 17.5; 22.6 with quadratic lateral rows).
-    assert pc.loc["torso RMS", "anterior"] < 20.0
-    # Posterior: 27.4 mm measured against the paper's 13 mm (the torso lags the trials' by 93 mm
-    # RMS); it stays within the 12 cm translation's quarter.
-    assert pc.loc["CoM mean distance", "posterior"] < 30.0
-    # Static optimization feasible on every step with small reserves (measured 10.5 / 12.0 N m;
-    # 311 / 50 N m with quadratic lateral rows).
+    # The paper's figures (measured 0.56 / 1.25 mm; the fitted trial itself 0.41 / 1.76 mm).
+    assert pc.loc["CoM mean distance", "anterior"] < 7.0
+    assert pc.loc["CoM mean distance", "posterior"] < 13.0
+    # Torso within the paper's 20 mm (measured 16.4 / 13.7 mm; the fitted trial 4.7 / 6.3 mm).
     for d in ("anterior", "posterior"):
+        assert pc.loc["torso RMS", d] < 20.0
+        assert 0.0 < pc.loc["CoM mean distance", f"{d} (fitted trial)"] < 13.0
+    # Static optimization feasible on every step; reserves reported. Anterior the closed loop
+    # adducts the swing hip to 34 deg (the trials to 25-27 deg, gait2392's range ends at 30),
+    # where the adductors saturate: measured 124 N m at hip_adduction_l (posterior 28.8 N m).
+    # Without forward_secant the optimization counted on muscle force the plant did not make
+    # and reported 10.5 / 12 N m.
+    for d, limit in (("anterior", 150.0), ("posterior", 40.0)):
         m = re.search(
             rf"{d}: activations of the 8 measured muscles, muscle-driven \(SO failures in the "
             r"loop: 0/2501, max reserve ([0-9.]+) N m\)",
             out,
         )
-        assert m and float(m.group(1)) < 30.0, out
+        assert m and float(m.group(1)) < limit, out
     # Posterior: both reference trials recover, written to 2 s after their onsets.
     manifest = pd.read_csv(tmp_path / "trials" / "trials.csv", index_col=0)
     for k in (1, 2):
@@ -571,7 +578,7 @@ def test_12cm_translation_uses_the_large_translation_controller(capsys, tmp_path
     assert fit == {
         "axes": "principal",
         "min_span": 0.01,
-        "linear_outputs": ["swing_foot_z", "torso_z"],
+        "linear_outputs": ["swing_foot_z", "torso_x", "torso_z"],
     }
     with pytest.raises(ValueError, match="translation"):
         experiment.run_balance_experiment(tmp_path, translation=0.5)
@@ -790,17 +797,34 @@ def test_angular_momentum_table(run) -> None:
 
 def test_paper_comparison_table(run) -> None:
     """Our headline figures beside the paper's: CoM mean ground-plane distance to the trial mean
-    (here the one comparison trial), subtask RMS = the task table's, in mm."""
+    (here the one comparison trial), subtask RMS = the task table's, in mm; and the same of the
+    trial the surrogates were fitted on, over the closed loop's window."""
     res, _, _ = run
     pc = res.tables["paper_comparison"]
     for d in ("anterior", "posterior"):
-        c, tr = res.com[d], res.com_trials[d][0]
+        c, tr, fit = res.com[d], res.com_trials[d][0], res.com_fitted[d]
         t = np.asarray(c.index, float)
-        dx = c.x.to_numpy() - np.interp(t, np.asarray(tr.index, float), tr.x.to_numpy())
-        dz = c.z.to_numpy() - np.interp(t, np.asarray(tr.index, float), tr.z.to_numpy())
+
+        def at(frame, column, t=t):
+            return np.interp(t, np.asarray(frame.index, float), frame[column].to_numpy())
+
+        dx = c.x.to_numpy() - at(tr, "x")
+        dz = c.z.to_numpy() - at(tr, "z")
         assert pc.loc["CoM mean distance", d] == pytest.approx(
             1e3 * np.hypot(dx, dz).mean(), rel=1e-6
         )
+        f = pc.loc["CoM mean distance", f"{d} (fitted trial)"]
+        assert f == pytest.approx(
+            1e3 * np.hypot(at(fit, "x") - at(tr, "x"), at(fit, "z") - at(tr, "z")).mean(),
+            rel=1e-6,
+        )
+        assert f > 0.0  # two trials with other gains differ
+        for task in experiment.TASK_POINTS:
+            ft, tt = res.tasks_fitted[d][task], res.tasks_trials[d][task][0]
+            e = np.stack([at(ft, a) - at(tt, a) for a in "xyz"], axis=1)
+            assert pc.loc[f"{task} RMS", f"{d} (fitted trial)"] == pytest.approx(
+                1e3 * np.sqrt((e**2).sum(axis=1).mean()), rel=1e-6
+            )
         for task in experiment.TASK_POINTS:
             assert pc.loc[f"{task} RMS", d] == pytest.approx(
                 1e3 * res.tables["task_position_rms"].loc[task, d], rel=1e-12
