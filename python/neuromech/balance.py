@@ -617,9 +617,9 @@ def muscle_allocation(
     activation to the last step's activation (``StaticOptimizationAllocation.forward_secant``),
     so that the muscle-driven plant makes the torque the optimization asked for, which OpenSim's
     force at full activation misses where Thelen 2003's activation-dependent force-velocity
-    relation acts (measured on gait2392 at speeds up to 1.5 rad/s: 8 N m vs 2e-9 N m; in the
-    12 cm posterior experiment it made the muscle-driven loop 25 mm slower than the
-    torque-driven one with the same references)."""
+    relation acts (measured on gait2392 at speeds up to 1.5 rad/s: 8 N m vs 2e-9 N m; without
+    it the 12 cm posterior muscle-driven loop ended 25 mm from the trial mean where the
+    torque-driven one with the same references ended 0.1 mm from it)."""
     from .control import floating_base_dofs
     from .tools.static_optimization import max_isometric_forces
 

@@ -176,8 +176,9 @@ SURROGATE_FIT_OPTIONS = frozenset({"min_span", "axes", "linear_outputs"})
 #: posterior trials' CoM path is a near-line (major span 10.7 cm, minor 5.4 mm) and the closed
 #: loop strays up to 1.2 cm from it: fitted across those 5 mm (the default of
 #: :func:`neuromech.surrogate.fit_surrogate`) the surfaces asked the swing foot 12 cm across and
-#: the closed loop fell (seeds 0-2, 0 of 3); with this fit it completed 3 of 3 (CoM mean distance
-#: 27-29 mm). At 6 cm (lateral span < 1 mm, Y's terms already dropped) the figures are the same to
+#: the closed loop fell (seeds 0-2, 0 of 3); with this fit it completed 3 of 3 (session 15; CoM
+#: mean distance 27-29 mm then, 0.9-1.1 mm since the forward secant and the torso x fitted linear,
+#: :data:`LARGE_TRANSLATION_SURROGATE_FIT`). At 6 cm (lateral span < 1 mm, Y's terms already dropped) the figures are the same to
 #: 0.1 mm.
 SURROGATE_FIT = {"axes": "principal", "min_span": 0.01, "linear_outputs": ()}
 
@@ -535,8 +536,8 @@ def run_balance_experiment(
     ``integration`` and ``closed_loop_integration``); ``translation`` [m]: the platform
     translation's length (0 < translation <= 0.3; 0.4 m/s peak, 5 m/s^2, :data:`DIRECTIONS` gives
     the signs). Beyond 6 cm the default controller is :data:`LARGE_TRANSLATION_CONFIG`: at the
-    paper's 12 cm (``translation=0.12``) the anterior trials and closed loop recover, the posterior
-    trials fall (see the README), and a direction whose trial falls stops there with the reason in
+    paper's 12 cm (``translation=0.12``) the trials and the closed loops recover in both
+    directions (see the README); a direction whose trial falls stops there with the reason in
     ``status``.
     ``trials_dir``: use the trials listed in that folder's manifest
     (:func:`neuromech.reference_trials.read_manifest`: a user's own, or an earlier run's
