@@ -172,13 +172,14 @@ void bindBalance(py::module_& m) {
              "the activations toward the optimal ones at the rate (a* - a) / lead [s] (computed "
              "muscle control's law), a being the allocation's own estimate from its held "
              "excitations; 0: excitations = a*.")
-        .def_property("forward_secant", &StaticOptimizationAllocation::forwardSecant,
-                      &StaticOptimizationAllocation::setForwardSecant,
-                      "With passive=True: each step's force per unit activation is the forward "
-                      "(rigid-tendon) muscles' own secant from the minimum activation to the last "
-                      "step's activation, so that a muscle-driven plant makes the optimized force "
+        .def_property("forward_forces", &StaticOptimizationAllocation::forwardForces,
+                      &StaticOptimizationAllocation::setForwardForces,
+                      "With passive=True: each step's muscle forces are the forward "
+                      "(rigid-tendon) muscles' own, linearized at the last step's activations "
+                      "(their tangent), so that a muscle-driven plant makes the optimized force "
                       "although Thelen 2003's force-velocity relation depends on activation "
-                      "(False, default: OpenSim's force at full activation).")
+                      "(False, default: OpenSim's force at full activation per unit "
+                      "activation).")
         .def("set_initial_activations", &StaticOptimizationAllocation::setInitialActivations,
              py::arg("activations"),
              "Where the activation estimate starts (the simulation's initial activations, "

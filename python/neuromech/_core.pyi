@@ -2037,12 +2037,12 @@ class StaticOptimizationAllocation(TorqueAllocation):
     def failures(self) -> int:
         ...
     @property
-    def forward_secant(self) -> bool:
+    def forward_forces(self) -> bool:
         """
-        With passive=True: each step's force per unit activation is the forward (rigid-tendon) muscles' own secant from the minimum activation to the last step's activation, so that a muscle-driven plant makes the optimized force although Thelen 2003's force-velocity relation depends on activation (False, default: OpenSim's force at full activation).
+        With passive=True: each step's muscle forces are the forward (rigid-tendon) muscles' own, linearized at the last step's activations (their tangent), so that a muscle-driven plant makes the optimized force although Thelen 2003's force-velocity relation depends on activation (False, default: OpenSim's force at full activation per unit activation).
         """
-    @forward_secant.setter
-    def forward_secant(self, arg1: bool) -> None:
+    @forward_forces.setter
+    def forward_forces(self, arg1: bool) -> None:
         ...
     @property
     def max_reserve(self) -> float:

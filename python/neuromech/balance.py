@@ -92,7 +92,7 @@ INTEGRATION = {"integrator": "rosenbrock2", "accuracy": 1e-3, "absolute_toleranc
 
 #: How the experiment and the robustness sweep integrate muscle-driven closed loops: ROS2 as
 #: :data:`INTEGRATION` at 1e-4. With static optimization of the forward muscles' own forces
-#: (``muscle_allocation(passive=True)``, its ``forward_secant``) the muscles' intrinsic
+#: (``muscle_allocation(passive=True)``, its ``forward_forces``) the muscles' intrinsic
 #: force-velocity damping acts only within a control tick, and at 1e-3 the lightly controlled
 #: swing ankle drifted from Dormand-Prince at 1e-6: measured (6 cm anterior, onset 0.3 s, 0.6 s)
 #: max |dq| 1.1e-2 rad (ankle_angle_l) at 1e-3 with 2470 evaluations, 5.5e-4 rad at 1e-4 with
@@ -597,7 +597,7 @@ def muscle_allocation(
     reserve_optimal_force: float = 1.0,
     passive: bool = False,
     activation_lead: float = 0.0,
-    forward_secant: bool | None = None,
+    forward_forces: bool | None = None,
 ) -> StaticOptimizationAllocation:
     """The muscle stage: static optimization of all the model's muscles (92 on the default
     model) at each control step, with rigid-tendon physiology (OpenSim's
@@ -612,9 +612,9 @@ def muscle_allocation(
     those forces themselves. ``activation_lead`` [s] (> 0, with ``passive``; for a muscle-driven
     loop with activation dynamics): excitations by computed muscle control's law, e solving
     da/dt(e, a) = (a* - a) / lead with a the allocation's own activation estimate
-    (``set_activation_lead``). ``forward_secant`` (with ``passive``; None: ``passive``): each
-    step's force per unit activation is the rigid-tendon muscles' own secant from the minimum
-    activation to the last step's activation (``StaticOptimizationAllocation.forward_secant``),
+    (``set_activation_lead``). ``forward_forces`` (with ``passive``; None: ``passive``): each
+    step's muscle forces are the rigid-tendon muscles' own, linearized at the last step's
+    activations (their tangent; ``StaticOptimizationAllocation.forward_forces``),
     so that the muscle-driven plant makes the torque the optimization asked for, which OpenSim's
     force at full activation misses where Thelen 2003's activation-dependent force-velocity
     relation acts (measured on gait2392 at speeds up to 1.5 rad/s: 8 N m vs 2e-9 N m; without
@@ -644,8 +644,8 @@ def muscle_allocation(
     )
     if activation_lead:
         allocation.set_activation_lead(activation_lead)
-    if passive if forward_secant is None else forward_secant:
-        allocation.forward_secant = True
+    if passive if forward_forces is None else forward_forces:
+        allocation.forward_forces = True
     return allocation
 
 
@@ -1014,7 +1014,7 @@ def posthoc_activations(
     *,
     reserve_optimal_force: float = 1.0,
     passive: bool = False,
-    forward_secant: bool | None = None,
+    forward_forces: bool | None = None,
 ):
     """Activations of all muscles at each row of a closed-loop record (``balance.run(...).data``
     with a :func:`neuromech.balance.muscle_allocation` stage): the allocation's static
@@ -1023,13 +1023,12 @@ def posthoc_activations(
     ``passive`` (as ``muscle_allocation(passive=True)``, the muscle-driven loop's): the muscles'
     rigid-tendon forces at activation 0 (passive fiber force and the minimum activation's) are
     known torques, the activations go on top of the minimum activation (returned: minimum
-    activation + the optimized part). ``forward_secant`` (with ``passive``; None: ``passive``,
-    as :func:`muscle_allocation`): each muscle's force per unit activation is the rigid-tendon
-    muscle's own secant from the minimum activation to its activation, solved at each row to
-    the fixed point (the activations that make the torque with the forward muscles' forces;
-    iterated from the previous row's, to 1e-10 or 50 iterations; independent of the loop's
-    C++, which takes the last tick's activations). Returns (time x muscles DataFrame, max
-    torque residual [N m])."""
+    activation + the optimized part). ``forward_forces`` (with ``passive``; None: ``passive``,
+    as :func:`muscle_allocation`): the muscles' forces are the rigid-tendon muscles' own,
+    solved at each row to the point where the optimization's linearization of them (the
+    tangent at its own solution) is exact, by Newton's iteration from the previous row's
+    activations (to 1e-10 or 50 iterations; the loop's C++ takes one step per tick from the
+    last tick's activations). Returns (time x muscles DataFrame, max torque residual [N m])."""
     from ._core import (
         BoundedQP,
         InextensibleTendonForce,
@@ -1056,9 +1055,9 @@ def posthoc_activations(
     qp = BoundedQP(nr, nm + nr)
     w = np.ones(nm + nr)
     a_min = np.zeros(nm)
-    secant = passive if forward_secant is None else forward_secant
-    if secant and not passive:
-        raise ValueError("forward_secant=True needs passive=True (the forward muscles' forces)")
+    linear = passive if forward_forces is None else forward_forces
+    if linear and not passive:
+        raise ValueError("forward_forces=True needs passive=True (the forward muscles' forces)")
     if passive:
         # The muscles' own forces at zero excitation (rigid tendons, activation = excitation).
         driven = MuscleDrivenModel(model, rigid_tendon=True, activation_dynamics=False)
@@ -1080,24 +1079,32 @@ def posthoc_activations(
         target = tau[k, act]
         if passive:
             xk = np.concatenate([q[k], u[k]])
-            F0 = np.asarray(driven.compute_muscles(xk, zero))[order]
-            target = target - np.asarray(driven.muscle_generalized_forces())[act]
-        for _ in range(50 if secant else 1):
-            if secant:
-                # The forward muscles' secant from a_min to the current activations.
-                a_sec = np.maximum(a_last, a_min + 1e-4)
+
+            def forces(a, xk=xk):
+                """The forward muscles' tendon forces at activations a (row order)."""
                 e = np.zeros(len(muscles))
-                e[order] = a_sec
-                F = (np.asarray(driven.compute_muscles(xk, e))[order] - F0) / (a_sec - a_min)
+                e[order] = a
+                return np.asarray(driven.compute_muscles(xk, e))[order]
+
+            known = forces(zero[:nm])  # at the minimum activation (the model clamps to it)
+        for _ in range(50 if linear else 1):
+            if linear:
+                # Newton: the forward muscles' tangent at the current activations.
+                h = 1e-5
+                ar = np.clip(a_last, a_min, 1.0)
+                ad = np.clip(ar, a_min + h, 1.0 - h)
+                F = (forces(ad + h) - forces(ad - h)) / (2 * h)
+                known = forces(ar) - F * (ar - a_min)
+            goal = target - (R.T @ known)[act] if passive else target
             A = np.hstack([(R * F[:, None]).T[act], reserve_optimal_force * np.eye(nr)])
-            x, _ = qp.solve(A, target, w, lo, hi)
+            x, _ = qp.solve(A, goal, w, lo, hi)
             x = np.asarray(x)
-            if secant:
+            if linear:
                 change = np.abs(a_min + x[:nm] - a_last).max()
                 a_last = a_min + x[:nm]
                 if change < 1e-10:
                     break
-        resid = max(resid, float(np.abs(A @ x - target).max()))
+        resid = max(resid, float(np.abs(A @ x - goal).max()))
         out[k] = a_min + x[:nm]
     return pd.DataFrame(
         out, index=pd.Index(data.time.to_numpy(), name="time"), columns=names

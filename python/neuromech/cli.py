@@ -19,6 +19,13 @@ import warnings
 
 import numpy as np
 
+FORWARD_FORCES_HELP = (
+    "muscle-driven: static optimization with OpenSim's muscle force at full activation per "
+    "unit activation, which a moving muscle-driven plant does not make (Thelen 2003's "
+    "force-velocity depends on activation), instead of the forward muscles' own forces "
+    "linearized at the last tick (default; neuromech.balance.muscle_allocation)"
+)
+
 
 def _subject(args: argparse.Namespace):
     """The paper's subject of ``--subject`` with the default model's ``--strength``."""
@@ -67,6 +74,7 @@ def _experiment(args: argparse.Namespace) -> int:
         onset=args.onset,
         muscles=not args.no_muscles,
         muscle_driven=not args.applied_torques,
+        forward_forces=not args.no_forward_forces,
         activation_dynamics=args.activation_dynamics,
         seed=args.seed,
         figures=not args.no_figures,
@@ -139,6 +147,7 @@ def _sweep(args: argparse.Namespace) -> int:
             levels=args.levels,
             after=args.after,
             muscle_driven=not args.applied_torques,
+            forward_forces=not args.no_forward_forces,
             fit_tendons=not args.keep_tendons,
             controller_model=args.controller_model,
             seed=args.seed,
@@ -346,6 +355,11 @@ def main(argv: list[str] | None = None) -> int:
         "muscle-driven, rigid tendons, activation = excitation)",
     )
     e.add_argument(
+        "--no-forward-forces",
+        action="store_true",
+        help=FORWARD_FORCES_HELP,
+    )
+    e.add_argument(
         "--activation-dynamics",
         action="store_true",
         help="muscle-driven with the muscles' activation dynamics (excitations by computed "
@@ -484,6 +498,7 @@ def main(argv: list[str] | None = None) -> int:
         action="store_true",
         help="joint torques drive the model instead of the 92 muscles (faster)",
     )
+    r.add_argument("--no-forward-forces", action="store_true", help=FORWARD_FORCES_HELP)
     r.add_argument(
         "--keep-tendons",
         action="store_true",

@@ -177,7 +177,7 @@ SURROGATE_FIT_OPTIONS = frozenset({"min_span", "axes", "linear_outputs"})
 #: loop strays up to 1.2 cm from it: fitted across those 5 mm (the default of
 #: :func:`neuromech.surrogate.fit_surrogate`) the surfaces asked the swing foot 12 cm across and
 #: the closed loop fell (seeds 0-2, 0 of 3); with this fit it completed 3 of 3 (session 15; CoM
-#: mean distance 27-29 mm then, 0.9-1.1 mm since the forward secant and the torso x fitted linear,
+#: mean distance 27-29 mm then, 1.0-1.3 mm since the forward forces and the torso x fitted linear,
 #: :data:`LARGE_TRANSLATION_SURROGATE_FIT`). At 6 cm (lateral span < 1 mm, Y's terms already dropped) the figures are the same to
 #: 0.1 mm.
 SURROGATE_FIT = {"axes": "principal", "min_span": 0.01, "linear_outputs": ()}
@@ -188,7 +188,7 @@ SURROGATE_FIT = {"axes": "principal", "min_span": 0.01, "linear_outputs": ()}
 #: function of the CoM position; as a quadratic it asked the closed loop to sway again wherever
 #: its CoM went. The trials' torso x lags the CoM and returns along another path (at -12 cm the
 #: quadratic's slope along the path ran from -1.1 to +3.2); once the muscle-driven plant made
-#: the forces static optimization asked for (``muscle_allocation``'s ``forward_secant``) that
+#: the forces static optimization asked for (``muscle_allocation``'s ``forward_forces``) that
 #: row made the -12 cm loop fall as it did torque-driven. Measured (muscle-driven, trial seeds
 #: 0-2, 2 trials), lateral rows linear -> also torso x linear: 8 cm 5 -> 6 of 6 completed, 10 cm
 #: 6 -> 6 (posterior torso 8.5-9.9 -> 3.2-4.4 mm RMS), 12 cm 3 -> 6 (posterior 0 of 3 -> 3 of
@@ -513,6 +513,7 @@ def run_balance_experiment(
     translation: float = 0.06,
     trials_dir: str | os.PathLike | None = None,
     surrogate_fit: dict | None = None,
+    forward_forces: bool = True,
 ) -> ExperimentResult:
     """Runs the experiment (module documentation) and writes it to ``out_dir``.
 
@@ -523,7 +524,10 @@ def run_balance_experiment(
     muscles at every control step; ``muscle_driven`` (with ``muscles``): the activations drive
     the muscles (:data:`MUSCLE_DRIVEN`), else the allocation's muscle torques are applied to the
     torque-driven model; ``activation_dynamics`` (muscle-driven): with the muscles' activation
-    dynamics (:data:`MUSCLE_DRIVEN_ACTIVATION`, excitations by :data:`ACTIVATION_LEAD`); ``seed``: trial seeds seed + 100 d + k. ``progress``: called
+    dynamics (:data:`MUSCLE_DRIVEN_ACTIVATION`, excitations by :data:`ACTIVATION_LEAD`);
+    ``forward_forces`` (muscle-driven): static optimization of the forward muscles' own forces
+    (:func:`neuromech.balance.muscle_allocation`'s ``forward_forces``; False: OpenSim's force at
+    full activation per unit activation, which the moving plant does not make); ``seed``: trial seeds seed + 100 d + k. ``progress``: called
     with one line per step (``None``: silent). ``config``: the controller of the trials and the
     closed loop, default :func:`default_config` of the largest translation (:data:`EXPERIMENT_CONFIG`
     up to 6 cm); ``validate``: Tables I and II on the closed loop
@@ -646,6 +650,7 @@ def run_balance_experiment(
             "muscles": bool(muscles),
             "muscle_driven": bool(muscle_driven),
             "activation_dynamics": bool(activation_dynamics),
+            "forward_forces": bool(muscle_driven and forward_forces),
             "seed": int(seed),
             "validate": bool(validate),
             "priority_orders": bool(priority_orders),
@@ -777,7 +782,10 @@ def run_balance_experiment(
                 def closed_loop(run_cfg: balance.BalanceConfig, setup=setup, lead=lead, s=s):
                     alloc = (
                         balance.muscle_allocation(
-                            setup.model, passive=muscle_driven, activation_lead=lead
+                            setup.model,
+                            passive=muscle_driven,
+                            activation_lead=lead,
+                            forward_forces=muscle_driven and forward_forces,
                         )
                         if muscles
                         else None

@@ -130,13 +130,15 @@ def closed_loop_run(
     reference: pd.DataFrame | None = None,
     integration: Mapping[str, Any] | None = None,
     controller_model: str = "varied",
+    forward_forces: bool = True,
 ) -> tuple[dict[str, Any], pd.DataFrame]:
     """One closed loop on the subject's body varied by ``parameter`` (a key of
     :data:`neuromech.default_model.VARIATIONS`, or ``"nominal"``) at ``level``, under ``config``
     with ``surrogate``'s references (``anchor``: :func:`anchored_surrogate` to the varied body's
     start), the platform translating ``translation`` [m] at ``onset`` [s], for ``duration`` [s]
     (``muscle_driven``: the 92 muscles by static optimization, else joint torques;
-    ``fit_tendons``: the tendon slack lengths fitted to the varied bones, the default model's
+    ``forward_forces``: that optimization of the forward muscles' own forces,
+    :func:`neuromech.balance.muscle_allocation`'s; ``fit_tendons``: the tendon slack lengths fitted to the varied bones, the default model's
     ``tendon_slack="mid_range_varied"``, as a body with other bones would have; else the
     nominal body's tendons, which e.g. ``thigh_shank`` leaves unfit).
 
@@ -174,7 +176,11 @@ def closed_loop_run(
         view = balance.controller_view(setup, balance.subject_model(subject))
     if anchor:
         surrogate = anchored_surrogate(surrogate, view)
-    alloc = balance.muscle_allocation(view.model, passive=True) if muscle_driven else None
+    alloc = (
+        balance.muscle_allocation(view.model, passive=True, forward_forces=forward_forces)
+        if muscle_driven
+        else None
+    )
     ctrl = balance.make_controller(view, config, surrogate=surrogate, allocation=alloc)
     from .experiment import MUSCLE_DRIVEN, displacements
 
@@ -245,6 +251,7 @@ def run_robustness(
     muscle_driven: bool = True,
     fit_tendons: bool = True,
     controller_model: str = "varied",
+    forward_forces: bool = True,
     seed: int = 0,
     executor: Any = "process",
     max_workers: int | None = None,
@@ -261,6 +268,9 @@ def run_robustness(
         levels: the fractions each variation takes (e.g. -0.3 for -30%), none of them 0.
         onset, after: the perturbation onset [s] and the run's length after it [s].
         muscle_driven: the 92 muscles driven by static optimization (else joint torques).
+        forward_forces: static optimization of the forward muscles' own forces (False:
+            OpenSim's force at full activation per unit activation; see
+            :func:`neuromech.balance.muscle_allocation`).
         fit_tendons: fit each varied body's tendon slack lengths to its bones (see
             :func:`closed_loop_run`).
         controller_model: ``"varied"`` (the controller and its static optimization on each
@@ -326,6 +336,7 @@ def run_robustness(
         "config": cfg,
         "surrogate": s,
         "muscle_driven": muscle_driven,
+        "forward_forces": forward_forces,
         "fit_tendons": fit_tendons,
         "controller_model": controller_model,
     }

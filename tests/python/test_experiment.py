@@ -141,8 +141,10 @@ def test_the_run_keeps_its_controller_configuration(run) -> None:
         "specific_tension": 3.0e5,
     }
     assert info["arguments"]["integration"] == balance.INTEGRATION
-    # This run applies the allocation's torques: its closed loops too at INTEGRATION's 1e-3.
+    # This run applies the allocation's torques: its closed loops too at INTEGRATION's 1e-3, and
+    # no forward muscles' forces (none are driven).
     assert info["arguments"]["closed_loop_integration"] == balance.INTEGRATION
+    assert info["arguments"]["forward_forces"] is False
     assert info["status"] == res.status and info["tables"] == sorted(res.tables)
     assert info["timings"]["total"] == pytest.approx(res.timings["total"], abs=1e-3)
     assert info["finished"] >= info["started"]
@@ -322,6 +324,33 @@ def test_posthoc_activations_equal_the_loops(run) -> None:
         assert a.shape[1] == 12 and a.to_numpy().min() >= 0 and a.to_numpy().max() <= 1
         csv = pd.read_csv(out / f"activations_{d}.csv", index_col=0)
         np.testing.assert_allclose(csv[a.columns].to_numpy(), a.to_numpy(), rtol=1e-15)
+
+
+def test_forward_forces_option_reaches_the_allocation(tmp_path, monkeypatch) -> None:
+    """run_balance_experiment(forward_forces=False) (`neuromech demo --no-forward-forces`): the
+    muscle-driven closed loop's static optimization takes OpenSim's force at full activation
+    (recorded in run.json); by default the forward muscles' own forces."""
+    seen: list = []
+    original = experiment.balance.muscle_allocation
+
+    def spy(*args, **kwargs):
+        allocation = original(*args, **kwargs)
+        seen.append(allocation.forward_forces)
+        return allocation
+
+    monkeypatch.setattr(experiment.balance, "muscle_allocation", spy)
+    for flag in (False, True):
+        seen.clear()
+        res = experiment.run_balance_experiment(
+            tmp_path / str(flag), directions=("anterior",), n_trials=2, duration=0.3,
+            onset=0.1, figures=False, validate=False, priority_orders=False, progress=None,
+            forward_forces=flag,
+        )  # fmt: skip
+        assert res.ok, res.status
+        assert seen == [flag]
+        info = json.loads((tmp_path / str(flag) / "run.json").read_text())
+        assert info["arguments"]["forward_forces"] is flag
+        assert info["arguments"]["closed_loop_integration"] == balance.MUSCLE_DRIVEN_INTEGRATION
 
 
 def test_a_failed_run_keeps_partial_results(tmp_path, monkeypatch) -> None:
@@ -509,7 +538,7 @@ def test_12cm_translation_uses_the_large_translation_controller(capsys, tmp_path
     are fitted along the CoM path's principal axes (SURROGATE_FIT): fitted across its 5 mm width,
     as before, it fell 0.56 s after the onset; and because beyond 6 cm the torso's x is fitted
     linear with the lateral outputs (LARGE_TRANSLATION_SURROGATE_FIT): quadratic, it fell once
-    the plant made the forces static optimization asked for (forward_secant). Both directions
+    the plant made the forces static optimization asked for (forward_forces). Both directions
     then come within the paper's CoM figures and the torso within its 20 mm."""
     code = cli.main(
         ["demo", "--out", str(tmp_path), "--translation", "0.12", "--trials", "2", "--no-figures"]
@@ -546,7 +575,7 @@ def test_12cm_translation_uses_the_large_translation_controller(capsys, tmp_path
     # Static optimization feasible on every step; reserves reported. Anterior the closed loop
     # adducts the swing hip to 34 deg (the trials to 25-27 deg, gait2392's range ends at 30),
     # where the adductors saturate: measured 124 N m at hip_adduction_l (posterior 28.8 N m).
-    # Without forward_secant the optimization counted on muscle force the plant did not make
+    # Without forward_forces the optimization counted on muscle force the plant did not make
     # and reported 10.5 / 12 N m.
     for d, limit in (("anterior", 150.0), ("posterior", 40.0)):
         m = re.search(
@@ -635,6 +664,7 @@ def test_cli_help_and_errors(capsys, tmp_path) -> None:
         "--trials",
         "--no-muscles",
         "--applied-torques",
+        "--no-forward-forces",
         "com_displacement",
         "MODEL",
     ):

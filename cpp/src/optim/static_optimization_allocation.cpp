@@ -81,13 +81,13 @@ void StaticOptimizationAllocation::initialize(const Model& model) {
     }
 }
 
-void StaticOptimizationAllocation::setForwardSecant(bool on) {
+void StaticOptimizationAllocation::setForwardForces(bool on) {
     if (on && !passive_)
         fail(
-            "StaticOptimizationAllocation::setForwardSecant: needs the passive muscles "
+            "StaticOptimizationAllocation::setForwardForces: needs the passive muscles "
             "(passive = true), whose forces it linearizes");
-    secantOn_ = on;
-    if (!on) trial_->setSecantActivations(Eigen::VectorXd());
+    forwardOn_ = on;
+    if (!on) trial_->linearizeAt(Eigen::VectorXd());
 }
 
 void StaticOptimizationAllocation::setInitialActivations(const Eigen::VectorXd& activations) {
@@ -150,7 +150,7 @@ void StaticOptimizationAllocation::allocate(const ControllerInput& in,
         setState(*model_, *ownData_, *in.q, *in.u);
         data = ownData_.get();
     }
-    if (secantOn_) trial_->setSecantActivations(aLast_);
+    if (forwardOn_) trial_->linearizeAt(aLast_);
     report_ = trial_->solveTorque(*data, tauDesired, x_, force_);
     if (passive_) aLast_ = x_.head(nm_) + minActivation_;
     ++steps_;

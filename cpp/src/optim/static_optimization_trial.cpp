@@ -11,8 +11,8 @@
 namespace neuromech {
 
 namespace {
-// The smallest activation step above a_min the secant force per unit activation spans.
-constexpr double kSecantFloor = 1e-4;
+// The activation step of the forward muscles' central-difference slope (linearizeAt).
+constexpr double kSlopeStep = 1e-4;
 }  // namespace
 
 StaticOptimizationTrial::StaticOptimizationTrial(const Model& model, const PathSet& paths,
@@ -100,13 +100,13 @@ SOFrameReport StaticOptimizationTrial::frame(Data& data, const BodyForces* exter
     return solveForTau(data, x, force);
 }
 
-void StaticOptimizationTrial::setSecantActivations(const Eigen::Ref<const Eigen::VectorXd>& a) {
+void StaticOptimizationTrial::linearizeAt(const Eigen::Ref<const Eigen::VectorXd>& a) {
     if (!known_ && a.size() != 0)
-        fail("static optimization: secant activations need the known (forward) muscles");
+        fail("static optimization: linearizing at activations needs the known (forward) muscles");
     if (a.size() != 0 && a.size() != nm_)
-        fail("static optimization: ", nm_, " secant activations expected (or none); got ",
+        fail("static optimization: ", nm_, " linearization activations expected (or none); got ",
              a.size());
-    secant_ = a;
+    linearAt_ = a;
 }
 
 SOFrameReport StaticOptimizationTrial::solveTorque(Data& data,
@@ -137,20 +137,26 @@ SOFrameReport StaticOptimizationTrial::solveForTau(Data& data, Eigen::Ref<Eigen:
         }
         physiology_->calc(lm_, vm_, fopt_);
         if (known_) {
-            // At activation 0 the model clamps to its minimum activation.
             tauKnown_.setZero();
             for (int j = 0; j < nm_; ++j) {
-                known0_[j] = known_->state(j, 0.0, lm_[j], vm_[j], 0.0).tendonForce;
+                if (linearAt_.size() == nm_) {
+                    // The forward muscle's tangent at the given activation a_r (Newton's
+                    // linearization): F(a) ~ F(a_r) + F'(a_r) (a - a_r), written as the force at
+                    // a_min plus F'(a_r) per unit activation above it.
+                    const double amin = known_->spec(j).minimumActivation;
+                    const double ar = std::clamp(linearAt_[j], amin, 1.0);
+                    const double ad = std::clamp(ar, amin + kSlopeStep, 1.0 - kSlopeStep);
+                    auto force = [&](double a) {
+                        return known_->state(j, a, lm_[j], vm_[j], 0.0).tendonForce;
+                    };
+                    fopt_[j] = (force(ad + kSlopeStep) - force(ad - kSlopeStep)) / (2 * kSlopeStep);
+                    known0_[j] = force(ar) - fopt_[j] * (ar - amin);
+                } else {
+                    // At activation 0 the model clamps to its minimum activation.
+                    known0_[j] = known_->state(j, 0.0, lm_[j], vm_[j], 0.0).tendonForce;
+                }
                 tauKnown_ += R_.row(rows_[j]).transpose() * known0_[j];
             }
-            // The forward muscles' own secant from a_min to the given activation.
-            if (secant_.size() == nm_)
-                for (int j = 0; j < nm_; ++j) {
-                    const double amin = known_->spec(j).minimumActivation;
-                    const double a = std::max(secant_[j], amin + kSecantFloor);
-                    fopt_[j] = (known_->state(j, a, lm_[j], vm_[j], 0.0).tendonForce - known0_[j]) /
-                               (a - amin);
-                }
         }
     } else {
         paths_.computeMomentArms(model_, data, R_);

@@ -111,11 +111,12 @@ TEST(StaticOptimizationAllocation, WorksInItsOwnModelOnAnotherPlant) {
     }
 }
 
-TEST(StaticOptimizationAllocation, ForwardSecantMakesTheForwardMusclesForceWhileMoving) {
+TEST(StaticOptimizationAllocation, ForwardForcesMakeTheForwardMusclesForceWhileMoving) {
     // Thelen 2003's maximum shortening velocity scales with 0.25 + 0.75 a, so a rigid-tendon
     // muscle's force is not linear in activation when it moves and OpenSim's force at full
     // activation mispredicts what the forward muscles make at the optimal activations. With
-    // the forward muscles' own secant at the last step's activations, repeated steps at one
+    // the forward muscles' own forces linearized at the last step's activations (Newton's
+    // tangent), repeated steps at one
     // moving state reach a fixed point at which the forward muscles' generalized force
     // (independently evaluated: MuscleSet::state at the excitations) plus the reserves equals
     // the desired torque; without it they miss it.
@@ -149,11 +150,11 @@ TEST(StaticOptimizationAllocation, ForwardSecantMakesTheForwardMusclesForceWhile
     const Eigen::VectorXd tau = muscleTorque(aTrue);
     ASSERT_GT(speeds.cwiseAbs().maxCoeff(), 0.1);  // the muscles move
     ControllerInput in{0.0, model.get(), &data, &q, &u, nullptr};
-    auto plantError = [&](bool secant, int steps, double* lastChange) {
+    auto plantError = [&](bool linearized, int steps, double* lastChange) {
         StaticOptimizationAllocation alloc(model, ps, rows, fmax, InextensibleTendonForce(specs),
                                            coords, 1.0, forward);
-        alloc.setForwardSecant(secant);
-        EXPECT_EQ(alloc.forwardSecant(), secant);
+        alloc.setForwardForces(linearized);
+        EXPECT_EQ(alloc.forwardForces(), linearized);
         ControllerOutput out{Eigen::VectorXd::Zero(nu), Eigen::VectorXd::Zero(nm)};
         Eigen::VectorXd prev = Eigen::VectorXd::Zero(nm);
         for (int k = 0; k < steps; ++k) {
@@ -165,21 +166,21 @@ TEST(StaticOptimizationAllocation, ForwardSecantMakesTheForwardMusclesForceWhile
         return (muscleTorque(out.excitations) + out.tau - tau).cwiseAbs().maxCoeff();
     };
     double change = 1.0;
-    const double withSecant = plantError(true, 40, &change);
+    const double withForward = plantError(true, 40, &change);
     const double without = plantError(false, 1, nullptr);
     std::printf(
-        "forward muscles' torque error: with the secant %.2e N m (last step changed the "
+        "forward muscles' torque error: with their own forces %.2e N m (last step changed the "
         "activations by %.1e), with OpenSim's force at full activation %.2f N m\n",
-        withSecant, change, without);
+        withForward, change, without);
     EXPECT_LT(change, 1e-8);
-    EXPECT_LT(withSecant, 1e-6);
+    EXPECT_LT(withForward, 1e-6);
     EXPECT_GT(without, 1.0);
-    // Bad use: no forward muscles; secant activations of the wrong size.
+    // Bad use: no forward muscles; linearization activations of the wrong size.
     StaticOptimizationAllocation plain(model, ps, rows, fmax, InextensibleTendonForce(specs),
                                        coords, 1.0);
-    EXPECT_THROW(plain.setForwardSecant(true), std::invalid_argument);
+    EXPECT_THROW(plain.setForwardForces(true), std::invalid_argument);
     std::vector<SOActuatorSpec> none;
     StaticOptimizationTrial trial(*model, ps, rows, fmax, InextensibleTendonForce(specs), none,
                                   Eigen::VectorXd::Zero(nm), Eigen::VectorXd::Ones(nm), forward);
-    EXPECT_THROW(trial.setSecantActivations(Eigen::VectorXd::Zero(nm - 1)), std::invalid_argument);
+    EXPECT_THROW(trial.linearizeAt(Eigen::VectorXd::Zero(nm - 1)), std::invalid_argument);
 }

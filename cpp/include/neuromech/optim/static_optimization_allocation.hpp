@@ -17,12 +17,12 @@
 /// that the activations above a_min make the desired torque together with them, as in the
 /// physiological static optimization of Anderson & Pandy 2001 (OpenSim's StaticOptimization
 /// ignores passive forces); the excitations are then a_min + a, a in [0, 1 - a_min], and a
-/// torque-driven loop applies A x + R^T F_0. With setForwardSecant the force per unit
-/// activation is the forward muscles' own secant at the last step's activations, not OpenSim's
-/// force at full activation: Thelen 2003's force-velocity relation scales the maximum
-/// shortening velocity by 0.25 + 0.75 a, so a moving muscle's force is not linear in activation
-/// (measured on gait2392 at speeds up to 1.5 rad/s: 8 N m of generalized force missed without
-/// it, 2e-9 N m with it at the fixed point of repeated steps).
+/// torque-driven loop applies A x + R^T F_0. With setForwardForces the muscles' forces are the
+/// forward muscles' own, linearized at the last step's activations (their tangent), not
+/// OpenSim's force at full activation per unit activation: Thelen 2003's force-velocity relation
+/// scales the maximum shortening velocity by 0.25 + 0.75 a, so a moving muscle's force is not
+/// linear in activation (measured on gait2392 at speeds up to 1.5 rad/s: 8 N m of generalized
+/// force missed without it, 2e-9 N m with it at the fixed point of repeated steps).
 #include <Eigen/Core>
 #include <memory>
 #include <optional>
@@ -70,14 +70,14 @@ class StaticOptimizationAllocation : public TorqueAllocation {
     /// activations) [muscles], each clamped to [a_min, 1]; empty: every muscle's
     /// default_activation. Throws std::invalid_argument on size.
     void setInitialActivations(const Eigen::VectorXd& activations);
-    /// With passive muscles: each step's force per unit activation is the forward muscles' own
-    /// secant at the last step's activations (StaticOptimizationTrial::setSecantActivations;
-    /// the first step's: the initial ones), so that a muscle-driven plant makes the optimized
-    /// forces although its force-velocity relation depends on activation (Thelen 2003), instead
-    /// of OpenSim's force at full activation (default: off). Throws std::invalid_argument
-    /// without passive muscles.
-    void setForwardSecant(bool on);
-    bool forwardSecant() const { return secantOn_; }
+    /// With passive muscles: each step's muscle forces are the forward muscles' own, linearized
+    /// at the last step's activations (StaticOptimizationTrial::linearizeAt; the first step's:
+    /// the initial ones), so that a muscle-driven plant makes the optimized forces although its
+    /// force-velocity relation depends on activation (Thelen 2003), instead of OpenSim's force
+    /// at full activation (default: off). Throws std::invalid_argument without passive
+    /// muscles.
+    void setForwardForces(bool on);
+    bool forwardForces() const { return forwardOn_; }
     /// The activation estimate [muscles] (setActivationLead).
     const Eigen::VectorXd& activationEstimate() const { return aEst_; }
     /// The muscles' generalized force at activation 0, R^T F_0, of the last step [nu] (zero
@@ -109,8 +109,8 @@ class StaticOptimizationAllocation : public TorqueAllocation {
     std::optional<MuscleSet> passive_;
     Eigen::VectorXd minActivation_;
     double lead_ = 0.0, tPrev_ = 0.0;
-    bool started_ = false, secantOn_ = false;
-    // Absolute activations of the last step (setForwardSecant).
+    bool started_ = false, forwardOn_ = false;
+    // Absolute activations of the last step (setForwardForces).
     Eigen::VectorXd aLast_;
     Eigen::VectorXd aEst_, ePrev_, aInitial_;
     void propagateActivations(double dt);

@@ -90,16 +90,19 @@ class StaticOptimizationTrial {
     const Eigen::VectorXd& lower() const { return lo_; }
     const Eigen::VectorXd& upper() const { return hi_; }
     const BoundedQP& qp() const { return qp_; }
-    /// With knownForces: each muscle's force per unit activation above its minimum activation
-    /// a_min is the known muscles' own secant at the activations `a` [muscles] (e.g. the last
-    /// step's): f_j = (F_j(a'_j) - F_j(0)) / (a'_j - a_min), a'_j = max(a_j, a_min + 1e-4), so
-    /// that the known (forward) model makes exactly the optimized force at a'_j, where the
-    /// force-velocity relation makes its force nonlinear in activation (Thelen 2003's maximum
-    /// shortening velocity scales with 0.25 + 0.75 a), instead of physiology's force at full
-    /// activation. The bounds are then of a - a_min. Empty: physiology's force (default).
-    /// Throws std::invalid_argument on size or without knownForces.
-    void setSecantActivations(const Eigen::Ref<const Eigen::VectorXd>& a);
-    /// The last frame's known muscle generalized force R^T F_0 [nu] (zero without knownForces).
+    /// With knownForces: each muscle's force is the known (forward) muscle's own, linearized
+    /// at the activations `a` [muscles] (e.g. the last step's; Newton's tangent, central
+    /// difference of step 1e-4): F_j(a) ~ F_j(a_j) + F_j'(a_j) (a - a_j), i.e. A's column has
+    /// F_j'(a_j) per unit activation above a_min and the known force is F_j(a_j) - F_j'(a_j)
+    /// (a_j - a_min) instead of F_j(0). The forward model then makes exactly the optimized force
+    /// where the solution is a_j, though the force-velocity relation makes its force nonlinear
+    /// in activation (Thelen 2003's maximum shortening velocity scales with 0.25 + 0.75 a),
+    /// unlike physiology's force at full activation; repeated at a fixed state the steps are
+    /// Newton's iteration for that point. Empty: physiology's force (default). Throws
+    /// std::invalid_argument on size or without knownForces.
+    void linearizeAt(const Eigen::Ref<const Eigen::VectorXd>& a);
+    /// The last frame's known muscle generalized force R^T F_0 [nu] (zero without knownForces;
+    /// with linearizeAt the linearization's force at a_min).
     const Eigen::VectorXd& knownTorque() const { return tauKnown_; }
 
   private:
@@ -121,7 +124,7 @@ class StaticOptimizationTrial {
     Eigen::MatrixXd R_, A_;
     BodyForces external_;
     Eigen::VectorXd lengths_, speeds_, lm_, vm_, fopt_, tau_, w_, mu_, tauKnown_, rhs_;
-    Eigen::VectorXd secant_, known0_;
+    Eigen::VectorXd linearAt_, known0_;
 };
 
 }  // namespace neuromech
