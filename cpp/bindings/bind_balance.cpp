@@ -194,7 +194,13 @@ void bindBalance(py::module_& m) {
         .def_property_readonly("steps", &StaticOptimizationAllocation::steps)
         .def_property_readonly("failures", &StaticOptimizationAllocation::failures)
         .def_property_readonly("max_reserve", &StaticOptimizationAllocation::maxReserve)
-        .def_property_readonly("max_residual", &StaticOptimizationAllocation::maxResidual);
+        .def_property_readonly("max_residual", &StaticOptimizationAllocation::maxResidual)
+        .def_property_readonly("first_failure_time",
+                               &StaticOptimizationAllocation::firstFailureTime,
+                               "Time [s] of the first step whose QP was not optimal (NaN: none).")
+        .def_property_readonly("first_failure_status",
+                               &StaticOptimizationAllocation::firstFailureStatus,
+                               "That step's QP status (QPStatus.optimal: none failed).");
 
     py::class_<BalanceController, Controller, std::shared_ptr<BalanceController>>(
         m, "BalanceController",

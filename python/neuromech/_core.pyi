@@ -2037,6 +2037,16 @@ class StaticOptimizationAllocation(TorqueAllocation):
     def failures(self) -> int:
         ...
     @property
+    def first_failure_status(self) -> QPStatus:
+        """
+        That step's QP status (QPStatus.optimal: none failed).
+        """
+    @property
+    def first_failure_time(self) -> float:
+        """
+        Time [s] of the first step whose QP was not optimal (NaN: none).
+        """
+    @property
     def forward_forces(self) -> bool:
         """
         With passive=True: each step's muscle forces are the forward (rigid-tendon) muscles' own, linearized at the last step's activations (their tangent), so that a muscle-driven plant makes the optimized force although Thelen 2003's force-velocity relation depends on activation (False, default: OpenSim's force at full activation per unit activation).

@@ -867,8 +867,8 @@ def run_balance_experiment(
                     res.activations[d] = a[_paper_columns()]
                     say(
                         f"{d}: activations of the 8 measured muscles, muscle-driven "
-                        f"(SO failures in the loop: {alloc.failures}/{alloc.steps}, max reserve "
-                        f"{alloc.max_reserve:.2f} N m)"
+                        f"(SO failures in the loop: {alloc.failures}/{alloc.steps}"
+                        f"{_first_failure(alloc)}, max reserve {alloc.max_reserve:.2f} N m)"
                     )
                 elif alloc is not None:
                     t0 = time.perf_counter()
@@ -881,8 +881,9 @@ def run_balance_experiment(
                     timed(f"{d} activations", t0)
                     say(
                         f"{d}: activations of the 8 measured muscles "
-                        f"(SO failures in the loop: {alloc.failures}/{alloc.steps}, "
-                        f"|post-hoc - loop| at the last tick {res.activation_check[d]:.1e})"
+                        f"(SO failures in the loop: {alloc.failures}/{alloc.steps}"
+                        f"{_first_failure(alloc)}, |post-hoc - loop| at the last tick "
+                        f"{res.activation_check[d]:.1e})"
                     )
                 with_emg = [k for k in range(1, len(tr_emg)) if tr_emg[k] is not None]
                 if d in res.activations and with_emg:
@@ -1321,6 +1322,15 @@ def _momentum_stats(L: pd.DataFrame) -> tuple[float, float]:
 
 def _sd(x: list[float]) -> float:
     return float(np.std(x, ddof=1)) if len(x) > 1 else float("nan")
+
+
+def _first_failure(alloc) -> str:
+    """' (the first at t = T s: status)' for an allocation with failed steps, else ''."""
+    if not alloc.failures:
+        return ""
+    return (
+        f" (the first at t = {alloc.first_failure_time:.3f} s: {alloc.first_failure_status.name})"
+    )
 
 
 def _xyz(c: pd.DataFrame) -> pd.DataFrame:

@@ -353,6 +353,19 @@ def test_forward_forces_option_reaches_the_allocation(tmp_path, monkeypatch) -> 
         assert info["arguments"]["closed_loop_integration"] == balance.MUSCLE_DRIVEN_INTEGRATION
 
 
+def test_progress_names_the_first_failed_static_optimization_step() -> None:
+    from types import SimpleNamespace
+
+    from neuromech import _core
+
+    ok = SimpleNamespace(failures=0, first_failure_time=float("nan"))
+    assert experiment._first_failure(ok) == ""
+    bad = SimpleNamespace(
+        failures=2, first_failure_time=0.7519, first_failure_status=_core.QPStatus.infeasible
+    )
+    assert experiment._first_failure(bad) == " (the first at t = 0.752 s: infeasible)"
+
+
 def test_a_failed_run_keeps_partial_results(tmp_path, monkeypatch) -> None:
     def boom(*args, **kwargs):
         raise RuntimeError("integrator exploded (test)")
@@ -553,7 +566,7 @@ def test_12cm_translation_uses_the_large_translation_controller(capsys, tmp_path
     po = pd.read_csv(tmp_path / "priority_orders.csv", index_col=0)
     for d in ("anterior", "posterior"):
         assert st.loc[d, "status"] == "completed"
-        assert st.loc[d, "min_cop_margin_m"] > 0.002  # measured 9.1 / 3.1 mm
+        assert st.loc[d, "min_cop_margin_m"] > 0.002  # measured 9.1 / 3.2 mm
         assert np.isnan(st.loc[d, "cop_exit_s"])
         assert f"{d}: surrogates fitted" in out
         assert (
@@ -565,16 +578,16 @@ def test_12cm_translation_uses_the_large_translation_controller(capsys, tmp_path
         assert po.loc["torso > swing_foot > com", f"{d} status"] == "fell"
         assert po.loc["torso > com > swing_foot", f"{d} status"] == "fell"
         assert po.loc["swing_foot > com > torso", f"{d} status"] == "completed"
-    # The paper's figures (measured 0.56 / 1.25 mm; the fitted trial itself 0.41 / 1.76 mm).
+    # The paper's figures (measured 0.62 / 0.96 mm; the fitted trial itself 0.41 / 1.76 mm).
     assert pc.loc["CoM mean distance", "anterior"] < 7.0
     assert pc.loc["CoM mean distance", "posterior"] < 13.0
-    # Torso within the paper's 20 mm (measured 16.4 / 13.7 mm; the fitted trial 4.7 / 6.3 mm).
+    # Torso within the paper's 20 mm (measured 16.4 / 15.8 mm; the fitted trial 4.7 / 6.3 mm).
     for d in ("anterior", "posterior"):
         assert pc.loc["torso RMS", d] < 20.0
         assert 0.0 < pc.loc["CoM mean distance", f"{d} (fitted trial)"] < 13.0
     # Static optimization feasible on every step; reserves reported. Anterior the closed loop
-    # adducts the swing hip to 34 deg (the trials to 25-27 deg, gait2392's range ends at 30),
-    # where the adductors saturate: measured 124 N m at hip_adduction_l (posterior 28.8 N m).
+    # adducts the swing hip to 33-34 deg (the trials to 25-27 deg, gait2392's range ends at 30),
+    # where the adductors saturate: measured 116 N m at hip_adduction_l (posterior 28.7 N m).
     # Without forward_forces the optimization counted on muscle force the plant did not make
     # and reported 10.5 / 12 N m.
     for d, limit in (("anterior", 150.0), ("posterior", 40.0)):
@@ -603,7 +616,10 @@ def test_12cm_translation_uses_the_large_translation_controller(capsys, tmp_path
     # Beyond 6 cm the lateral outputs are fitted linear (recorded in run.json); up to 6 cm not.
     assert experiment.default_surrogate_fit(0.06) is experiment.SURROGATE_FIT
     assert experiment.default_surrogate_fit(-0.12) is experiment.LARGE_TRANSLATION_SURROGATE_FIT
-    fit = json.loads((tmp_path / "run.json").read_text())["arguments"]["surrogate_fit"]
+    arguments = json.loads((tmp_path / "run.json").read_text())["arguments"]
+    # The CLI's default integrator leaves the muscle-driven closed loops at 1e-4.
+    assert arguments["closed_loop_integration"] == balance.MUSCLE_DRIVEN_INTEGRATION
+    fit = arguments["surrogate_fit"]
     assert fit == {
         "axes": "principal",
         "min_span": 0.01,

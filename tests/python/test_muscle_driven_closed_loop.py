@@ -214,18 +214,22 @@ def test_locked_default_model_derivative_matches_opensim(tmp_path) -> None:
         np.testing.assert_allclose(dw[38:], xdot[nq + nu :], rtol=1e-8, atol=1e-10)
 
 
+@pytest.mark.parametrize("forward", [False, True])
 def test_rigid_tendon_allocation_makes_the_desired_torque_with_the_passive_forces(
-    standing,
+    standing, forward
 ) -> None:
     """Rigid tendons, activation = excitation, and static optimization that counts the muscles'
     forces at zero activation (passive + the minimum activation's force): at rest the muscles'
     generalized force with the allocation's excitations, plus its reserves, equals the desired
-    torque (the standing torques from inverse dynamics) to round-off; the allocation's passive
-    torque equals the muscle-driven dynamics' generalized force at the minimum activation."""
+    torque (the standing torques from inverse dynamics) to round-off, with OpenSim's force per
+    unit activation and with the forward muscles' own forces; with the former the allocation's
+    passive torque equals the muscle-driven dynamics' generalized force at the minimum
+    activation (with the latter it is the linearization's force there)."""
     model, contact, q0 = standing
     q_ref, kp, kd, tau_ff = balance.standing_pd(model, contact, q0)
     pd = nm.JointPDController(q_ref, kp, kd, "posture_pd")
-    allocation = balance.muscle_allocation(model, passive=True)
+    allocation = balance.muscle_allocation(model, passive=True, forward_forces=forward)
+    assert allocation.forward_forces is forward
     ctrl = nm.AllocatedController(pd, allocation)
     kw = dict(muscles=True, rigid_tendon=True, activation_dynamics=False)
     r = nm.simulate(model, ctrl, duration=0.001, q0=q0, contact=contact, **kw)
@@ -250,9 +254,10 @@ def test_rigid_tendon_allocation_makes_the_desired_torque_with_the_passive_force
     # The passive torque is the last tick's (t = 1 ms, the recorded last row).
     last = r.data.iloc[-1]
     x_last = last[names + [f"{n}_u" for n in names]].to_numpy(dtype=float)
-    np.testing.assert_allclose(
-        muscle_force(a_min, x_last), allocation.passive_torque, rtol=0, atol=1e-9
-    )
+    if not forward:
+        np.testing.assert_allclose(
+            muscle_force(a_min, x_last), allocation.passive_torque, rtol=0, atol=1e-9
+        )
     assert np.abs(allocation.passive_torque).max() > 5.0  # passive forces are not negligible
     assert e.min() >= a_min.min() - 1e-15 and e.max() <= 1.0
     act = kp > 0
@@ -293,6 +298,8 @@ def test_muscle_driven_single_leg_balance_recovers_from_a_6cm_translation(direct
     e = d[[f"{m}.excitation" for m in muscles]].to_numpy()
     assert e.min() >= 0.0 and e.max() <= 1.0
     assert alloc.failures == 0 and alloc.steps == 1301
+    assert np.isnan(alloc.first_failure_time)
+    assert alloc.first_failure_status == _core.QPStatus.optimal
     assert alloc.max_reserve < 1.0
     pelvis = [f"{n}_tau" for n in names if n.startswith("pelvis")]
     assert np.abs(d[pelvis].to_numpy()).max() == 0.0

@@ -154,7 +154,10 @@ void StaticOptimizationAllocation::allocate(const ControllerInput& in,
     report_ = trial_->solveTorque(*data, tauDesired, x_, force_);
     if (passive_) aLast_ = x_.head(nm_) + minActivation_;
     ++steps_;
-    if (report_.status != BoundedQPResult::Status::Optimal) ++failures_;
+    if (report_.status != BoundedQPResult::Status::Optimal) {
+        if (failures_ == 0) firstFailureTime_ = in.time, firstFailureStatus_ = report_.status;
+        ++failures_;
+    }
     maxResidual_ = std::fmax(maxResidual_, report_.torqueResidual);
     for (int k = 0; k < nr_; ++k) maxReserve_ = std::fmax(maxReserve_, std::abs(force_[nm_ + k]));
     if (out.excitations.size() == nm_) {

@@ -24,6 +24,7 @@
 /// linear in activation (measured on gait2392 at speeds up to 1.5 rad/s: 8 N m of generalized
 /// force missed without it, 2e-9 N m with it at the fixed point of repeated steps).
 #include <Eigen/Core>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -81,7 +82,8 @@ class StaticOptimizationAllocation : public TorqueAllocation {
     /// The activation estimate [muscles] (setActivationLead).
     const Eigen::VectorXd& activationEstimate() const { return aEst_; }
     /// The muscles' generalized force at activation 0, R^T F_0, of the last step [nu] (zero
-    /// without passive muscles) [N m or N].
+    /// without passive muscles; with setForwardForces the linearization's force at a_min)
+    /// [N m or N].
     const Eigen::VectorXd& passiveTorque() const { return trial_->knownTorque(); }
     /// One step at in's state: the muscle paths and the torques' frame of the model this
     /// allocation was built for (in.data when in.model is that model; else its own kinematics
@@ -99,6 +101,9 @@ class StaticOptimizationAllocation : public TorqueAllocation {
     long failures() const { return failures_; }
     double maxReserve() const { return maxReserve_; }
     double maxResidual() const { return maxResidual_; }
+    /// The time [s] of the first step whose QP was not optimal (NaN if none) and its status.
+    double firstFailureTime() const { return firstFailureTime_; }
+    BoundedQPResult::Status firstFailureStatus() const { return firstFailureStatus_; }
 
   private:
     ModelPtr model_;
@@ -120,6 +125,8 @@ class StaticOptimizationAllocation : public TorqueAllocation {
     SOFrameReport report_;
     long steps_ = 0, failures_ = 0;
     double maxReserve_ = 0, maxResidual_ = 0;
+    double firstFailureTime_ = std::numeric_limits<double>::quiet_NaN();
+    BoundedQPResult::Status firstFailureStatus_ = BoundedQPResult::Status::Optimal;
 };
 
 }  // namespace neuromech
