@@ -619,7 +619,10 @@ def muscle_allocation(
     force at full activation misses where Thelen 2003's activation-dependent force-velocity
     relation acts (measured on gait2392 at speeds up to 1.5 rad/s: 8 N m vs 2e-9 N m; without
     it the 12 cm posterior muscle-driven loop ended 25 mm from the trial mean where the
-    torque-driven one with the same references ended 0.1 mm from it)."""
+    torque-driven one with the same references ended 0.1 mm from it). It also cancels at every
+    tick the force-velocity damping the plant's muscles otherwise add unasked: in the robustness
+    sweep (6 cm anterior) 26 of 29 varied bodies held with it, 29 without (a controller on the
+    nominal model: 9 and 17 of 29)."""
     from .control import floating_base_dofs
     from .tools.static_optimization import max_isometric_forces
 

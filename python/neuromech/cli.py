@@ -61,11 +61,9 @@ def _experiment(args: argparse.Namespace) -> int:
     res = run_balance_experiment(
         args.out,
         subject=_subject(args),
-        integration=(
-            balance.INTEGRATION
-            if args.integrator == "rosenbrock2"
-            else balance.REFERENCE_INTEGRATION
-        ),
+        # ROS2: the experiment's defaults (INTEGRATION, MUSCLE_DRIVEN_INTEGRATION for the
+        # muscle-driven closed loops).
+        integration=None if args.integrator == "rosenbrock2" else balance.REFERENCE_INTEGRATION,
         directions=args.directions,
         translation=args.translation,
         trials_dir=args.trials_dir,
@@ -385,7 +383,8 @@ def main(argv: list[str] | None = None) -> int:
         "--integrator",
         choices=["rosenbrock2", "dormand_prince45"],
         default="rosenbrock2",
-        help="rosenbrock2: linearly implicit in the foot contacts, 1e-3 (balance.INTEGRATION); "
+        help="rosenbrock2: linearly implicit in the foot contacts, 1e-3 (balance.INTEGRATION; "
+        "muscle-driven closed loops 1e-4, balance.MUSCLE_DRIVEN_INTEGRATION); "
         "dormand_prince45: the explicit reference at 1e-6, about 15x slower (default: "
         "%(default)s)",
     )
