@@ -67,6 +67,7 @@ StaticOptimizationTrial::StaticOptimizationTrial(const Model& model, const PathS
     tau_.setZero(nu_);
     tauKnown_.setZero(nu_);
     known0_.setZero(nm_);
+    linearAt_.setZero(nm_);  // sized once: linearizeAt copies without allocating
     rhs_.setZero(nu_);
     w_.setOnes(n);
     mu_.setZero(n);
@@ -106,7 +107,8 @@ void StaticOptimizationTrial::linearizeAt(const Eigen::Ref<const Eigen::VectorXd
     if (a.size() != 0 && a.size() != nm_)
         fail("static optimization: ", nm_, " linearization activations expected (or none); got ",
              a.size());
-    linearAt_ = a;
+    linearized_ = a.size() != 0;
+    if (linearized_) linearAt_ = a;
 }
 
 SOFrameReport StaticOptimizationTrial::solveTorque(Data& data,
@@ -135,11 +137,12 @@ SOFrameReport StaticOptimizationTrial::solveForTau(Data& data, Eigen::Ref<Eigen:
             lm_[j] = lengths_[rows_[j]];
             vm_[j] = speeds_[rows_[j]];
         }
-        physiology_->calc(lm_, vm_, fopt_);
+        // Linearized forward forces replace physiology's force per unit activation.
+        if (!linearized_) physiology_->calc(lm_, vm_, fopt_);
         if (known_) {
             tauKnown_.setZero();
             for (int j = 0; j < nm_; ++j) {
-                if (linearAt_.size() == nm_) {
+                if (linearized_) {
                     // The forward muscle's tangent at the given activation a_r (Newton's
                     // linearization): F(a) ~ F(a_r) + F'(a_r) (a - a_r), written as the force at
                     // a_min plus F'(a_r) per unit activation above it.

@@ -125,6 +125,7 @@ class StaticOptimizationTrial {
     BodyForces external_;
     Eigen::VectorXd lengths_, speeds_, lm_, vm_, fopt_, tau_, w_, mu_, tauKnown_, rhs_;
     Eigen::VectorXd linearAt_, known0_;
+    bool linearized_ = false;  // linearizeAt's activations are in use
 };
 
 }  // namespace neuromech
