@@ -22,7 +22,10 @@ Medians over N runs; results go to ``bench/results/bench_balance-*.json``. Measu
 torque-driven, 8.43 with SO of the 92 muscles every step (controller 60 us/tick, SO 29 us), 2.46
 muscle-driven (controller 97 us/tick; the muscles 28 us per evaluation, 16.7k evaluations).
 ``--integrator dormand_prince45`` (1e-6): 1.06 with SO, 0.16 muscle-driven; its ~29 steps per ms
-are stability-limited by the stance foot's stick friction (86k steps).
+are stability-limited by the stance foot's stick friction (86k steps). Session 17 (2026-12-25,
+static optimization of the forward muscles' own forces, muscle-driven at 1e-4,
+balance.MUSCLE_DRIVEN_INTEGRATION): 11.4 torque-driven, 7.33 with SO, 3.53 muscle-driven
+(controller 67.9 us/tick, allocation 40.4; 8.8k steps), 4.29 muscle-driven at 1e-3.
 """
 
 from __future__ import annotations
