@@ -177,9 +177,9 @@ SURROGATE_FIT_OPTIONS = frozenset({"min_span", "axes", "linear_outputs"})
 #: loop strays up to 1.2 cm from it: fitted across those 5 mm (the default of
 #: :func:`neuromech.surrogate.fit_surrogate`) the surfaces asked the swing foot 12 cm across and
 #: the closed loop fell (seeds 0-2, 0 of 3); with this fit it completed 3 of 3 (session 15; CoM
-#: mean distance 27-29 mm then, 1.0-1.3 mm since the forward forces and the torso x fitted linear,
-#: :data:`LARGE_TRANSLATION_SURROGATE_FIT`). At 6 cm (lateral span < 1 mm, Y's terms already dropped) the figures are the same to
-#: 0.1 mm.
+#: mean distance 27-29 mm then, 1.0-1.3 mm since the forward forces and the torso x fitted
+#: linear, :data:`LARGE_TRANSLATION_SURROGATE_FIT`). At 6 cm (lateral span < 1 mm, Y's terms
+#: already dropped) the figures are the same to 0.1 mm.
 SURROGATE_FIT = {"axes": "principal", "min_span": 0.01, "linear_outputs": ()}
 
 #: The surrogate fit beyond 6 cm (with :data:`LARGE_TRANSLATION_CONFIG`): :data:`SURROGATE_FIT`
@@ -190,10 +190,12 @@ SURROGATE_FIT = {"axes": "principal", "min_span": 0.01, "linear_outputs": ()}
 #: quadratic's slope along the path ran from -1.1 to +3.2); once the muscle-driven plant made
 #: the forces static optimization asked for (``muscle_allocation``'s ``forward_forces``) that
 #: row made the -12 cm loop fall as it did torque-driven. Measured (muscle-driven, trial seeds
-#: 0-2, 2 trials), lateral rows linear -> also torso x linear: 8 cm 5 -> 6 of 6 completed, 10 cm
-#: 6 -> 6 (posterior torso 8.5-9.9 -> 3.2-4.4 mm RMS), 12 cm 3 -> 6 (posterior 0 of 3 -> 3 of
-#: 3, CoM mean distance 0.9-1.1 mm, torso 14-20 mm; anterior CoM 0.3-1.0 -> 0.6-0.9 mm, swing foot
-#: 20-53 -> 25-54 mm, torso 17.5-20.7 -> 14.5-18.5 mm). At 6 cm the experiment keeps
+#: 0-2, 2 trials, with the forward forces' first, secant version), lateral rows linear -> also
+#: torso x linear: 8 cm 5 -> 6 of 6 completed, 10 cm 6 -> 6 (posterior torso 8.5-9.9 -> 3.2-4.4
+#: mm RMS), 12 cm 3 -> 6 (posterior 0 of 3 -> 3 of 3, CoM mean distance 0.9-1.1 mm, torso 14-20
+#: mm; anterior CoM 0.3-1.0 -> 0.6-0.9 mm, swing foot 20-53 -> 25-54 mm, torso 17.5-20.7 ->
+#: 14.5-18.5 mm); with the tangent: 12 cm 6 of 6, CoM 0.6-1.6 / 1.0-1.3 mm, torso 14-22 mm
+#: (anterior / posterior). At 6 cm the experiment keeps
 #: :data:`SURROGATE_FIT`: there linear lateral rows moved the demo's figures by at most 0.2 mm, but
 #: in the robustness sweep (6 cm anterior) one SO step failed (lengths +30%) and the
 #: nominal-model controller held 16 of 29 bodies instead of 17 (pelvis width -10% fell).
