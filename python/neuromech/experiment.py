@@ -11,10 +11,12 @@
    or with static optimization of the 92 muscles at every control step (``muscles=True``), or
    muscle-driven (``muscle_driven=True``): the activations drive the 92 muscles (rigid tendons,
    activation = excitation; :data:`MUSCLE_DRIVEN`), whose forces, with the passive forces the
-   optimization accounts for, move the model;
+   optimization accounts for, move the model; the optimization takes the muscles' own forces,
+   linearized at the last tick (``forward_forces``), so that the plant makes the torques asked;
    3b. runs it again under the 4 priority orders of the three tasks whose primary task is not
-   the CoM (``priority_orders=True``; the paper's swap made its model fall; here the tasks are
-   compatible and every order gives the same run to rounding, table ``priority_orders``);
+   the CoM (``priority_orders=True``; the paper's swap made its model fall; at 6 cm the tasks
+   are compatible and every order gives the default run, within 3.4e-8 m; at 10 and 12 cm
+   three of the four fall; table ``priority_orders``);
 4. compares it with the other trials (mean +- SD, aligned at the perturbation onset): CoM
    displacement relative to the base of support (the right calcaneus origin, which rides the
    platform) with the RMS and maximum of its ground-plane Euclidean distance from the start; the
@@ -970,9 +972,11 @@ def _priority_orders(reference, cfg: balance.BalanceConfig, closed_loop) -> pd.D
     ``cfg``): status, end time [s], max |CoM - reference CoM| [m] and max |tau - reference tau|
     [N m] over the common records. The seed paper reports that moving the CoM task off the top
     makes its model fall. Here the three 3-D tasks (9 coordinates) fit in the 13 DoF the support
-    leaves, so the prioritized solution satisfies every task whatever the order and the runs
-    equal the reference to rounding (measured 1e-15 m, 2e-13 N m, 2.5 s muscle-driven): the
-    order matters only when tasks conflict."""
+    leaves, so at 6 cm the prioritized solution satisfies every task whatever the order and the
+    runs equal the reference (measured 1e-15 m, 2e-13 N m, 2.5 s muscle-driven, before the
+    forward forces; with them within 3.4e-8 m, their linearization at the last tick carrying the
+    rounding on): the order matters only when tasks conflict, as under the 10 and 12 cm support
+    limits, where three of the four orders fall."""
     import itertools
 
     com = ["com_x", "com_y", "com_z"]
