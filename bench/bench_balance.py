@@ -79,7 +79,7 @@ def main() -> int:
 
     if args.accuracy is None:
         integ = (
-            (balance.MUSCLE_DRIVEN_INTEGRATION if args.muscle_driven else balance.INTEGRATION)
+            balance.closed_loop_integration(args.muscle_driven)
             if args.integrator == "rosenbrock2"
             else balance.REFERENCE_INTEGRATION
         )

@@ -47,6 +47,7 @@ from .surrogate import Surrogate
 __all__ = [
     "INTEGRATION",
     "MUSCLE_DRIVEN_INTEGRATION",
+    "closed_loop_integration",
     "REFERENCE_INTEGRATION",
     "STANDING_GAINS",
     "SUBJECT_1",
@@ -98,6 +99,16 @@ INTEGRATION = {"integrator": "rosenbrock2", "accuracy": 1e-3, "absolute_toleranc
 #: max |dq| 1.1e-2 rad (ankle_angle_l) at 1e-3 with 2470 evaluations, 5.5e-4 rad at 1e-4 with
 #: 4348, 1.8e-4 at 5e-5 with 5788; CoM within 13.8, 2.8 and 1.5 um; wall time 0.16, 0.19, 0.26 s.
 MUSCLE_DRIVEN_INTEGRATION = {**INTEGRATION, "accuracy": 1e-4, "absolute_tolerance": 1e-4}
+
+
+def closed_loop_integration(muscle_driven: bool, integration: dict | None = None) -> dict:
+    """The :func:`neuromech.simulate` integration keywords of a closed loop: a copy of
+    ``integration`` if given, else :data:`MUSCLE_DRIVEN_INTEGRATION` for a muscle-driven loop
+    and :data:`INTEGRATION` otherwise."""
+    if integration is not None:
+        return dict(integration)
+    return dict(MUSCLE_DRIVEN_INTEGRATION if muscle_driven else INTEGRATION)
+
 
 #: The explicit reference the ROS2 figures above are measured against: Dormand-Prince 5(4) at
 #: 1e-6 relative and 1e-8 absolute tolerance (``balance.run(..., **REFERENCE_INTEGRATION)``).
@@ -1073,12 +1084,13 @@ def posthoc_activations(
     resid = 0.0
     for k in range(len(data)):
         R = np.asarray(paths.moment_arms(model, q[k]))[rows]  # (nm, nu), R = -dl/du
-        L = np.asarray(paths.lengths(model, q[k]))
-        V = np.asarray(paths.speeds(model, q[k], u[k]))
-        Lm = np.zeros(len(muscles))
-        Vm = np.zeros(len(muscles))
-        Lm[order], Vm[order] = L[rows], V[rows]
-        F = np.asarray(force.calc(Lm, Vm))[order]
+        if not linear:  # linearized: the forward muscles' slopes replace this force below
+            L = np.asarray(paths.lengths(model, q[k]))
+            V = np.asarray(paths.speeds(model, q[k], u[k]))
+            Lm = np.zeros(len(muscles))
+            Vm = np.zeros(len(muscles))
+            Lm[order], Vm[order] = L[rows], V[rows]
+            F = np.asarray(force.calc(Lm, Vm))[order]
         target = tau[k, act]
         if passive:
             xk = np.concatenate([q[k], u[k]])
@@ -1089,7 +1101,8 @@ def posthoc_activations(
                 e[order] = a
                 return np.asarray(driven.compute_muscles(xk, e))[order]
 
-            known = forces(zero[:nm])  # at the minimum activation (the model clamps to it)
+            if not linear:  # at the minimum activation (the model clamps to it)
+                known = forces(zero[:nm])
         for _ in range(50 if linear else 1):
             if linear:
                 # Newton: the forward muscles' tangent at the current activations.

@@ -597,11 +597,8 @@ def run_balance_experiment(
         res.timings[key] = time.perf_counter() - t0
 
     after = duration - onset
-    integ = dict(balance.INTEGRATION if integration is None else integration)
-    # Muscle-driven closed loops at the tighter default (balance.MUSCLE_DRIVEN_INTEGRATION).
-    loop_integ = (
-        dict(balance.MUSCLE_DRIVEN_INTEGRATION) if integration is None and muscle_driven else integ
-    )
+    integ = balance.closed_loop_integration(False, integration)  # the trials: torque-driven
+    loop_integ = balance.closed_loop_integration(muscle_driven, integration)
     mode = (
         "muscle-driven (92 muscles, static optimization at every step)"
         if muscle_driven
@@ -1147,33 +1144,20 @@ def _write_outputs(res: ExperimentResult, model, out: Path, figures: bool, say) 
             mean = {"CoM": _mean_frame([_xyz(c) for c in res.com_trials[d]], t)}
             for task in TASK_POINTS:
                 mean[task] = _mean_frame(res.tasks_trials[d][task], t)
-            pt = tables.position_rms_table(sim, {d: mean})
+            figures, pt = _paper_figures(sim, mean, d)
             pos[d] = pt[d]
-            # The paper's headline figures beside ours [mm]: CoM mean Euclidean distance to the
-            # trial mean, subtask RMS.
-            dist = np.linalg.norm(
-                sim["CoM"][["x", "z"]].to_numpy() - mean["CoM"][["x", "z"]].to_numpy(), axis=1
-            )
             # A closed loop that fell is marked in its column's name: its figures cover the run
             # up to the fall, not a recovery.
             col = (
                 d if res.status.get(d) == "completed" else f"{d} (closed loop {res.status.get(d)})"
             )
-            paper[col] = {"CoM mean distance": 1e3 * float(dist.mean())} | {
-                f"{task} RMS": 1e3 * float(pt.loc[task, d]) for task in TASK_POINTS
-            }
+            paper[col] = figures
             # The same figures of the trial the surrogates were fitted on, over the same
             # window: what reproducing that trial exactly would score (the trials' own spread).
             fit = {"CoM": _mean_frame([_xyz(res.com_fitted[d])], t)} | {
                 task: _mean_frame([res.tasks_fitted[d][task]], t) for task in TASK_POINTS
             }
-            pf = tables.position_rms_table(fit, {d: mean})
-            dist_f = np.linalg.norm(
-                fit["CoM"][["x", "z"]].to_numpy() - mean["CoM"][["x", "z"]].to_numpy(), axis=1
-            )
-            paper[f"{d} (fitted trial)"] = {"CoM mean distance": 1e3 * float(dist_f.mean())} | {
-                f"{task} RMS": 1e3 * float(pf.loc[task, d]) for task in TASK_POINTS
-            }
+            paper[f"{d} (fitted trial)"], _ = _paper_figures(fit, mean, d)
             paper[f"{d} (paper)"] = {"CoM mean distance": PAPER_RESULTS[d]} | {
                 f"{task} RMS": PAPER_RESULTS["subtask RMS"] for task in TASK_POINTS
             }
@@ -1328,6 +1312,20 @@ def _momentum_stats(L: pd.DataFrame) -> tuple[float, float]:
 
 def _sd(x: list[float]) -> float:
     return float(np.std(x, ddof=1)) if len(x) > 1 else float("nan")
+
+
+def _paper_figures(track: dict, mean: dict, direction: str) -> tuple[dict, pd.DataFrame]:
+    """The paper's headline figures of ``track`` (``"CoM"`` and the TASK_POINTS frames) against
+    the trial ``mean`` on the same times [mm]: CoM mean ground-plane Euclidean distance, subtask
+    RMS; and the position RMS table of :func:`neuromech.tables.position_rms_table` [m]."""
+    pt = tables.position_rms_table(track, {direction: mean})
+    dist = np.linalg.norm(
+        track["CoM"][["x", "z"]].to_numpy() - mean["CoM"][["x", "z"]].to_numpy(), axis=1
+    )
+    figures = {"CoM mean distance": 1e3 * float(dist.mean())} | {
+        f"{task} RMS": 1e3 * float(pt.loc[task, direction]) for task in TASK_POINTS
+    }
+    return figures, pt
 
 
 def _first_failure(alloc) -> str:

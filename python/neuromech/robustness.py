@@ -138,7 +138,8 @@ def closed_loop_run(
     start), the platform translating ``translation`` [m] at ``onset`` [s], for ``duration`` [s]
     (``muscle_driven``: the 92 muscles by static optimization, else joint torques;
     ``forward_forces``: that optimization of the forward muscles' own forces,
-    :func:`neuromech.balance.muscle_allocation`'s; ``fit_tendons``: the tendon slack lengths fitted to the varied bones, the default model's
+    :func:`neuromech.balance.muscle_allocation`'s; ``fit_tendons``: the tendon slack lengths
+    fitted to the varied bones, the default model's
     ``tendon_slack="mid_range_varied"``, as a body with other bones would have; else the
     nominal body's tendons, which e.g. ``thigh_shank`` leaves unfit).
 
@@ -191,11 +192,7 @@ def closed_loop_run(
         record_every=10,
         **{
             "max_steps_per_tick": MAX_STEPS_PER_TICK,
-            **(
-                (balance.MUSCLE_DRIVEN_INTEGRATION if muscle_driven else balance.INTEGRATION)
-                if integration is None
-                else integration
-            ),
+            **balance.closed_loop_integration(muscle_driven, integration),
         },
         **(MUSCLE_DRIVEN if muscle_driven else {}),
     )
