@@ -133,9 +133,15 @@ def _demo(args: argparse.Namespace) -> int:
 
 
 def _sweep(args: argparse.Namespace) -> int:
+    from . import config
+    from .experiment import default_config
     from .robustness import run_robustness
     from .tables import to_markdown
 
+    cfg = None
+    if args.config:  # a bad file: ValueError / FileNotFoundError, reported by main (exit 2)
+        cfg = config.read_config(args.config, base=default_config(args.translation))
+        print(f"controller configuration from {args.config}", flush=True)
     try:
         res = run_robustness(
             args.out,
@@ -146,6 +152,7 @@ def _sweep(args: argparse.Namespace) -> int:
             after=args.after,
             muscle_driven=not args.applied_torques,
             forward_forces=not args.no_forward_forces,
+            config=cfg,
             fit_tendons=not args.keep_tendons,
             controller_model=args.controller_model,
             seed=args.seed,
@@ -175,7 +182,7 @@ redistribution; thigh +x% with shank -x%; pelvis width) at each --levels fractio
 controller on each body's own model or (--controller-model nominal) on the nominal one. The closed
 loops run in --workers processes, or on a Dask cluster (--scheduler tcp://HOST:8786, with the
 dask extra: pip install neuromech[dask]). Writes OUT/robustness.csv (rewritten after every case,
-so an interrupted sweep keeps what it finished, and --resume runs only the rest), .md, .tex, OUT/robustness.png, the trial and
+so an interrupted sweep keeps what it finished, and --resume runs only the rest), .md, .tex, OUT/robustness.png, OUT/controller.toml, the trial and
 the surrogate. A case that fails (e.g. no single-leg pose for a body) is a row with its error.
 Exit status: 0 when the sweep ran (whatever the closed loops did), 1 if the nominal reference
 trial fell (nothing to sweep), 2 for bad arguments."""
@@ -498,6 +505,15 @@ def main(argv: list[str] | None = None) -> int:
         help="joint torques drive the model instead of the 92 muscles (faster)",
     )
     r.add_argument("--no-forward-forces", action="store_true", help=FORWARD_FORCES_HELP)
+    r.add_argument(
+        "--config",
+        default=None,
+        metavar="FILE",
+        help="the controller's configuration (of the nominal trial and every closed loop), a TOML "
+        "file with a [controller] table of neuromech.balance.BalanceConfig's fields; keys left out "
+        "keep the experiment's values for the translation (neuromech demo --write-config FILE "
+        "writes them all)",
+    )
     r.add_argument(
         "--keep-tendons",
         action="store_true",

@@ -249,6 +249,7 @@ def run_robustness(
     fit_tendons: bool = True,
     controller_model: str = "varied",
     forward_forces: bool = True,
+    config: balance.BalanceConfig | None = None,
     seed: int = 0,
     executor: Any = "process",
     max_workers: int | None = None,
@@ -259,8 +260,10 @@ def run_robustness(
     """The robustness sweep (see the module's docstring) into ``out_dir``.
 
     Args:
-        translation: the platform translation [m] (> 0 anterior); the controller is the
-            experiment's for it (:func:`neuromech.experiment.default_config`).
+        translation: the platform translation [m] (> 0 anterior).
+        config: the controller of the nominal reference trial and of every closed loop (default:
+            the experiment's for the translation, :func:`neuromech.experiment.default_config`;
+            e.g. :func:`neuromech.config.read_config` of a TOML file).
         variations: names of :data:`neuromech.default_model.VARIATIONS` (default: all).
         levels: the fractions each variation takes (e.g. -0.3 for -30%), none of them 0.
         onset, after: the perturbation onset [s] and the run's length after it [s].
@@ -283,6 +286,7 @@ def run_robustness(
     Raises:
         ValueError: unknown variations, a zero or non-finite level, no levels.
     """
+    from . import config as _config
     from .default_model import VARIATIONS
     from .experiment import default_config, default_surrogate_fit, fit_trial_surrogate
 
@@ -297,7 +301,16 @@ def run_robustness(
     say = progress or (lambda line: None)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    cfg = default_config(translation)
+    if config is not None and not isinstance(config, balance.BalanceConfig):
+        raise TypeError(
+            f"config must be a neuromech.balance.BalanceConfig, got {type(config).__name__}"
+        )
+    cfg = default_config(translation) if config is None else config
+    _config.write_config(
+        cfg,
+        out / "controller.toml",
+        header="the controller configuration of this sweep (neuromech sweep --config reads it)",
+    )
     # The nominal subject's reference trial and its surrogates.
     say(f"robustness: nominal reference trial ({translation * 100:+g} cm, seed {seed})")
     tr = reference_trials.generate_trial(
@@ -324,7 +337,7 @@ def run_robustness(
         **default_surrogate_fit(translation),
     )
     s.save(out / "surrogate.json")
-    files = {"surrogate": out / "surrogate.json"}
+    files = {"config": out / "controller.toml", "surrogate": out / "surrogate.json"}
     base = {
         "subject": subject,
         "translation": translation,

@@ -273,3 +273,37 @@ def test_command_line(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> Non
     assert (
         list(t.parameter) == ["nominal", "inertias"] and not (tmp_path / "robustness.png").exists()
     )
+
+
+def test_command_line_with_a_controller_configuration(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """neuromech sweep --config: the file's gains drive the nominal trial and every closed loop
+    (written back as OUT/controller.toml; the closed loops differ from the default's), the keys it
+    leaves out keep the experiment's; a bad key is exit status 2 naming the file's line."""
+    from neuromech import config
+
+    argv = ["sweep", "--variations", "inertias", "--levels", "-0.1", "--after", "0.3"]
+    argv += ["--applied-torques", "--workers", "1", "--no-figures"]
+    toml = tmp_path / "stiff.toml"
+    toml.write_text("[controller]\nkd = 6.0\nposture_kp = 150.0\n", encoding="utf-8")
+    assert cli.main([*argv, "--out", str(tmp_path / "default")]) == 0
+    assert cli.main([*argv, "--out", str(tmp_path / "stiff"), "--config", str(toml)]) == 0
+    assert f"controller configuration from {toml}" in capsys.readouterr().out
+    base = experiment.default_config(0.06)
+    written = config.read_config(tmp_path / "stiff" / "controller.toml")
+    assert (written.kd, written.posture_kp) == (6.0, 150.0) != (base.kd, base.posture_kp)
+    assert (written.kp, written.delay, written.com_follow_time) == (
+        base.kp,
+        base.delay,
+        base.com_follow_time,
+    )
+    assert config.read_config(tmp_path / "default" / "controller.toml") == base
+    a, b = (pd.read_csv(tmp_path / d / "robustness.csv", index_col=0) for d in ("default", "stiff"))
+    assert a.completed.all() and b.completed.all()
+    assert (abs(a.max_com_excursion_m - b.max_com_excursion_m) > 1e-6).all()
+    toml.write_text("[controller]\nkd = 6.0\nstifness = 1.0\n", encoding="utf-8")
+    assert cli.main([*argv, "--out", str(tmp_path / "bad"), "--config", str(toml)]) == 2
+    err = capsys.readouterr().err
+    assert f"{toml}, line 3: unknown key 'stifness'" in err
+    assert not (tmp_path / "bad").exists()
