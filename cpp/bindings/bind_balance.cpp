@@ -102,6 +102,10 @@ void bindBalance(py::module_& m) {
                        "unilateral friction limits on the support points (SupportWrenchLimits)")
         .def_readwrite("support_friction", &BalanceControllerSettings::supportFriction,
                        "pyramid friction coefficient of the support points")
+        .def_readwrite("support_damping", &BalanceControllerSettings::supportDamping,
+                       "damping [1/s] >= 0 of the support points' velocities relative to their "
+                       "mean in the support-consistent constraint (J_i qdd + Jdot_i u = "
+                       "-D (v_i - vbar))")
         .def_readwrite("support_min_load", &BalanceControllerSettings::supportMinLoad,
                        "[N] least normal force of each support point under the limits")
         .def_readwrite("support_limit_weights", &BalanceControllerSettings::supportLimitWeights,

@@ -1939,6 +1939,14 @@ class BalanceControllerSettings:
     def support_limits(self, arg0: bool) -> None:
         ...
     @property
+    def support_damping(self) -> float:
+        """
+        damping [1/s] >= 0 of the support points' velocities relative to their mean in the support-consistent constraint (J_i qdd + Jdot_i u = -D (v_i - vbar))
+        """
+    @support_damping.setter
+    def support_damping(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def support_min_load(self) -> float:
         """
         [N] least normal force of each support point under the limits

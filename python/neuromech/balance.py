@@ -168,6 +168,9 @@ class BalanceConfig:
     the smallest change of the task accelerations, weighted by ``support_limit_weights`` (the
     priority ranks highest first, then the posture task), that the spheres can carry replaces it
     (C++ ``SupportWrenchLimits``; recorded as the signal ``support_limited``).
+    ``support_damping`` [1/s] >= 0: the support-consistent constraint brakes the support spheres'
+    velocities (Js qdd + Jsdot u = -D Js u, Baumgarte 1972) instead of holding them at their
+    velocity, so the controller damps a foot that rocks on its compliant contacts.
     The 12 cm translations use both (:data:`neuromech.experiment.LARGE_TRANSLATION_CONFIG`).
     """
 
@@ -196,6 +199,7 @@ class BalanceConfig:
     support_limits: bool = False
     support_friction: float = 0.6
     support_min_load: float = 0.0
+    support_damping: float = 0.0
     support_limit_weights: tuple[float, float, float, float] = (1e4, 1e2, 1.0, 1e-2)
 
     def priority_indices(self) -> list[int]:
@@ -743,6 +747,7 @@ def make_controller(
     s.support_limits = config.support_limits
     s.support_friction = config.support_friction
     s.support_min_load = config.support_min_load
+    s.support_damping = config.support_damping
     s.support_limit_weights = [float(w) for w in config.support_limit_weights]
     return BalanceController(model, s, allocation)
 

@@ -506,3 +506,47 @@ def test_ankle_strategy_margin_against_the_pendulum_integrated(still: balance.Ba
         print(f"{d:+.2f} m: {got}")
     with pytest.raises(ValueError, match="peak_speed"):
         balance.ankle_strategy_margin(still, peak_speed=0.0)
+
+
+def _foot_roll(setup: balance.BalanceSetup, data: pd.DataFrame) -> np.ndarray:
+    """Roll [rad] of the support foot about its long axis: the height difference of its lateral
+    and medial support spheres over their distance across the foot (ground z)."""
+    m, names = setup.model, setup.model.body_names
+    q = data[list(m.coordinate_names)].to_numpy()
+    pts = np.array(
+        [[m.station_position(qi, names[b], p) for b, p in setup.support_points] for qi in q]
+    )
+    lat, med = np.argmax(pts[0, :, 2]), np.argmin(pts[0, :, 2])
+    return (pts[:, lat, 1] - pts[:, med, 1]) / (pts[0, lat, 2] - pts[0, med, 2])
+
+
+def test_support_damping_brakes_the_rocking_foot() -> None:
+    """6 cm anterior, torque-driven, the experiment's controller: the support-consistent
+    projection holds the foot's spheres at their velocity, so the stance foot rocks on its
+    compliant contacts (roll range 0.081 rad measured, with the constant references here) and the
+    realised swing-foot acceleration is 2.15 x the commanded (an oscillation of period ~0.65 s);
+    braking the spheres' velocities relative to their mean (support_damping 5 1/s, Baumgarte
+    1972) damps it (0.052 rad, 1.74 x), and the swing foot tracks its reference better (RMS 10.6
+    -> 6.0 mm)."""
+    from dataclasses import replace
+
+    from neuromech.experiment import EXPERIMENT_CONFIG
+
+    setup = balance.single_leg_setup(balance.SUBJECT_1, translation=0.06, onset=0.5)
+    out = {}
+    for damping in (0.0, 5.0):
+        ctrl = balance.make_controller(setup, replace(EXPERIMENT_CONFIG, support_damping=damping))
+        assert ctrl.settings.support_damping == damping
+        run = balance.run(setup, ctrl, duration=2.5, record_every=2)
+        assert run.completed, run.message
+        d = run.data[run.data.time > 0.6]
+        t, z = d.time.to_numpy(), d.task_swing_foot_z.to_numpy()
+        realised = np.gradient(np.gradient(z, t), t)
+        out[damping] = {
+            "roll": float(np.ptp(_foot_roll(setup, d))),
+            "ratio": float(np.sqrt(np.mean(realised**2) / np.mean(d.acc_swing_foot_z**2))),
+            "swing": float(np.sqrt(np.mean((z - d.ref_swing_foot_z) ** 2))),
+        }
+    assert out[0.0]["roll"] > 0.07 and out[5.0]["roll"] < 0.75 * out[0.0]["roll"]
+    assert out[0.0]["ratio"] > 2.0 and out[5.0]["ratio"] < 0.85 * out[0.0]["ratio"]
+    assert out[5.0]["swing"] < 0.65 * out[0.0]["swing"]

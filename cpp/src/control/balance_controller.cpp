@@ -76,6 +76,7 @@ BalanceController::BalanceController(ModelPtr model, BalanceControllerSettings s
         for (size_t k = 0; k < coords.size(); ++k) postureRef_[k] = s_.postureReference[coords[k]];
     }
     osc_ = std::make_unique<SupportConsistentControl>(m, s_.supportPoints, dims, s_.unactuated);
+    osc_->setSupportDamping(s_.supportDamping);
     for (int d : dims) xdd_.push_back(Eigen::VectorXd::Zero(d));
     order_.resize(dims.size());
     if (s_.supportLimits) {

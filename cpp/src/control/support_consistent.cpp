@@ -69,6 +69,7 @@ SupportConsistentControl::SupportConsistentControl(const Model& model,
     phiInv_ = M::Zero(na_, na_);
     JsX_ = M::Zero(ms, maxm);
     jsdu_ = V::Zero(ms);
+    vs_ = V::Zero(ms);
     fs0_ = V::Zero(ms);
     fsAll_ = V::Zero(ms);
     rs_ = V::Zero(ms);
@@ -104,6 +105,13 @@ void SupportConsistentControl::setPriorityOrder(const std::vector<int>& order) {
     std::copy(order.begin(), order.end(), order_.begin());
 }
 
+void SupportConsistentControl::setSupportDamping(double damping) {
+    if (!(damping >= 0) || !std::isfinite(damping))
+        fail("SupportConsistentControl: support damping must be finite and >= 0 [1/s], got ",
+             damping);
+    damping_ = damping;
+}
+
 void SupportConsistentControl::compute(const Model& model, Data& data,
                                        const std::vector<Task*>& tasks,
                                        const std::vector<Eigen::VectorXd>& xdd) {
@@ -129,6 +137,16 @@ void SupportConsistentControl::compute(const Model& model, Data& data,
         stationJacobian(tree, td, c.body, c.station, Js_.middleRows(ns, 3));
         jsdu_.segment<3>(ns) = stationJdotU(td, c.body, c.station);
         ns += 3;
+    }
+    if (damping_ > 0 && ns > 0) {
+        // Baumgarte: the points' desired accelerations -D (v - vbar), relative to their mean
+        // velocity vbar (a translating platform carries the foot), enter as -(Jsdot u + ...).
+        auto v = vs_.head(ns);
+        v.noalias() = Js_.topRows(ns) * data.u;
+        Eigen::Vector3d vbar = Eigen::Vector3d::Zero();
+        for (int r = 0; r < ns; r += 3) vbar += v.segment<3>(r);
+        vbar /= static_cast<double>(ns / 3);
+        for (int r = 0; r < ns; r += 3) jsdu_.segment<3>(r) += damping_ * (v.segment<3>(r) - vbar);
     }
     ns_ = ns;
     auto Js = Js_.topRows(ns);

@@ -167,3 +167,77 @@ TEST(SupportConsistentControl, DoubleSupportConflictingTasksFollowPriorities) {
     const std::vector<ContactPoint> right(contacts.begin(), contacts.begin() + 3);
     expectSupportConsistent(model, data, ctrl, right, tasks, xdd, 3, "left foot lifted");
 }
+
+TEST(SupportConsistentControl, SupportDampingBrakesMovingContactPoints) {
+    // Baumgarte's velocity stabilization: with the support foot moving (rocking on compliant
+    // contacts), damping D changes each point's acceleration by exactly -D (v - vbar), its
+    // velocity relative to the points' mean (a rigid rotation of one foot, in the range of Js),
+    // keeps the pelvis unactuated and the feasible tasks exact; at rest it changes nothing.
+    NM_REQUIRE_BALANCE_MODEL(red);
+    const Model& model = *red;
+    std::mt19937 rng(53);
+    Data data(model);
+    ComTask com(model);
+    const int foot = model.bodyIndex("calcn_l");
+    StationTask swing(model, foot, model.bodyMassCenter(foot));
+    OrientationTask torso(model, model.bodyIndex("torso"));
+    std::vector<Task*> tasks = {&com, &swing, &torso};
+    const std::vector<ContactPoint> contacts = feet(model, false, true);
+    SupportConsistentControl still(model, contacts, {3, 3, 3}, floatingBaseDofs(model));
+    SupportConsistentControl damped(model, contacts, {3, 3, 3}, floatingBaseDofs(model));
+    const double D = 7.0;
+    damped.setSupportDamping(D);
+    EXPECT_EQ(damped.supportDamping(), D);
+    EXPECT_THROW(damped.setSupportDamping(-1.0), std::invalid_argument);
+    EXPECT_THROW(damped.setSupportDamping(std::nan("")), std::invalid_argument);
+    EXPECT_EQ(damped.supportDamping(), D);
+    for (int trial = 0; trial < 3; ++trial) {
+        const Eigen::VectorXd q = randomPose(model, rng);
+        const std::vector<Eigen::VectorXd> xdd = {randomVector(3, rng), randomVector(3, rng),
+                                                  randomVector(3, rng)};
+        // Moving support: random speeds.
+        setState(model, data, q, randomVector(model.nu(), rng));
+        still.compute(model, data, tasks, xdd);
+        const Eigen::VectorXd qdd0 = still.accelerations();
+        damped.compute(model, data, tasks, xdd);
+        const Eigen::VectorXd& qdd = damped.accelerations();
+        std::vector<Eigen::MatrixXd> J(contacts.size());
+        Eigen::Vector3d vbar = Eigen::Vector3d::Zero();
+        for (size_t i = 0; i < contacts.size(); ++i) {
+            calcStationJacobian(model, data, contacts[i].body, contacts[i].station, J[i]);
+            vbar += J[i] * data.u / static_cast<double>(contacts.size());
+        }
+        double vmax = 0;
+        for (size_t i = 0; i < contacts.size(); ++i) {
+            const Eigen::Vector3d v = J[i] * data.u - vbar;
+            vmax = std::max(vmax, v.cwiseAbs().maxCoeff());
+            EXPECT_LT((J[i] * (qdd - qdd0) + D * v).cwiseAbs().maxCoeff(), 1e-9 * (1 + D * vmax));
+        }
+        EXPECT_GT(vmax, 0.05);  // the foot really rotates
+        for (int t = 0; t < 3; ++t)
+            EXPECT_LT(
+                (tasks[t]->jacobian() * qdd + tasks[t]->jdotU() - xdd[t]).cwiseAbs().maxCoeff(),
+                1e-9)
+                << "task " << t;
+        // Pelvis unactuated: inverse dynamics with the contact forces gives the torque.
+        BodyForces F = BodyForces::Zero(model.numBodies(), 6);
+        for (size_t i = 0; i < contacts.size(); ++i)
+            addPointForce(model, data, F, contacts[i].body, contacts[i].station,
+                          damped.contactForces().segment<3>(3 * i));
+        computeInverseDynamics(model, data, qdd, &F);
+        const double scale = std::max(1.0, data.tau.cwiseAbs().maxCoeff());
+        EXPECT_LT((data.tau - damped.torque()).cwiseAbs().maxCoeff() / scale, 1e-9);
+        for (int k : floatingBaseDofs(model)) EXPECT_EQ(damped.torque()[k], 0.0);
+        // At rest, and when the whole body translates (a platform carrying the foot: every
+        // point at the same velocity), the damping term vanishes.
+        Eigen::VectorXd translating = Eigen::VectorXd::Zero(model.nu());
+        translating[model.coordinateIndex("pelvis_tx")] = 0.4;
+        for (const Eigen::VectorXd& u : {restingSpeeds(model, q, contacts, rng), translating}) {
+            setState(model, data, q, u);
+            still.compute(model, data, tasks, xdd);
+            damped.compute(model, data, tasks, xdd);
+            const double tmax = std::max(1.0, still.torque().cwiseAbs().maxCoeff());
+            EXPECT_LT((damped.torque() - still.torque()).cwiseAbs().maxCoeff() / tmax, 1e-10);
+        }
+    }
+}

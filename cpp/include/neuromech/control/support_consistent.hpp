@@ -51,6 +51,15 @@ class SupportConsistentControl {
     /// Sets the priority order: order[0] is the highest-priority task index. Allocation-free.
     void setPriorityOrder(const std::vector<int>& order);
     const std::vector<int>& priorityOrder() const { return order_; }
+    /// Damping D [1/s] >= 0 of the support points' velocities relative to their mean: each
+    /// point's constraint becomes J_i qdd + Jdot_i u = -D (v_i - vbar), v_i = J_i u, vbar the
+    /// mean of the points in contact (Baumgarte 1972's stabilization of a velocity constraint),
+    /// so that a support that rotates, e.g. a foot rocking on compliant contacts, is braked
+    /// toward rest instead of being held at its angular velocity, while a translating platform
+    /// that carries the foot is not resisted; 0 (default): Js qdd + Jsdot u = 0. Throws
+    /// std::invalid_argument for a negative or non-finite D.
+    void setSupportDamping(double damping);
+    double supportDamping() const { return damping_; }
 
     /// One control step at the state in data (setState done): M, factors, b, g, contact
     /// Jacobian, Ns, Phi*, the tasks' updates and support-consistent Jacobians, the priority
@@ -88,6 +97,7 @@ class SupportConsistentControl {
 
   private:
     int nu_, na_, ns_ = 0, contactRank_ = 0, phiRank_ = 0;
+    double damping_ = 0.0;
     std::vector<ContactPoint> contacts_;
     std::vector<bool> active_;
     std::vector<int> act_, dims_, order_;
@@ -95,7 +105,7 @@ class SupportConsistentControl {
     PsdInverse contactInverse_, phiInverseWs_;
     TaskPriorityRecursion rec_;
     Eigen::MatrixXd Js_, Ls_, LsInv_, XsL_, Ns_, UXs_, UXsL_, phi_, phiInv_, JsX_;
-    Eigen::VectorXd jsdu_, fs0_, qdd0_, qdd_, tau_, forces_, fsAll_, rs_, UXsG_;
+    Eigen::VectorXd jsdu_, vs_, fs0_, qdd0_, qdd_, tau_, forces_, fsAll_, rs_, UXsG_;
     // All right-hand sides of M^-1, solved at once (row-major: contiguous rows): columns
     // [b + g | Js^T (3 per point) | U^T | J_0^T | J_1^T | ...].
     Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> B_;
