@@ -103,9 +103,8 @@ void bindBalance(py::module_& m) {
         .def_readwrite("support_friction", &BalanceControllerSettings::supportFriction,
                        "pyramid friction coefficient of the support points")
         .def_readwrite("support_damping", &BalanceControllerSettings::supportDamping,
-                       "damping [1/s] >= 0 of the support points' velocities relative to their "
-                       "mean in the support-consistent constraint (J_i qdd + Jdot_i u = "
-                       "-D (v_i - vbar))")
+                       "[1/s] damping >= 0 of the support foot's rotation about ground x, y, z "
+                       "in the support-consistent constraint (3,)")
         .def_readwrite("support_min_load", &BalanceControllerSettings::supportMinLoad,
                        "[N] least normal force of each support point under the limits")
         .def_readwrite("support_limit_weights", &BalanceControllerSettings::supportLimitWeights,

@@ -1939,12 +1939,12 @@ class BalanceControllerSettings:
     def support_limits(self, arg0: bool) -> None:
         ...
     @property
-    def support_damping(self) -> float:
+    def support_damping(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
         """
-        damping [1/s] >= 0 of the support points' velocities relative to their mean in the support-consistent constraint (J_i qdd + Jdot_i u = -D (v_i - vbar))
+        [1/s] damping >= 0 of the support foot's rotation about ground x, y, z in the support-consistent constraint (3,)
         """
     @support_damping.setter
-    def support_damping(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def support_damping(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
         ...
     @property
     def support_min_load(self) -> float:

@@ -168,9 +168,11 @@ class BalanceConfig:
     the smallest change of the task accelerations, weighted by ``support_limit_weights`` (the
     priority ranks highest first, then the posture task), that the spheres can carry replaces it
     (C++ ``SupportWrenchLimits``; recorded as the signal ``support_limited``).
-    ``support_damping`` [1/s] >= 0: the support-consistent constraint brakes the support spheres'
-    velocities (Js qdd + Jsdot u = -D Js u, Baumgarte 1972) instead of holding them at their
-    velocity, so the controller damps a foot that rocks on its compliant contacts.
+    ``support_damping`` [1/s] >= 0 about ground x, y, z: the support-consistent constraint brakes
+    the support foot's rotation (its spheres' angular velocity w, alpha = -D .* w; Baumgarte
+    1972) instead of holding the spheres at their velocity, so the controller damps a foot that
+    rocks on its compliant contacts (about x, its long axis); a translating platform is not
+    resisted.
     The 12 cm translations use both (:data:`neuromech.experiment.LARGE_TRANSLATION_CONFIG`).
     """
 
@@ -199,7 +201,7 @@ class BalanceConfig:
     support_limits: bool = False
     support_friction: float = 0.6
     support_min_load: float = 0.0
-    support_damping: float = 0.0
+    support_damping: tuple[float, float, float] = (0.0, 0.0, 0.0)
     support_limit_weights: tuple[float, float, float, float] = (1e4, 1e2, 1.0, 1e-2)
 
     def priority_indices(self) -> list[int]:
@@ -747,7 +749,7 @@ def make_controller(
     s.support_limits = config.support_limits
     s.support_friction = config.support_friction
     s.support_min_load = config.support_min_load
-    s.support_damping = config.support_damping
+    s.support_damping = np.asarray(config.support_damping, dtype=float)
     s.support_limit_weights = [float(w) for w in config.support_limit_weights]
     return BalanceController(model, s, allocation)
 

@@ -66,8 +66,8 @@ UNITS: dict[str, str] = {
     "support_limits": "true: unilateral friction limits on the support points' forces",
     "support_friction": "1, pyramid friction coefficient of the support points",
     "support_min_load": "N, least normal force of each support point under the limits",
-    "support_damping": "1/s, damping of the support points' velocities in the support-consistent "
-    "constraint (0: held at their velocity)",
+    "support_damping": "1/s, damping of the support foot's rotation about ground x, y, z in the "
+    "support-consistent constraint (0: its spheres held at their velocity)",
     "support_limit_weights": "weights of the task errors the limits trade: priority ranks "
     "highest first [1/(m/s^2)^2], then the posture task [1/(rad/s^2)^2]",
 }
@@ -88,7 +88,6 @@ _NONNEGATIVE = (
     "capture_point_toe_margin",
     "capture_point_lateral_margin",
     "support_min_load",
-    "support_damping",
 )
 _POSITIVE = ("control_rate", "torque_limit", "support_friction")
 
@@ -170,6 +169,8 @@ def _convert(name: str, value, where: str):
 
     if name.endswith("_station"):
         return numbers(3, -math.inf, "a list of 3 numbers [m]")
+    if name == "support_damping":
+        return numbers(3, 0.0, "a list of 3 numbers >= 0 [1/s] (about ground x, y, z)")
     if name == "support_limit_weights":
         return numbers(
             4, 0.0, "a list of 4 numbers >= 0 (the priority ranks, then the posture task)"

@@ -525,24 +525,24 @@ def test_support_damping_brakes_the_rocking_foot() -> None:
     projection holds the foot's spheres at their velocity, so the stance foot rocks on its
     compliant contacts (roll range 0.081 rad measured, with the constant references here) and the
     realised swing-foot acceleration is 2.15 x the commanded (an oscillation of period ~0.65 s);
-    braking the spheres' velocities relative to their mean (support_damping 5 1/s, Baumgarte
-    1972) damps it (0.052 rad, 1.74 x), and the swing foot tracks its reference better (RMS 10.6
-    -> 6.0 mm)."""
+    braking the foot's roll (support_damping 5 1/s about ground x, Baumgarte 1972) damps it
+    (0.052 rad, 1.70 x), and the swing foot tracks its reference better (RMS 10.6 -> 5.9 mm)."""
     from dataclasses import replace
 
     from neuromech.experiment import EXPERIMENT_CONFIG
 
     setup = balance.single_leg_setup(balance.SUBJECT_1, translation=0.06, onset=0.5)
     out = {}
-    for damping in (0.0, 5.0):
+    for roll in (0.0, 5.0):
+        damping = (roll, 0.0, 0.0)  # about ground x, the foot's long axis
         ctrl = balance.make_controller(setup, replace(EXPERIMENT_CONFIG, support_damping=damping))
-        assert ctrl.settings.support_damping == damping
+        np.testing.assert_array_equal(ctrl.settings.support_damping, damping)
         run = balance.run(setup, ctrl, duration=2.5, record_every=2)
         assert run.completed, run.message
         d = run.data[run.data.time > 0.6]
         t, z = d.time.to_numpy(), d.task_swing_foot_z.to_numpy()
         realised = np.gradient(np.gradient(z, t), t)
-        out[damping] = {
+        out[roll] = {
             "roll": float(np.ptp(_foot_roll(setup, d))),
             "ratio": float(np.sqrt(np.mean(realised**2) / np.mean(d.acc_swing_foot_z**2))),
             "swing": float(np.sqrt(np.mean((z - d.ref_swing_foot_z) ** 2))),

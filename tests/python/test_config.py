@@ -25,7 +25,7 @@ def test_round_trip_is_exact(tmp_path: Path) -> None:
         capture_point_gain=1.0 / 3.0,
         support_limits=True,
         support_min_load=0.1 + 0.7,
-        support_damping=5.0 / 3.0,
+        support_damping=(5.0 / 3.0, 0.0, 1e-3),
         support_limit_weights=(1e3, 1.0 / 3.0, 0.0, 1e-2),
     )
     path = config.write_config(cfg, tmp_path / "sub" / "c.toml", header="a\nb")
@@ -82,7 +82,11 @@ def test_partial_file_keeps_the_base(tmp_path: Path) -> None:
         ("controller = 3\n", r"'controller' must be a table"),
         ("[controller]\nsupport_friction = 0\n", r"'support_friction' must be a number > 0"),
         ("[controller]\nsupport_min_load = -5\n", r"'support_min_load' must be a number >= 0"),
-        ("[controller]\nsupport_damping = -1\n", r"'support_damping' must be a number >= 0"),
+        (
+            "[controller]\nsupport_damping = 5\n",
+            r"'support_damping' must be a list of 3 numbers >= 0",
+        ),
+        ("[controller]\nsupport_damping = [5, -1, 0]\n", r"'support_damping' must be a list of 3"),
         ("[controller]\ncapture_point_gain = -1\n", r"'capture_point_gain' must be a number >="),
         ("[controller]\nsupport_limits = 1\n", r"'support_limits' must be true or false"),
         ("[controller]\nsupport_limit_weights = [1, 2, 3]\n", r"a list of 4 numbers >= 0"),

@@ -1,10 +1,12 @@
 // Support-consistent prioritized whole-body control (Sentis 2007; Sentis, Park & Khatib 2010).
 #include "neuromech/control/support_consistent.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 
 #include "neuromech/control/operational_space.hpp"
 #include "neuromech/core/error.hpp"
+#include "neuromech/multibody/kinematics.hpp"
 
 namespace neuromech {
 
@@ -70,6 +72,7 @@ SupportConsistentControl::SupportConsistentControl(const Model& model,
     JsX_ = M::Zero(ms, maxm);
     jsdu_ = V::Zero(ms);
     vs_ = V::Zero(ms);
+    dpos_.assign(contacts_.size(), Eigen::Vector3d::Zero());
     fs0_ = V::Zero(ms);
     fsAll_ = V::Zero(ms);
     rs_ = V::Zero(ms);
@@ -105,10 +108,12 @@ void SupportConsistentControl::setPriorityOrder(const std::vector<int>& order) {
     std::copy(order.begin(), order.end(), order_.begin());
 }
 
-void SupportConsistentControl::setSupportDamping(double damping) {
-    if (!(damping >= 0) || !std::isfinite(damping))
-        fail("SupportConsistentControl: support damping must be finite and >= 0 [1/s], got ",
-             damping);
+void SupportConsistentControl::setSupportDamping(const Eigen::Vector3d& damping) {
+    if (!(damping.array() >= 0).all() || !damping.allFinite())
+        fail(
+            "SupportConsistentControl: support damping must be finite and >= 0 [1/s] about each "
+            "ground axis, got (",
+            damping[0], ", ", damping[1], ", ", damping[2], ")");
     damping_ = damping;
 }
 
@@ -138,15 +143,52 @@ void SupportConsistentControl::compute(const Model& model, Data& data,
         jsdu_.segment<3>(ns) = stationJdotU(td, c.body, c.station);
         ns += 3;
     }
-    if (damping_ > 0 && ns > 0) {
-        // Baumgarte: the points' desired accelerations -D (v - vbar), relative to their mean
-        // velocity vbar (a translating platform carries the foot), enter as -(Jsdot u + ...).
+    if ((damping_.array() > 0).any() && ns > 0) {
+        // Baumgarte: the support's angular velocity w (least squares over the points' velocities
+        // relative to their mean, v_i - vbar = w x d_i, d_i = r_i - rbar) braked about each
+        // ground axis: desired point accelerations a_i = alpha x d_i, alpha = -D .* w, entering
+        // as -(Jsdot u - a_i). A translating platform carrying the foot is not resisted.
         auto v = vs_.head(ns);
         v.noalias() = Js_.topRows(ns) * data.u;
-        Eigen::Vector3d vbar = Eigen::Vector3d::Zero();
-        for (int r = 0; r < ns; r += 3) vbar += v.segment<3>(r);
-        vbar /= static_cast<double>(ns / 3);
-        for (int r = 0; r < ns; r += 3) jsdu_.segment<3>(r) += damping_ * (v.segment<3>(r) - vbar);
+        Eigen::Vector3d vbar = Eigen::Vector3d::Zero(), rbar = Eigen::Vector3d::Zero();
+        const double n = static_cast<double>(ns / 3);
+        int r = 0;
+        for (size_t i = 0; i < contacts_.size(); ++i) {
+            if (!active_[i]) continue;
+            dpos_[i] = calcStationPosition(model, data, contacts_[i].body, contacts_[i].station);
+            rbar += dpos_[i];
+            vbar += v.segment<3>(r);
+            r += 3;
+        }
+        rbar /= n;
+        vbar /= n;
+        Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+        Eigen::Vector3d b = Eigen::Vector3d::Zero();
+        r = 0;
+        for (size_t i = 0; i < contacts_.size(); ++i) {
+            if (!active_[i]) continue;
+            const Eigen::Vector3d d = dpos_[i] - rbar;
+            A += d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose();
+            b += d.cross(v.segment<3>(r) - vbar);
+            r += 3;
+        }
+        // Pseudo-inverse (fixed size, no allocation): with fewer than three non-collinear points
+        // the rotation about their line is not seen, and is left undamped.
+        const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(A);
+        const Eigen::Vector3d& lam = eig.eigenvalues();
+        const double tol = 1e-12 * std::max(1.0, lam.cwiseAbs().maxCoeff());
+        Eigen::Vector3d inv = Eigen::Vector3d::Zero();
+        for (int c = 0; c < 3; ++c)
+            if (lam[c] > tol) inv[c] = 1.0 / lam[c];
+        const Eigen::Vector3d w =
+            eig.eigenvectors() * inv.asDiagonal() * (eig.eigenvectors().transpose() * b);
+        const Eigen::Vector3d alpha = -damping_.cwiseProduct(w);
+        r = 0;
+        for (size_t i = 0; i < contacts_.size(); ++i) {
+            if (!active_[i]) continue;
+            jsdu_.segment<3>(r) -= alpha.cross(dpos_[i] - rbar);
+            r += 3;
+        }
     }
     ns_ = ns;
     auto Js = Js_.topRows(ns);

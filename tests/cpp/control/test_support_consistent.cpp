@@ -168,11 +168,12 @@ TEST(SupportConsistentControl, DoubleSupportConflictingTasksFollowPriorities) {
     expectSupportConsistent(model, data, ctrl, right, tasks, xdd, 3, "left foot lifted");
 }
 
-TEST(SupportConsistentControl, SupportDampingBrakesMovingContactPoints) {
-    // Baumgarte's velocity stabilization: with the support foot moving (rocking on compliant
-    // contacts), damping D changes each point's acceleration by exactly -D (v - vbar), its
-    // velocity relative to the points' mean (a rigid rotation of one foot, in the range of Js),
-    // keeps the pelvis unactuated and the feasible tasks exact; at rest it changes nothing.
+TEST(SupportConsistentControl, SupportDampingBrakesTheRotatingFoot) {
+    // Baumgarte's velocity stabilization per ground axis: with the support foot rotating
+    // (rocking on compliant contacts) at w (the foot body's angular velocity, from its frame
+    // Jacobian), damping D changes each point's acceleration by exactly alpha x (r_i - rbar),
+    // alpha = -D .* w; it keeps the pelvis unactuated and the feasible tasks exact; at rest and
+    // under a pure translation (a platform carrying the foot) it changes nothing.
     NM_REQUIRE_BALANCE_MODEL(red);
     const Model& model = *red;
     std::mt19937 rng(53);
@@ -185,12 +186,14 @@ TEST(SupportConsistentControl, SupportDampingBrakesMovingContactPoints) {
     const std::vector<ContactPoint> contacts = feet(model, false, true);
     SupportConsistentControl still(model, contacts, {3, 3, 3}, floatingBaseDofs(model));
     SupportConsistentControl damped(model, contacts, {3, 3, 3}, floatingBaseDofs(model));
-    const double D = 7.0;
+    const Eigen::Vector3d D(7.0, 2.0, 0.5);
     damped.setSupportDamping(D);
     EXPECT_EQ(damped.supportDamping(), D);
-    EXPECT_THROW(damped.setSupportDamping(-1.0), std::invalid_argument);
-    EXPECT_THROW(damped.setSupportDamping(std::nan("")), std::invalid_argument);
+    EXPECT_THROW(damped.setSupportDamping(Eigen::Vector3d(1.0, -1.0, 0.0)), std::invalid_argument);
+    EXPECT_THROW(damped.setSupportDamping(Eigen::Vector3d(std::nan(""), 0.0, 0.0)),
+                 std::invalid_argument);
     EXPECT_EQ(damped.supportDamping(), D);
+    const int calcn = model.bodyIndex("calcn_r");
     for (int trial = 0; trial < 3; ++trial) {
         const Eigen::VectorXd q = randomPose(model, rng);
         const std::vector<Eigen::VectorXd> xdd = {randomVector(3, rng), randomVector(3, rng),
@@ -201,19 +204,21 @@ TEST(SupportConsistentControl, SupportDampingBrakesMovingContactPoints) {
         const Eigen::VectorXd qdd0 = still.accelerations();
         damped.compute(model, data, tasks, xdd);
         const Eigen::VectorXd& qdd = damped.accelerations();
-        std::vector<Eigen::MatrixXd> J(contacts.size());
-        Eigen::Vector3d vbar = Eigen::Vector3d::Zero();
-        for (size_t i = 0; i < contacts.size(); ++i) {
-            calcStationJacobian(model, data, contacts[i].body, contacts[i].station, J[i]);
-            vbar += J[i] * data.u / static_cast<double>(contacts.size());
+        Eigen::MatrixXd Jf;
+        calcFrameJacobian(model, data, calcn, Jf);
+        const Eigen::Vector3d w = Jf.topRows(3) * data.u;
+        EXPECT_GT(w.norm(), 0.1);  // the foot really rotates
+        const Eigen::Vector3d alpha = -D.cwiseProduct(w);
+        Eigen::Vector3d rbar = Eigen::Vector3d::Zero();
+        for (const ContactPoint& c : contacts)
+            rbar += calcStationPosition(model, data, c.body, c.station) / contacts.size();
+        for (const ContactPoint& c : contacts) {
+            Eigen::MatrixXd J;
+            calcStationJacobian(model, data, c.body, c.station, J);
+            const Eigen::Vector3d want =
+                alpha.cross(calcStationPosition(model, data, c.body, c.station) - rbar);
+            EXPECT_LT((J * (qdd - qdd0) - want).cwiseAbs().maxCoeff(), 1e-9 * (1 + want.norm()));
         }
-        double vmax = 0;
-        for (size_t i = 0; i < contacts.size(); ++i) {
-            const Eigen::Vector3d v = J[i] * data.u - vbar;
-            vmax = std::max(vmax, v.cwiseAbs().maxCoeff());
-            EXPECT_LT((J[i] * (qdd - qdd0) + D * v).cwiseAbs().maxCoeff(), 1e-9 * (1 + D * vmax));
-        }
-        EXPECT_GT(vmax, 0.05);  // the foot really rotates
         for (int t = 0; t < 3; ++t)
             EXPECT_LT(
                 (tasks[t]->jacobian() * qdd + tasks[t]->jdotU() - xdd[t]).cwiseAbs().maxCoeff(),
@@ -228,8 +233,21 @@ TEST(SupportConsistentControl, SupportDampingBrakesMovingContactPoints) {
         const double scale = std::max(1.0, data.tau.cwiseAbs().maxCoeff());
         EXPECT_LT((data.tau - damped.torque()).cwiseAbs().maxCoeff() / scale, 1e-9);
         for (int k : floatingBaseDofs(model)) EXPECT_EQ(damped.torque()[k], 0.0);
-        // At rest, and when the whole body translates (a platform carrying the foot: every
-        // point at the same velocity), the damping term vanishes.
+        // One point in contact: no rotation is seen, nothing is damped (and nothing is NaN).
+        std::vector<bool> one(contacts.size(), false);
+        one[0] = true;
+        still.setContactActive(one);
+        damped.setContactActive(one);
+        still.compute(model, data, tasks, xdd);
+        damped.compute(model, data, tasks, xdd);
+        EXPECT_TRUE(damped.torque().allFinite());
+        EXPECT_LT((damped.torque() - still.torque()).cwiseAbs().maxCoeff() /
+                      std::max(1.0, still.torque().cwiseAbs().maxCoeff()),
+                  1e-10);
+        std::vector<bool> all(contacts.size(), true);
+        still.setContactActive(all);
+        damped.setContactActive(all);
+        // At rest, and when the whole body translates, the damping term vanishes.
         Eigen::VectorXd translating = Eigen::VectorXd::Zero(model.nu());
         translating[model.coordinateIndex("pelvis_tx")] = 0.4;
         for (const Eigen::VectorXd& u : {restingSpeeds(model, q, contacts, rng), translating}) {

@@ -98,11 +98,11 @@ struct BalanceControllerSettings {
     /// Support-foot points held still by the support-consistent projection (e.g. the five
     /// sphere centres of the right foot).
     std::vector<ContactPoint> supportPoints;
-    /// Damping [1/s] >= 0 of the support points' velocities relative to their mean in the
+    /// Damping [1/s] >= 0 of the support foot's rotation about ground x, y, z in the
     /// support-consistent constraint (SupportConsistentControl::setSupportDamping): the
-    /// controller brakes a foot that rocks on its compliant contacts; 0: it holds the points at
-    /// their velocity.
-    double supportDamping = 0.0;
+    /// controller brakes a foot that rocks on its compliant contacts; zero: it holds the points
+    /// at their velocity.
+    Eigen::Vector3d supportDamping = Eigen::Vector3d::Zero();
     /// u indices left unactuated; empty: floatingBaseDofs(model).
     std::vector<int> unactuated;
     /// Priority order of the tasks (BalanceTask values, highest first).

@@ -51,15 +51,18 @@ class SupportConsistentControl {
     /// Sets the priority order: order[0] is the highest-priority task index. Allocation-free.
     void setPriorityOrder(const std::vector<int>& order);
     const std::vector<int>& priorityOrder() const { return order_; }
-    /// Damping D [1/s] >= 0 of the support points' velocities relative to their mean: each
-    /// point's constraint becomes J_i qdd + Jdot_i u = -D (v_i - vbar), v_i = J_i u, vbar the
-    /// mean of the points in contact (Baumgarte 1972's stabilization of a velocity constraint),
-    /// so that a support that rotates, e.g. a foot rocking on compliant contacts, is braked
-    /// toward rest instead of being held at its angular velocity, while a translating platform
-    /// that carries the foot is not resisted; 0 (default): Js qdd + Jsdot u = 0. Throws
-    /// std::invalid_argument for a negative or non-finite D.
-    void setSupportDamping(double damping);
-    double supportDamping() const { return damping_; }
+    /// Damping D [1/s] >= 0 of the support's rotation about each ground axis (x, y, z), a
+    /// stabilization of the velocity constraint after Baumgarte 1972: with w the support
+    /// points' angular velocity (least squares over their velocities relative to their mean,
+    /// v_i - vbar = w x d_i, d_i = r_i - rbar) each point's constraint becomes J_i qdd + Jdot_i u
+    /// = alpha x d_i, alpha = -D .* w, so that a support that rotates, e.g. a foot rocking on
+    /// compliant contacts about its long axis (ground x), is braked toward rest instead of being
+    /// held at its angular velocity, while a translating platform that carries it is not
+    /// resisted; zero (default): Js qdd + Jsdot u = 0. With fewer than three non-collinear
+    /// points in contact the rotation about their line is not seen and stays undamped. Throws
+    /// std::invalid_argument for a negative or non-finite component.
+    void setSupportDamping(const Eigen::Vector3d& damping);
+    const Eigen::Vector3d& supportDamping() const { return damping_; }
 
     /// One control step at the state in data (setState done): M, factors, b, g, contact
     /// Jacobian, Ns, Phi*, the tasks' updates and support-consistent Jacobians, the priority
@@ -97,7 +100,8 @@ class SupportConsistentControl {
 
   private:
     int nu_, na_, ns_ = 0, contactRank_ = 0, phiRank_ = 0;
-    double damping_ = 0.0;
+    Eigen::Vector3d damping_ = Eigen::Vector3d::Zero();
+    std::vector<Eigen::Vector3d> dpos_;
     std::vector<ContactPoint> contacts_;
     std::vector<bool> active_;
     std::vector<int> act_, dims_, order_;
