@@ -43,19 +43,22 @@ Eigen::VectorXd restingSpeeds(const Model& model, const Eigen::VectorXd& q,
 }
 
 // Checks the physics of the step: contact points still, pelvis unactuated (inverse dynamics with
-// the contact forces gives the controller's torque, zero on the pelvis), tasks tracked.
+// the contact forces gives the controller's torque, zero on the pelvis), tasks tracked. With
+// `pointAcc`, the contact points' accelerations are those instead of zero.
 void expectSupportConsistent(const Model& model, Data& data, const SupportConsistentControl& ctrl,
                              const std::vector<ContactPoint>& contacts,
                              const std::vector<Task*>& tasks,
                              const std::vector<Eigen::VectorXd>& xdd, int exactTasks,
-                             const std::string& what) {
+                             const std::string& what,
+                             const std::vector<Eigen::Vector3d>* pointAcc = nullptr) {
     const Eigen::VectorXd& qdd = ctrl.accelerations();
     BodyForces F = BodyForces::Zero(model.numBodies(), 6);
     for (size_t i = 0; i < contacts.size(); ++i) {
         const ContactPoint& c = contacts[i];
         Eigen::MatrixXd J;
         calcStationJacobian(model, data, c.body, c.station, J);
-        const Eigen::Vector3d a = J * qdd + calcStationJdotU(model, data, c.body, c.station);
+        Eigen::Vector3d a = J * qdd + calcStationJdotU(model, data, c.body, c.station);
+        if (pointAcc) a -= (*pointAcc)[i];
         EXPECT_LT(a.cwiseAbs().maxCoeff(), 1e-9) << what << " contact point " << i;
         addPointForce(model, data, F, c.body, c.station, ctrl.contactForces().segment<3>(3 * i));
     }
@@ -203,7 +206,6 @@ TEST(SupportConsistentControl, SupportDampingBrakesTheRotatingFoot) {
         still.compute(model, data, tasks, xdd);
         const Eigen::VectorXd qdd0 = still.accelerations();
         damped.compute(model, data, tasks, xdd);
-        const Eigen::VectorXd& qdd = damped.accelerations();
         Eigen::MatrixXd Jf;
         calcFrameJacobian(model, data, calcn, Jf);
         const Eigen::Vector3d w = Jf.topRows(3) * data.u;
@@ -212,27 +214,15 @@ TEST(SupportConsistentControl, SupportDampingBrakesTheRotatingFoot) {
         Eigen::Vector3d rbar = Eigen::Vector3d::Zero();
         for (const ContactPoint& c : contacts)
             rbar += calcStationPosition(model, data, c.body, c.station) / contacts.size();
+        // Each point: the undamped solution's acceleration plus alpha x (r_i - rbar).
+        std::vector<Eigen::Vector3d> want;
         for (const ContactPoint& c : contacts) {
             Eigen::MatrixXd J;
             calcStationJacobian(model, data, c.body, c.station, J);
-            const Eigen::Vector3d want =
-                alpha.cross(calcStationPosition(model, data, c.body, c.station) - rbar);
-            EXPECT_LT((J * (qdd - qdd0) - want).cwiseAbs().maxCoeff(), 1e-9 * (1 + want.norm()));
+            want.push_back(J * qdd0 + calcStationJdotU(model, data, c.body, c.station) +
+                           alpha.cross(calcStationPosition(model, data, c.body, c.station) - rbar));
         }
-        for (int t = 0; t < 3; ++t)
-            EXPECT_LT(
-                (tasks[t]->jacobian() * qdd + tasks[t]->jdotU() - xdd[t]).cwiseAbs().maxCoeff(),
-                1e-9)
-                << "task " << t;
-        // Pelvis unactuated: inverse dynamics with the contact forces gives the torque.
-        BodyForces F = BodyForces::Zero(model.numBodies(), 6);
-        for (size_t i = 0; i < contacts.size(); ++i)
-            addPointForce(model, data, F, contacts[i].body, contacts[i].station,
-                          damped.contactForces().segment<3>(3 * i));
-        computeInverseDynamics(model, data, qdd, &F);
-        const double scale = std::max(1.0, data.tau.cwiseAbs().maxCoeff());
-        EXPECT_LT((data.tau - damped.torque()).cwiseAbs().maxCoeff() / scale, 1e-9);
-        for (int k : floatingBaseDofs(model)) EXPECT_EQ(damped.torque()[k], 0.0);
+        expectSupportConsistent(model, data, damped, contacts, tasks, xdd, 3, "damped", &want);
         // One point in contact: no rotation is seen, nothing is damped (and nothing is NaN).
         std::vector<bool> one(contacts.size(), false);
         one[0] = true;
