@@ -168,12 +168,12 @@ class BalanceConfig:
     the smallest change of the task accelerations, weighted by ``support_limit_weights`` (the
     priority ranks highest first, then the posture task), that the spheres can carry replaces it
     (C++ ``SupportWrenchLimits``; recorded as the signal ``support_limited``).
+    The 12 cm translations use both (:data:`neuromech.experiment.LARGE_TRANSLATION_CONFIG`).
     ``support_damping`` [1/s] >= 0 about ground x, y, z: the support-consistent constraint brakes
     the support foot's rotation (its spheres' angular velocity w, alpha = -D .* w; Baumgarte
     1972) instead of holding the spheres at their velocity, so the controller damps a foot that
     rocks on its compliant contacts (about x, its long axis); a translating platform is not
-    resisted.
-    The 12 cm translations use both (:data:`neuromech.experiment.LARGE_TRANSLATION_CONFIG`).
+    resisted (off by default: see the README's robustness section).
     """
 
     kp: float = 10.0
