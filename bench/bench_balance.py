@@ -6,7 +6,7 @@ translation at 1 s) under the C++ BalanceController at 1 kHz, with the split by 
 Usage::
 
     .venv/bin/python bench/bench_balance.py [--duration T] [--repeats N] [--muscles | --muscle-driven]
-        [--integrator rosenbrock2 | dormand_prince45] [--accuracy TOL] [--large]
+        [--integrator rosenbrock2 | dormand_prince45] [--accuracy TOL] [--large] [--config FILE]
 
 Stages: the controller's own timers (references = task updates and surrogate evaluation;
 pid = the three PIDs, delay line and posture PD; operational_space = the support-consistent
@@ -26,6 +26,10 @@ are stability-limited by the stance foot's stick friction (86k steps). Session 1
 static optimization of the forward muscles' own forces, muscle-driven at 1e-4,
 balance.MUSCLE_DRIVEN_INTEGRATION): 11.4 torque-driven, 7.33 with SO, 3.53 muscle-driven
 (controller 67.9 us/tick, allocation 40.4; 8.8k steps), 4.29 muscle-driven at 1e-3.
+``--config FILE`` reads a TOML ``[controller]`` table over the benchmark's configuration. Session
+18, torque-driven, 5 runs, twice each: the support's roll damping (``support_damping = [5.0,
+0.0, 0.0]``) costs ~0.8 us per tick in the operational space (26.7 against 25.9 us), real-time
+factor 12.5 against 12.8 and 10.9 without it (the machine's spread).
 """
 
 from __future__ import annotations
@@ -71,6 +75,13 @@ def main() -> int:
         help="12 cm anterior with experiment.LARGE_TRANSLATION_CONFIG (capture-point law, "
         "support friction limits) instead of 6 cm with the default configuration",
     )
+    ap.add_argument(
+        "--config",
+        default=None,
+        metavar="FILE",
+        help="the controller's configuration, a TOML [controller] table over the benchmark's "
+        "(neuromech.config.read_config; e.g. support_damping = [5.0, 0.0, 0.0])",
+    )
     args = ap.parse_args()
     args.muscles = args.muscles or args.muscle_driven
 
@@ -94,6 +105,10 @@ def main() -> int:
         balance.SUBJECT_1, translation=0.12 if args.large else 0.06, onset=1.0
     )
     cfg = experiment.LARGE_TRANSLATION_CONFIG if args.large else balance.BalanceConfig()
+    if args.config:
+        from neuromech import config
+
+        cfg = config.read_config(args.config, base=cfg)
     runs = []
     for _ in range(args.repeats):
         alloc = (
@@ -201,6 +216,8 @@ def main() -> int:
         "accuracy": args.accuracy,
         "integrator": args.integrator,
         "absolute_tolerance": tol[1],
+        "config": args.config,
+        "support_damping": list(cfg.support_damping),
         "machine": platform.platform(),
     }
     res = HERE / "results"
