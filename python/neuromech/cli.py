@@ -53,10 +53,7 @@ def _experiment(args: argparse.Namespace) -> int:
         )
         print(f"wrote the experiment's controller configuration to {path}")
         return 0
-    cfg = None
-    if args.config:  # a bad file: ValueError / FileNotFoundError, reported by main (exit 2)
-        cfg = config.read_config(args.config, base=base)
-        print(f"controller configuration from {args.config}", flush=True)
+    cfg = _controller_config(args.config, base)
 
     res = run_balance_experiment(
         args.out,
@@ -132,16 +129,24 @@ def _demo(args: argparse.Namespace) -> int:
     return 0
 
 
-def _sweep(args: argparse.Namespace) -> int:
+def _controller_config(path: str | None, base):
+    """The --config FILE's controller over ``base`` (None without a file), said on stdout; a bad
+    file raises ValueError / FileNotFoundError, which main reports (exit 2)."""
+    if not path:
+        return None
     from . import config
+
+    cfg = config.read_config(path, base=base)
+    print(f"controller configuration from {path}", flush=True)
+    return cfg
+
+
+def _sweep(args: argparse.Namespace) -> int:
     from .experiment import default_config
     from .robustness import run_robustness
     from .tables import to_markdown
 
-    cfg = None
-    if args.config:  # a bad file: ValueError / FileNotFoundError, reported by main (exit 2)
-        cfg = config.read_config(args.config, base=default_config(args.translation))
-        print(f"controller configuration from {args.config}", flush=True)
+    cfg = _controller_config(args.config, default_config(args.translation))
     try:
         res = run_robustness(
             args.out,

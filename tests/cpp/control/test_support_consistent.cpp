@@ -24,6 +24,23 @@ std::vector<ContactPoint> feet(const Model& model, bool left, bool right) {
     return c;
 }
 
+// The balance controller's three tasks: CoM, swing-foot (calcn_l mass centre) station, torso
+// orientation; `all` points at them in that order.
+struct BalanceTasks {
+    ComTask com;
+    StationTask swing;
+    OrientationTask torso;
+    std::vector<Task*> all;
+    explicit BalanceTasks(const Model& model)
+        : com(model),
+          swing(model, model.bodyIndex("calcn_l"),
+                model.bodyMassCenter(model.bodyIndex("calcn_l"))),
+          torso(model, model.bodyIndex("torso")),
+          all{&com, &swing, &torso} {}
+    BalanceTasks(const BalanceTasks&) = delete;
+    BalanceTasks& operator=(const BalanceTasks&) = delete;
+};
+
 // Speeds at which the contact points are at rest (Js u = 0), as when they stand on the ground:
 // the projection of random speeds onto the null space of Js.
 Eigen::VectorXd restingSpeeds(const Model& model, const Eigen::VectorXd& q,
@@ -85,11 +102,8 @@ TEST(SupportConsistentControl, SingleSupportThreeTasksOnTheBalanceModel) {
     for (const ModelPtr& mp : {red, full}) {
         const Model& model = *mp;
         Data data(model);
-        ComTask com(model);
-        const int foot = model.bodyIndex("calcn_l");
-        StationTask swing(model, foot, model.bodyMassCenter(foot));
-        OrientationTask torso(model, model.bodyIndex("torso"));
-        std::vector<Task*> tasks = {&com, &swing, &torso};
+        BalanceTasks bt(model);
+        std::vector<Task*>& tasks = bt.all;
         const std::vector<ContactPoint> contacts = feet(model, false, true);
         SupportConsistentControl ctrl(model, contacts, {3, 3, 3}, floatingBaseDofs(model));
         EXPECT_EQ(static_cast<int>(ctrl.actuated().size()), model.nu() - 6);
@@ -181,11 +195,8 @@ TEST(SupportConsistentControl, SupportDampingBrakesTheRotatingFoot) {
     const Model& model = *red;
     std::mt19937 rng(53);
     Data data(model);
-    ComTask com(model);
-    const int foot = model.bodyIndex("calcn_l");
-    StationTask swing(model, foot, model.bodyMassCenter(foot));
-    OrientationTask torso(model, model.bodyIndex("torso"));
-    std::vector<Task*> tasks = {&com, &swing, &torso};
+    BalanceTasks bt(model);
+    std::vector<Task*>& tasks = bt.all;
     const std::vector<ContactPoint> contacts = feet(model, false, true);
     SupportConsistentControl still(model, contacts, {3, 3, 3}, floatingBaseDofs(model));
     SupportConsistentControl damped(model, contacts, {3, 3, 3}, floatingBaseDofs(model));
